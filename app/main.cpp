@@ -1,0 +1,31 @@
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+
+namespace dst::app {
+int& exit_code() {
+  static int code = kExitOk;
+  return code;
+}
+}  // namespace dst::app
+
+int main(int argc, char** argv) {
+  CLI::App app{"dst: discontinuous shear thickening of dense suspensions under pressure"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "dst 0.1");
+  dst::app::register_run_commands(app);
+  dst::app::register_fit_commands(app);
+  dst::app::register_sweep_commands(app);
+  dst::app::register_bench_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : dst::app::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dst: error: %s\n", e.what());
+    return dst::app::kExitFailure;
+  }
+  return dst::app::exit_code();
+}

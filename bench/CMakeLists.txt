@@ -1,0 +1,1 @@
+# Benchmarks live apart from tests; see docs/performance.md.

@@ -1,0 +1,102 @@
+// The validated configuration of one run. The engine knows no YAML: the loader
+// in sweep/ maps a run file onto this struct and calls IsValid() before any run.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace dst {
+
+// Bumped whenever a change alters the numbers a run produces (physics, stepping,
+// measurement). Part of every run id, so the sweep cache re-runs stale results.
+inline constexpr int kPhysicsVersion = 1;
+
+enum class FrictionModel {
+  kFrictionless,  // mu_ij = 0 for every contact
+  kConstant,      // mu_ij = mu for every contact
+  kCriticalLoad,  // CLM: mu_ij = mu while f_n > f_cl, else 0 (paper Eq. 1)
+  kBinary,        // mu_ij = sqrt(mu_i mu_j), a fraction N_f of disks has mu_i = mu
+};
+
+enum class ControlMode {
+  kPressure,  // top wall carries a constant load P Lx; P = 1 internally
+  kVolume,    // walls at a fixed gap set by phi; f_cl = 1 internally
+};
+
+enum class Integrator {
+  kEuler,     // explicit overdamped Euler, fixed dt
+  kHeun,      // second-order predictor-corrector, fixed dt
+  kAdaptive,  // Euler with dt bounded by the stability limit and a max displacement
+};
+
+struct SystemConfig {
+  int n = 948;                  // free disks
+  double lx = 47.0;             // periodic length in mean diameters
+  double polydispersity = 0.5;  // diameters uniform in [1-p, 1+p]
+  std::uint64_t seed = 1;
+  double excluded_layers = 5.0;  // measurement band excludes this many d next to each wall
+};
+
+struct ContactConfig {
+  // pressure mode: k_n / P; volume mode: k_n in units of f_cl / d
+  double kn = 2000.0;
+  double kt_over_kn = 0.5;
+};
+
+struct FrictionConfig {
+  FrictionModel model = FrictionModel::kCriticalLoad;
+  double mu = 1.0;
+  // pressure mode: f_cl / (P d). Volume mode: f_cl is the force unit (= 1).
+  double fcl = 0.1;
+  double frictional_fraction = 0.5;  // binary: N_f
+};
+
+struct ControlConfig {
+  ControlMode mode = ControlMode::kPressure;
+  double J = 1e-3;    // pressure mode: eta0 gammadot / P
+  double phi = 0.76;  // volume mode: area fraction between the walls
+  double rate = 1e-2; // volume mode: gammadot eta0 d / f_cl
+};
+
+struct RunSettings {
+  double strain = 20.0;      // total sheared strain after compaction (the maximum when
+                             // target_rel_error is set)
+  double transient = -1.0;   // strain discarded before averaging; < 0: detect it
+  double dt_factor = 0.5;    // dt = dt_factor * min zeta_i / k_n
+  Integrator integrator = Integrator::kEuler;
+  double max_displacement = 2e-3;  // adaptive: max non-affine displacement per step (d)
+  double sample_every = 0.01;      // strain between observable samples
+  double checkpoint_every = 1.0;   // strain between checkpoints (<= 0: none)
+  double target_rel_error = 0.0;   // > 0: stop once eta and phi errors are below it
+  double max_overlap = 0.1;        // blow-up bound on overlap / mean pair diameter
+  int threads = 1;                 // OpenMP threads inside the run
+};
+
+struct OutputConfig {
+  double snapshot_every = 5.0;  // strain between particle snapshots (<= 0: last only)
+  int velocity_bins = 20;       // bins across the gap for the v_x(y) profile
+};
+
+struct InitialConfig {
+  std::string from;  // path of an earlier run.h5 to start from; empty: fresh packing
+};
+
+struct RunConfig {
+  SystemConfig system;
+  ContactConfig contact;
+  FrictionConfig friction;
+  ControlConfig control;
+  RunSettings run;
+  OutputConfig output;
+  InitialConfig initial;
+
+  // Ceres-style validation of the whole struct: returns false and fills *why with
+  // "key: value: constraint" for the first violated constraint.
+  bool IsValid(std::string* why) const;
+};
+
+const char* ToString(FrictionModel m);
+const char* ToString(ControlMode m);
+const char* ToString(Integrator i);
+
+}  // namespace dst

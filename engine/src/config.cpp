@@ -1,0 +1,123 @@
+#include "dst/engine/config.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "dst/engine/summary.hpp"
+
+namespace dst {
+
+const char* ToString(FrictionModel m) {
+  switch (m) {
+    case FrictionModel::kFrictionless: return "frictionless";
+    case FrictionModel::kConstant: return "constant";
+    case FrictionModel::kCriticalLoad: return "clm";
+    case FrictionModel::kBinary: return "binary";
+  }
+  return "?";
+}
+
+const char* ToString(ControlMode m) {
+  switch (m) {
+    case ControlMode::kPressure: return "pressure";
+    case ControlMode::kVolume: return "volume";
+  }
+  return "?";
+}
+
+const char* ToString(Integrator i) {
+  switch (i) {
+    case Integrator::kEuler: return "euler";
+    case Integrator::kHeun: return "heun";
+    case Integrator::kAdaptive: return "adaptive";
+  }
+  return "?";
+}
+
+const char* ToString(Termination t) {
+  switch (t) {
+    case Termination::kCompleted: return "completed";
+    case Termination::kTargetErrorReached: return "target_error_reached";
+    case Termination::kInterrupted: return "interrupted";
+    case Termination::kBlowUp: return "blow_up";
+  }
+  return "?";
+}
+
+namespace {
+
+// Records the first violated constraint as "key: value: constraint".
+struct Checker {
+  std::string* why;
+  bool ok = true;
+  void require(bool cond, const char* key, double value, const char* constraint) {
+    if (ok && !cond) {
+      ok = false;
+      if (why) *why = fmt::format("{}: {}: {}", key, value, constraint);
+    }
+  }
+  void finite(const char* key, double v) { require(std::isfinite(v), key, v, "must be finite"); }
+};
+
+}  // namespace
+
+bool RunConfig::IsValid(std::string* why) const {
+  Checker c{why};
+  const double values[] = {system.lx, system.polydispersity, system.excluded_layers, contact.kn,
+                           contact.kt_over_kn, friction.mu, friction.fcl,
+                           friction.frictional_fraction, control.J, control.phi, control.rate,
+                           run.strain, run.transient, run.dt_factor, run.max_displacement,
+                           run.sample_every, run.checkpoint_every, run.target_rel_error,
+                           run.max_overlap, output.snapshot_every};
+  const char* names[] = {"system.lx", "system.polydispersity", "system.excluded_layers",
+                         "contact.kn", "contact.kt_over_kn", "friction.mu", "friction.fcl",
+                         "friction.frictional_fraction", "control.J", "control.phi",
+                         "control.rate", "run.strain", "run.transient", "run.dt_factor",
+                         "run.max_displacement", "run.sample_every", "run.checkpoint_every",
+                         "run.target_rel_error", "run.max_overlap", "output.snapshot_every"};
+  for (std::size_t i = 0; i < std::size(values); ++i) c.finite(names[i], values[i]);
+  c.require(system.n >= 2, "system.n", system.n, "must be at least 2");
+  c.require(system.n <= 10'000'000, "system.n", system.n, "must be at most 1e7");
+  c.require(system.polydispersity >= 0 && system.polydispersity < 1, "system.polydispersity",
+            system.polydispersity, "must be in [0, 1)");
+  c.require(system.lx >= 4, "system.lx", system.lx, "must be at least 4 diameters");
+  c.require(system.excluded_layers >= 0, "system.excluded_layers", system.excluded_layers,
+            "must be >= 0");
+  c.require(contact.kn > 0, "contact.kn", contact.kn, "must be > 0");
+  c.require(contact.kt_over_kn >= 0 && contact.kt_over_kn <= 1, "contact.kt_over_kn",
+            contact.kt_over_kn, "must be in [0, 1]");
+  c.require(friction.mu >= 0, "friction.mu", friction.mu, "must be >= 0");
+  c.require(friction.fcl >= 0, "friction.fcl", friction.fcl, "must be >= 0");
+  c.require(friction.frictional_fraction >= 0 && friction.frictional_fraction <= 1,
+            "friction.frictional_fraction", friction.frictional_fraction, "must be in [0, 1]");
+  if (control.mode == ControlMode::kPressure) {
+    c.require(control.J > 0, "control.J", control.J, "must be > 0");
+    c.require(control.J <= 10, "control.J", control.J, "must be <= 10 (walls lift off)");
+  } else {
+    c.require(control.phi > 0 && control.phi < 0.95, "control.phi", control.phi,
+              "must be in (0, 0.95)");
+    c.require(control.rate > 0, "control.rate", control.rate, "must be > 0");
+  }
+  c.require(run.strain > 0, "run.strain", run.strain, "must be > 0");
+  c.require(run.transient < run.strain, "run.transient", run.transient,
+            "must be smaller than run.strain");
+  // Euler on one contact between the two smallest disks is stable only for
+  // dt k_n (1/zeta_i + 1/zeta_j) < 2, i.e. dt_factor < 1: beyond it every scheme here fails.
+  c.require(run.dt_factor > 0 && run.dt_factor <= 1, "run.dt_factor", run.dt_factor,
+            "must be in (0, 1] (the single-contact stability bound)");
+  c.require(run.max_displacement > 0, "run.max_displacement", run.max_displacement, "must be > 0");
+  c.require(run.sample_every > 0 && run.sample_every <= run.strain, "run.sample_every",
+            run.sample_every, "must be in (0, run.strain]");
+  c.require(run.target_rel_error >= 0, "run.target_rel_error", run.target_rel_error,
+            "must be >= 0");
+  c.require(run.max_overlap > 0 && run.max_overlap < 1, "run.max_overlap", run.max_overlap,
+            "must be in (0, 1)");
+  c.require(run.threads >= 1 && run.threads <= 256, "run.threads", run.threads,
+            "must be in [1, 256]");
+  c.require(output.velocity_bins >= 1, "output.velocity_bins", output.velocity_bins,
+            "must be >= 1");
+  return c.ok;
+}
+
+}  // namespace dst

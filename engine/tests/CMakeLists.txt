@@ -1,0 +1,6 @@
+file(GLOB DST_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(DST_ENGINE_TESTS)
+  add_executable(engine_tests ${DST_ENGINE_TESTS})
+  target_link_libraries(engine_tests PRIVATE dst_engine GTest::gtest_main)
+  gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()

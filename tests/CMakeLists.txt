@@ -1,0 +1,1 @@
+# Integration tests: the dst binary end to end, bad-input catalogue.
