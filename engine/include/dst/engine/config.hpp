@@ -62,6 +62,10 @@ struct RunSettings {
   double strain = 20.0;      // total sheared strain after compaction (the maximum when
                              // target_rel_error is set)
   double transient = -1.0;   // strain discarded before averaging; < 0: detect it
+  // Pressure control: strain sheared with the fluid following the top wall in y
+  // ("drained") before the measured run, so the gap dilates to its sheared value in
+  // about one strain instead of draining through the fluid for ~10 (REFERENCE.md).
+  double settle_strain = 1.0;
   double dt_factor = 0.5;    // dt = dt_factor * min zeta_i / k_n
   Integrator integrator = Integrator::kEuler;
   double max_displacement = 2e-3;  // adaptive: max non-affine displacement per step (d)

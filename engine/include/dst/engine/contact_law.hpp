@@ -1,0 +1,104 @@
+// The contact law, one small unit per piece (LAMMPS GRANULAR style): geometry is
+// computed once per pair, then the normal law, then the friction rule gives mu_ij,
+// then the tangential spring with its Coulomb cap. The fast kernel and the plain
+// reference implementation both call these functions, so they share the physics.
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <string_view>
+
+#include "dst/engine/config.hpp"
+
+namespace dst::contact {
+
+// ---- normal law: linear spring f_n = k_n delta_n (issue 2, model item 3) ----
+inline double NormalForce(double kn, double overlap) { return kn * overlap; }
+
+// ---- friction rules: mu_ij from the normal force and the two disks' mu_i ----
+struct FrictionlessRule {
+  double operator()(double /*fn*/, double /*mu_i*/, double /*mu_j*/) const { return 0.0; }
+};
+struct ConstantRule {
+  double mu;
+  double operator()(double, double, double) const { return mu; }
+};
+// Critical Load Model, paper Eq. (1): frictional only while f_n > f_cl. Unlike
+// LF_DEM (|f_t| <= mu (f_n - f_cl)) the paper caps |f_t| <= mu f_n above f_cl.
+struct CriticalLoadRule {
+  double mu;
+  double fcl;
+  double operator()(double fn, double, double) const { return fn > fcl ? mu : 0.0; }
+};
+// Binary mixture: mu_ij = sqrt(mu_i mu_j), so only two frictional disks (or a
+// frictional disk and a wall) make a frictional contact; chi_f ~ N_f^2.
+struct BinaryRule {
+  double operator()(double, double mu_i, double mu_j) const { return std::sqrt(mu_i * mu_j); }
+};
+
+// Registration table: YAML keyword -> rule. Adding a rule: see ARCHITECTURE.md.
+struct FrictionRuleEntry {
+  const char* keyword;
+  FrictionModel model;
+  const char* summary;
+};
+inline constexpr FrictionRuleEntry kFrictionRules[] = {
+    {"frictionless", FrictionModel::kFrictionless, "mu_ij = 0"},
+    {"constant", FrictionModel::kConstant, "mu_ij = friction.mu"},
+    {"clm", FrictionModel::kCriticalLoad, "mu_ij = friction.mu if f_n > friction.fcl else 0"},
+    {"binary", FrictionModel::kBinary,
+     "mu_ij = sqrt(mu_i mu_j); friction.frictional_fraction of the disks have mu_i = mu"},
+};
+std::optional<FrictionModel> FrictionModelFromKeyword(std::string_view keyword);
+
+// ---- tangential spring with history and Coulomb cap ----
+// xi is the tangential spring elongation (on disk i, f_t = -k_t xi). Each step:
+//  (a) rotate xi into the current tangent plane keeping its length (the normal
+//      has turned since the last step): xi <- |xi| (xi - (xi.n) n)/|xi - (xi.n) n|,
+//  (b) integrate the relative tangential velocity at the contact point:
+//      xi <- xi + v_t dt, v_t = v_rel - (v_rel.n) n,
+//  (c) Coulomb cap: if k_t |xi| > mu f_n, slide: xi <- -(mu f_n / k_t) f_t/|f_t|,
+//      so that |f_t| = mu f_n exactly.
+// This is the Cundall-Strack spring (Cundall & Strack, Geotechnique 29, 47 (1979);
+// as in Luding, Granular Matter 10, 235 (2008), Eqs. 13-16, and LAMMPS
+// gran/hooke/history, whose step (a) rescales the projected spring the same way).
+struct TangentialResult {
+  double ftx, fty;  // tangential force on disk i
+  bool sliding;
+};
+inline TangentialResult TangentialSpring(double& xi_x, double& xi_y, double nx, double ny,
+                                         double vtx, double vty, double dt, double kt,
+                                         double mu_ij, double fn) {
+  if (mu_ij <= 0.0 || kt <= 0.0) {
+    // A frictionless contact carries no tangential force and keeps no memory:
+    // the spring is reset (CLM below f_cl, frictionless disks of a binary mix).
+    xi_x = 0.0;
+    xi_y = 0.0;
+    return {0.0, 0.0, false};
+  }
+  const double old_len2 = xi_x * xi_x + xi_y * xi_y;
+  const double xn = xi_x * nx + xi_y * ny;
+  double px = xi_x - xn * nx, py = xi_y - xn * ny;
+  const double new_len2 = px * px + py * py;
+  if (new_len2 > 0.0) {
+    const double scale = std::sqrt(old_len2 / new_len2);
+    px *= scale;
+    py *= scale;
+  }
+  xi_x = px + vtx * dt;
+  xi_y = py + vty * dt;
+  double ftx = -kt * xi_x, fty = -kt * xi_y;
+  const double ft2 = ftx * ftx + fty * fty;
+  const double cap = mu_ij * fn;
+  if (ft2 > cap * cap) {
+    const double s = cap / std::sqrt(ft2);
+    ftx *= s;
+    fty *= s;
+    xi_x = -ftx / kt;
+    xi_y = -fty / kt;
+    return {ftx, fty, true};
+  }
+  return {ftx, fty, false};
+}
+
+}  // namespace dst::contact

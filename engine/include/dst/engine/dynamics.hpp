@@ -1,0 +1,57 @@
+// Overdamped dynamics: contact forces (fast kernel), then velocities from the
+// exact balance of drag and contact forces, then the explicit position update.
+#pragma once
+
+#include "dst/engine/config.hpp"
+#include "dst/engine/neighbor_list.hpp"
+#include "dst/engine/state.hpp"
+
+namespace dst {
+
+struct ForceParams {
+  double kn = 2000.0;
+  double kt = 1000.0;
+  FrictionModel model = FrictionModel::kCriticalLoad;
+  double mu = 1.0;
+  double fcl = 0.1;
+  double dt = 1e-3;  // the tangential spring integrates v_t dt
+  int threads = 1;
+};
+
+struct ForceStats {
+  double max_rel_overlap = 0.0;  // max overlap / (r_i + r_j)
+  int worst_i = -1, worst_j = -1;
+  double sum_overlap = 0.0;  // over touching pairs
+  long touching = 0;
+};
+
+// Fills p.fx, p.fy, p.torque and list.forces from positions, last-step velocities
+// and the history beside the list (which it advances).
+ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceParams& fp);
+
+enum class WallMotion {
+  kFixedGap,       // volume control, or walls fixed
+  kPressureLoad,   // top wall free in y under the load P lx
+  kConstantSpeed,  // top wall driven at a given y speed (volume compaction)
+};
+
+struct MotionParams {
+  double gammadot = 0.0;
+  WallMotion wall = WallMotion::kFixedGap;
+  double load = 0.0;             // P lx, pushing the top wall down
+  double wall_speed = 0.0;       // kConstantSpeed
+  double zeta_wall = 1.0;        // drag of the top wall in y
+  // Compaction only: the fluid follows the top wall affinely in y ("drained"
+  // compaction), so disks are not squeezed through the fluid (REFERENCE.md).
+  bool drained = false;
+};
+
+// Velocities from force balance (drag relative to the affine flow
+// V^a = gammadot (y - y_mid) x, Omega^a = -gammadot/2) and one Euler step.
+// Returns the largest non-affine displacement of a free disk this step.
+double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt);
+
+// Sets only the velocities (no motion), used by Heun's predictor-corrector.
+void ComputeVelocities(SystemState& s, const MotionParams& mp);
+
+}  // namespace dst

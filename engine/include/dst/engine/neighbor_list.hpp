@@ -1,0 +1,61 @@
+// Verlet list with a skin, built from a cell list, holding the tangential spring
+// history beside the pairs (data-oriented: parallel arrays indexed by pair).
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "dst/engine/state.hpp"
+
+namespace dst {
+
+// Per-pair results of the last force pass, kept beside the list for measurement.
+struct PairForces {
+  std::vector<double> fx, fy;   // total contact force on disk i (the lower index)
+  std::vector<double> cross;    // n x f_t (scalar in 2D); torque on k is radius_k * cross
+  std::vector<double> fn;       // normal force magnitude (0 when not touching)
+  std::vector<double> mu;       // mu_ij used this step (0: frictionless or not touching)
+  std::vector<double> bx, by;   // branch vector x_j - x_i (minimum image)
+  void resize(std::size_t n) {
+    for (auto* v : {&fx, &fy, &cross, &fn, &mu, &bx, &by}) v->assign(n, 0.0);
+  }
+};
+
+class NeighborList {
+ public:
+  explicit NeighborList(double skin = 0.3) : skin_(skin) {}
+
+  // True when some particle moved more than half the skin since the last build.
+  bool NeedsRebuild(const SystemState& s) const;
+  // Rebuilds the pair list from a cell list and carries the tangential history of
+  // pairs present in both lists.
+  void Build(const SystemState& s);
+  // Replaces the history with the given (i, j, xi_x, xi_y) entries (restart);
+  // pairs not in the list are dropped, which is exact since a pair outside the
+  // list is not touching and its history is zero.
+  void SetHistory(const std::vector<int>& i, const std::vector<int>& j,
+                  const std::vector<double>& xi_x, const std::vector<double>& xi_y);
+
+  // All pairs (i < j) closer than r_i + r_j + skin, no wall-wall pairs; O(N^2),
+  // the reference the cell list is tested against.
+  static std::vector<std::pair<int, int>> BruteForcePairs(const SystemState& s, double skin);
+
+  std::size_t size() const { return pi.size(); }
+  double skin() const { return skin_; }
+  long builds() const { return builds_; }
+
+  std::vector<int> pi, pj;         // pairs, sorted by (i, j), i < j
+  std::vector<double> xi_x, xi_y;  // tangential spring history per pair
+  PairForces forces;
+
+ private:
+  double skin_;
+  long builds_ = 0;
+  std::vector<double> x_ref_, y_ref_;
+  // scratch reused across builds
+  std::vector<int> cell_head_, cell_next_, candidates_;
+  std::vector<int> old_pi_, old_pj_;
+  std::vector<double> old_xi_x_, old_xi_y_;
+};
+
+}  // namespace dst

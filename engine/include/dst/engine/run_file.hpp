@@ -1,0 +1,94 @@
+// The run file (H5MD 1.1 layout, schema "dst.run") and the checkpoint, which is the
+// same file plus a /checkpoint group holding everything needed to continue exactly.
+//   /h5md                      version [1,1], author, creator (dst + git describe)
+//   /particles/all             box, diameter, position/angle/frictional_contacts {step,time,value}
+//   /particles/walls           box, diameter, position {step,time,value}
+//   /observables/<name>        {step,time,value} for every sampled quantity, plus strain
+//   /observables/velocity_profile  time-averaged v_x per relative height bin
+//   /parameters                resolved YAML, its hash, seed, git describe, command line
+//   /summary                   steady-state means and errors (attributes), termination
+//   /checkpoint                (checkpoint and final state) positions, velocities,
+//                              walls, contact history, counters
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "dst/engine/state.hpp"
+#include "dst/engine/summary.hpp"
+
+namespace dst {
+
+inline constexpr const char* kRunSchemaName = "dst.run";
+inline constexpr int kRunSchemaVersion = 1;
+
+struct Provenance {
+  std::string resolved_yaml;  // verbatim resolved configuration
+  std::string config_hash;    // hash of resolved_yaml
+  std::string command_line;
+  std::string git_describe;   // filled by the engine if empty
+  std::uint64_t seed = 0;
+};
+
+struct Snapshot {
+  long step = 0;
+  double time = 0.0, strain = 0.0;
+  std::vector<double> x, y, theta;     // all particles (free then walls)
+  std::vector<int> frictional_contacts;
+};
+
+// Sampled observables against strain (one entry per sample).
+struct Series {
+  std::vector<long long> step;
+  std::vector<double> time, strain;
+  std::map<std::string, std::vector<double>> values;
+  std::size_t size() const { return step.size(); }
+};
+
+// Counters of the stepping loop that a restart must restore.
+struct LoopCounters {
+  long step = 0;          // steps of the shear phase
+  long compaction_steps = 0;
+  double time = 0.0;      // time of the shear phase
+  double strain = 0.0;
+  double next_sample = 0.0;
+  double next_snapshot = 0.0;
+  double next_checkpoint = 0.0;
+  double dt = 0.0;
+  double wall_seconds = 0.0;  // accumulated over all sessions of the run
+  long list_builds = 0;
+};
+
+struct ContactHistory {
+  std::vector<int> i, j;
+  std::vector<double> xi_x, xi_y;
+};
+
+struct RunArchive {
+  Provenance provenance;
+  SystemState state;
+  ContactHistory history;
+  LoopCounters counters;
+  Series series;
+  std::vector<Snapshot> snapshots;
+  std::vector<double> velocity_profile_sum, velocity_profile_count;
+  RunSummary summary;
+  bool has_summary = false;
+};
+
+// Writes atomically: to path + ".part", then rename. Throws on any I/O failure
+// (the .part file is removed; an existing file at path is left untouched).
+void WriteRunArchive(const std::string& path, const RunArchive& archive, bool with_checkpoint);
+
+// Reads everything (throws with a clear message on a missing, truncated or
+// foreign file). The /checkpoint group is required.
+RunArchive ReadRunArchive(const std::string& path);
+
+// Reads /summary and /parameters only; also used by `dst show` and the sweep.
+RunSummary ReadRunSummary(const std::string& path, Provenance* provenance = nullptr);
+
+// Checks the root schema attributes; returns false with *why set otherwise.
+bool IsRunFile(const std::string& path, std::string* why);
+
+}  // namespace dst

@@ -1,0 +1,53 @@
+// One run from a validated RunConfig to a run file: start (fresh packing, warm
+// start or checkpoint), compaction, settling, measured shear, summary.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "dst/engine/config.hpp"
+#include "dst/engine/run_file.hpp"
+#include "dst/engine/summary.hpp"
+
+namespace dst {
+
+enum class Phase { kCompaction, kSettling, kShear };
+const char* ToString(Phase p);
+
+struct Progress {
+  Phase phase = Phase::kShear;
+  double strain = 0.0, strain_target = 0.0;  // of the current phase
+  double phi = 0.0, eta = 0.0;               // latest sample (shear phase)
+  double elapsed_seconds = 0.0;
+  double eta_seconds = -1.0;  // estimated time to finish the phase; < 0 unknown
+  long step = 0;
+};
+
+struct RunOptions {
+  std::string output_dir;  // run.h5 and checkpoint.h5 go here
+  std::function<void(const Progress&)> on_progress;
+  double progress_interval_seconds = 1.0;
+  const std::atomic<bool>* stop_requested = nullptr;  // set by a signal handler
+  bool resume = true;  // continue from output_dir/checkpoint.h5 when it matches
+};
+
+// Internal units of a run (the engine's conventions, derived from the config).
+struct Units {
+  double pressure = 1.0;  // P (pressure mode); 0 in volume mode
+  double gammadot = 0.0;
+  double kn = 0.0, kt = 0.0;
+  double fcl = 0.0;  // critical load in internal force units
+};
+Units DeriveUnits(const RunConfig& config);
+
+// The time step from the stability bound: dt = dt_factor * min zeta_i / k_n.
+double StableTimeStep(const RunConfig& config, double min_zeta);
+
+// Runs (or resumes, or recognises as complete) one simulation. Configuration or
+// I/O problems throw std::runtime_error; numerical trouble and interruptions are
+// run outcomes reported in the summary's termination and message.
+RunSummary RunSimulation(const RunConfig& config, const Provenance& provenance,
+                         const RunOptions& options);
+
+}  // namespace dst

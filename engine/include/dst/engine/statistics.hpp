@@ -1,0 +1,25 @@
+// Steady-state statistics of a time series: transient detection and the
+// standard error of a correlated mean.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "dst/engine/summary.hpp"
+
+namespace dst {
+
+// Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989): the standard error of the
+// mean of correlated samples from repeated pairwise blocking. The error estimate
+// grows with block size until blocks are uncorrelated; we take the first level
+// whose successor does not rise by more than its own uncertainty, and never less
+// than the largest estimate among levels with at least 16 blocks (conservative,
+// since a short series underestimates the error). Fewer than 4 samples: err = inf.
+Estimate BlockAverage(const std::vector<double>& x);
+
+// MSER-5 (White, Simulation 69, 323 (1997)): batch the series in means of 5 and
+// choose the truncation d (at most half the batches) minimising
+// var(tail) / (n - d)^2; returns the number of samples to discard.
+std::size_t DetectTransientMser(const std::vector<double>& x);
+
+}  // namespace dst

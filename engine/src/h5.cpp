@@ -1,0 +1,248 @@
+#include "h5.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace dst::h5 {
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& what) { throw std::runtime_error("HDF5: " + what); }
+
+hid_t Check(hid_t id, const std::string& what) {
+  if (id < 0) Fail(what);
+  return id;
+}
+void Check(herr_t status, const char* op, const std::string& name) {
+  if (status < 0) Fail(fmt::format("{} '{}' failed", op, name));
+}
+
+Handle Space(const std::vector<hsize_t>& dims) {
+  return Handle(Check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                      "dataspace"),
+                H5Sclose);
+}
+
+template <class T>
+void WriteArray(hid_t loc, const std::string& name, const std::vector<T>& v,
+                std::vector<hsize_t> dims, hid_t file_type, hid_t mem_type) {
+  if (dims.empty()) dims = {static_cast<hsize_t>(v.size())};
+  Handle space = Space(dims);
+  Handle plist(Check(H5Pcreate(H5P_DATASET_CREATE), "plist"), H5Pclose);
+  hsize_t total = 1;
+  for (hsize_t d : dims) total *= d;
+  if (total >= 4096) {
+    // Large arrays are chunked and compressed; trajectories compress well.
+    std::vector<hsize_t> chunk = dims;
+    hsize_t rest = 1;
+    for (std::size_t k = 1; k < chunk.size(); ++k) rest *= chunk[k];
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<hsize_t>(1, rest)));
+    H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_deflate(plist, 4);
+  }
+  Handle ds(Check(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
+                  "create dataset " + name),
+            H5Dclose);
+  if (!v.empty()) Check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write", name);
+}
+
+Handle StringType(std::size_t len) {
+  Handle t(Check(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
+  H5Tset_size(t, len == 0 ? 1 : len);
+  H5Tset_strpad(t, H5T_STR_NULLTERM);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+}  // namespace
+
+void SilenceErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+Handle CreateFile(const std::string& path) {
+  SilenceErrors();
+  return Handle(Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                      "cannot create " + path),
+                H5Fclose);
+}
+
+Handle OpenFileReadOnly(const std::string& path) {
+  SilenceErrors();
+  return Handle(Check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
+                      "cannot open " + path + " (missing, truncated or not HDF5)"),
+                H5Fclose);
+}
+
+Handle CreateGroup(hid_t loc, const std::string& name) {
+  return Handle(Check(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create group " + name),
+                H5Gclose);
+}
+
+Handle OpenGroup(hid_t loc, const std::string& name) {
+  return Handle(Check(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), "missing group " + name), H5Gclose);
+}
+
+bool Exists(hid_t loc, const std::string& path) {
+  // Check each component: H5Lexists fails on a missing intermediate group.
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t next = path.find('/', pos);
+    const std::string prefix = path.substr(0, next);
+    if (!prefix.empty() && H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (next == std::string::npos) return true;
+    pos = next + 1;
+  }
+}
+
+void WriteDoubles(hid_t loc, const std::string& name, const std::vector<double>& v,
+                  const std::vector<hsize_t>& dims) {
+  WriteArray(loc, name, v, dims, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+}
+
+void WriteInts(hid_t loc, const std::string& name, const std::vector<long long>& v,
+               const std::vector<hsize_t>& dims) {
+  WriteArray(loc, name, v, dims, H5T_STD_I64LE, H5T_NATIVE_LLONG);
+}
+
+void WriteString(hid_t loc, const std::string& name, const std::string& value) {
+  Handle type = StringType(value.size() + 1);
+  Handle space(Check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle ds(Check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                  "create dataset " + name),
+            H5Dclose);
+  Check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str()), "write", name);
+}
+
+void WriteScalar(hid_t loc, const std::string& name, double value) {
+  Handle space(Check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle ds(Check(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
+                             H5P_DEFAULT),
+                  "create dataset " + name),
+            H5Dclose);
+  Check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "write", name);
+}
+
+void WriteScalarInt(hid_t loc, const std::string& name, long long value) {
+  Handle space(Check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle ds(Check(H5Dcreate2(loc, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT,
+                             H5P_DEFAULT),
+                  "create dataset " + name),
+            H5Dclose);
+  Check(H5Dwrite(ds, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "write", name);
+}
+
+void AttrString(hid_t obj, const std::string& name, const std::string& value) {
+  Handle type = StringType(value.size() + 1);
+  Handle space(Check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle a(Check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                 "create attribute " + name),
+           H5Aclose);
+  Check(H5Awrite(a, type, value.c_str()), "write attribute", name);
+}
+
+void AttrDouble(hid_t obj, const std::string& name, double value) {
+  Handle space(Check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle a(Check(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT),
+                 "create attribute " + name),
+           H5Aclose);
+  Check(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), "write attribute", name);
+}
+
+void AttrInt(hid_t obj, const std::string& name, long long value) {
+  Handle space(Check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle a(Check(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT),
+                 "create attribute " + name),
+           H5Aclose);
+  Check(H5Awrite(a, H5T_NATIVE_LLONG, &value), "write attribute", name);
+}
+
+void AttrInts(hid_t obj, const std::string& name, const std::vector<long long>& v) {
+  Handle space = Space({static_cast<hsize_t>(v.size())});
+  Handle a(Check(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT),
+                 "create attribute " + name),
+           H5Aclose);
+  Check(H5Awrite(a, H5T_NATIVE_LLONG, v.data()), "write attribute", name);
+}
+
+void AttrStrings(hid_t obj, const std::string& name, const std::vector<std::string>& v) {
+  std::size_t len = 1;
+  for (const auto& s : v) len = std::max(len, s.size() + 1);
+  std::string buffer(len * v.size(), '\0');
+  for (std::size_t k = 0; k < v.size(); ++k) buffer.replace(k * len, v[k].size(), v[k]);
+  Handle type = StringType(len);
+  Handle space = Space({static_cast<hsize_t>(v.size())});
+  Handle a(Check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                 "create attribute " + name),
+           H5Aclose);
+  Check(H5Awrite(a, type, buffer.data()), "write attribute", name);
+}
+
+namespace {
+template <class T>
+std::vector<T> ReadArray(hid_t loc, const std::string& name, hid_t mem_type) {
+  Handle ds(Check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "missing dataset " + name), H5Dclose);
+  Handle space(Check(H5Dget_space(ds), "space of " + name), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  if (n < 0) Fail("bad extent of " + name);
+  std::vector<T> v(static_cast<std::size_t>(n));
+  if (n > 0) Check(H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read", name);
+  return v;
+}
+}  // namespace
+
+std::vector<double> ReadDoubles(hid_t loc, const std::string& name) {
+  return ReadArray<double>(loc, name, H5T_NATIVE_DOUBLE);
+}
+std::vector<long long> ReadInts(hid_t loc, const std::string& name) {
+  return ReadArray<long long>(loc, name, H5T_NATIVE_LLONG);
+}
+double ReadScalar(hid_t loc, const std::string& name) {
+  auto v = ReadDoubles(loc, name);
+  if (v.size() != 1) Fail("expected a scalar at " + name);
+  return v[0];
+}
+long long ReadScalarInt(hid_t loc, const std::string& name) {
+  auto v = ReadInts(loc, name);
+  if (v.size() != 1) Fail("expected a scalar at " + name);
+  return v[0];
+}
+
+std::string ReadString(hid_t loc, const std::string& name) {
+  Handle ds(Check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "missing dataset " + name), H5Dclose);
+  Handle type(Check(H5Dget_type(ds), "type of " + name), H5Tclose);
+  const std::size_t len = H5Tget_size(type);
+  std::string buffer(len, '\0');
+  Handle mem = StringType(len);
+  Check(H5Dread(ds, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "read", name);
+  return std::string(buffer.c_str());
+}
+
+bool HasAttr(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
+
+std::string ReadAttrString(hid_t obj, const std::string& name) {
+  Handle a(Check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "missing attribute " + name), H5Aclose);
+  Handle type(Check(H5Aget_type(a), "type of attribute " + name), H5Tclose);
+  const std::size_t len = H5Tget_size(type);
+  std::string buffer(len, '\0');
+  Handle mem = StringType(len);
+  Check(H5Aread(a, mem, buffer.data()), "read attribute", name);
+  return std::string(buffer.c_str());
+}
+
+double ReadAttrDouble(hid_t obj, const std::string& name) {
+  Handle a(Check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "missing attribute " + name), H5Aclose);
+  double v = 0;
+  Check(H5Aread(a, H5T_NATIVE_DOUBLE, &v), "read attribute", name);
+  return v;
+}
+
+long long ReadAttrInt(hid_t obj, const std::string& name) {
+  Handle a(Check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "missing attribute " + name), H5Aclose);
+  long long v = 0;
+  Check(H5Aread(a, H5T_NATIVE_LLONG, &v), "read attribute", name);
+  return v;
+}
+
+}  // namespace dst::h5

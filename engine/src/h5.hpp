@@ -1,0 +1,70 @@
+// A thin RAII layer over the HDF5 C API (HDF5 1.10): just what the run files need.
+// Every failure throws std::runtime_error naming the file and object.
+#pragma once
+
+#include <hdf5.h>
+
+#include <string>
+#include <vector>
+
+namespace dst::h5 {
+
+class Handle {
+ public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    reset();
+    id_ = o.id_;
+    close_ = o.close_;
+    o.id_ = -1;
+    return *this;
+  }
+  ~Handle() { reset(); }
+  void reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+  hid_t id() const { return id_; }
+  operator hid_t() const { return id_; }
+
+ private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+void SilenceErrors();
+Handle CreateFile(const std::string& path);
+Handle OpenFileReadOnly(const std::string& path);
+Handle CreateGroup(hid_t loc, const std::string& name);
+Handle OpenGroup(hid_t loc, const std::string& name);
+bool Exists(hid_t loc, const std::string& path);
+
+void WriteDoubles(hid_t loc, const std::string& name, const std::vector<double>& v,
+                  const std::vector<hsize_t>& dims = {});
+void WriteInts(hid_t loc, const std::string& name, const std::vector<long long>& v,
+               const std::vector<hsize_t>& dims = {});
+void WriteString(hid_t loc, const std::string& name, const std::string& value);
+void WriteScalar(hid_t loc, const std::string& name, double value);
+void WriteScalarInt(hid_t loc, const std::string& name, long long value);
+
+void AttrString(hid_t obj, const std::string& name, const std::string& value);
+void AttrDouble(hid_t obj, const std::string& name, double value);
+void AttrInt(hid_t obj, const std::string& name, long long value);
+void AttrInts(hid_t obj, const std::string& name, const std::vector<long long>& v);
+void AttrStrings(hid_t obj, const std::string& name, const std::vector<std::string>& v);
+
+std::vector<double> ReadDoubles(hid_t loc, const std::string& name);
+std::vector<long long> ReadInts(hid_t loc, const std::string& name);
+std::string ReadString(hid_t loc, const std::string& name);
+double ReadScalar(hid_t loc, const std::string& name);
+long long ReadScalarInt(hid_t loc, const std::string& name);
+std::string ReadAttrString(hid_t obj, const std::string& name);
+double ReadAttrDouble(hid_t obj, const std::string& name);
+long long ReadAttrInt(hid_t obj, const std::string& name);
+bool HasAttr(hid_t obj, const std::string& name);
+
+}  // namespace dst::h5

@@ -1,0 +1,435 @@
+#include "dst/engine/run_file.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "dst/version.hpp"
+#include "h5.hpp"
+
+namespace dst {
+
+namespace {
+
+using h5::Handle;
+
+template <class T>
+std::vector<long long> ToLL(const std::vector<T>& v) {
+  return std::vector<long long>(v.begin(), v.end());
+}
+
+// One table of summary fields so writing and reading can never disagree.
+struct EstimateField {
+  const char* name;
+  Estimate RunSummary::*member;
+};
+constexpr EstimateField kEstimates[] = {
+    {"phi", &RunSummary::phi},           {"eta", &RunSummary::eta},
+    {"mu", &RunSummary::mu},             {"chi_f", &RunSummary::chi_f},
+    {"z", &RunSummary::z},               {"pressure", &RunSummary::pressure},
+    {"sigma_xy", &RunSummary::sigma_xy},
+};
+struct ScalarField {
+  const char* name;
+  double RunSummary::*member;
+};
+constexpr ScalarField kScalars[] = {
+    {"J", &RunSummary::J},
+    {"fcl_pd", &RunSummary::fcl_pd},
+    {"rate", &RunSummary::rate},
+    {"gammadot", &RunSummary::gammadot},
+    {"velocity_slope", &RunSummary::velocity_slope},
+    {"mean_overlap", &RunSummary::mean_overlap},
+    {"max_overlap", &RunSummary::max_overlap},
+    {"strain", &RunSummary::strain},
+    {"transient_strain", &RunSummary::transient_strain},
+    {"wall_seconds", &RunSummary::wall_seconds},
+    {"dt", &RunSummary::dt},
+};
+
+void WriteSummaryGroup(hid_t file, const RunSummary& s) {
+  Handle g = h5::CreateGroup(file, "summary");
+  for (const auto& f : kEstimates) {
+    h5::AttrDouble(g, f.name, (s.*f.member).value);
+    h5::AttrDouble(g, std::string(f.name) + "_err", (s.*f.member).err);
+  }
+  for (const auto& f : kScalars) h5::AttrDouble(g, f.name, s.*f.member);
+  h5::AttrInt(g, "steps", s.steps);
+  h5::AttrInt(g, "samples", s.samples);
+  h5::AttrInt(g, "transient_detected", s.transient_detected ? 1 : 0);
+  h5::AttrString(g, "termination", ToString(s.termination));
+  h5::AttrString(g, "message", s.message);
+}
+
+Termination TerminationFromString(const std::string& t) {
+  for (Termination v : {Termination::kCompleted, Termination::kTargetErrorReached,
+                        Termination::kInterrupted, Termination::kBlowUp})
+    if (t == ToString(v)) return v;
+  throw std::runtime_error("unknown termination '" + t + "'");
+}
+
+RunSummary ReadSummaryGroup(hid_t file) {
+  Handle g = h5::OpenGroup(file, "summary");
+  RunSummary s;
+  for (const auto& f : kEstimates) {
+    (s.*f.member).value = h5::ReadAttrDouble(g, f.name);
+    (s.*f.member).err = h5::ReadAttrDouble(g, std::string(f.name) + "_err");
+  }
+  for (const auto& f : kScalars) s.*f.member = h5::ReadAttrDouble(g, f.name);
+  s.steps = h5::ReadAttrInt(g, "steps");
+  s.samples = h5::ReadAttrInt(g, "samples");
+  s.transient_detected = h5::ReadAttrInt(g, "transient_detected") != 0;
+  s.termination = TerminationFromString(h5::ReadAttrString(g, "termination"));
+  s.message = h5::ReadAttrString(g, "message");
+  return s;
+}
+
+void WriteBox(hid_t group, const SystemState& st) {
+  Handle box = h5::CreateGroup(group, "box");
+  h5::AttrInt(box, "dimension", 2);
+  h5::AttrStrings(box, "boundary", {"periodic", "none"});
+  h5::WriteDoubles(box, "edges", {st.lx, st.gap()});
+}
+
+// H5MD time-dependent element: {step, time, value}.
+void WriteElement(hid_t parent, const std::string& name, const std::vector<long long>& step,
+                  const std::vector<double>& time, const std::vector<double>& value,
+                  const std::vector<hsize_t>& dims) {
+  Handle g = h5::CreateGroup(parent, name);
+  h5::WriteInts(g, "step", step);
+  h5::WriteDoubles(g, "time", time);
+  h5::WriteDoubles(g, "value", value, dims);
+}
+
+void WriteParticles(hid_t file, const RunArchive& a) {
+  const SystemState& st = a.state;
+  Handle particles = h5::CreateGroup(file, "particles");
+  const std::size_t nsnap = a.snapshots.size();
+  std::vector<long long> step;
+  std::vector<double> time, strain;
+  for (const auto& sn : a.snapshots) {
+    step.push_back(sn.step);
+    time.push_back(sn.time);
+    strain.push_back(sn.strain);
+  }
+  auto write_group = [&](const char* name, int first, int count) {
+    Handle g = h5::CreateGroup(particles, name);
+    WriteBox(g, st);
+    std::vector<double> diameter(count);
+    for (int k = 0; k < count; ++k) diameter[k] = 2.0 * st.p.radius[first + k];
+    h5::WriteDoubles(g, "diameter", diameter);
+    std::vector<double> pos, angle, fric;
+    pos.reserve(nsnap * count * 2);
+    for (const auto& sn : a.snapshots) {
+      for (int k = 0; k < count; ++k) {
+        pos.push_back(sn.x[first + k]);
+        pos.push_back(sn.y[first + k]);
+        angle.push_back(sn.theta[first + k]);
+        fric.push_back(sn.frictional_contacts.empty() ? 0.0 : sn.frictional_contacts[first + k]);
+      }
+    }
+    const hsize_t ns = nsnap, nc = static_cast<hsize_t>(count);
+    WriteElement(g, "position", step, time, pos, {ns, nc, 2});
+    {
+      Handle position = h5::OpenGroup(g, "position");
+      h5::WriteDoubles(position, "strain", strain);
+    }
+    WriteElement(g, "angle", step, time, angle, {ns, nc});
+    WriteElement(g, "frictional_contacts", step, time, fric, {ns, nc});
+    return g;
+  };
+  {
+    Handle all = write_group("all", 0, st.n_free);
+    std::vector<double> mu(st.p.mu.begin(), st.p.mu.begin() + st.n_free);
+    h5::WriteDoubles(all, "friction_coefficient", mu);
+  }
+  {
+    Handle walls = write_group("walls", st.n_free, st.n_bottom + st.n_top);
+    std::vector<long long> which;
+    for (int k = st.n_free; k < st.total(); ++k)
+      which.push_back(st.p.kind[k] == ParticleKind::kTopWall ? 1 : 0);
+    h5::WriteInts(walls, "top", which);
+  }
+}
+
+void WriteObservables(hid_t file, const RunArchive& a) {
+  Handle obs = h5::CreateGroup(file, "observables");
+  const Series& s = a.series;
+  const std::vector<long long>& step = s.step;
+  WriteElement(obs, "strain", step, s.time, s.strain, {});
+  for (const auto& [name, values] : s.values) WriteElement(obs, name, step, s.time, values, {});
+  Handle prof = h5::CreateGroup(obs, "velocity_profile");
+  std::vector<double> mean(a.velocity_profile_sum.size(), 0.0), rel(mean.size());
+  for (std::size_t b = 0; b < mean.size(); ++b) {
+    mean[b] = a.velocity_profile_count[b] > 0 ? a.velocity_profile_sum[b] / a.velocity_profile_count[b] : 0.0;
+    rel[b] = (b + 0.5) / mean.size();
+  }
+  h5::WriteDoubles(prof, "relative_height", rel);
+  h5::WriteDoubles(prof, "value", mean);
+  h5::WriteDoubles(prof, "sum", a.velocity_profile_sum);
+  h5::WriteDoubles(prof, "count", a.velocity_profile_count);
+}
+
+void WriteParameters(hid_t file, const Provenance& p) {
+  Handle g = h5::CreateGroup(file, "parameters");
+  h5::WriteString(g, "resolved_yaml", p.resolved_yaml);
+  h5::AttrString(g, "config_hash", p.config_hash);
+  h5::AttrString(g, "git_describe", p.git_describe.empty() ? kGitDescribe : p.git_describe);
+  h5::AttrString(g, "command_line", p.command_line);
+  h5::AttrInt(g, "seed", static_cast<long long>(p.seed));
+}
+
+void WriteCheckpoint(hid_t file, const RunArchive& a) {
+  const SystemState& st = a.state;
+  Handle g = h5::CreateGroup(file, "checkpoint");
+  const Particles& p = st.p;
+  h5::WriteDoubles(g, "x", p.x);
+  h5::WriteDoubles(g, "y", p.y);
+  h5::WriteDoubles(g, "theta", p.theta);
+  h5::WriteDoubles(g, "vx", p.vx);
+  h5::WriteDoubles(g, "vy", p.vy);
+  h5::WriteDoubles(g, "omega", p.omega);
+  h5::WriteDoubles(g, "radius", p.radius);
+  h5::WriteDoubles(g, "mu", p.mu);
+  std::vector<long long> kind;
+  for (auto k : p.kind) kind.push_back(static_cast<long long>(k));
+  h5::WriteInts(g, "kind", kind);
+  h5::AttrInt(g, "n_free", st.n_free);
+  h5::AttrInt(g, "n_bottom", st.n_bottom);
+  h5::AttrInt(g, "n_top", st.n_top);
+  h5::AttrDouble(g, "lx", st.lx);
+  h5::AttrDouble(g, "y_bottom", st.y_bottom);
+  h5::AttrDouble(g, "y_top", st.y_top);
+  h5::AttrDouble(g, "v_top", st.v_top);
+  h5::AttrDouble(g, "wall_radius_bottom", st.wall_radius_bottom);
+  h5::AttrDouble(g, "wall_radius_top", st.wall_radius_top);
+  h5::AttrDouble(g, "free_area", st.free_area);
+  h5::WriteInts(g, "history_i", ToLL(a.history.i));
+  h5::WriteInts(g, "history_j", ToLL(a.history.j));
+  h5::WriteDoubles(g, "history_xi_x", a.history.xi_x);
+  h5::WriteDoubles(g, "history_xi_y", a.history.xi_y);
+  const LoopCounters& c = a.counters;
+  h5::AttrInt(g, "step", c.step);
+  h5::AttrInt(g, "compaction_steps", c.compaction_steps);
+  h5::AttrDouble(g, "time", c.time);
+  h5::AttrDouble(g, "strain", c.strain);
+  h5::AttrDouble(g, "next_sample", c.next_sample);
+  h5::AttrDouble(g, "next_snapshot", c.next_snapshot);
+  h5::AttrDouble(g, "next_checkpoint", c.next_checkpoint);
+  h5::AttrDouble(g, "dt", c.dt);
+  h5::AttrDouble(g, "wall_seconds", c.wall_seconds);
+  h5::AttrInt(g, "list_builds", c.list_builds);
+}
+
+}  // namespace
+
+void WriteRunArchive(const std::string& path, const RunArchive& a, bool with_checkpoint) {
+  const std::string part = path + ".part";
+  try {
+    {
+      Handle file = h5::CreateFile(part);
+      h5::AttrString(file, "schema", kRunSchemaName);
+      h5::AttrInt(file, "schema_version", kRunSchemaVersion);
+      {
+        Handle h5md = h5::CreateGroup(file, "h5md");
+        h5::AttrInts(h5md, "version", {1, 1});
+        Handle author = h5::CreateGroup(h5md, "author");
+        h5::AttrString(author, "name", "dst user");
+        Handle creator = h5::CreateGroup(h5md, "creator");
+        h5::AttrString(creator, "name", "dst");
+        h5::AttrString(creator, "version", kGitDescribe);
+      }
+      WriteParticles(file, a);
+      WriteObservables(file, a);
+      WriteParameters(file, a.provenance);
+      if (a.has_summary) WriteSummaryGroup(file, a.summary);
+      if (with_checkpoint) WriteCheckpoint(file, a);
+      if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: flush failed");
+    }
+    std::filesystem::rename(part, path);
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    std::filesystem::remove(part, ignored);
+    throw std::runtime_error(fmt::format("writing {}: {}", path, e.what()));
+  }
+}
+
+bool IsRunFile(const std::string& path, std::string* why) {
+  try {
+    Handle file = h5::OpenFileReadOnly(path);
+    if (!h5::HasAttr(file, "schema") || h5::ReadAttrString(file, "schema") != kRunSchemaName) {
+      if (why) *why = path + ": not a dst run file (schema attribute is not 'dst.run')";
+      return false;
+    }
+    const long long v = h5::ReadAttrInt(file, "schema_version");
+    if (v != kRunSchemaVersion) {
+      if (why) *why = fmt::format("{}: schema version {} (this dst reads {})", path, v, kRunSchemaVersion);
+      return false;
+    }
+    return true;
+  } catch (const std::exception& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+}
+
+RunSummary ReadRunSummary(const std::string& path, Provenance* provenance) {
+  std::string why;
+  if (!IsRunFile(path, &why)) throw std::runtime_error(why);
+  Handle file = h5::OpenFileReadOnly(path);
+  if (!h5::Exists(file, "summary"))
+    throw std::runtime_error(path + ": has no /summary (an unfinished checkpoint?)");
+  RunSummary s = ReadSummaryGroup(file);
+  if (provenance) {
+    Handle g = h5::OpenGroup(file, "parameters");
+    provenance->resolved_yaml = h5::ReadString(g, "resolved_yaml");
+    provenance->config_hash = h5::ReadAttrString(g, "config_hash");
+    provenance->git_describe = h5::ReadAttrString(g, "git_describe");
+    provenance->command_line = h5::ReadAttrString(g, "command_line");
+    provenance->seed = static_cast<std::uint64_t>(h5::ReadAttrInt(g, "seed"));
+  }
+  return s;
+}
+
+RunArchive ReadRunArchive(const std::string& path) {
+  std::string why;
+  if (!IsRunFile(path, &why)) throw std::runtime_error(why);
+  try {
+    Handle file = h5::OpenFileReadOnly(path);
+    RunArchive a;
+    {
+      Handle g = h5::OpenGroup(file, "parameters");
+      a.provenance.resolved_yaml = h5::ReadString(g, "resolved_yaml");
+      a.provenance.config_hash = h5::ReadAttrString(g, "config_hash");
+      a.provenance.git_describe = h5::ReadAttrString(g, "git_describe");
+      a.provenance.command_line = h5::ReadAttrString(g, "command_line");
+      a.provenance.seed = static_cast<std::uint64_t>(h5::ReadAttrInt(g, "seed"));
+    }
+    if (!h5::Exists(file, "checkpoint"))
+      throw std::runtime_error("has no /checkpoint group (written by an older dst?)");
+    Handle g = h5::OpenGroup(file, "checkpoint");
+    SystemState& st = a.state;
+    st.n_free = static_cast<int>(h5::ReadAttrInt(g, "n_free"));
+    st.n_bottom = static_cast<int>(h5::ReadAttrInt(g, "n_bottom"));
+    st.n_top = static_cast<int>(h5::ReadAttrInt(g, "n_top"));
+    st.p.resize(st.total());
+    Particles& p = st.p;
+    auto read_into = [&](const char* name, std::vector<double>& dst) {
+      std::vector<double> v = h5::ReadDoubles(g, name);
+      if (v.size() != dst.size())
+        throw std::runtime_error(fmt::format("/checkpoint/{} has {} entries, expected {}", name,
+                                             v.size(), dst.size()));
+      dst = std::move(v);
+    };
+    read_into("x", p.x);
+    read_into("y", p.y);
+    read_into("theta", p.theta);
+    read_into("vx", p.vx);
+    read_into("vy", p.vy);
+    read_into("omega", p.omega);
+    read_into("radius", p.radius);
+    read_into("mu", p.mu);
+    const auto kind = h5::ReadInts(g, "kind");
+    for (std::size_t k = 0; k < kind.size() && k < p.kind.size(); ++k)
+      p.kind[k] = static_cast<ParticleKind>(kind[k]);
+    st.lx = h5::ReadAttrDouble(g, "lx");
+    st.y_bottom = h5::ReadAttrDouble(g, "y_bottom");
+    st.y_top = h5::ReadAttrDouble(g, "y_top");
+    st.v_top = h5::ReadAttrDouble(g, "v_top");
+    st.wall_radius_bottom = h5::ReadAttrDouble(g, "wall_radius_bottom");
+    st.wall_radius_top = h5::ReadAttrDouble(g, "wall_radius_top");
+    st.free_area = h5::ReadAttrDouble(g, "free_area");
+    for (auto v : h5::ReadInts(g, "history_i")) a.history.i.push_back(static_cast<int>(v));
+    for (auto v : h5::ReadInts(g, "history_j")) a.history.j.push_back(static_cast<int>(v));
+    a.history.xi_x = h5::ReadDoubles(g, "history_xi_x");
+    a.history.xi_y = h5::ReadDoubles(g, "history_xi_y");
+    LoopCounters& c = a.counters;
+    c.step = h5::ReadAttrInt(g, "step");
+    c.compaction_steps = h5::ReadAttrInt(g, "compaction_steps");
+    c.time = h5::ReadAttrDouble(g, "time");
+    c.strain = h5::ReadAttrDouble(g, "strain");
+    c.next_sample = h5::ReadAttrDouble(g, "next_sample");
+    c.next_snapshot = h5::ReadAttrDouble(g, "next_snapshot");
+    c.next_checkpoint = h5::ReadAttrDouble(g, "next_checkpoint");
+    c.dt = h5::ReadAttrDouble(g, "dt");
+    c.wall_seconds = h5::ReadAttrDouble(g, "wall_seconds");
+    c.list_builds = h5::ReadAttrInt(g, "list_builds");
+
+    // Observables
+    Handle obs = h5::OpenGroup(file, "observables");
+    {
+      Handle strain = h5::OpenGroup(obs, "strain");
+      a.series.step = h5::ReadInts(strain, "step");
+      a.series.time = h5::ReadDoubles(strain, "time");
+      a.series.strain = h5::ReadDoubles(strain, "value");
+    }
+    H5G_info_t info;
+    H5Gget_info(obs, &info);
+    for (hsize_t k = 0; k < info.nlinks; ++k) {
+      char name[256];
+      H5Lget_name_by_idx(obs, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
+      const std::string n = name;
+      if (n == "strain" || n == "velocity_profile") continue;
+      Handle el = h5::OpenGroup(obs, n);
+      a.series.values[n] = h5::ReadDoubles(el, "value");
+    }
+    {
+      Handle prof = h5::OpenGroup(obs, "velocity_profile");
+      a.velocity_profile_sum = h5::ReadDoubles(prof, "sum");
+      a.velocity_profile_count = h5::ReadDoubles(prof, "count");
+    }
+    // Snapshots
+    Handle particles = h5::OpenGroup(file, "particles");
+    Handle all = h5::OpenGroup(particles, "all");
+    Handle walls = h5::OpenGroup(particles, "walls");
+    Handle all_pos = h5::OpenGroup(all, "position");
+    Handle wall_pos = h5::OpenGroup(walls, "position");
+    const auto step = h5::ReadInts(all_pos, "step");
+    const auto time = h5::ReadDoubles(all_pos, "time");
+    const auto fpos = h5::ReadDoubles(all_pos, "value");
+    const auto wpos = h5::ReadDoubles(wall_pos, "value");
+    Handle all_ang = h5::OpenGroup(all, "angle");
+    Handle wall_ang = h5::OpenGroup(walls, "angle");
+    const auto fang = h5::ReadDoubles(all_ang, "value");
+    const auto wang = h5::ReadDoubles(wall_ang, "value");
+    Handle all_fc = h5::OpenGroup(all, "frictional_contacts");
+    Handle wall_fc = h5::OpenGroup(walls, "frictional_contacts");
+    const auto ffc = h5::ReadDoubles(all_fc, "value");
+    const auto wfc = h5::ReadDoubles(wall_fc, "value");
+    const int nf = st.n_free, nw = st.n_bottom + st.n_top;
+    for (std::size_t sidx = 0; sidx < step.size(); ++sidx) {
+      Snapshot sn;
+      sn.step = step[sidx];
+      sn.time = time[sidx];
+      for (int k = 0; k < nf; ++k) {
+        sn.x.push_back(fpos[(sidx * nf + k) * 2]);
+        sn.y.push_back(fpos[(sidx * nf + k) * 2 + 1]);
+        sn.theta.push_back(fang[sidx * nf + k]);
+        sn.frictional_contacts.push_back(static_cast<int>(ffc[sidx * nf + k]));
+      }
+      for (int k = 0; k < nw; ++k) {
+        sn.x.push_back(wpos[(sidx * nw + k) * 2]);
+        sn.y.push_back(wpos[(sidx * nw + k) * 2 + 1]);
+        sn.theta.push_back(wang[sidx * nw + k]);
+        sn.frictional_contacts.push_back(static_cast<int>(wfc[sidx * nw + k]));
+      }
+      a.snapshots.push_back(std::move(sn));
+    }
+    {
+      const auto ss = h5::ReadDoubles(all_pos, "strain");
+      for (std::size_t k = 0; k < ss.size() && k < a.snapshots.size(); ++k) a.snapshots[k].strain = ss[k];
+    }
+    if (h5::Exists(file, "summary")) {
+      a.summary = ReadSummaryGroup(file);
+      a.has_summary = true;
+    }
+    return a;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
+}  // namespace dst

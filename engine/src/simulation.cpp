@@ -1,0 +1,579 @@
+#include "dst/engine/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "dst/engine/dynamics.hpp"
+#include "dst/engine/measure.hpp"
+#include "dst/engine/neighbor_list.hpp"
+#include "dst/engine/packing.hpp"
+#include "dst/engine/statistics.hpp"
+#include "dst/version.hpp"
+
+namespace dst {
+
+const char* ToString(Phase p) {
+  switch (p) {
+    case Phase::kCompaction: return "compaction";
+    case Phase::kSettling: return "settling";
+    case Phase::kShear: return "shear";
+  }
+  return "?";
+}
+
+Units DeriveUnits(const RunConfig& c) {
+  Units u;
+  if (c.control.mode == ControlMode::kPressure) {
+    // P = 1, eta0 = 1, d = 1: gammadot = J, k_n = k_n/P, f_cl = f_cl/(P d).
+    u.pressure = 1.0;
+    u.gammadot = c.control.J;
+    u.kn = c.contact.kn;
+    u.fcl = c.friction.fcl;
+  } else {
+    // f_cl = 1 is the force unit: gammadot = gammadot eta0 d / f_cl, k_n in f_cl/d.
+    u.pressure = 0.0;
+    u.gammadot = c.control.rate;
+    u.kn = c.contact.kn;
+    u.fcl = 1.0;
+  }
+  u.kt = c.contact.kt_over_kn * u.kn;
+  return u;
+}
+
+double StableTimeStep(const RunConfig& config, double min_zeta) {
+  return config.run.dt_factor * min_zeta / DeriveUnits(config).kn;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Observable names in /observables, in the order they are sampled.
+constexpr const char* kObservables[] = {
+    "phi", "eta", "mu", "sigma_xy", "pressure", "sigma_xx", "chi_f", "z", "sliding_fraction",
+    "mean_overlap", "max_overlap", "velocity_slope", "wall_shear_stress", "wall_normal_stress",
+    "gap"};
+
+class Simulation {
+ public:
+  Simulation(const RunConfig& config, const Provenance& provenance, const RunOptions& options)
+      : cfg_(config), opt_(options), units_(DeriveUnits(config)) {
+    a_.provenance = provenance;
+    if (a_.provenance.git_describe.empty()) a_.provenance.git_describe = kGitDescribe;
+    a_.provenance.seed = config.system.seed;
+    fp_.kn = units_.kn;
+    fp_.kt = units_.kt;
+    fp_.model = config.friction.model;
+    fp_.mu = config.friction.mu;
+    fp_.fcl = units_.fcl;
+    fp_.threads = config.run.threads;
+  }
+
+  RunSummary Run();
+
+ private:
+  std::string Path(const char* name) const {
+    return (std::filesystem::path(opt_.output_dir) / name).string();
+  }
+  bool TryResume();
+  void StartFresh();
+  void StartFromEarlierRun();
+  void Compact();
+  void Settle();
+  RunSummary Shear();
+  // One force evaluation; returns false (and fills blow_up_) on a numerical fault.
+  bool Forces(double dt);
+  bool CheckParticles();
+  void Sample();
+  void TakeSnapshot();
+  void WriteCheckpoint();
+  RunSummary Summarise(Termination t, const std::string& message);
+  Estimate SteadyEstimate(const std::string& name, std::size_t first) const;
+  std::size_t TransientSamples() const;
+  void Report(Phase phase, double strain, double target, long step, bool force = false);
+  bool StopRequested() const { return opt_.stop_requested && opt_.stop_requested->load(); }
+  MotionParams ShearMotion(bool drained) const;
+  double ZetaWall() const;
+
+  RunConfig cfg_;
+  RunOptions opt_;
+  Units units_;
+  RunArchive a_;
+  NeighborList list_{0.3};
+  ForceParams fp_;
+  ForceStats last_stats_;
+  std::string blow_up_;
+  bool need_compaction_ = true;
+  double settle_target_ = 0.0;
+  double liftoff_gap_ = std::numeric_limits<double>::infinity();
+  double min_zeta_ = 0.0;
+  Clock::time_point session_start_ = Clock::now();
+  Clock::time_point last_report_{};
+  double phase_start_seconds_ = 0.0;
+  double phase_start_strain_ = 0.0;
+};
+
+double Simulation::ZetaWall() const {
+  double z = 0.0;
+  for (int k = a_.state.first_top(); k < a_.state.total(); ++k) z += a_.state.p.zeta[k];
+  return z;
+}
+
+MotionParams Simulation::ShearMotion(bool drained) const {
+  MotionParams mp;
+  mp.gammadot = units_.gammadot;
+  mp.drained = drained;
+  if (cfg_.control.mode == ControlMode::kPressure) {
+    mp.wall = WallMotion::kPressureLoad;
+    mp.load = units_.pressure * a_.state.lx;
+    mp.zeta_wall = ZetaWall();
+  } else {
+    mp.wall = WallMotion::kFixedGap;
+  }
+  return mp;
+}
+
+void Simulation::Report(Phase phase, double strain, double target, long step, bool force) {
+  if (!opt_.on_progress) return;
+  const auto now = Clock::now();
+  if (!force && std::chrono::duration<double>(now - last_report_).count() < opt_.progress_interval_seconds)
+    return;
+  last_report_ = now;
+  Progress p;
+  p.phase = phase;
+  p.strain = strain;
+  p.strain_target = target;
+  p.step = step;
+  p.elapsed_seconds = std::chrono::duration<double>(now - session_start_).count();
+  const double phase_seconds = p.elapsed_seconds - phase_start_seconds_;
+  const double done = strain - phase_start_strain_;
+  if (done > 0 && target > strain) p.eta_seconds = phase_seconds * (target - strain) / done;
+  const auto& v = a_.series.values;
+  if (auto it = v.find("phi"); it != v.end() && !it->second.empty()) p.phi = it->second.back();
+  if (auto it = v.find("eta"); it != v.end() && !it->second.empty()) p.eta = it->second.back();
+  opt_.on_progress(p);
+}
+
+bool Simulation::Forces(double dt) {
+  fp_.dt = dt;
+  if (list_.NeedsRebuild(a_.state)) {
+    list_.Build(a_.state);
+    ++a_.counters.list_builds;
+  }
+  last_stats_ = ComputeContactForces(a_.state, list_, fp_);
+  // !(x <= bound) also catches NaN.
+  if (!(last_stats_.max_rel_overlap <= cfg_.run.max_overlap)) {
+    blow_up_ = fmt::format(
+        "overlap {:.3g} of the pair diameter between disks {} and {} exceeds run.max_overlap = {} "
+        "at step {}, strain {:.6g}: the time step is too large for this stiffness (lower "
+        "run.dt_factor, now {}) or the disks are too soft for the load (raise contact.kn, now {})",
+        last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, cfg_.run.max_overlap,
+        a_.counters.step, a_.counters.strain, cfg_.run.dt_factor, cfg_.contact.kn);
+    return false;
+  }
+  return true;
+}
+
+bool Simulation::CheckParticles() {
+  const SystemState& s = a_.state;
+  if (!std::isfinite(s.y_top) || !std::isfinite(s.v_top)) {
+    blow_up_ = fmt::format("the top wall position became {} at step {}, strain {:.6g}: lower run.dt_factor",
+                           s.y_top, a_.counters.step, a_.counters.strain);
+    return false;
+  }
+  for (int k = 0; k < s.n_free; ++k) {
+    const double y = s.p.y[k];
+    if (!std::isfinite(s.p.x[k]) || !std::isfinite(y)) {
+      blow_up_ = fmt::format("disk {} has a non-finite position at step {}, strain {:.6g}: lower run.dt_factor",
+                             k, a_.counters.step, a_.counters.strain);
+      return false;
+    }
+    if (y < s.y_bottom - s.wall_radius_bottom || y > s.y_top + s.wall_radius_top) {
+      blow_up_ = fmt::format(
+          "disk {} escaped through the {} wall at step {}, strain {:.6g}: the disks are too soft "
+          "for the load (raise contact.kn, now {}) or the time step too large (run.dt_factor {})",
+          k, y < s.y_bottom ? "bottom" : "top", a_.counters.step, a_.counters.strain,
+          cfg_.contact.kn, cfg_.run.dt_factor);
+      return false;
+    }
+  }
+  if (s.gap() > liftoff_gap_) {
+    blow_up_ = fmt::format(
+        "the top wall lifted off (gap {:.4g} d, global area fraction {:.3f} < 0.15) at step {}, "
+        "strain {:.6g}: J = {} is too large for a confined dense suspension; lower control.J",
+        s.gap(), s.global_phi(), a_.counters.step, a_.counters.strain, cfg_.control.J);
+    return false;
+  }
+  return true;
+}
+
+bool Simulation::TryResume() {
+  const std::string path = Path("checkpoint.h5");
+  if (!opt_.resume || !std::filesystem::exists(path)) return false;
+  RunArchive saved = ReadRunArchive(path);
+  if (saved.provenance.config_hash != a_.provenance.config_hash)
+    throw std::runtime_error(fmt::format(
+        "{} belongs to another configuration (hash {} vs {}): remove it or choose another output folder",
+        path, saved.provenance.config_hash, a_.provenance.config_hash));
+  const Provenance keep = a_.provenance;
+  a_ = std::move(saved);
+  a_.provenance.command_line = keep.command_line;
+  a_.provenance.git_describe = keep.git_describe;
+  a_.has_summary = false;
+  list_.Build(a_.state);
+  list_.SetHistory(a_.history.i, a_.history.j, a_.history.xi_x, a_.history.xi_y);
+  need_compaction_ = false;
+  return true;
+}
+
+void Simulation::StartFresh() {
+  a_.state = CreateRandomPacking(cfg_);
+  list_.Build(a_.state);
+  need_compaction_ = true;
+}
+
+void Simulation::StartFromEarlierRun() {
+  RunArchive earlier = ReadRunArchive(cfg_.initial.from);
+  const SystemState& e = earlier.state;
+  if (e.n_free != cfg_.system.n || std::abs(e.lx - cfg_.system.lx) > 1e-12)
+    throw std::runtime_error(fmt::format(
+        "initial.from: {} has n = {}, lx = {}, but this run has system.n = {}, system.lx = {}",
+        cfg_.initial.from, e.n_free, e.lx, cfg_.system.n, cfg_.system.lx));
+  a_.state = earlier.state;
+  // Only the geometry and the contact history carry over; velocities, friction
+  // coefficients and drags follow this run's configuration.
+  SystemState& s = a_.state;
+  std::fill(s.p.vx.begin(), s.p.vx.end(), 0.0);
+  std::fill(s.p.vy.begin(), s.p.vy.end(), 0.0);
+  std::fill(s.p.omega.begin(), s.p.omega.end(), 0.0);
+  s.v_top = 0.0;
+  AssignDrag(s);
+  AssignFriction(s, cfg_);
+  list_.Build(s);
+  list_.SetHistory(earlier.history.i, earlier.history.j, earlier.history.xi_x, earlier.history.xi_y);
+  if (cfg_.control.mode == ControlMode::kVolume) {
+    const double target_gap =
+        s.free_area / (s.lx * cfg_.control.phi) + s.wall_radius_bottom + s.wall_radius_top;
+    if (std::abs(target_gap - s.gap()) > 1e-9) {
+      need_compaction_ = true;  // move the wall to this run's phi
+      return;
+    }
+  }
+  need_compaction_ = false;
+}
+
+void Simulation::Compact() {
+  // Unsheared and drained, with the run's own friction rule, so the packing starts
+  // near the density it will shear at.
+  SystemState& s = a_.state;
+  MotionParams mp;
+  mp.gammadot = 0.0;
+  mp.drained = true;
+  const double dt = StableTimeStep(cfg_, min_zeta_);
+  const double zeta_wall = ZetaWall();
+  phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
+  phase_start_strain_ = 0.0;
+  if (cfg_.control.mode == ControlMode::kPressure) {
+    // Stage 1 falls under ten times the load (the free fall under P alone is slow:
+    // the wall drains through its own drag); stage 2 relaxes under P itself.
+    mp.wall = WallMotion::kPressureLoad;
+    mp.zeta_wall = zeta_wall;
+    for (const double load_factor : {10.0, 1.0}) {
+      mp.load = load_factor * units_.pressure * s.lx;
+      const double fall_speed = mp.load / zeta_wall;
+      const double max_time = 1e5 / fall_speed;  // generous: ~100x the free fall through the cell
+      int calm_checks = 0;
+      for (double t = 0.0; t < max_time; t += dt) {
+        if (!Forces(dt)) throw std::runtime_error("compaction failed: " + blow_up_);
+        AdvanceEuler(s, mp, dt);
+        ++a_.counters.compaction_steps;
+        if (a_.counters.compaction_steps % 1000 == 0) {
+          double wall_force = 0.0;
+          for (int k = s.first_top(); k < s.total(); ++k) wall_force += s.p.fy[k];
+          const bool balanced = std::abs(wall_force - mp.load) < 0.05 * mp.load;
+          const bool calm = std::abs(s.v_top) < 1e-2 * fall_speed;  // the settling phase does the rest
+          calm_checks = (balanced && calm) ? calm_checks + 1 : 0;
+          if (calm_checks >= 3) break;
+          Report(Phase::kCompaction, s.gap(), 0.0, a_.counters.compaction_steps);
+          if (StopRequested()) return;
+        }
+      }
+    }
+  } else {
+    const double target_gap =
+        s.free_area / (s.lx * cfg_.control.phi) + s.wall_radius_bottom + s.wall_radius_top;
+    mp.wall = WallMotion::kConstantSpeed;
+    mp.wall_speed = target_gap < s.gap() ? -0.05 : 0.05;
+    while ((mp.wall_speed < 0) ? (s.gap() > target_gap) : (s.gap() < target_gap)) {
+      if (!Forces(dt)) throw std::runtime_error("compaction failed: " + blow_up_);
+      AdvanceEuler(s, mp, dt);
+      ++a_.counters.compaction_steps;
+      if (a_.counters.compaction_steps % 2000 == 0) {
+        Report(Phase::kCompaction, std::abs(s.gap() - target_gap), 0.0, a_.counters.compaction_steps);
+        if (StopRequested()) break;
+      }
+    }
+    // Land the wall exactly on the target (a move below one step's travel).
+    const double shift = s.y_bottom + target_gap - s.y_top;
+    for (int k = s.first_top(); k < s.total(); ++k) s.p.y[k] += shift;
+    s.y_top += shift;
+    s.v_top = 0.0;
+  }
+}
+
+void Simulation::Settle() {
+  if (cfg_.control.mode != ControlMode::kPressure || cfg_.run.settle_strain <= 0) return;
+  SystemState& s = a_.state;
+  const MotionParams mp = ShearMotion(/*drained=*/true);
+  const double dt = StableTimeStep(cfg_, min_zeta_);
+  phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
+  phase_start_strain_ = 0.0;
+  long steps = 0;
+  for (double strain = 0.0; strain < cfg_.run.settle_strain; strain += units_.gammadot * dt) {
+    if (!Forces(dt)) throw std::runtime_error("settling failed: " + blow_up_);
+    AdvanceEuler(s, mp, dt);
+    ++a_.counters.compaction_steps;
+    if (++steps % 2000 == 0) {
+      Report(Phase::kSettling, strain, cfg_.run.settle_strain, steps);
+      if (StopRequested()) break;
+    }
+  }
+}
+
+void Simulation::Sample() {
+  const BandSample b = MeasureBand(a_.state, list_, units_.kn, cfg_.system.excluded_layers);
+  Series& se = a_.series;
+  se.step.push_back(a_.counters.step);
+  se.time.push_back(a_.counters.time);
+  se.strain.push_back(a_.counters.strain);
+  const double gd = units_.gammadot;
+  const double values[] = {b.phi,          b.sigma_xy / gd, b.sigma_yy > 0 ? b.sigma_xy / b.sigma_yy : 0.0,
+                           b.sigma_xy,     b.sigma_yy,      b.sigma_xx,
+                           b.chi_f,        b.z,             b.sliding,
+                           b.mean_overlap, b.max_overlap,   b.velocity_slope / gd,
+                           b.wall_shear,   b.wall_normal,   b.gap};
+  static_assert(std::size(values) == std::size(kObservables));
+  for (std::size_t k = 0; k < std::size(kObservables); ++k) se.values[kObservables[k]].push_back(values[k]);
+  if (a_.velocity_profile_sum.empty()) {
+    a_.velocity_profile_sum.assign(cfg_.output.velocity_bins, 0.0);
+    a_.velocity_profile_count.assign(cfg_.output.velocity_bins, 0.0);
+  }
+  AccumulateVelocityProfile(a_.state, a_.velocity_profile_sum, a_.velocity_profile_count);
+}
+
+void Simulation::TakeSnapshot() {
+  Snapshot sn;
+  sn.step = a_.counters.step;
+  sn.time = a_.counters.time;
+  sn.strain = a_.counters.strain;
+  sn.x = a_.state.p.x;
+  sn.y = a_.state.p.y;
+  sn.theta = a_.state.p.theta;
+  sn.frictional_contacts = FrictionalContactCounts(a_.state, list_);
+  a_.snapshots.push_back(std::move(sn));
+}
+
+void Simulation::WriteCheckpoint() {
+  a_.history.i = list_.pi;
+  a_.history.j = list_.pj;
+  a_.history.xi_x = list_.xi_x;
+  a_.history.xi_y = list_.xi_y;
+  a_.counters.wall_seconds += std::chrono::duration<double>(Clock::now() - session_start_).count();
+  session_start_ = Clock::now();
+  WriteRunArchive(Path("checkpoint.h5"), a_, /*with_checkpoint=*/true);
+}
+
+std::size_t Simulation::TransientSamples() const {
+  const Series& se = a_.series;
+  if (cfg_.run.transient >= 0) {
+    return static_cast<std::size_t>(
+        std::lower_bound(se.strain.begin(), se.strain.end(), cfg_.run.transient) - se.strain.begin());
+  }
+  // Detect it on the slowest observables: eta, phi and chi_f, keeping the latest.
+  std::size_t cut = 0;
+  for (const char* name : {"eta", "phi", "chi_f"}) cut = std::max(cut, DetectTransientMser(se.values.at(name)));
+  return cut;
+}
+
+Estimate Simulation::SteadyEstimate(const std::string& name, std::size_t first) const {
+  const auto& v = a_.series.values.at(name);
+  return BlockAverage(std::vector<double>(v.begin() + std::min(first, v.size()), v.end()));
+}
+
+RunSummary Simulation::Summarise(Termination t, const std::string& message) {
+  RunSummary s;
+  s.termination = t;
+  s.message = message;
+  const Series& se = a_.series;
+  if (se.size() > 0) {
+    const std::size_t first = TransientSamples();
+    s.transient_detected = cfg_.run.transient < 0;
+    s.transient_strain = first < se.size() ? se.strain[first] : se.strain.back();
+    s.samples = static_cast<long>(se.size() - std::min(first, se.size()));
+    s.phi = SteadyEstimate("phi", first);
+    s.eta = SteadyEstimate("eta", first);
+    s.mu = SteadyEstimate("mu", first);
+    s.chi_f = SteadyEstimate("chi_f", first);
+    s.z = SteadyEstimate("z", first);
+    s.sigma_xy = SteadyEstimate("sigma_xy", first);
+    Estimate p = SteadyEstimate("pressure", first);
+    s.pressure = p;
+    s.velocity_slope = SteadyEstimate("velocity_slope", first).value;
+    s.mean_overlap = SteadyEstimate("mean_overlap", first).value;
+    const auto& mo = se.values.at("max_overlap");
+    s.max_overlap = first < mo.size() ? *std::max_element(mo.begin() + first, mo.end()) : 0.0;
+  }
+  s.gammadot = units_.gammadot;
+  if (cfg_.control.mode == ControlMode::kPressure) {
+    s.J = cfg_.control.J;
+    s.fcl_pd = cfg_.friction.fcl;
+    s.rate = cfg_.friction.fcl > 0 ? cfg_.control.J / cfg_.friction.fcl
+                                   : std::numeric_limits<double>::infinity();
+  } else {
+    // Volume control measures the pressure: J and f_cl/(P d) follow from it.
+    s.rate = cfg_.control.rate;
+    s.J = s.pressure.value > 0 ? units_.gammadot / s.pressure.value : 0.0;
+    s.fcl_pd = s.pressure.value > 0 ? units_.fcl / s.pressure.value : 0.0;
+  }
+  s.strain = a_.counters.strain;
+  s.steps = a_.counters.step;
+  s.dt = a_.counters.dt;
+  s.wall_seconds =
+      a_.counters.wall_seconds + std::chrono::duration<double>(Clock::now() - session_start_).count();
+  return s;
+}
+
+RunSummary Simulation::Shear() {
+  SystemState& s = a_.state;
+  LoopCounters& c = a_.counters;
+  const MotionParams mp = ShearMotion(/*drained=*/false);
+  const double dt_stable = StableTimeStep(cfg_, min_zeta_);
+  const bool adaptive = cfg_.run.integrator == Integrator::kAdaptive;
+  if (c.dt <= 0.0) c.dt = dt_stable;
+  phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
+  phase_start_strain_ = c.strain;
+  const double target_check_every = cfg_.run.checkpoint_every > 0 ? cfg_.run.checkpoint_every : 1.0;
+  double next_target_check = std::max(cfg_.run.transient, 0.0) + 2.0;
+
+  while (c.strain < cfg_.run.strain) {
+    if (cfg_.run.checkpoint_every > 0 && c.strain >= c.next_checkpoint) {
+      c.next_checkpoint += cfg_.run.checkpoint_every;
+      WriteCheckpoint();
+      // Rebuild here in every run so a resumed run, which must rebuild, is identical.
+      list_.Build(s);
+      ++c.list_builds;
+    }
+    if (!Forces(c.dt) || ((c.step & 255) == 0 && !CheckParticles()))
+      return Summarise(Termination::kBlowUp, blow_up_);
+    if (c.strain >= c.next_sample) {
+      c.next_sample += cfg_.run.sample_every;
+      Sample();
+      if (!CheckParticles()) return Summarise(Termination::kBlowUp, blow_up_);
+    }
+    if (c.strain >= c.next_snapshot) {
+      c.next_snapshot += cfg_.output.snapshot_every > 0 ? cfg_.output.snapshot_every
+                                                         : std::numeric_limits<double>::infinity();
+      TakeSnapshot();
+    }
+    const double moved = AdvanceEuler(s, mp, c.dt);
+    ++c.step;
+    c.time += c.dt;
+    c.strain += units_.gammadot * c.dt;
+    if (adaptive) {
+      // Bounded by the stability limit and by a maximum non-affine displacement.
+      const double speed = moved / c.dt;
+      c.dt = speed > 0 ? std::min(dt_stable, cfg_.run.max_displacement / speed) : dt_stable;
+    }
+    if ((c.step & 1023) == 0) {
+      Report(Phase::kShear, c.strain, cfg_.run.strain, c.step);
+      if (StopRequested()) {
+        WriteCheckpoint();
+        return Summarise(Termination::kInterrupted, "interrupted by a signal; the checkpoint was written");
+      }
+    }
+    if (cfg_.run.target_rel_error > 0 && c.strain >= next_target_check) {
+      next_target_check += target_check_every;
+      const std::size_t first = TransientSamples();
+      const Estimate eta = SteadyEstimate("eta", first), phi = SteadyEstimate("phi", first);
+      if (eta.err < cfg_.run.target_rel_error * std::abs(eta.value) &&
+          phi.err < cfg_.run.target_rel_error * phi.value) {
+        Report(Phase::kShear, c.strain, cfg_.run.strain, c.step, true);
+        return Summarise(Termination::kTargetErrorReached,
+                         fmt::format("eta and phi standard errors below {} of their means",
+                                     cfg_.run.target_rel_error));
+      }
+    }
+  }
+  Report(Phase::kShear, c.strain, cfg_.run.strain, c.step, true);
+  return Summarise(Termination::kCompleted, "");
+}
+
+RunSummary Simulation::Run() {
+  std::filesystem::create_directories(opt_.output_dir);
+  const std::string final_path = Path("run.h5");
+  // A finished run for the same configuration is not run again.
+  if (std::filesystem::exists(final_path)) {
+    Provenance prov;
+    std::string why;
+    if (IsRunFile(final_path, &why)) {
+      RunSummary done = ReadRunSummary(final_path, &prov);
+      if (prov.config_hash == a_.provenance.config_hash &&
+          (done.termination == Termination::kCompleted ||
+           done.termination == Termination::kTargetErrorReached))
+        return done;
+    }
+  }
+  const bool resumed = TryResume();
+  if (!resumed) {
+    if (cfg_.initial.from.empty()) StartFresh(); else StartFromEarlierRun();
+  }
+  min_zeta_ = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < a_.state.n_free; ++k) min_zeta_ = std::min(min_zeta_, a_.state.p.zeta[k]);
+  // Walls lift off when the global area fraction falls below 0.15: no dense
+  // suspension is left to measure.
+  liftoff_gap_ = a_.state.free_area / (a_.state.lx * 0.15) + a_.state.wall_radius_bottom +
+                 a_.state.wall_radius_top;
+  if (!resumed) {
+    if (need_compaction_) Compact();
+    if (StopRequested())
+      return Summarise(Termination::kInterrupted, "interrupted during compaction; nothing was saved");
+    Settle();
+    if (StopRequested())
+      return Summarise(Termination::kInterrupted, "interrupted during settling; nothing was saved");
+    a_.counters.dt = 0.0;
+  }
+  RunSummary summary = Shear();
+  if (summary.termination == Termination::kCompleted ||
+      summary.termination == Termination::kTargetErrorReached) {
+    // The final state (with the last force pass's contact counts) closes the trajectory.
+    if (a_.snapshots.empty() || a_.snapshots.back().step != a_.counters.step) TakeSnapshot();
+    a_.history.i = list_.pi;
+    a_.history.j = list_.pj;
+    a_.history.xi_x = list_.xi_x;
+    a_.history.xi_y = list_.xi_y;
+    a_.summary = summary;
+    a_.has_summary = true;
+    WriteRunArchive(final_path, a_, /*with_checkpoint=*/true);
+    std::error_code ignored;
+    std::filesystem::remove(Path("checkpoint.h5"), ignored);
+  }
+  return summary;
+}
+
+}  // namespace
+
+RunSummary RunSimulation(const RunConfig& config, const Provenance& provenance,
+                         const RunOptions& options) {
+  std::string why;
+  if (!config.IsValid(&why)) throw std::invalid_argument("invalid configuration: " + why);
+  Simulation sim(config, provenance, options);
+  return sim.Run();
+}
+
+}  // namespace dst

@@ -1,0 +1,85 @@
+#include "dst/engine/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace dst {
+
+Estimate BlockAverage(const std::vector<double>& x) {
+  Estimate e;
+  const std::size_t n = x.size();
+  if (n == 0) {
+    e.value = std::numeric_limits<double>::quiet_NaN();
+    e.err = std::numeric_limits<double>::infinity();
+    return e;
+  }
+  e.value = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(n);
+  if (n < 4) {
+    e.err = std::numeric_limits<double>::infinity();
+    return e;
+  }
+  std::vector<double> blocks = x;
+  std::vector<double> se, se_err;
+  while (blocks.size() >= 4) {
+    const double m = static_cast<double>(blocks.size());
+    const double mean = std::accumulate(blocks.begin(), blocks.end(), 0.0) / m;
+    double var = 0.0;
+    for (double b : blocks) var += (b - mean) * (b - mean);
+    var /= (m - 1.0);
+    const double s = std::sqrt(var / m);
+    se.push_back(s);
+    se_err.push_back(s / std::sqrt(2.0 * (m - 1.0)));
+    std::vector<double> next(blocks.size() / 2);
+    for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (blocks[2 * k] + blocks[2 * k + 1]);
+    blocks.swap(next);
+  }
+  std::size_t plateau = se.size() - 1;
+  for (std::size_t l = 0; l + 1 < se.size(); ++l) {
+    if (se[l + 1] - se[l] <= se_err[l]) {
+      plateau = l;
+      break;
+    }
+  }
+  double err = se[plateau];
+  for (std::size_t l = 0; l < se.size(); ++l) {
+    const std::size_t blocks_at_level = n >> l;
+    if (blocks_at_level >= 16) err = std::max(err, se[l]);
+  }
+  e.err = err;
+  return e;
+}
+
+std::size_t DetectTransientMser(const std::vector<double>& x) {
+  constexpr std::size_t kBatch = 5;
+  const std::size_t nb = x.size() / kBatch;
+  if (nb < 4) return 0;
+  std::vector<double> b(nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    double s = 0.0;
+    for (std::size_t q = 0; q < kBatch; ++q) s += x[k * kBatch + q];
+    b[k] = s / kBatch;
+  }
+  // Suffix sums give every tail's variance in one pass.
+  std::vector<double> s1(nb + 1, 0.0), s2(nb + 1, 0.0);
+  for (std::size_t k = nb; k-- > 0;) {
+    s1[k] = s1[k + 1] + b[k];
+    s2[k] = s2[k + 1] + b[k] * b[k];
+  }
+  std::size_t best_d = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t d = 0; d <= nb / 2; ++d) {
+    const double m = static_cast<double>(nb - d);
+    const double mean = s1[d] / m;
+    const double ss = std::max(0.0, s2[d] - m * mean * mean);
+    const double mser = ss / (m * m);
+    if (mser < best) {
+      best = mser;
+      best_d = d;
+    }
+  }
+  return best_d * kBatch;
+}
+
+}  // namespace dst

@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dst/engine/contact_law.hpp"
+
+namespace dst::contact {
+namespace {
+
+TEST(TangentialSpring, ElasticBelowCoulombLimit) {
+  double hx = 0, hy = 0;
+  // normal along +y, relative tangential velocity +x
+  const auto r = TangentialSpring(hx, hy, 0.0, 1.0, 1e-3, 0.0, 1.0, 100.0, 1.0, 10.0);
+  EXPECT_FALSE(r.sliding);
+  EXPECT_DOUBLE_EQ(hx, 1e-3);
+  EXPECT_DOUBLE_EQ(r.ftx, -100.0 * 1e-3);
+  EXPECT_DOUBLE_EQ(r.fty, 0.0);
+}
+
+TEST(TangentialSpring, SlidesExactlyAtCoulombLimit) {
+  double hx = 0, hy = 0;
+  const double kt = 100.0, mu = 0.7, fn = 2.0;
+  TangentialResult r{};
+  for (int k = 0; k < 100; ++k) r = TangentialSpring(hx, hy, 0.0, 1.0, 0.01, 0.0, 1.0, kt, mu, fn);
+  EXPECT_TRUE(r.sliding);
+  EXPECT_NEAR(std::hypot(r.ftx, r.fty), mu * fn, 1e-14);
+  EXPECT_LT(r.ftx, 0.0);  // opposes the relative motion
+  // the spring is rescaled on slip so that k_t |xi| = mu f_n
+  EXPECT_NEAR(kt * std::hypot(hx, hy), mu * fn, 1e-14);
+}
+
+TEST(TangentialSpring, HistoryRotatesIntoNewTangentKeepingLength) {
+  double hx = 0.01, hy = 0.0;  // tangent of normal (0, 1)
+  const double a = 0.3;        // the normal turns by a
+  const double nx = -std::sin(a), ny = std::cos(a);
+  TangentialSpring(hx, hy, nx, ny, 0.0, 0.0, 1.0, 100.0, 1.0, 100.0);
+  EXPECT_NEAR(hx * nx + hy * ny, 0.0, 1e-15);
+  EXPECT_NEAR(std::hypot(hx, hy), 0.01, 1e-15);
+}
+
+TEST(TangentialSpring, FrictionlessContactResetsSpring) {
+  double hx = 0.02, hy = -0.01;
+  const auto r = TangentialSpring(hx, hy, 0.0, 1.0, 1.0, 0.0, 1.0, 100.0, 0.0, 5.0);
+  EXPECT_EQ(hx, 0.0);
+  EXPECT_EQ(hy, 0.0);
+  EXPECT_EQ(r.ftx, 0.0);
+  EXPECT_EQ(r.fty, 0.0);
+}
+
+TEST(FrictionRules, CriticalLoadSwitchesAtFcl) {
+  const CriticalLoadRule clm{1.0, 0.5};
+  EXPECT_EQ(clm(0.49, 0, 0), 0.0);
+  EXPECT_EQ(clm(0.5, 0, 0), 0.0);  // strictly above f_cl (paper Eq. 1)
+  EXPECT_EQ(clm(0.51, 0, 0), 1.0);
+}
+
+TEST(FrictionRules, BinaryNeedsTwoFrictionalDisks) {
+  const BinaryRule b;
+  EXPECT_EQ(b(1.0, 1.0, 1.0), 1.0);
+  EXPECT_EQ(b(1.0, 1.0, 0.0), 0.0);
+  EXPECT_EQ(b(1.0, 0.0, 0.0), 0.0);
+}
+
+TEST(FrictionRules, RegistrationTableCoversEveryModel) {
+  for (FrictionModel m : {FrictionModel::kFrictionless, FrictionModel::kConstant,
+                          FrictionModel::kCriticalLoad, FrictionModel::kBinary}) {
+    auto parsed = FrictionModelFromKeyword(ToString(m));
+    ASSERT_TRUE(parsed.has_value()) << ToString(m);
+    EXPECT_EQ(*parsed, m);
+  }
+  EXPECT_FALSE(FrictionModelFromKeyword("coulomb").has_value());
+}
+
+}  // namespace
+}  // namespace dst::contact

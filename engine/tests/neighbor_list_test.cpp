@@ -1,0 +1,81 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "dst/engine/neighbor_list.hpp"
+#include "dst/engine/packing.hpp"
+#include "test_util.hpp"
+
+namespace dst {
+namespace {
+
+std::vector<std::pair<int, int>> ListPairs(const NeighborList& list) {
+  std::vector<std::pair<int, int>> v;
+  for (std::size_t k = 0; k < list.size(); ++k) v.emplace_back(list.pi[k], list.pj[k]);
+  return v;
+}
+
+TEST(NeighborList, CellListEqualsBruteForce) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    for (double lx : {6.0, 16.0, 31.5}) {
+      RunConfig c = testing::SmallPressureRun(1e-2, static_cast<int>(lx * 12), lx);
+      c.system.seed = seed;
+      SystemState s = CreateRandomPacking(c, 0.5);
+      std::mt19937_64 rng(seed);
+      for (int k = 0; k < s.n_free; ++k) s.p.x[k] = std::fmod(s.p.x[k] + 0.01 * k, s.lx);
+      NeighborList list(0.3);
+      list.Build(s);
+      const auto brute = NeighborList::BruteForcePairs(s, 0.3);
+      EXPECT_EQ(ListPairs(list), brute) << "seed " << seed << " lx " << lx;
+      EXPECT_TRUE(std::is_sorted(brute.begin(), brute.end()));
+      // free-wall pairs are present, wall-wall pairs are not
+      bool has_wall_pair = false;
+      for (auto [i, j] : brute) {
+        ASSERT_FALSE(s.p.kind[i] != ParticleKind::kFree && s.p.kind[j] != ParticleKind::kFree);
+        has_wall_pair |= s.p.kind[j] != ParticleKind::kFree;
+      }
+      EXPECT_TRUE(has_wall_pair);
+    }
+  }
+}
+
+TEST(NeighborList, HistoryIsCarriedAcrossRebuilds) {
+  RunConfig c = testing::SmallPressureRun();
+  SystemState s = CreateRandomPacking(c, 0.5);
+  NeighborList list(0.3);
+  list.Build(s);
+  ASSERT_GT(list.size(), 10u);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    list.xi_x[k] = 1.0 + list.pi[k];
+    list.xi_y[k] = 2.0 + list.pj[k];
+  }
+  const auto before = ListPairs(list);
+  // move one disk far away: its pairs vanish, all others keep their history
+  s.p.y[0] += 3.0;
+  list.Build(s);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const bool existed = std::binary_search(before.begin(), before.end(), std::make_pair(list.pi[k], list.pj[k]));
+    if (existed) {
+      EXPECT_EQ(list.xi_x[k], 1.0 + list.pi[k]);
+      EXPECT_EQ(list.xi_y[k], 2.0 + list.pj[k]);
+    } else {
+      EXPECT_EQ(list.xi_x[k], 0.0);
+    }
+  }
+}
+
+TEST(NeighborList, RebuildNeededAfterHalfSkin) {
+  RunConfig c = testing::SmallPressureRun();
+  SystemState s = CreateRandomPacking(c, 0.5);
+  NeighborList list(0.4);
+  list.Build(s);
+  EXPECT_FALSE(list.NeedsRebuild(s));
+  s.p.x[5] += 0.19;
+  EXPECT_FALSE(list.NeedsRebuild(s));
+  s.p.x[5] += 0.02;
+  EXPECT_TRUE(list.NeedsRebuild(s));
+}
+
+}  // namespace
+}  // namespace dst

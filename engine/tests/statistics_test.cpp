@@ -1,0 +1,79 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "dst/engine/measure.hpp"
+#include "dst/engine/packing.hpp"
+#include "dst/engine/statistics.hpp"
+
+namespace dst {
+namespace {
+
+std::vector<double> Ar1(std::size_t n, double rho, std::uint64_t seed, double mean = 0.0) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> x(n);
+  double v = 0.0;
+  for (auto& e : x) {
+    v = rho * v + std::sqrt(1 - rho * rho) * g(rng);
+    e = mean + v;
+  }
+  return x;
+}
+
+TEST(BlockAverage, ErrorMatchesCorrelatedTheory) {
+  // AR(1) with unit variance: var(mean) ~ (1 + rho)/(1 - rho) / n.
+  const double rho = 0.9;
+  const std::size_t n = 1 << 16;
+  const double expected = std::sqrt((1 + rho) / (1 - rho) / n);
+  int inside = 0;
+  const int replicas = 40;
+  for (int r = 0; r < replicas; ++r) {
+    const auto x = Ar1(n, rho, 100 + r);
+    const Estimate e = BlockAverage(x);
+    EXPECT_GT(e.err, 0.7 * expected);
+    EXPECT_LT(e.err, 1.6 * expected);
+    if (std::abs(e.value) < 2 * e.err) ++inside;
+  }
+  EXPECT_GE(inside, replicas * 8 / 10);  // ~95 % expected
+  // the naive error would be ~sqrt(19) times too small
+  EXPECT_GT(BlockAverage(Ar1(n, rho, 7)).err, 3.0 / std::sqrt(double(n)));
+}
+
+TEST(BlockAverage, TooFewSamplesHaveInfiniteError) {
+  EXPECT_TRUE(std::isinf(BlockAverage({1.0, 2.0}).err));
+}
+
+TEST(Mser, FindsTheEndOfATransient) {
+  auto x = Ar1(2000, 0.5, 3, 1.0);
+  for (std::size_t k = 0; k < 400; ++k) x[k] += 5.0 * std::exp(-double(k) / 80.0);
+  const std::size_t cut = DetectTransientMser(x);
+  EXPECT_GT(cut, 150u);
+  EXPECT_LT(cut, 800u);
+  EXPECT_LT(DetectTransientMser(Ar1(2000, 0.5, 4)), 400u);  // stationary: little or nothing cut
+}
+
+TEST(Band, DiskAreaBelowMatchesNumericalIntegration) {
+  for (double h : {-0.6, -0.3, 0.0, 0.2, 0.49, 0.7}) {
+    const double r = 0.5;
+    double area = 0.0;
+    const int m = 200000;
+    for (int k = 0; k < m; ++k) {
+      const double y = -r + (k + 0.5) * 2 * r / m;
+      if (y < h) area += 2 * std::sqrt(r * r - y * y) * 2 * r / m;
+    }
+    EXPECT_NEAR(DiskAreaBelow(r, h), area, 1e-6) << h;
+  }
+}
+
+TEST(Band, SegmentFraction) {
+  const Band b{1.0, 3.0};
+  EXPECT_DOUBLE_EQ(SegmentFractionInside(0.0, 2.0, b), 0.5);
+  EXPECT_DOUBLE_EQ(SegmentFractionInside(2.0, -0.5, b), 1.0);
+  EXPECT_DOUBLE_EQ(SegmentFractionInside(3.5, 1.0, b), 0.0);
+  EXPECT_DOUBLE_EQ(SegmentFractionInside(2.0, 0.0, b), 1.0);
+}
+
+}  // namespace
+}  // namespace dst
