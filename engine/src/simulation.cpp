@@ -84,8 +84,9 @@ class Simulation {
   bool TryResume();
   void StartFresh();
   void StartFromEarlierRun();
-  void Compact();
-  void Settle();
+  // Both return false (with blow_up_ set) on a numerical fault.
+  bool Compact();
+  bool Settle();
   RunSummary Shear();
   // One force evaluation; returns false (and fills blow_up_) on a numerical fault.
   bool Forces(double dt);
@@ -169,6 +170,18 @@ bool Simulation::Forces(double dt) {
   last_stats_ = ComputeContactForces(a_.state, list_, fp_);
   // !(x <= bound) also catches NaN.
   if (!(last_stats_.max_rel_overlap <= cfg_.run.max_overlap)) {
+    // Viscous collisions press disks with ~ zeta gammadot d: a stiffness small
+    // against that is the cause, not the time step.
+    const double viscous_stiffness = units_.kn / (TranslationalDrag(1.0) * units_.gammadot);
+    if (viscous_stiffness < 100.0) {
+      blow_up_ = fmt::format(
+          "overlap {:.3g} of the pair diameter between disks {} and {} exceeds run.max_overlap = {} "
+          "at step {}, strain {:.6g}: the shear rate is too high for this stiffness "
+          "(k_n/(zeta gammadot d) = {:.3g} < 100): lower control.J or raise contact.kn (now {})",
+          last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, cfg_.run.max_overlap,
+          a_.counters.step, a_.counters.strain, viscous_stiffness, cfg_.contact.kn);
+      return false;
+    }
     blow_up_ = fmt::format(
         "overlap {:.3g} of the pair diameter between disks {} and {} exceeds run.max_overlap = {} "
         "at step {}, strain {:.6g}: the time step is too large for this stiffness (lower "
@@ -226,6 +239,7 @@ bool Simulation::TryResume() {
   a_.provenance.command_line = keep.command_line;
   a_.provenance.git_describe = keep.git_describe;
   a_.has_summary = false;
+  AssignDrag(a_.state);  // derived from the radii, so not stored
   list_.Build(a_.state);
   list_.SetHistory(a_.history.i, a_.history.j, a_.history.xi_x, a_.history.xi_y);
   need_compaction_ = false;
@@ -268,7 +282,7 @@ void Simulation::StartFromEarlierRun() {
   need_compaction_ = false;
 }
 
-void Simulation::Compact() {
+bool Simulation::Compact() {
   // Unsheared and drained, with the run's own friction rule, so the packing starts
   // near the density it will shear at.
   SystemState& s = a_.state;
@@ -290,7 +304,7 @@ void Simulation::Compact() {
       const double max_time = 1e5 / fall_speed;  // generous: ~100x the free fall through the cell
       int calm_checks = 0;
       for (double t = 0.0; t < max_time; t += dt) {
-        if (!Forces(dt)) throw std::runtime_error("compaction failed: " + blow_up_);
+        if (!Forces(dt)) return false;
         AdvanceEuler(s, mp, dt);
         ++a_.counters.compaction_steps;
         if (a_.counters.compaction_steps % 1000 == 0) {
@@ -301,7 +315,7 @@ void Simulation::Compact() {
           calm_checks = (balanced && calm) ? calm_checks + 1 : 0;
           if (calm_checks >= 3) break;
           Report(Phase::kCompaction, s.gap(), 0.0, a_.counters.compaction_steps);
-          if (StopRequested()) return;
+          if (StopRequested()) return true;
         }
       }
     }
@@ -311,12 +325,12 @@ void Simulation::Compact() {
     mp.wall = WallMotion::kConstantSpeed;
     mp.wall_speed = target_gap < s.gap() ? -0.05 : 0.05;
     while ((mp.wall_speed < 0) ? (s.gap() > target_gap) : (s.gap() < target_gap)) {
-      if (!Forces(dt)) throw std::runtime_error("compaction failed: " + blow_up_);
+      if (!Forces(dt)) return false;
       AdvanceEuler(s, mp, dt);
       ++a_.counters.compaction_steps;
       if (a_.counters.compaction_steps % 2000 == 0) {
         Report(Phase::kCompaction, std::abs(s.gap() - target_gap), 0.0, a_.counters.compaction_steps);
-        if (StopRequested()) break;
+        if (StopRequested()) return true;
       }
     }
     // Land the wall exactly on the target (a move below one step's travel).
@@ -325,10 +339,11 @@ void Simulation::Compact() {
     s.y_top += shift;
     s.v_top = 0.0;
   }
+  return true;
 }
 
-void Simulation::Settle() {
-  if (cfg_.control.mode != ControlMode::kPressure || cfg_.run.settle_strain <= 0) return;
+bool Simulation::Settle() {
+  if (cfg_.control.mode != ControlMode::kPressure || cfg_.run.settle_strain <= 0) return true;
   SystemState& s = a_.state;
   const MotionParams mp = ShearMotion(/*drained=*/true);
   const double dt = StableTimeStep(cfg_, min_zeta_);
@@ -336,7 +351,7 @@ void Simulation::Settle() {
   phase_start_strain_ = 0.0;
   long steps = 0;
   for (double strain = 0.0; strain < cfg_.run.settle_strain; strain += units_.gammadot * dt) {
-    if (!Forces(dt)) throw std::runtime_error("settling failed: " + blow_up_);
+    if (!Forces(dt)) return false;
     AdvanceEuler(s, mp, dt);
     ++a_.counters.compaction_steps;
     if (++steps % 2000 == 0) {
@@ -344,6 +359,7 @@ void Simulation::Settle() {
       if (StopRequested()) break;
     }
   }
+  return CheckParticles();
 }
 
 void Simulation::Sample() {
@@ -540,10 +556,11 @@ RunSummary Simulation::Run() {
   liftoff_gap_ = a_.state.free_area / (a_.state.lx * 0.15) + a_.state.wall_radius_bottom +
                  a_.state.wall_radius_top;
   if (!resumed) {
-    if (need_compaction_) Compact();
+    if (need_compaction_ && !Compact())
+      return Summarise(Termination::kBlowUp, "during compaction: " + blow_up_);
     if (StopRequested())
       return Summarise(Termination::kInterrupted, "interrupted during compaction; nothing was saved");
-    Settle();
+    if (!Settle()) return Summarise(Termination::kBlowUp, "during settling: " + blow_up_);
     if (StopRequested())
       return Summarise(Termination::kInterrupted, "interrupted during settling; nothing was saved");
     a_.counters.dt = 0.0;

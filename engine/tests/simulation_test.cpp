@@ -1,0 +1,249 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+
+#include "dst/engine/run_file.hpp"
+#include "dst/engine/simulation.hpp"
+#include "test_util.hpp"
+
+namespace dst {
+namespace {
+
+Provenance Prov(const std::string& hash) {
+  Provenance p;
+  p.config_hash = hash;
+  p.resolved_yaml = "test: " + hash + "\n";
+  p.command_line = "engine_tests";
+  return p;
+}
+
+RunConfig Tiny() {
+  RunConfig c = testing::SmallPressureRun(2e-2, 120, 12.0);
+  c.run.strain = 1.0;
+  c.run.settle_strain = 0.2;
+  c.run.transient = 0.2;
+  c.run.sample_every = 0.02;
+  return c;
+}
+
+void ExpectSameSummary(const RunSummary& a, const RunSummary& b) {
+  EXPECT_EQ(a.phi.value, b.phi.value);
+  EXPECT_EQ(a.phi.err, b.phi.err);
+  EXPECT_EQ(a.eta.value, b.eta.value);
+  EXPECT_EQ(a.eta.err, b.eta.err);
+  EXPECT_EQ(a.mu.value, b.mu.value);
+  EXPECT_EQ(a.chi_f.value, b.chi_f.value);
+  EXPECT_EQ(a.z.value, b.z.value);
+  EXPECT_EQ(a.pressure.value, b.pressure.value);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.strain, b.strain);
+}
+
+TEST(Simulation, SameSeedSameResultOtherSeedOther) {
+  RunConfig c = Tiny();
+  RunOptions o1, o2, o3;
+  o1.output_dir = testing::TempDir("seed1");
+  o2.output_dir = testing::TempDir("seed2");
+  o3.output_dir = testing::TempDir("seed3");
+  const RunSummary a = RunSimulation(c, Prov("a"), o1);
+  const RunSummary b = RunSimulation(c, Prov("a"), o2);
+  ExpectSameSummary(a, b);
+  c.system.seed = 99;
+  const RunSummary d = RunSimulation(c, Prov("d"), o3);
+  EXPECT_NE(a.eta.value, d.eta.value);
+}
+
+TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
+  RunConfig c = Tiny();
+  c.run.checkpoint_every = 0.25;
+  RunOptions straight;
+  straight.output_dir = testing::TempDir("straight");
+  const RunSummary full = RunSimulation(c, Prov("resume"), straight);
+  ASSERT_EQ(full.termination, Termination::kCompleted);
+
+  // Interrupt twice at different points, then let it finish.
+  RunOptions broken;
+  broken.output_dir = testing::TempDir("broken");
+  std::atomic<bool> stop{false};
+  broken.stop_requested = &stop;
+  broken.progress_interval_seconds = 0.0;
+  for (double stop_at : {0.4, 0.7}) {
+    stop = false;
+    broken.on_progress = [&](const Progress& p) {
+      if (p.phase == Phase::kShear && p.strain > stop_at) stop = true;
+    };
+    const RunSummary part = RunSimulation(c, Prov("resume"), broken);
+    ASSERT_EQ(part.termination, Termination::kInterrupted) << part.message;
+    ASSERT_TRUE(std::filesystem::exists(broken.output_dir + "/checkpoint.h5"));
+    ASSERT_FALSE(std::filesystem::exists(broken.output_dir + "/run.h5"));
+  }
+  stop = false;
+  broken.on_progress = nullptr;
+  const RunSummary resumed = RunSimulation(c, Prov("resume"), broken);
+  ASSERT_EQ(resumed.termination, Termination::kCompleted);
+  ExpectSameSummary(full, resumed);
+  EXPECT_FALSE(std::filesystem::exists(broken.output_dir + "/checkpoint.h5"));
+}
+
+TEST(Simulation, CheckpointOfAnotherConfigurationIsRefused) {
+  RunConfig c = Tiny();
+  RunOptions o;
+  o.output_dir = testing::TempDir("foreign");
+  std::atomic<bool> stop{false};
+  o.stop_requested = &stop;
+  o.progress_interval_seconds = 0.0;
+  o.on_progress = [&](const Progress& p) {
+    if (p.phase == Phase::kShear && p.strain > 0.3) stop = true;
+  };
+  ASSERT_EQ(RunSimulation(c, Prov("one"), o).termination, Termination::kInterrupted);
+  o.on_progress = nullptr;
+  stop = false;
+  EXPECT_THROW(RunSimulation(c, Prov("two"), o), std::runtime_error);
+  EXPECT_TRUE(std::filesystem::exists(o.output_dir + "/checkpoint.h5"));  // nothing lost
+}
+
+TEST(Simulation, FinishedRunIsNotRecomputed) {
+  RunConfig c = Tiny();
+  RunOptions o;
+  o.output_dir = testing::TempDir("finished");
+  const RunSummary a = RunSimulation(c, Prov("fin"), o);
+  const auto stamp = std::filesystem::last_write_time(o.output_dir + "/run.h5");
+  const RunSummary b = RunSimulation(c, Prov("fin"), o);
+  ExpectSameSummary(a, b);
+  EXPECT_EQ(stamp, std::filesystem::last_write_time(o.output_dir + "/run.h5"));
+}
+
+TEST(Simulation, RunFileIsSelfDescribingH5md) {
+  RunConfig c = Tiny();
+  c.output.snapshot_every = 0.5;
+  RunOptions o;
+  o.output_dir = testing::TempDir("h5md");
+  const RunSummary s = RunSimulation(c, Prov("h5md"), o);
+  const std::string path = o.output_dir + "/run.h5";
+  std::string why;
+  ASSERT_TRUE(IsRunFile(path, &why)) << why;
+  Provenance p;
+  const RunSummary back = ReadRunSummary(path, &p);
+  EXPECT_EQ(back.eta.value, s.eta.value);
+  EXPECT_EQ(p.config_hash, "h5md");
+  EXPECT_EQ(p.resolved_yaml, "test: h5md\n");
+  EXPECT_EQ(p.seed, c.system.seed);
+  EXPECT_FALSE(p.git_describe.empty());
+  const RunArchive a = ReadRunArchive(path);
+  EXPECT_GE(a.snapshots.size(), 3u);  // strain 0, 0.5 and the final state
+  EXPECT_EQ(a.state.n_free, c.system.n);
+  EXPECT_GT(a.series.size(), 40u);
+  EXPECT_TRUE(a.series.values.count("chi_f"));
+}
+
+TEST(Simulation, TruncatedOrForeignFilesAreRejected) {
+  const std::string dir = testing::TempDir("foreignfile");
+  const std::string junk = dir + "/junk.h5";
+  std::ofstream(junk) << "not hdf5";
+  std::string why;
+  EXPECT_FALSE(IsRunFile(junk, &why));
+  EXPECT_NE(why.find("junk.h5"), std::string::npos);
+  EXPECT_THROW(ReadRunArchive(junk), std::runtime_error);
+  EXPECT_THROW(ReadRunSummary(dir + "/missing.h5"), std::runtime_error);
+}
+
+TEST(Simulation, WarmStartFromEarlierRun) {
+  RunConfig c = Tiny();
+  RunOptions o1;
+  o1.output_dir = testing::TempDir("warm1");
+  const RunSummary first = RunSimulation(c, Prov("w1"), o1);
+  RunConfig next = c;
+  next.control.J = 1e-2;
+  next.initial.from = o1.output_dir + "/run.h5";
+  RunOptions o2;
+  o2.output_dir = testing::TempDir("warm2");
+  const RunSummary second = RunSimulation(next, Prov("w2"), o2);
+  EXPECT_EQ(second.termination, Termination::kCompleted);
+  EXPECT_GT(second.phi.value, 0.5);
+  RunConfig wrong = next;
+  wrong.system.n = 100;
+  RunOptions o3;
+  o3.output_dir = testing::TempDir("warm3");
+  try {
+    RunSimulation(wrong, Prov("w3"), o3);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("system.n"), std::string::npos) << e.what();
+  }
+  (void)first;
+}
+
+TEST(Simulation, VolumeControlHoldsTheGap) {
+  RunConfig c = Tiny();
+  c.control.mode = ControlMode::kVolume;
+  c.control.phi = 0.7;
+  c.control.rate = 1e-2;
+  c.contact.kn = 2e4;
+  RunOptions o;
+  o.output_dir = testing::TempDir("volume");
+  const RunSummary s = RunSimulation(c, Prov("vol"), o);
+  ASSERT_EQ(s.termination, Termination::kCompleted) << s.message;
+  const RunArchive a = ReadRunArchive(o.output_dir + "/run.h5");
+  EXPECT_NEAR(a.state.global_phi(), 0.7, 1e-9);
+  EXPECT_GT(s.pressure.value, 0.0);
+  EXPECT_NEAR(s.J, s.gammadot / s.pressure.value, 1e-12);
+}
+
+// Each method pushed past its limit stops with a message that names the cause.
+TEST(Stability, TooLargeTimeStepStopsWithClearMessage) {
+  RunConfig c = Tiny();
+  c.run.dt_factor = 1.0;
+  c.run.max_overlap = 0.02;
+  c.control.J = 0.05;
+  RunOptions o;
+  o.output_dir = testing::TempDir("dt");
+  const RunSummary s = RunSimulation(c, Prov("dt"), o);
+  // dt_factor = 1 sits on the single-contact bound; many-contact disks exceed it.
+  ASSERT_EQ(s.termination, Termination::kBlowUp);
+  EXPECT_NE(s.message.find("run.dt_factor"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("step"), std::string::npos) << s.message;
+  EXPECT_FALSE(std::filesystem::exists(o.output_dir + "/run.h5"));
+}
+
+TEST(Stability, ShearRateTooHighForStiffnessIsNamed) {
+  RunConfig c = Tiny();
+  c.control.J = 5.0;  // k_n/(zeta gammadot d) = 2000/(39 * 5) ~ 10
+  RunOptions o;
+  o.output_dir = testing::TempDir("fastshear");
+  const RunSummary s = RunSimulation(c, Prov("fast"), o);
+  ASSERT_EQ(s.termination, Termination::kBlowUp);
+  EXPECT_NE(s.message.find("shear rate is too high"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("control.J"), std::string::npos) << s.message;
+}
+
+TEST(Stability, TooSoftDisksStopWithClearMessage) {
+  RunConfig c = Tiny();
+  c.contact.kn = 5.0;  // k_n/P = 5: overlaps of order P d / k_n = 0.2 d
+  RunOptions o;
+  o.output_dir = testing::TempDir("soft");
+  const RunSummary s = RunSimulation(c, Prov("soft"), o);
+  ASSERT_EQ(s.termination, Termination::kBlowUp);
+  EXPECT_NE(s.message.find("contact.kn"), std::string::npos) << s.message;
+}
+
+TEST(Config, IsValidNamesKeyValueAndConstraint) {
+  RunConfig c;
+  std::string why;
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+  c.control.J = -1;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_EQ(why, "control.J: -1: must be > 0");
+  c = RunConfig{};
+  c.run.dt_factor = 1.5;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("run.dt_factor"), std::string::npos);
+  c = RunConfig{};
+  c.friction.fcl = std::nan("");
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("finite"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dst
