@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#if defined(DST_HAVE_OPENMP)
+#include <omp.h>
+#endif
 
 #include "dst/engine/contact_law.hpp"
 
@@ -12,55 +17,112 @@ namespace {
 // Pair pass: every pair independently (no scatter), so the loop vectorises and
 // splits across threads without races; the per-particle sums follow serially in
 // a fixed order, which keeps results bitwise identical for any thread count.
+// The physics is contact_law.hpp's, restated branch-free (selects instead of early
+// returns) so the compiler can if-convert and vectorise it; the reference model
+// calls the readable units and the tests hold the two together.
+struct KernelConstants {
+  double lx, inv_lx, kn, kt, inv_kt, dt;
+  int threads;
+};
+
+// GCC honours __restrict only on parameters, and the gathers of particle data
+// vectorise only when it knows they cannot alias the per-pair stores; inlined
+// into its caller the parameters' no-alias facts would be lost, hence noinline.
+template <class Rule>
+__attribute__((noinline)) void PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
+                const int* __restrict pj, const double* __restrict px, const double* __restrict py,
+                const double* __restrict pvx, const double* __restrict pvy,
+                const double* __restrict pom, const double* __restrict prad,
+                const double* __restrict pmu, double* __restrict hx, double* __restrict hy,
+                double* __restrict ofx, double* __restrict ofy, double* __restrict ocross,
+                double* __restrict ofn, double* __restrict omu, double* __restrict obx,
+                double* __restrict oby, double* __restrict orel) {
+  const double lx = c.lx, inv_lx = c.inv_lx, kn = c.kn, kt = c.kt, inv_kt = c.inv_kt, dt = c.dt;
+  for (long k = 0; k < n_pairs; ++k) {
+    const int i = pi[k], j = pj[k];
+    double dx = px[j] - px[i];
+    dx -= lx * std::nearbyint(dx * inv_lx);
+    const double dy = py[j] - py[i];
+    const double ri = prad[i], rj = prad[j];
+    const double reach = ri + rj;
+    const double r2 = dx * dx + dy * dy;
+    const bool touching = r2 < reach * reach;
+    const double r = std::sqrt(r2);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r;  // unit normal from i to j
+    const double overlap = touching ? reach - r : 0.0;
+    const double fn = kn * overlap;  // contact::NormalForce
+    const double mu_ij = touching ? rule(fn, pmu[i], pmu[j]) : 0.0;
+    // Velocity of i's contact point relative to j's (omega x r in 2D: omega (-r_y, r_x)).
+    const double vrx = (pvx[i] - pom[i] * ri * ny) - (pvx[j] + pom[j] * rj * ny);
+    const double vry = (pvy[i] + pom[i] * ri * nx) - (pvy[j] - pom[j] * rj * nx);
+    const double vn = vrx * nx + vry * ny;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny;
+    // contact::TangentialSpring: (a) rotate the spring into the tangent keeping |xi|,
+    const double ox = hx[k], oy = hy[k];
+    const double old_len2 = ox * ox + oy * oy;
+    const double xn = ox * nx + oy * ny;
+    const double tx = ox - xn * nx, ty = oy - xn * ny;
+    const double new_len2 = tx * tx + ty * ty;
+    const double keep = new_len2 > 0.0 ? std::sqrt(old_len2 / new_len2) : 1.0;
+    // (b) integrate the tangential velocity,
+    double xi_x = tx * keep + vtx * dt;
+    double xi_y = ty * keep + vty * dt;
+    // (c) cap at mu f_n (slip rescales the spring); frictional only while mu_ij > 0.
+    const bool frictional = (mu_ij > 0.0) & (kt > 0.0);  // no short-circuit: no branch
+    double ftx = -kt * xi_x, fty = -kt * xi_y;
+    const double ft2 = ftx * ftx + fty * fty;
+    const double cap = mu_ij * fn;
+    const bool slides = ft2 > cap * cap;
+    const double slip = slides ? cap / std::sqrt(ft2) : 1.0;
+    ftx *= slip;
+    fty *= slip;
+    xi_x = slides ? -ftx * inv_kt : xi_x;
+    xi_y = slides ? -fty * inv_kt : xi_y;
+    ftx = frictional ? ftx : 0.0;
+    fty = frictional ? fty : 0.0;
+    hx[k] = frictional ? xi_x : 0.0;  // frictionless or apart: no memory
+    hy[k] = frictional ? xi_y : 0.0;
+    ofx[k] = -fn * nx + ftx;
+    ofy[k] = -fn * ny + fty;
+    ocross[k] = nx * fty - ny * ftx;
+    ofn[k] = fn;
+    omu[k] = mu_ij;
+    obx[k] = dx;
+    oby[k] = dy;
+    orel[k] = overlap / reach;
+  }
+}
+
+
 template <class Rule>
 void PairPass(const SystemState& s, NeighborList& list, const ForceParams& fp, const Rule& rule) {
   const Particles& p = s.p;
-  PairForces& out = list.forces;
-  const int* __restrict pi = list.pi.data();
-  const int* __restrict pj = list.pj.data();
-  double* __restrict hx = list.xi_x.data();
-  double* __restrict hy = list.xi_y.data();
-  const double lx = s.lx;
-  const double inv_lx = 1.0 / lx;
-  const long n_pairs = static_cast<long>(list.size());
+  PairForces& o = list.forces;
+  const KernelConstants c{s.lx, 1.0 / s.lx, fp.kn, fp.kt, fp.kt > 0.0 ? 1.0 / fp.kt : 0.0, fp.dt,
+                          fp.threads};
+  const long n = static_cast<long>(list.size());
+  // Each thread runs the same vectorised kernel on its own contiguous pair range
+  // (an omp-for around the loop would outline it and lose the no-alias facts).
+  auto run = [&](long begin, long end) {
+    PairKernel(end - begin, c, rule, list.pi.data() + begin, list.pj.data() + begin, p.x.data(),
+               p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(), p.radius.data(), p.mu.data(),
+               list.xi_x.data() + begin, list.xi_y.data() + begin, o.fx.data() + begin,
+               o.fy.data() + begin, o.cross.data() + begin, o.fn.data() + begin,
+               o.mu.data() + begin, o.bx.data() + begin, o.by.data() + begin,
+               o.rel_overlap.data() + begin);
+  };
 #if defined(DST_HAVE_OPENMP)
-#pragma omp parallel for schedule(static) num_threads(fp.threads) if (fp.threads > 1)
-#endif
-  for (long k = 0; k < n_pairs; ++k) {
-    const int i = pi[k], j = pj[k];
-    double dx = p.x[j] - p.x[i];
-    dx -= lx * std::nearbyint(dx * inv_lx);
-    const double dy = p.y[j] - p.y[i];
-    const double ri = p.radius[i], rj = p.radius[j];
-    const double reach = ri + rj;
-    const double r2 = dx * dx + dy * dy;
-    out.bx[k] = dx;
-    out.by[k] = dy;
-    if (r2 >= reach * reach) {
-      // Not touching: no force and no memory.
-      hx[k] = 0.0;
-      hy[k] = 0.0;
-      out.fx[k] = out.fy[k] = out.cross[k] = out.fn[k] = out.mu[k] = 0.0;
-      continue;
+  if (fp.threads > 1) {
+#pragma omp parallel num_threads(fp.threads)
+    {
+      const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+      run(n * t / nt, n * (t + 1) / nt);
     }
-    const double r = std::sqrt(r2);
-    const double nx = dx / r, ny = dy / r;  // unit normal from i to j
-    const double overlap = reach - r;
-    const double fn = contact::NormalForce(fp.kn, overlap);
-    const double mu_ij = rule(fn, p.mu[i], p.mu[j]);
-    // Velocity of i's contact point relative to j's (omega x r in 2D: omega (-r_y, r_x)).
-    const double vrx = (p.vx[i] - p.omega[i] * ri * ny) - (p.vx[j] + p.omega[j] * rj * ny);
-    const double vry = (p.vy[i] + p.omega[i] * ri * nx) - (p.vy[j] - p.omega[j] * rj * nx);
-    const double vn = vrx * nx + vry * ny;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny;
-    const contact::TangentialResult t =
-        contact::TangentialSpring(hx[k], hy[k], nx, ny, vtx, vty, fp.dt, fp.kt, mu_ij, fn);
-    out.fx[k] = -fn * nx + t.ftx;
-    out.fy[k] = -fn * ny + t.fty;
-    out.cross[k] = nx * t.fty - ny * t.ftx;
-    out.fn[k] = fn;
-    out.mu[k] = mu_ij;
+    return;
   }
+#endif
+  run(0, n);
 }
 
 }  // namespace
@@ -84,9 +146,9 @@ ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceP
   std::fill(p.fx.begin(), p.fx.end(), 0.0);
   std::fill(p.fy.begin(), p.fy.end(), 0.0);
   std::fill(p.torque.begin(), p.torque.end(), 0.0);
-  ForceStats stats;
   const PairForces& f = list.forces;
-  for (std::size_t k = 0; k < list.size(); ++k) {
+  const std::size_t n_pairs = list.size();
+  for (std::size_t k = 0; k < n_pairs; ++k) {
     const int i = list.pi[k], j = list.pj[k];
     p.fx[i] += f.fx[k];
     p.fy[i] += f.fy[k];
@@ -94,19 +156,34 @@ ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceP
     p.fy[j] -= f.fy[k];
     p.torque[i] += p.radius[i] * f.cross[k];
     p.torque[j] += p.radius[j] * f.cross[k];
-    if (f.fn[k] > 0.0) {
-      const double overlap = f.fn[k] / fp.kn;
-      const double rel = overlap / (p.radius[i] + p.radius[j]);
-      stats.sum_overlap += overlap;
-      ++stats.touching;
-      if (rel > stats.max_rel_overlap) {
-        stats.max_rel_overlap = rel;
-        stats.worst_i = i;
-        stats.worst_j = j;
-      }
+  }
+  ForceStats stats;
+  double max_rel = 0.0, sum_fn = 0.0;
+  long touching = 0;
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    max_rel = std::max(max_rel, f.rel_overlap[k]);
+    sum_fn += f.fn[k];
+    touching += f.fn[k] > 0.0 ? 1 : 0;
+  }
+  // NaN anywhere must surface: std::max drops it, so test the sum too.
+  stats.max_rel_overlap = std::isfinite(sum_fn) ? max_rel : std::numeric_limits<double>::quiet_NaN();
+  stats.sum_overlap = sum_fn / fp.kn;
+  stats.touching = touching;
+  return stats;
+}
+
+void LocateWorstOverlap(const NeighborList& list, int* i, int* j) {
+  double worst = -1.0;
+  *i = *j = -1;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const double rel = list.forces.rel_overlap[k];
+    if (!(rel <= worst)) {  // NaN wins
+      worst = rel;
+      *i = list.pi[k];
+      *j = list.pj[k];
+      if (std::isnan(rel)) return;
     }
   }
-  return stats;
 }
 
 void ComputeVelocities(SystemState& s, const MotionParams& mp) {
@@ -146,22 +223,35 @@ void ComputeVelocities(SystemState& s, const MotionParams& mp) {
 
 double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
   ComputeVelocities(s, mp);
+  // One fused pass over the free disks: move, wrap, track the displacement since
+  // the last list build and the largest non-affine speed.
   Particles& p = s.p;
-  const double y_mid = s.y_mid();
-  double max_nonaffine2 = 0.0;
-  for (int k = 0; k < s.n_free; ++k) {
-    const double ux = p.vx[k] - mp.gammadot * (p.y[k] - y_mid);
-    const double uy = p.vy[k];
-    max_nonaffine2 = std::max(max_nonaffine2, ux * ux + uy * uy);
-  }
+  const double y_mid_before = s.y_mid();
+  const double lx = s.lx, inv_lx = 1.0 / lx, gd = mp.gammadot;
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict th = p.theta.data();
+  double* __restrict ddx = p.dx_build.data();
+  double* __restrict ddy = p.dy_build.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict om = p.omega.data();
   const int n = s.total();
+  double max_nonaffine2 = 0.0, max_disp2 = s.max_build_displacement2;
   for (int k = 0; k < n; ++k) {
-    double x = p.x[k] + p.vx[k] * dt;
-    x -= s.lx * std::floor(x / s.lx);
-    p.x[k] = x;
-    p.y[k] += p.vy[k] * dt;
-    p.theta[k] += p.omega[k] * dt;
+    const double ux = vx[k] - gd * (y[k] - y_mid_before);
+    const double nonaffine2 = k < s.n_free ? ux * ux + vy[k] * vy[k] : 0.0;
+    max_nonaffine2 = std::max(max_nonaffine2, nonaffine2);
+    double xn = x[k] + vx[k] * dt;
+    xn -= lx * std::floor(xn * inv_lx);
+    x[k] = xn;
+    y[k] += vy[k] * dt;
+    th[k] += om[k] * dt;
+    ddx[k] += vx[k] * dt;
+    ddy[k] += vy[k] * dt;
+    max_disp2 = std::max(max_disp2, ddx[k] * ddx[k] + ddy[k] * ddy[k]);
   }
+  s.max_build_displacement2 = max_disp2;
   s.y_top += s.v_top * dt;
   return std::sqrt(max_nonaffine2) * dt;
 }

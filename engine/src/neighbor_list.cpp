@@ -22,14 +22,7 @@ bool WithinReach(const SystemState& s, int i, int j, double skin) {
 }  // namespace
 
 bool NeighborList::NeedsRebuild(const SystemState& s) const {
-  if (x_ref_.size() != s.p.size()) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
-  for (std::size_t k = 0; k < s.p.size(); ++k) {
-    const double dx = s.wrap_dx(s.p.x[k] - x_ref_[k]);
-    const double dy = s.p.y[k] - y_ref_[k];
-    if (dx * dx + dy * dy > limit2) return true;
-  }
-  return false;
+  return built_for_ != s.p.size() || s.max_build_displacement2 > 0.25 * skin_ * skin_;
 }
 
 std::vector<std::pair<int, int>> NeighborList::BruteForcePairs(const SystemState& s, double skin) {
@@ -41,7 +34,7 @@ std::vector<std::pair<int, int>> NeighborList::BruteForcePairs(const SystemState
   return pairs;
 }
 
-void NeighborList::Build(const SystemState& s) {
+void NeighborList::Build(SystemState& s) {
   const int n = s.total();
   const double r_max = *std::max_element(s.p.radius.begin(), s.p.radius.end());
   const double cell_min = 2.0 * r_max + skin_;
@@ -119,8 +112,10 @@ void NeighborList::Build(const SystemState& s) {
     }
   }
 
-  x_ref_ = s.p.x;
-  y_ref_ = s.p.y;
+  std::fill(s.p.dx_build.begin(), s.p.dx_build.end(), 0.0);
+  std::fill(s.p.dy_build.begin(), s.p.dy_build.end(), 0.0);
+  s.max_build_displacement2 = 0.0;
+  built_for_ = s.p.size();
   forces.resize(pi.size());
   ++builds_;
 }

@@ -170,6 +170,7 @@ bool Simulation::Forces(double dt) {
   last_stats_ = ComputeContactForces(a_.state, list_, fp_);
   // !(x <= bound) also catches NaN.
   if (!(last_stats_.max_rel_overlap <= cfg_.run.max_overlap)) {
+    LocateWorstOverlap(list_, &last_stats_.worst_i, &last_stats_.worst_j);
     // Viscous collisions press disks with ~ zeta gammadot d: a stiffness small
     // against that is the cause, not the time step.
     const double viscous_stiffness = units_.kn / (TranslationalDrag(1.0) * units_.gammadot);

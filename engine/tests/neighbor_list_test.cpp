@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <random>
 
+#include "dst/engine/dynamics.hpp"
 #include "dst/engine/neighbor_list.hpp"
 #include "dst/engine/packing.hpp"
 #include "test_util.hpp"
@@ -65,15 +66,37 @@ TEST(NeighborList, HistoryIsCarriedAcrossRebuilds) {
   }
 }
 
-TEST(NeighborList, RebuildNeededAfterHalfSkin) {
+TEST(NeighborList, TrackedDisplacementTriggersRebuildBeforeAnyContactIsMissed) {
   RunConfig c = testing::SmallPressureRun();
   SystemState s = CreateRandomPacking(c, 0.5);
-  NeighborList list(0.4);
+  NeighborList list(0.3);
   list.Build(s);
   EXPECT_FALSE(list.NeedsRebuild(s));
-  s.p.x[5] += 0.19;
+  MotionParams mp;
+  mp.gammadot = 0.5;  // affine drift only: the walls slide past the disks
+  const double dt = 0.01;
+  int rebuilds = 0;
+  for (int step = 0; step < 400; ++step) {
+    if (list.NeedsRebuild(s)) {
+      list.Build(s);
+      ++rebuilds;
+    }
+    // every pair within reach (no skin) must already be in the list
+    const auto close = NeighborList::BruteForcePairs(s, 0.0);
+    for (auto pr : close) {
+      bool found = false;
+      for (std::size_t k = 0; k < list.size() && !found; ++k) found = list.pi[k] == pr.first && list.pj[k] == pr.second;
+      ASSERT_TRUE(found) << "step " << step << " pair " << pr.first << "," << pr.second;
+    }
+    ComputeContactForces(s, list, ForceParams{});
+    AdvanceEuler(s, mp, dt);
+  }
+  EXPECT_GT(rebuilds, 3);
+  s.max_build_displacement2 = 0.0;
+  list.Build(s);
+  s.max_build_displacement2 = 0.149 * 0.149;
   EXPECT_FALSE(list.NeedsRebuild(s));
-  s.p.x[5] += 0.02;
+  s.max_build_displacement2 = 0.151 * 0.151;
   EXPECT_TRUE(list.NeedsRebuild(s));
 }
 

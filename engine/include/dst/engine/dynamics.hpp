@@ -27,7 +27,9 @@ struct ForceStats {
 
 // Fills p.fx, p.fy, p.torque and list.forces from positions, last-step velocities
 // and the history beside the list (which it advances).
+// The worst pair is not searched here (the hot path); LocateWorstOverlap finds it.
 ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceParams& fp);
+void LocateWorstOverlap(const NeighborList& list, int* i, int* j);
 
 enum class WallMotion {
   kFixedGap,       // volume control, or walls fixed

@@ -16,8 +16,9 @@ struct PairForces {
   std::vector<double> fn;       // normal force magnitude (0 when not touching)
   std::vector<double> mu;       // mu_ij used this step (0: frictionless or not touching)
   std::vector<double> bx, by;   // branch vector x_j - x_i (minimum image)
+  std::vector<double> rel_overlap;  // overlap / (r_i + r_j), 0 when not touching
   void resize(std::size_t n) {
-    for (auto* v : {&fx, &fy, &cross, &fn, &mu, &bx, &by}) v->assign(n, 0.0);
+    for (auto* v : {&fx, &fy, &cross, &fn, &mu, &bx, &by, &rel_overlap}) v->assign(n, 0.0);
   }
 };
 
@@ -25,11 +26,12 @@ class NeighborList {
  public:
   explicit NeighborList(double skin = 0.3) : skin_(skin) {}
 
-  // True when some particle moved more than half the skin since the last build.
+  // True when some particle moved more than half the skin since the last build
+  // (the position update tracks the displacements, so this is O(1)).
   bool NeedsRebuild(const SystemState& s) const;
-  // Rebuilds the pair list from a cell list and carries the tangential history of
-  // pairs present in both lists.
-  void Build(const SystemState& s);
+  // Rebuilds the pair list from a cell list, carries the tangential history of
+  // pairs present in both lists and resets the displacement tracking.
+  void Build(SystemState& s);
   // Replaces the history with the given (i, j, xi_x, xi_y) entries (restart);
   // pairs not in the list are dropped, which is exact since a pair outside the
   // list is not touching and its history is zero.
@@ -51,7 +53,7 @@ class NeighborList {
  private:
   double skin_;
   long builds_ = 0;
-  std::vector<double> x_ref_, y_ref_;
+  std::size_t built_for_ = 0;  // particle count of the last build
   // scratch reused across builds
   std::vector<int> cell_head_, cell_next_, candidates_;
   std::vector<int> old_pi_, old_pj_;

@@ -30,11 +30,13 @@ struct Particles {
   std::vector<ParticleKind> kind;
   // accumulated by the force pass
   std::vector<double> fx, fy, torque;
+  // displacement since the last neighbour-list build (tracked by the position update)
+  std::vector<double> dx_build, dy_build;
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n) {
     for (auto* v : {&x, &y, &theta, &vx, &vy, &omega, &radius, &zeta, &zeta_rot, &mu, &fx, &fy,
-                    &torque})
+                    &torque, &dx_build, &dy_build})
       v->assign(n, 0.0);
     kind.assign(n, ParticleKind::kFree);
   }
@@ -54,6 +56,7 @@ struct SystemState {
   double wall_radius_bottom = 0.5;  // mean radius of the wall disks: the wall surface
   double wall_radius_top = 0.5;
   double free_area = 0.0;  // sum of free disk areas
+  double max_build_displacement2 = 0.0;  // largest squared displacement since the last build
 
   int first_bottom() const { return n_free; }
   int first_top() const { return n_free + n_bottom; }

@@ -1,0 +1,36 @@
+// The reference scene of the speed targets and a timer for the hot loop (neighbour
+// list upkeep, contact forces, overdamped update), shared by `dst bench` and the
+// Google Benchmark binary.
+#pragma once
+
+#include <string>
+
+#include "dst/engine/config.hpp"
+#include "dst/engine/run_file.hpp"
+
+namespace dst {
+
+// 948 disks (or n), Lx scaled to keep the aspect ratio of 47 x ~21, pressure
+// control, CLM f_cl/(P d) = 0.1, J = 1e-3, k_n/P = 2000, dt_factor 0.5.
+RunConfig ReferenceScene(int n = 948);
+
+// Brings the scene to a sheared dense state (compaction, settling and `strain` of
+// shear) in work_dir and returns it.
+RunArchive PrepareScene(const RunConfig& config, const std::string& work_dir, double strain = 0.05);
+
+struct StepTiming {
+  long steps = 0;
+  int particles = 0;         // free + wall disks
+  double seconds = 0.0;
+  double ns_per_particle_step = 0.0;
+  double steps_per_strain = 0.0;
+  double seconds_per_strain = 0.0;
+  double pairs_per_particle = 0.0;
+  double contacts_per_particle = 0.0;
+  long list_builds = 0;
+};
+
+// Times `steps` steps of the shear loop from the prepared state.
+StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long steps, int threads = 1);
+
+}  // namespace dst
