@@ -1,0 +1,43 @@
+// The engine of run-file loading, shared with family expansion: a run tree whose
+// nodes may come from several places (a run file, --set overrides, a family file's
+// base and values, generated values) is validated with each error attributed to
+// where its key came from.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "dst/sweep/config_error.hpp"
+#include "dst/sweep/run_file.hpp"
+
+namespace dst::sweep {
+
+struct RunTreeSource {
+  std::string origin_file;  // names nodes that carry a yaml-cpp mark
+  std::string base_dir;     // anchors a relative initial.from
+  // Keys whose node came from elsewhere (an override, a generated value): errors
+  // on them, or below them, point here instead of at the node's own mark.
+  std::map<std::string, SourceLocation> key_origins;
+  bool check_initial_exists = true;
+};
+
+ResolvedRun ResolveRunTree(const YAML::Node& node, const RunTreeSource& source);
+
+// Where an error about key_path in a tree from source belongs.
+SourceLocation LocateKey(const RunTreeSource& source, const std::string& key_path, const YAML::Mark& mark);
+
+// Every "section.key" of the run schema, sorted.
+const std::vector<std::string>& RunKeyPaths();
+
+// Sets root[section][key] = value for a dotted "section.key" path.
+void SetRunKey(YAML::Node& root, const std::string& key_path, const YAML::Node& value);
+
+// Parses YAML text, turning syntax errors into ConfigError "file:L:C: yaml: ...".
+YAML::Node ParseYamlText(const std::string& text, const std::string& origin_file);
+// Reads and parses a file; a missing or unreadable file is a ConfigError too.
+YAML::Node ParseYamlFile(const std::string& path);
+
+}  // namespace dst::sweep

@@ -1,0 +1,305 @@
+#include "dst/sweep/run_file.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "dst/sweep/run_tree.hpp"
+#include "dst/sweep/schema_validator.hpp"
+#include "dst/sweep/yaml_scalar.hpp"
+
+namespace dst::sweep {
+
+namespace {
+
+constexpr const char* kRunSchema = "run.schema.json";
+
+// One place lists every RunConfig field with its dotted key, so loading and the
+// canonical form can never disagree about names. Keep in step with config.hpp
+// and schemas/run.schema.json (a unit test checks both directions).
+template <class Config, class Visitor>
+void ForEachField(Config& c, Visitor&& visit) {
+  visit("system.n", c.system.n);
+  visit("system.lx", c.system.lx);
+  visit("system.polydispersity", c.system.polydispersity);
+  visit("system.seed", c.system.seed);
+  visit("system.excluded_layers", c.system.excluded_layers);
+  visit("contact.kn", c.contact.kn);
+  visit("contact.kt_over_kn", c.contact.kt_over_kn);
+  visit("friction.model", c.friction.model);
+  visit("friction.mu", c.friction.mu);
+  visit("friction.fcl", c.friction.fcl);
+  visit("friction.frictional_fraction", c.friction.frictional_fraction);
+  visit("control.mode", c.control.mode);
+  visit("control.J", c.control.J);
+  visit("control.phi", c.control.phi);
+  visit("control.rate", c.control.rate);
+  visit("run.strain", c.run.strain);
+  visit("run.transient", c.run.transient);
+  visit("run.dt_factor", c.run.dt_factor);
+  visit("run.integrator", c.run.integrator);
+  visit("run.max_displacement", c.run.max_displacement);
+  visit("run.sample_every", c.run.sample_every);
+  visit("run.checkpoint_every", c.run.checkpoint_every);
+  visit("run.target_rel_error", c.run.target_rel_error);
+  visit("run.max_overlap", c.run.max_overlap);
+  visit("run.threads", c.run.threads);
+  visit("output.snapshot_every", c.output.snapshot_every);
+  visit("output.velocity_bins", c.output.velocity_bins);
+  visit("initial.from", c.initial.from);
+}
+
+template <class Enum, std::size_t N>
+bool ParseEnum(const std::string& text, const Enum (&values)[N], Enum* out) {
+  for (Enum v : values) {
+    if (text == ToString(v)) {
+      *out = v;
+      return true;
+    }
+  }
+  return false;
+}
+
+constexpr FrictionModel kFrictionModels[] = {FrictionModel::kFrictionless, FrictionModel::kConstant,
+                                             FrictionModel::kCriticalLoad, FrictionModel::kBinary};
+constexpr ControlMode kControlModes[] = {ControlMode::kPressure, ControlMode::kVolume};
+constexpr Integrator kIntegrators[] = {Integrator::kEuler, Integrator::kHeun, Integrator::kAdaptive};
+
+std::pair<std::string, std::string> SplitKeyPath(const std::string& key_path) {
+  std::size_t dot = key_path.find('.');
+  return {key_path.substr(0, dot), dot == std::string::npos ? "" : key_path.substr(dot + 1)};
+}
+
+YAML::Node FindKey(const YAML::Node& root, const std::string& key_path) {
+  auto [section, key] = SplitKeyPath(key_path);
+  if (!root.IsMap()) return YAML::Node();
+  const YAML::Node s = root[section];
+  if (!s.IsDefined() || !s.IsMap() || key.empty()) return s;
+  return s[key];
+}
+
+// Copies the tree's values into the config; the schema has already vetted them.
+struct FieldReader {
+  const YAML::Node& root;
+  template <class T>
+  void operator()(const char* key_path, T& field) const {
+    const YAML::Node node = FindKey(root, key_path);
+    if (!node.IsDefined() || node.IsNull()) return;
+    if constexpr (std::is_same_v<T, int>) {
+      field = static_cast<int>(*ReadInt64(node));
+    } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+      field = *ReadUInt64(node);
+    } else if constexpr (std::is_same_v<T, double>) {
+      field = ReadScalar(node).number;
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      field = node.Scalar();
+    } else if constexpr (std::is_same_v<T, FrictionModel>) {
+      ParseEnum(node.Scalar(), kFrictionModels, &field);
+    } else if constexpr (std::is_same_v<T, ControlMode>) {
+      ParseEnum(node.Scalar(), kControlModes, &field);
+    } else {
+      static_assert(std::is_same_v<T, Integrator>);
+      ParseEnum(node.Scalar(), kIntegrators, &field);
+    }
+  }
+};
+
+std::string ShortestDouble(double v) {
+  char buffer[64];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  std::string text(buffer, end);
+  // Keep every double recognisably a float and valid YAML 1.2 ("2000" would read
+  // back as an integer, harmless, but "inf" would not read back at all).
+  return text;
+}
+
+std::string QuoteYamlString(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20) {
+      out += fmt::format("\\x{:02x}", c);
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+struct FieldWriter {
+  std::vector<std::pair<std::string, std::string>>* out;
+  template <class T>
+  void operator()(const char* key_path, const T& field) const {
+    std::string text;
+    if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::uint64_t>) {
+      text = std::to_string(field);
+    } else if constexpr (std::is_same_v<T, double>) {
+      text = ShortestDouble(field);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      text = QuoteYamlString(field);
+    } else {
+      text = ToString(field);
+    }
+    out->emplace_back(key_path, text);
+  }
+};
+
+std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError({path, 0, 0}, "", "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+SourceLocation LocationOfKey(const RunTreeSource& source, const YAML::Node& root, const std::string& key_path) {
+  YAML::Node node = FindKey(root, key_path);
+  if (node.IsDefined()) return LocateKey(source, key_path, node.Mark());
+  // A key left at its default: point at its section if present, else the file.
+  std::string section = SplitKeyPath(key_path).first;
+  YAML::Node s = root.IsMap() ? root[section] : YAML::Node();
+  if (s.IsDefined()) return LocateKey(source, section, s.Mark());
+  return LocateKey(source, key_path, YAML::Mark::null_mark());
+}
+
+void CheckInitialFrom(RunConfig& config, const RunTreeSource& source, const YAML::Node& root) {
+  if (config.initial.from.empty()) return;
+  namespace fs = std::filesystem;
+  fs::path from(config.initial.from);
+  if (from.is_relative()) from = fs::path(source.base_dir.empty() ? "." : source.base_dir) / from;
+  std::error_code ec;
+  fs::path absolute = fs::weakly_canonical(fs::absolute(from), ec);
+  if (ec) absolute = fs::absolute(from).lexically_normal();
+  if (source.check_initial_exists && !fs::is_regular_file(absolute)) {
+    throw ConfigError(LocationOfKey(source, root, "initial.from"), "initial.from",
+                      fmt::format("'{}' does not exist (looked for {})", config.initial.from, absolute.string()));
+  }
+  config.initial.from = absolute.string();
+}
+
+}  // namespace
+
+const std::vector<std::string>& RunKeyPaths() {
+  static const std::vector<std::string> paths = [] {
+    std::vector<std::string> p;
+    RunConfig c;
+    ForEachField(c, [&](const char* key, auto&) { p.emplace_back(key); });
+    std::sort(p.begin(), p.end());
+    return p;
+  }();
+  return paths;
+}
+
+SourceLocation LocateKey(const RunTreeSource& source, const std::string& key_path, const YAML::Mark& mark) {
+  // The longest recorded prefix wins: "values.J" covers "values.J[3]".
+  std::string probe = key_path;
+  while (!probe.empty()) {
+    auto it = source.key_origins.find(probe);
+    if (it != source.key_origins.end()) return it->second;
+    std::size_t cut = probe.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    probe.resize(cut);
+  }
+  if (mark.is_null()) return {source.origin_file, 0, 0};
+  return {source.origin_file, mark.line + 1, mark.column + 1};
+}
+
+void SetRunKey(YAML::Node& root, const std::string& key_path, const YAML::Node& value) {
+  auto [section, key] = SplitKeyPath(key_path);
+  if (!root[section].IsDefined() || root[section].IsNull()) root[section] = YAML::Node(YAML::NodeType::Map);
+  if (!root[section].IsMap()) return;  // the schema reports the malformed section
+  root[section][key] = value;
+}
+
+YAML::Node ParseYamlText(const std::string& text, const std::string& origin_file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({origin_file, e.mark.line + 1, e.mark.column + 1}, "yaml", e.msg);
+  }
+}
+
+YAML::Node ParseYamlFile(const std::string& path) { return ParseYamlText(ReadWholeFile(path), path); }
+
+ResolvedRun ResolveRunTree(const YAML::Node& root, const RunTreeSource& source) {
+  if (!root.IsDefined() || root.IsNull()) {
+    throw ConfigError({source.origin_file, 1, 1}, "", "empty run file (write {} for a run with every default)");
+  }
+  if (auto finding = ValidateAgainstSchema(root, kRunSchema)) {
+    std::string key = finding->key_path.empty() ? "(top level)" : finding->key_path;
+    throw ConfigError(LocateKey(source, finding->key_path, finding->mark), key, finding->message);
+  }
+  ResolvedRun resolved;
+  ForEachField(resolved.config, FieldReader{root});
+  CheckInitialFrom(resolved.config, source, root);
+  std::string why;
+  if (!resolved.config.IsValid(&why)) {
+    // IsValid says "key: value: constraint".
+    std::size_t colon = why.find(": ");
+    std::string key = colon == std::string::npos ? "" : why.substr(0, colon);
+    std::string message = colon == std::string::npos ? why : why.substr(colon + 2);
+    throw ConfigError(LocationOfKey(source, root, key), key, message);
+  }
+  resolved.resolved_yaml = CanonicalYaml(resolved.config);
+  resolved.config_hash = Sha256Hex(resolved.resolved_yaml);
+  return resolved;
+}
+
+ResolvedRun ResolveRunNode(const YAML::Node& node, const std::string& origin_file) {
+  RunTreeSource source;
+  source.origin_file = origin_file;
+  source.base_dir = std::filesystem::path(origin_file).parent_path().string();
+  return ResolveRunTree(node, source);
+}
+
+ResolvedRun LoadRunFile(const std::string& path, const std::vector<std::string>& set_overrides) {
+  YAML::Node root = ParseYamlFile(path);
+  if (root.IsNull() && !set_overrides.empty()) root = YAML::Node(YAML::NodeType::Map);
+  RunTreeSource source;
+  source.origin_file = path;
+  source.base_dir = std::filesystem::path(path).parent_path().string();
+  for (std::size_t i = 0; i < set_overrides.size(); ++i) {
+    const std::string& assignment = set_overrides[i];
+    const int index = static_cast<int>(i) + 1;
+    std::size_t equals = assignment.find('=');
+    if (equals == std::string::npos || equals == 0) {
+      throw ConfigError({"--set", index, 1}, assignment, "expected section.key=value");
+    }
+    std::string key_path = assignment.substr(0, equals);
+    if (!SchemaForKeyPath(kRunSchema, key_path) || key_path.find('.') == std::string::npos) {
+      std::string message = "unknown key";
+      if (auto near = ClosestMatch(key_path, RunKeyPaths())) message += fmt::format(" (did you mean '{}'?)", *near);
+      throw ConfigError({"--set", index, 1}, key_path, message);
+    }
+    SourceLocation value_location{"--set", index, static_cast<int>(equals) + 2};
+    YAML::Node value = ParseYamlText(assignment.substr(equals + 1), "--set");
+    if (root.IsMap()) SetRunKey(root, key_path, value);
+    source.key_origins[key_path] = value_location;
+  }
+  return ResolveRunTree(root, source);
+}
+
+std::string CanonicalYaml(const RunConfig& config) {
+  std::vector<std::pair<std::string, std::string>> fields;
+  ForEachField(config, FieldWriter{&fields});
+  std::sort(fields.begin(), fields.end());
+  std::string out;
+  std::string current_section;
+  for (const auto& [key_path, text] : fields) {
+    auto [section, key] = SplitKeyPath(key_path);
+    if (section != current_section) {
+      out += section + ":\n";
+      current_section = section;
+    }
+    out += fmt::format("  {}: {}\n", key, text);
+  }
+  return out;
+}
+
+}  // namespace dst::sweep
