@@ -1,1 +1,13 @@
 # Integration tests: the dst binary end to end, bad-input catalogue.
+
+# Every tests/bad_inputs/<kind>/NAME.yaml must make `dst check` exit 2 with the
+# text of NAME.expected; one ctest per file so a failure names its input.
+file(GLOB DST_BAD_INPUTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/*/*.yaml)
+foreach(BAD_INPUT IN LISTS DST_BAD_INPUTS)
+  get_filename_component(NAME ${BAD_INPUT} NAME_WE)
+  get_filename_component(DIR ${BAD_INPUT} DIRECTORY)
+  get_filename_component(KIND ${DIR} NAME)
+  add_test(NAME bad_input.${KIND}.${NAME}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_one.sh $<TARGET_FILE:dst> ${DIR} ${NAME})
+  set_tests_properties(bad_input.${KIND}.${NAME} PROPERTIES LABELS integration)
+endforeach()

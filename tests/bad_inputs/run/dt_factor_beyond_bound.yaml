@@ -1,0 +1,2 @@
+run:
+  dt_factor: 1.2

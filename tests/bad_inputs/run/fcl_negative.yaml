@@ -1,0 +1,3 @@
+friction:
+  model: clm
+  fcl: -0.1

@@ -1,0 +1,2 @@
+friction:
+  fcl: nan

@@ -1,0 +1,3 @@
+friction:
+  model: binary
+  frictional_fraction: 1.2

@@ -1,0 +1,2 @@
+friction:
+  frictional_fraction: -0.01

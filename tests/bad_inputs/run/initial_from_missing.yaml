@@ -1,0 +1,2 @@
+initial:
+  from: no_such_run.h5

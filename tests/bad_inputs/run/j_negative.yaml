@@ -1,0 +1,3 @@
+control:
+  mode: pressure
+  J: -1.0e-3

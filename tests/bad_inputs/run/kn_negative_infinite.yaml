@@ -1,0 +1,2 @@
+contact:
+  kn: -.inf

@@ -1,0 +1,3 @@
+control:
+  mode: volume
+  phi: 0

@@ -1,0 +1,2 @@
+system: [1, 2
+control: 3

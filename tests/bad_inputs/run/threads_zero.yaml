@@ -1,0 +1,2 @@
+run:
+  threads: 0

@@ -1,0 +1,3 @@
+run:
+  strain: 5
+  transient: 6

@@ -1,0 +1,2 @@
+run:
+  integrator: rk4

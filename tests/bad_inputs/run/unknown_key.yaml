@@ -1,0 +1,4 @@
+system:
+  n: 300
+friction:
+    fcll: 0.3

@@ -1,0 +1,2 @@
+friction:
+  model: coulomb

@@ -1,0 +1,2 @@
+frction:
+  fcl: 1
