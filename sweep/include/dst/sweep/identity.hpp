@@ -1,0 +1,23 @@
+// Run identity: what makes two runs "the same run" for the cache.
+#pragma once
+
+#include <string>
+
+#include "dst/engine/config.hpp"
+
+namespace dst::sweep {
+
+inline constexpr int kRunIdHexDigits = 16;
+
+// First 16 hex digits of Sha256Hex(CanonicalYaml(config) + "physics_version=" +
+// kPhysicsVersion). A warm-started run also depends on the state it starts from,
+// so its text gets "\nwarm_start_from=<neighbour id>" appended: results never
+// depend on execution order without the id saying so. config.initial.from of a
+// warm-started run must be empty here (the path is filled in only at execution).
+std::string RunIdentityText(const dst::RunConfig& config, const std::string& warm_start_from_id = "");
+std::string RunId(const dst::RunConfig& config, const std::string& warm_start_from_id = "");
+
+// Family, target and file names that may become paths below results/.
+bool IsSafeName(const std::string& name);
+
+}  // namespace dst::sweep

@@ -1,0 +1,426 @@
+#include "dst/sweep/family.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "dst/sweep/identity.hpp"
+#include "dst/sweep/run_tree.hpp"
+#include "dst/sweep/schema_validator.hpp"
+#include "dst/sweep/yaml_scalar.hpp"
+
+namespace dst::sweep {
+
+const char* ToString(Protocol p) {
+  switch (p) {
+    case Protocol::kConstPhi: return "const_phi";
+    case Protocol::kBinary: return "binary";
+    case Protocol::kConstFclPd: return "const_fcl_pd";
+    case Protocol::kConstFclGd: return "const_fcl_gd";
+    case Protocol::kDFamily: return "d_family";
+    case Protocol::kGrid: return "grid";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr Protocol kProtocols[] = {Protocol::kConstPhi,   Protocol::kBinary,  Protocol::kConstFclPd,
+                                   Protocol::kConstFclGd, Protocol::kDFamily, Protocol::kGrid};
+
+// The undotted parameters each protocol understands, and those it requires.
+struct ProtocolParameters {
+  std::vector<std::string> allowed;
+  std::vector<std::string> required;
+};
+
+ProtocolParameters ParametersOf(Protocol p) {
+  switch (p) {
+    case Protocol::kConstPhi: return {{"phi", "rate"}, {"phi", "rate"}};
+    case Protocol::kBinary: return {{"frictional_fraction", "J"}, {"frictional_fraction", "J"}};
+    case Protocol::kConstFclPd: return {{"fcl", "J"}, {"fcl", "J"}};
+    case Protocol::kConstFclGd: return {{"fcl_gd", "J"}, {"fcl_gd", "J"}};
+    case Protocol::kDFamily: return {{"D", "alpha", "J0", "J"}, {"D", "alpha", "J0", "J"}};
+    case Protocol::kGrid: return {{}, {}};
+  }
+  return {};
+}
+
+// One value list of the Cartesian product.
+struct Axis {
+  std::string name;               // "J", "fcl_gd", or a run key "system.seed"
+  std::vector<YAML::Node> values; // scalar nodes (generated ones carry no mark)
+  SourceLocation location;        // the values.NAME key
+};
+
+// Rounds generated values to 12 significant digits so a log range prints as
+// 0.001, not 0.0010000000000000002; the canonical text and the id stay tidy.
+double Tidy(double v) {
+  std::string text = fmt::format("{:.12g}", v);
+  double out = v;
+  std::from_chars(text.data(), text.data() + text.size(), out);
+  return out;
+}
+
+YAML::Node NumberNode(double v) {
+  char buffer[64];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, Tidy(v));
+  return YAML::Node(std::string(buffer, end));
+}
+
+SourceLocation At(const std::string& file, const YAML::Node& node) {
+  YAML::Mark m = node.Mark();
+  if (m.is_null()) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+SourceLocation KeyLocation(const std::string& file, const YAML::Node& map, const std::string& key) {
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (it->first.Scalar() == key) return At(file, it->first);
+  }
+  return At(file, map);
+}
+
+Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node& node, SourceLocation where) {
+  Axis axis{name, {}, where};
+  const std::string path = "values." + name;
+  if (node.IsScalar()) {
+    axis.values.push_back(node);
+  } else if (node.IsSequence()) {
+    for (const YAML::Node& item : node) axis.values.push_back(item);
+  } else {
+    const double from = ReadScalar(node["from"]).number;
+    const double to = ReadScalar(node["to"]).number;
+    const long points = static_cast<long>(*ReadInt64(node["points"]));
+    const bool log_spacing = node["spacing"] && node["spacing"].Scalar() == "log";
+    if (from > to) {
+      throw ConfigError(At(file, node["from"]), path + ".from",
+                        fmt::format("{} must not exceed to ({})", node["from"].Scalar(), node["to"].Scalar()));
+    }
+    if (log_spacing && from <= 0) {
+      throw ConfigError(At(file, node["from"]), path + ".from",
+                        fmt::format("{} must be > 0 for log spacing", node["from"].Scalar()));
+    }
+    if (points > 1 && from == to) {
+      throw ConfigError(At(file, node["points"]), path + ".points",
+                        fmt::format("{} points between equal bounds would all be the same run", points));
+    }
+    for (long i = 0; i < points; ++i) {
+      double t = points == 1 ? 0.0 : double(i) / double(points - 1);
+      double v = log_spacing ? std::exp(std::log(from) + t * (std::log(to) - std::log(from)))
+                             : from + t * (to - from);
+      if (i == points - 1 && points > 1) v = to;  // land exactly on the bound
+      axis.values.push_back(NumberNode(v));
+    }
+  }
+  return axis;
+}
+
+double NumberOf(const YAML::Node& node) { return ReadScalar(node).number; }
+
+// The node a protocol parameter sets: a family value stays the user's node (and
+// keeps its mark); a derived one is generated.
+struct Assignment {
+  std::string run_key;
+  YAML::Node value;
+  SourceLocation location;
+  bool generated = false;
+};
+
+class FamilyExpander {
+ public:
+  FamilyExpander(std::string file, const YAML::Node& root, const ExpansionLimits& limits)
+      : file_(std::move(file)), root_(root), limits_(limits) {}
+
+  Family Expand() {
+    Family family;
+    family.file = file_;
+    family.name = root_["family"].Scalar();
+    if (!IsSafeName(family.name)) {
+      throw ConfigError(At(file_, root_["family"]), "family",
+                        fmt::format("'{}' is not a safe name ([A-Za-z0-9_.-]+, no '..')", family.name));
+    }
+    for (Protocol p : kProtocols) {
+      if (root_["protocol"].Scalar() == ToString(p)) family.protocol = p;
+    }
+    protocol_location_ = At(file_, root_["protocol"]);
+    family.warm_start = ReadWarmStart();
+    ReadAxes(family.protocol);
+    CheckLimit();
+    ExpandProduct(family);
+    AssignIdentities(family);
+    return family;
+  }
+
+ private:
+  WarmStart ReadWarmStart() {
+    const YAML::Node w = root_["warm_start"];
+    if (!w || w.Scalar() == "none") return WarmStart::kNone;
+    if (root_["base"] && root_["base"]["initial"] && root_["base"]["initial"]["from"] &&
+        !root_["base"]["initial"]["from"].Scalar().empty()) {
+      throw ConfigError(At(file_, w), "warm_start", "cannot be combined with base.initial.from");
+    }
+    return w.Scalar() == "along J ascending" ? WarmStart::kAlongJAscending : WarmStart::kAlongJDescending;
+  }
+
+  void ReadAxes(Protocol protocol) {
+    const YAML::Node values = root_["values"];
+    values_location_ = KeyLocation(file_, root_, "values");
+    ProtocolParameters params = ParametersOf(protocol);
+    std::vector<std::string> candidates = params.allowed;
+    candidates.insert(candidates.end(), RunKeyPaths().begin(), RunKeyPaths().end());
+    std::set<std::string> seen;
+    for (auto it = values.begin(); it != values.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      const SourceLocation where = At(file_, it->first);
+      const bool is_parameter = std::find(params.allowed.begin(), params.allowed.end(), name) != params.allowed.end();
+      const bool is_run_key = name.find('.') != std::string::npos &&
+                              std::find(RunKeyPaths().begin(), RunKeyPaths().end(), name) != RunKeyPaths().end();
+      if (!is_parameter && !is_run_key) {
+        std::string message = fmt::format("not a parameter of protocol {}", ToString(protocol));
+        if (auto near = ClosestMatch(name, candidates)) {
+          message += fmt::format(" (did you mean '{}'?)", *near);
+        } else {
+          message += fmt::format(" (it takes {}{}section.key run keys)", fmt::join(params.allowed, ", "),
+                                 params.allowed.empty() ? "" : ", or ");
+        }
+        throw ConfigError(where, "values." + name, message);
+      }
+      seen.insert(name);
+      axes_.push_back(ReadAxis(file_, name, it->second, where));
+    }
+    for (const std::string& required : params.required) {
+      if (!seen.count(required)) {
+        throw ConfigError(values_location_, "values." + required,
+                          fmt::format("required by protocol {}", ToString(protocol)));
+      }
+    }
+    if (root_["warm_start"] && root_["warm_start"].Scalar() != "none" && !seen.count("J") &&
+        !seen.count("control.J")) {
+      throw ConfigError(At(file_, root_["warm_start"]), "warm_start", "along J needs a J value list");
+    }
+  }
+
+  void CheckLimit() {
+    std::size_t count = 1;
+    for (const Axis& a : axes_) count *= a.values.size();
+    std::size_t limit = root_["max_runs"] ? static_cast<std::size_t>(*ReadInt64(root_["max_runs"])) : limits_.max_runs;
+    if (count > limit && !limits_.force) {
+      throw ConfigError(values_location_, "values",
+                        fmt::format("expands to {} runs, more than the limit of {} (raise max_runs or pass --force)",
+                                    count, limit));
+    }
+  }
+
+  // Protocol-fixed keys (friction.model, control.mode) must agree with base.
+  void Fix(std::vector<Assignment>& out, const std::string& run_key, const std::string& value, Protocol protocol) {
+    auto [section, key] = std::pair(run_key.substr(0, run_key.find('.')), run_key.substr(run_key.find('.') + 1));
+    const YAML::Node base = root_["base"];
+    if (base && base[section] && base[section][key] && base[section][key].Scalar() != value) {
+      throw ConfigError(At(file_, base[section][key]), "base." + run_key,
+                        fmt::format("'{}' conflicts with protocol {}, which sets {}", base[section][key].Scalar(),
+                                    ToString(protocol), value));
+    }
+    out.push_back({run_key, YAML::Node(value), protocol_location_, true});
+  }
+
+  std::vector<Assignment> ProtocolAssignments(Protocol protocol, const std::map<std::string, const YAML::Node*>& point,
+                                              const std::map<std::string, SourceLocation>& where,
+                                              ControlValues& controls) {
+    std::vector<Assignment> out;
+    auto take = [&](const std::string& parameter, const std::string& run_key) {
+      out.push_back({run_key, *point.at(parameter), where.at(parameter), false});
+    };
+    auto derive = [&](const std::string& run_key, double value, const std::string& from_parameter) {
+      out.push_back({run_key, NumberNode(value), where.at(from_parameter), true});
+    };
+    switch (protocol) {
+      case Protocol::kConstPhi:
+        Fix(out, "control.mode", "volume", protocol);
+        take("phi", "control.phi");
+        take("rate", "control.rate");
+        break;
+      case Protocol::kBinary:
+        Fix(out, "friction.model", "binary", protocol);
+        Fix(out, "control.mode", "pressure", protocol);
+        take("frictional_fraction", "friction.frictional_fraction");
+        take("J", "control.J");
+        break;
+      case Protocol::kConstFclPd:
+        Fix(out, "friction.model", "clm", protocol);
+        Fix(out, "control.mode", "pressure", protocol);
+        take("fcl", "friction.fcl");
+        take("J", "control.J");
+        break;
+      case Protocol::kConstFclGd: {
+        Fix(out, "friction.model", "clm", protocol);
+        Fix(out, "control.mode", "pressure", protocol);
+        take("J", "control.J");
+        controls.fcl_gd = NumberOf(*point.at("fcl_gd"));
+        derive("friction.fcl", controls.fcl_gd * NumberOf(*point.at("J")), "fcl_gd");
+        break;
+      }
+      case Protocol::kDFamily: {
+        Fix(out, "friction.model", "clm", protocol);
+        Fix(out, "control.mode", "pressure", protocol);
+        take("J", "control.J");
+        controls.D = NumberOf(*point.at("D"));
+        controls.alpha = NumberOf(*point.at("alpha"));
+        controls.J0 = NumberOf(*point.at("J0"));
+        const double J = NumberOf(*point.at("J"));
+        if (!(controls.J0 > 0)) {
+          throw ConfigError(where.at("J0"), "values.J0", "must be > 0");
+        }
+        derive("friction.fcl", controls.D * std::pow(J / controls.J0, -controls.alpha), "D");
+        break;
+      }
+      case Protocol::kGrid: break;
+    }
+    return out;
+  }
+
+  YAML::Node MergedTree(const std::vector<Assignment>& assignments, RunTreeSource& source) {
+    // Fresh maps whose leaves share the family file's nodes, so marks survive.
+    YAML::Node tree(YAML::NodeType::Map);
+    const YAML::Node base = root_["base"];
+    if (base && base.IsMap()) {
+      for (auto s = base.begin(); s != base.end(); ++s) {
+        YAML::Node section(YAML::NodeType::Map);
+        for (auto k = s->second.begin(); k != s->second.end(); ++k) section[k->first.Scalar()] = k->second;
+        tree[s->first.Scalar()] = section;
+      }
+    }
+    for (const Assignment& a : assignments) {
+      SetRunKey(tree, a.run_key, a.value);
+      if (a.generated || a.value.Mark().is_null()) source.key_origins[a.run_key] = a.location;
+    }
+    return tree;
+  }
+
+  static void FillControls(const RunConfig& c, ControlValues& controls) {
+    if (c.control.mode == ControlMode::kPressure) {
+      controls.J = c.control.J;
+      if (c.friction.model == FrictionModel::kCriticalLoad) {
+        controls.fcl = c.friction.fcl;
+        controls.fcl_gd = c.friction.fcl / c.control.J;
+        controls.rate = c.control.J / c.friction.fcl;
+      }
+    } else {
+      controls.phi_target = c.control.phi;
+      controls.rate = c.control.rate;
+    }
+    if (c.friction.model == FrictionModel::kBinary) controls.frictional_fraction = c.friction.frictional_fraction;
+  }
+
+  void ExpandProduct(Family& family) {
+    const std::string base_dir = std::filesystem::path(file_).parent_path().string();
+    std::vector<std::size_t> index(axes_.size(), 0);
+    // The schema guarantees at least one axis, each with at least one value.
+    while (!axes_.empty()) {
+      std::map<std::string, const YAML::Node*> point;
+      std::map<std::string, SourceLocation> where;
+      std::vector<std::string> label;
+      std::string chain_key;
+      for (std::size_t a = 0; a < axes_.size(); ++a) {
+        const YAML::Node& v = axes_[a].values[index[a]];
+        point[axes_[a].name] = &v;
+        where[axes_[a].name] = v.Mark().is_null() ? axes_[a].location : At(file_, v);
+        label.push_back(fmt::format("{}={}", axes_[a].name, v.Scalar()));
+        if (axes_[a].name != "J" && axes_[a].name != "control.J") chain_key += label.back() + "\n";
+      }
+      PlannedRun run;
+      run.family = family.name;
+      run.protocol = family.protocol;
+      run.label = fmt::format("{}", fmt::join(label, " "));
+      run.chain_key = chain_key;
+      run.origin = values_location_;
+      std::vector<Assignment> assignments = ProtocolAssignments(family.protocol, point, where, run.controls);
+      for (const Axis& axis : axes_) {
+        if (axis.name.find('.') != std::string::npos) {
+          assignments.push_back({axis.name, *point.at(axis.name), where.at(axis.name), false});
+        }
+      }
+      RunTreeSource source;
+      source.origin_file = file_;
+      source.base_dir = base_dir;
+      YAML::Node tree = MergedTree(assignments, source);
+      run.resolved = ResolveRunTree(tree, source);
+      FillControls(run.resolved.config, run.controls);
+      family.runs.push_back(std::move(run));
+      if (!Advance(index)) break;
+    }
+  }
+
+  // Odometer over the axes, the last one fastest; false once every point is visited.
+  bool Advance(std::vector<std::size_t>& index) const {
+    for (std::size_t a = axes_.size(); a-- > 0;) {
+      if (++index[a] < axes_[a].values.size()) return true;
+      index[a] = 0;
+    }
+    return false;
+  }
+
+  void AssignIdentities(Family& family) {
+    if (family.warm_start != WarmStart::kNone) {
+      // Chains: runs that share every value but J, ordered by J.
+      std::map<std::string, std::vector<std::size_t>> chains;
+      for (std::size_t i = 0; i < family.runs.size(); ++i) chains[family.runs[i].chain_key].push_back(i);
+      const bool descending = family.warm_start == WarmStart::kAlongJDescending;
+      std::vector<PlannedRun> ordered;
+      for (auto& [_, members] : chains) {
+        std::sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) {
+          double ja = family.runs[a].resolved.config.control.J, jb = family.runs[b].resolved.config.control.J;
+          return descending ? ja > jb : ja < jb;
+        });
+        std::string previous;
+        for (std::size_t i : members) {
+          PlannedRun run = family.runs[i];
+          run.warm_start_from_id = previous;
+          run.id = RunId(run.resolved.config, previous);
+          previous = run.id;
+          ordered.push_back(std::move(run));
+        }
+      }
+      family.runs = std::move(ordered);
+    } else {
+      for (PlannedRun& run : family.runs) run.id = RunId(run.resolved.config);
+    }
+    std::map<std::string, std::string> seen;
+    for (const PlannedRun& run : family.runs) {
+      auto [it, inserted] = seen.emplace(run.id, run.label);
+      if (!inserted) {
+        throw ConfigError(run.origin, "values",
+                          fmt::format("'{}' and '{}' expand to the same run (id {}); remove the duplicate", it->second,
+                                      run.label, run.id));
+      }
+    }
+  }
+
+  std::string file_;
+  YAML::Node root_;
+  ExpansionLimits limits_;
+  std::vector<Axis> axes_;
+  SourceLocation protocol_location_;
+  SourceLocation values_location_;
+};
+
+}  // namespace
+
+Family LoadFamilyFile(const std::string& path, const ExpansionLimits& limits) {
+  YAML::Node root = ParseYamlFile(path);
+  if (!root.IsDefined() || root.IsNull()) throw ConfigError({path, 1, 1}, "", "empty family file");
+  if (auto finding = ValidateAgainstSchema(root, "family.schema.json")) {
+    RunTreeSource source;
+    source.origin_file = path;
+    throw ConfigError(LocateKey(source, finding->key_path, finding->mark),
+                      finding->key_path.empty() ? "(top level)" : finding->key_path, finding->message);
+  }
+  return FamilyExpander(path, root, limits).Expand();
+}
+
+}  // namespace dst::sweep

@@ -1,0 +1,166 @@
+#include "dst/sweep/family.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dst/sweep/identity.hpp"
+#include "test_support.hpp"
+
+namespace dst::sweep {
+namespace {
+
+using testing::ScratchDir;
+
+const char* kBase = "base:\n  system: {n: 200, lx: 16}\n  run: {strain: 3}\n";
+
+void ExpectFamilyError(const std::string& path, int line, int column, const std::string& needle) {
+  try {
+    LoadFamilyFile(path);
+    FAIL() << "no error for " << path;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.line, line) << e.what();
+    EXPECT_EQ(e.column, column) << e.what();
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Family, ConstPhiIsVolumeControlled) {
+  ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write("f.yaml", std::string("family: phi\nprotocol: const_phi\n") + kBase +
+                                                    "values:\n  phi: [0.43, 0.54, 0.63, 0.76]\n  rate: [0.01, 0.1]\n"));
+  ASSERT_EQ(f.runs.size(), 8u);
+  EXPECT_EQ(f.runs[0].resolved.config.control.mode, ControlMode::kVolume);
+  EXPECT_EQ(f.runs[0].resolved.config.control.phi, 0.43);
+  EXPECT_EQ(f.runs[1].resolved.config.control.rate, 0.1);  // the last axis varies fastest
+  EXPECT_EQ(f.runs[7].controls.phi_target, 0.76);
+  EXPECT_EQ(f.runs[0].resolved.config.system.n, 200);
+}
+
+TEST(Family, BinarySetsModelAndFraction) {
+  ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write("f.yaml", std::string("family: bin\nprotocol: binary\n") + kBase +
+                                                    "values:\n  frictional_fraction: [0, 0.5, 1]\n  J: 0.01\n"));
+  ASSERT_EQ(f.runs.size(), 3u);
+  EXPECT_EQ(f.runs[1].resolved.config.friction.model, FrictionModel::kBinary);
+  EXPECT_EQ(f.runs[1].resolved.config.friction.frictional_fraction, 0.5);
+  EXPECT_EQ(f.runs[1].controls.frictional_fraction, 0.5);
+  EXPECT_EQ(f.runs[1].controls.J, 0.01);
+}
+
+TEST(Family, LogRangeIsTidyAndInclusive) {
+  ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write("f.yaml", std::string("family: clm\nprotocol: const_fcl_pd\n") + kBase +
+                                                    "values:\n  fcl: 0.1\n  J: {from: 1.0e-4, to: 1.0e-1, points: 4, spacing: log}\n"));
+  ASSERT_EQ(f.runs.size(), 4u);
+  EXPECT_EQ(f.runs[0].resolved.config.control.J, 1e-4);
+  EXPECT_EQ(f.runs[1].resolved.config.control.J, 1e-3);
+  EXPECT_EQ(f.runs[2].resolved.config.control.J, 1e-2);
+  EXPECT_EQ(f.runs[3].resolved.config.control.J, 1e-1);
+  EXPECT_EQ(f.runs[2].resolved.config.friction.fcl, 0.1);
+}
+
+TEST(Family, ConstFclGdDerivesFclFromJ) {
+  ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write("f.yaml", std::string("family: gd\nprotocol: const_fcl_gd\n") + kBase +
+                                                    "values:\n  fcl_gd: [300]\n  J: [0.01, 0.001]\n"));
+  ASSERT_EQ(f.runs.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.runs[0].resolved.config.friction.fcl, 3.0);
+  EXPECT_DOUBLE_EQ(f.runs[1].resolved.config.friction.fcl, 0.3);
+  EXPECT_EQ(f.runs[1].controls.fcl_gd, 300);
+  EXPECT_EQ(f.runs[0].resolved.config.friction.model, FrictionModel::kCriticalLoad);
+}
+
+TEST(Family, DFamilyFollowsThePowerLaw) {
+  ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write("f.yaml", std::string("family: d\nprotocol: d_family\n") + kBase +
+                                                    "values:\n  D: 1\n  J0: 0.001\n  alpha: [-2, 0.5]\n  J: [0.01, 0.1]\n"));
+  ASSERT_EQ(f.runs.size(), 4u);
+  for (const PlannedRun& r : f.runs) {
+    double expected = r.controls.D * std::pow(r.resolved.config.control.J / r.controls.J0, -r.controls.alpha);
+    EXPECT_NEAR(r.resolved.config.friction.fcl, expected, 1e-10 * expected) << r.label;
+  }
+  EXPECT_DOUBLE_EQ(f.runs[0].resolved.config.friction.fcl, 100.0);  // alpha=-2, J/J0=10
+}
+
+TEST(Family, GridTakesAnyRunKeys) {
+  ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write("f.yaml", std::string("family: g\nprotocol: grid\n") + kBase +
+                                                    "values:\n  friction.model: [frictionless, constant]\n  system.seed: [1, 2, 3]\n"));
+  ASSERT_EQ(f.runs.size(), 6u);
+  EXPECT_EQ(f.runs[5].resolved.config.friction.model, FrictionModel::kConstant);
+  EXPECT_EQ(f.runs[5].resolved.config.system.seed, 3u);
+}
+
+TEST(Family, IdentityIsStableAndLocal) {
+  ScratchDir dir;
+  std::string head = std::string("family: clm\nprotocol: const_fcl_pd\n") + kBase;
+  Family a = LoadFamilyFile(dir.Write("a.yaml", head + "values:\n  fcl: 0.1\n  J: [0.01, 0.02, 0.03]\n"));
+  Family b = LoadFamilyFile(dir.Write("b.yaml", head + "values:\n  J: [0.01, 0.02, 0.04]\n  fcl: [0.1]\n"));
+  EXPECT_EQ(a.runs[0].id, b.runs[0].id);
+  EXPECT_EQ(a.runs[1].id, b.runs[1].id);
+  EXPECT_NE(a.runs[2].id, b.runs[2].id);
+  EXPECT_EQ(a.runs[0].id, RunId(a.runs[0].resolved.config));
+  EXPECT_EQ(a.runs[0].id.size(), 16u);
+}
+
+TEST(Family, WarmStartChainsAlongJ) {
+  ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write("f.yaml", std::string("family: w\nprotocol: const_fcl_pd\nwarm_start: along J\n") +
+                                                    kBase + "values:\n  fcl: [0.1, 1]\n  J: [0.01, 0.1, 0.03]\n"));
+  ASSERT_EQ(f.runs.size(), 6u);
+  std::map<std::string, const PlannedRun*> by_id;
+  for (const PlannedRun& r : f.runs) by_id[r.id] = &r;
+  int fresh = 0;
+  for (const PlannedRun& r : f.runs) {
+    if (r.warm_start_from_id.empty()) {
+      ++fresh;
+      EXPECT_EQ(r.resolved.config.control.J, 0.1);  // the largest J starts fresh
+      continue;
+    }
+    const PlannedRun* source = by_id.at(r.warm_start_from_id);
+    EXPECT_GT(source->resolved.config.control.J, r.resolved.config.control.J);
+    EXPECT_EQ(source->resolved.config.friction.fcl, r.resolved.config.friction.fcl);
+    EXPECT_NE(r.id, RunId(r.resolved.config));  // the id names its starting state
+  }
+  EXPECT_EQ(fresh, 2);
+}
+
+TEST(Family, ErrorsNameTheirPlace) {
+  ScratchDir dir;
+  ExpectFamilyError(dir.Write("a.yaml", "family: x\nprotocol: spiral\nvalues: {J: 1}\n"), 2, 11,
+                    "a.yaml:2:11: protocol: 'spiral' must be one of");
+  ExpectFamilyError(dir.Write("b.yaml", "family: x\nprotocol: binary\n"), 1, 1, "values: required key is missing");
+  ExpectFamilyError(dir.Write("c.yaml", "family: x\nprotocol: binary\nvalues:\n  J: 0.01\n"), 3, 1,
+                    "values.frictional_fraction: required by protocol binary");
+  ExpectFamilyError(dir.Write("d.yaml", "family: x\nprotocol: const_fcl_pd\nvalues:\n  fcl: 1\n  J: {from: 0.1, to: 0.01, points: 3}\n"),
+                    5, 13, "values.J.from: 0.1 must not exceed to (0.01)");
+  ExpectFamilyError(dir.Write("e.yaml", "family: x\nprotocol: const_fcl_pd\nvalues:\n  fcl: 1\n  J: {from: 0.01, to: 0.1, points: 0}\n"),
+                    5, 36, "values.J.points: 0 must be >= 1");
+  ExpectFamilyError(dir.Write("f.yaml", "family: x\nprotocol: const_fcl_pd\nvalues:\n  fcl: 1\n  J: [0.01, 0.01]\n"),
+                    3, 1, "expand to the same run");
+  ExpectFamilyError(dir.Write("g.yaml", "family: ../up\nprotocol: grid\nvalues: {system.seed: 1}\n"), 1, 9,
+                    "family: '../up' must match");
+  ExpectFamilyError(dir.Write("h.yaml", "family: x\nprotocol: binary\nvalues:\n  frictional_fraction: [0.5]\n  JJ: 0.01\n"),
+                    5, 3, "values.JJ: not a parameter of protocol binary (did you mean 'J'?)");
+  ExpectFamilyError(dir.Write("i.yaml", "family: x\nprotocol: const_fcl_pd\nvalues:\n  fcl: 1\n  J: {from: 0.001, to: 0.1, points: 2000}\n"),
+                    3, 1, "expands to 2000 runs, more than the limit of 1000");
+  ExpectFamilyError(dir.Write("j.yaml", "family: x\nprotocol: const_fcl_pd\nvalues:\n  fcl: -1\n  J: 0.1\n"), 4, 8,
+                    "friction.fcl: -1 must be >= 0");
+  ExpectFamilyError(dir.Write("k.yaml", "family: x\nprotocol: binary\nbase:\n  friction:\n    model: clm\nvalues:\n  frictional_fraction: 0.5\n  J: 0.1\n"),
+                    5, 12, "base.friction.model: 'clm' conflicts with protocol binary");
+  ExpectFamilyError(dir.Write("l.yaml", "family: x\nprotocol: binary\nbase:\n  system:\n    nn: 3\nvalues:\n  frictional_fraction: 0.5\n  J: 0.1\n"),
+                    5, 5, "base.system.nn: unknown key (did you mean 'n'?)");
+}
+
+TEST(Family, ForceLiftsTheLimit) {
+  ScratchDir dir;
+  std::string path = dir.Write("f.yaml", "family: x\nprotocol: const_fcl_pd\nmax_runs: 2\nvalues:\n  fcl: 1\n  J: [0.01, 0.02, 0.03]\n");
+  EXPECT_THROW(LoadFamilyFile(path), ConfigError);
+  ExpansionLimits limits;
+  limits.force = true;
+  EXPECT_EQ(LoadFamilyFile(path, limits).runs.size(), 3u);
+}
+
+}  // namespace
+}  // namespace dst::sweep
