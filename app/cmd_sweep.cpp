@@ -1,5 +1,6 @@
-// dst check, dst make, dst status: the command-line face of the sweep library.
-#include <cstdio>
+// dst check, dst make, dst status (and the hidden dst sweep-task that Slurm array
+// tasks run): the command-line face of the sweep library.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,8 @@
 
 #include "commands.hpp"
 #include "dst/sweep/check.hpp"
+#include "dst/sweep/make.hpp"
+#include "dst/sweep/slurm.hpp"
 
 namespace dst::app {
 
@@ -31,8 +34,95 @@ void register_check_command(CLI::App& app) {
   });
 }
 
+struct MakeArgs {
+  std::vector<std::string> positional;  // [WORKFLOW.yaml] [TARGET...]
+  sweep::MakeOptions options;
+  std::string backend = "local";
+  std::string partition, account, time, memory;
+  int runs_per_task = 0, max_parallel = 0;
+};
+
+// The first positional is the workflow if it names a YAML file; else the
+// default workflows/paper.yaml is used and every positional is a target.
+std::string SplitWorkflow(MakeArgs& a) {
+  std::string workflow = "workflows/paper.yaml";
+  if (!a.positional.empty()) {
+    const std::string& first = a.positional.front();
+    if (first.size() > 5 && (first.ends_with(".yaml") || first.ends_with(".yml"))) {
+      workflow = first;
+      a.positional.erase(a.positional.begin());
+    }
+  }
+  a.options.targets = a.positional;
+  return workflow;
+}
+
+void ApplySlurmOverrides(MakeArgs& a) {
+  if (!a.partition.empty()) a.options.slurm_partition = a.partition;
+  if (!a.account.empty()) a.options.slurm_account = a.account;
+  if (!a.time.empty()) a.options.slurm_time = a.time;
+  if (!a.memory.empty()) a.options.slurm_memory = a.memory;
+  if (a.runs_per_task > 0) a.options.slurm_runs_per_task = a.runs_per_task;
+  if (a.max_parallel > 0) a.options.slurm_max_parallel = a.max_parallel;
+  a.options.backend = a.backend == "slurm" ? sweep::Backend::kSlurm : sweep::Backend::kLocal;
+}
+
+void add_common_options(CLI::App* cmd, MakeArgs& a) {
+  cmd->add_option("workflow_and_targets", a.positional, "[WORKFLOW.yaml] [TARGET...] (a family file is a workflow of one)");
+  cmd->add_option("--results", a.options.results_dir, "results folder (default results/)");
+  cmd->add_flag("--force", a.options.force, "allow families beyond their expansion limit");
+  cmd->add_flag("--explain", a.options.explain, "say why each run or target is (not) stale");
+}
+
+void register_make_command(CLI::App& app) {
+  auto args = std::make_shared<MakeArgs>();
+  auto* cmd = app.add_subcommand("make", "Run what is missing or stale in a workflow, then build its tables and targets");
+  add_common_options(cmd, *args);
+  cmd->add_option("-j,--jobs", args->options.jobs, "parallel runs (default: the number of cores)");
+  cmd->add_flag("-n,--dry-run", args->options.dry_run, "say what would run, run nothing");
+  cmd->add_flag("-k,--keep-going", args->options.keep_going, "keep starting runs after one failed");
+  cmd->add_option("--backend", args->backend, "local or slurm")->check(CLI::IsMember({"local", "slurm"}));
+  cmd->add_option("--runner", args->options.runner, "executable invoked as `RUNNER run RUN.yaml -o DIR` (default: $DST_RUNNER, else dst itself)");
+  cmd->add_option("--partition", args->partition, "slurm partition");
+  cmd->add_option("--account", args->account, "slurm account");
+  cmd->add_option("--time", args->time, "slurm time limit per task, e.g. 01:00:00");
+  cmd->add_option("--mem", args->memory, "slurm memory per task, e.g. 2G");
+  cmd->add_option("--runs-per-task", args->runs_per_task, "runs bundled into one array task");
+  cmd->add_option("--max-parallel", args->max_parallel, "array tasks running at once (%M)");
+  cmd->callback([args] {
+    std::string workflow = SplitWorkflow(*args);
+    ApplySlurmOverrides(*args);
+    exit_code() = sweep::Make(workflow, args->options);
+  });
+}
+
+void register_status_command(CLI::App& app) {
+  auto args = std::make_shared<MakeArgs>();
+  auto* cmd = app.add_subcommand("status", "Show done / running / failed / missing runs per family");
+  add_common_options(cmd, *args);
+  cmd->callback([args] {
+    std::string workflow = SplitWorkflow(*args);
+    exit_code() = sweep::Status(workflow, args->options);
+  });
+}
+
+void register_sweep_task_command(CLI::App& app) {
+  auto manifest = std::make_shared<std::string>();
+  auto task = std::make_shared<int>(-1);
+  auto* cmd = app.add_subcommand("sweep-task", "Run the runs of one Slurm array task (used by job scripts)");
+  cmd->group("");  // internal: hidden from --help
+  cmd->add_option("manifest", *manifest, "manifest.json of the submission")->required();
+  cmd->add_option("task_id", *task, "array task id (default: $SLURM_ARRAY_TASK_ID)");
+  cmd->callback([manifest, task] { exit_code() = sweep::RunSlurmTask(*manifest, *task); });
+}
+
 }  // namespace
 
-void register_sweep_commands(CLI::App& app) { register_check_command(app); }
+void register_sweep_commands(CLI::App& app) {
+  register_check_command(app);
+  register_make_command(app);
+  register_status_command(app);
+  register_sweep_task_command(app);
+}
 
 }  // namespace dst::app

@@ -15,6 +15,7 @@ add_custom_command(
 
 add_library(dst_sweep STATIC ${DST_SWEEP_SOURCES} ${DST_SCHEMA_CPP})
 target_include_directories(dst_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_dependencies(dst_sweep dst_version_header)
 target_link_libraries(dst_sweep PUBLIC dst_engine yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 
 add_subdirectory(tests)

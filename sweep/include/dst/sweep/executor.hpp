@@ -1,0 +1,67 @@
+// Executing runs: preparing a run's folder, starting `dst run` (or a fake runner
+// in tests), and turning its exit code and summary.json into a record. The local
+// backend runs a pool of such processes; Slurm tasks run the same steps.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dst/sweep/family.hpp"
+
+namespace dst::sweep {
+
+struct RunTask {
+  PlannedRun run;
+  std::vector<std::string> families;  // every selected family that contains this run
+  std::string reason;                 // why it must run (for --explain and logs)
+};
+
+enum class RunOutcome {
+  kDone,         // record written
+  kFailed,       // failed.json written; the log says why
+  kInterrupted,  // stopped by a signal; its checkpoint lets the next attempt resume
+  kClaimedElsewhere,
+};
+
+struct FinishedRun {
+  RunOutcome outcome = RunOutcome::kFailed;
+  std::string reason;
+  double wall_seconds = 0;
+};
+
+// The runner executable: DST_RUNNER if set, else this very binary.
+std::string DefaultRunner();
+
+// Writes run.yaml (with the warm-start source's run.h5 as initial.from), drops a
+// stale summary.json, and returns the argv `RUNNER run run.yaml -o DIR`.
+// Throws std::runtime_error if the warm-start source's run.h5 is missing.
+std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTask& task, const std::string& runner);
+
+// Reads the result of a finished attempt: exit code + summary.json -> record.json
+// (done) or failed.json (failed). Releases nothing: the caller owns the claim.
+FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int exit_code, double wall_seconds,
+                      const std::string& runner);
+
+// Claims, prepares, runs to completion and finishes one run (used by Slurm tasks).
+FinishedRun ExecuteOne(const std::string& results_dir, const RunTask& task, const std::string& runner);
+
+struct LocalOptions {
+  std::string results_dir = "results";
+  std::string runner;  // empty: DefaultRunner()
+  int jobs = 0;        // 0: the number of cores
+  bool keep_going = false;
+};
+
+struct ExecutionReport {
+  int done = 0;
+  int failed = 0;
+  int skipped = 0;  // not started: a dependency failed, or stopped early without -k
+  bool interrupted = false;
+  std::vector<std::string> failed_ids;
+};
+
+// Runs the tasks on a pool of worker processes; warm-started runs wait for their
+// source. Progress (done, failed, running, ETA) goes to stdout.
+ExecutionReport ExecuteLocally(const std::vector<RunTask>& tasks, const LocalOptions& options);
+
+}  // namespace dst::sweep

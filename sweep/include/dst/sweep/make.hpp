@@ -1,0 +1,36 @@
+// `dst make` and `dst status`: build only stale targets of a workflow.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dst/sweep/workflow.hpp"
+
+namespace dst::sweep {
+
+enum class Backend { kLocal, kSlurm };
+
+struct MakeOptions {
+  std::string results_dir = "results";
+  std::vector<std::string> targets;  // empty: the workflow's default targets
+  int jobs = 0;                      // 0: the number of cores
+  bool dry_run = false;
+  bool explain = false;
+  bool keep_going = false;
+  bool force = false;                // lift the per-family expansion limit
+  std::size_t max_runs = 1000;
+  Backend backend = Backend::kLocal;
+  std::string runner;                // empty: DST_RUNNER, else this binary
+  SlurmOptions slurm;                // workflow values, overridden from the command line
+  std::optional<std::string> slurm_partition, slurm_account, slurm_time, slurm_memory;
+  std::optional<int> slurm_runs_per_task, slurm_max_parallel;
+};
+
+// Exit codes: 0 everything built (or nothing to do), 1 something failed,
+// 2 bad input (nothing was started and results/ was not touched).
+int Make(const std::string& workflow_path, const MakeOptions& options);
+
+int Status(const std::string& workflow_path, const MakeOptions& options);
+
+}  // namespace dst::sweep

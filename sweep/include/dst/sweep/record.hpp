@@ -1,0 +1,67 @@
+// The committed record of one run (results/runs/<id>/record.json) and how the
+// cache decides whether a run is done, failed, running elsewhere or missing.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace dst::sweep {
+
+inline constexpr const char* kRecordSchema = "dst.run_record";
+inline constexpr int kRecordSchemaVersion = 1;
+inline constexpr const char* kSummarySchema = "dst.run_summary";
+inline constexpr int kSummarySchemaVersion = 1;
+
+// Where one run's files live below the results folder.
+struct RunPaths {
+  std::string dir;         // results/runs/<id>
+  std::string record;      // record.json: committed; its presence (valid) means done
+  std::string run_yaml;    // the resolved run file handed to the engine
+  std::string summary;     // summary.json written by `dst run`
+  std::string run_h5;      // bulky, not committed
+  std::string checkpoint;  // checkpoint.h5 while running
+  std::string log;         // log.txt: the engine's stdout and stderr
+  std::string failed;      // failed.json: the last attempt failed (exit code, reason)
+  std::string claim;       // claim.lock: held by the process running it
+};
+
+RunPaths PathsFor(const std::string& results_dir, const std::string& run_id);
+
+enum class RunState {
+  kDone,     // a valid record for this id
+  kRunning,  // no record; a live process holds the claim
+  kFailed,   // no record; the last attempt failed
+  kPartial,  // no record; output of an interrupted or killed attempt
+  kInvalid,  // a record that does not hold for this id or schema
+  kMissing,  // nothing there
+};
+
+const char* ToString(RunState s);
+
+struct RunStatus {
+  RunState state = RunState::kMissing;
+  std::string reason;  // for --explain: "record.json missing", "schema_version 0 != 1", ...
+};
+
+RunStatus InspectRun(const std::string& results_dir, const std::string& run_id);
+
+// Checks summary.json against the engine contract; empty string when valid.
+std::string SummaryProblem(const nlohmann::json& summary);
+bool IsSuccessfulTermination(const std::string& termination);
+
+struct RecordInput {
+  std::string id;
+  std::vector<std::string> families;
+  std::string resolved_yaml;
+  std::string warm_start_from;  // id, or empty
+  nlohmann::json summary;
+  nlohmann::json provenance;
+  double wall_seconds = 0;
+};
+
+// Validates nothing: callers pass a summary that SummaryProblem accepted.
+void WriteRecord(const std::string& results_dir, const RecordInput& input);
+
+}  // namespace dst::sweep

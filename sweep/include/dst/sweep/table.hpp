@@ -1,0 +1,22 @@
+// results/<family>/table.csv: one row per run, its control values beside the
+// measured summary. The fitter reads columns by name and skips '#' lines.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dst/sweep/family.hpp"
+
+namespace dst::sweep {
+
+// The column names, in order (the second line of every table).
+const std::vector<std::string>& TableColumns();
+
+// Builds the table text from the runs' records (all must be done). Throws
+// std::runtime_error naming a run whose record cannot be read.
+std::string BuildFamilyTable(const std::string& results_dir, const Family& family);
+
+// Path of the family's table below results_dir.
+std::string FamilyTablePath(const std::string& results_dir, const Family& family);
+
+}  // namespace dst::sweep

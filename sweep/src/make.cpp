@@ -1,0 +1,242 @@
+#include "dst/sweep/make.hpp"
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "dst/sweep/executor.hpp"
+#include "dst/sweep/files.hpp"
+#include "dst/sweep/record.hpp"
+#include "dst/sweep/slurm.hpp"
+#include "dst/sweep/table.hpp"
+#include "dst/sweep/target_step.hpp"
+
+namespace dst::sweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Plan {
+  std::vector<RunTask> to_run;
+  std::vector<std::pair<const PlannedRun*, RunStatus>> up_to_date;
+  std::size_t total_runs = 0;
+};
+
+// Every distinct run of the selected families, with every family it belongs to.
+std::vector<RunTask> CollectRuns(const std::vector<const Target*>& targets) {
+  std::vector<RunTask> runs;
+  std::map<std::string, std::size_t> index;
+  for (const Target* t : targets) {
+    if (t->kind != TargetKind::kFamily) continue;
+    for (const PlannedRun& run : t->family->runs) {
+      auto [it, fresh] = index.emplace(run.id, runs.size());
+      if (fresh) runs.push_back({run, {}, ""});
+      runs[it->second].families.push_back(t->family->name);
+    }
+  }
+  return runs;
+}
+
+Plan MakePlan(const std::string& results_dir, std::vector<RunTask> runs) {
+  Plan plan;
+  plan.total_runs = runs.size();
+  std::map<std::string, std::size_t> by_id;
+  for (std::size_t i = 0; i < runs.size(); ++i) by_id[runs[i].run.id] = i;
+  std::vector<bool> needed(runs.size(), false);
+  std::vector<RunStatus> status(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    status[i] = InspectRun(results_dir, runs[i].run.id);
+    if (status[i].state != RunState::kDone) {
+      needed[i] = true;
+      runs[i].reason = status[i].reason;
+    }
+  }
+  // A run that must execute needs its warm-start source's run.h5; a source whose
+  // record is valid but whose run.h5 is gone (a fresh clone) runs again.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const std::string& source = runs[i].run.warm_start_from_id;
+      if (!needed[i] || source.empty() || !by_id.count(source)) continue;
+      std::size_t s = by_id[source];
+      if (!needed[s] && !fs::exists(PathsFor(results_dir, source).run_h5)) {
+        needed[s] = true;
+        runs[s].reason = fmt::format("its run.h5 is needed to warm-start {}", runs[i].run.id);
+        changed = true;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (needed[i]) {
+      plan.to_run.push_back(runs[i]);
+    } else {
+      plan.up_to_date.emplace_back(nullptr, status[i]);
+    }
+  }
+  return plan;
+}
+
+SlurmOptions EffectiveSlurm(const Workflow& w, const MakeOptions& o) {
+  SlurmOptions s = w.slurm;
+  if (o.slurm_partition) s.partition = *o.slurm_partition;
+  if (o.slurm_account) s.account = *o.slurm_account;
+  if (o.slurm_time) s.time = *o.slurm_time;
+  if (o.slurm_memory) s.memory = *o.slurm_memory;
+  if (o.slurm_runs_per_task) s.runs_per_task = *o.slurm_runs_per_task;
+  if (o.slurm_max_parallel) s.max_parallel = *o.slurm_max_parallel;
+  return s;
+}
+
+bool FamilyComplete(const std::string& results_dir, const Family& family) {
+  for (const PlannedRun& run : family.runs) {
+    if (InspectRun(results_dir, run.id).state != RunState::kDone) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int Make(const std::string& workflow_path, const MakeOptions& options) {
+  // Load and expand everything first: bad input stops here, before results/ is touched.
+  Workflow workflow;
+  std::vector<const Target*> targets;
+  try {
+    ExpansionLimits limits{options.max_runs, options.force};
+    workflow = LoadWorkflow(workflow_path, limits);
+    targets = SelectTargets(workflow, options.targets);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return 2;
+  }
+  const std::string& results = options.results_dir;
+  Plan plan = MakePlan(results, CollectRuns(targets));
+
+  if (options.dry_run || options.explain) {
+    fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,
+               targets.size(), plan.up_to_date.size(), plan.to_run.size());
+    for (const RunTask& task : plan.to_run) {
+      fmt::print("{} {} ({} {}){}\n", options.dry_run ? "would run" : "run", task.run.id, fmt::join(task.families, ","),
+                 task.run.label, options.explain ? ": " + task.reason : "");
+    }
+    if (options.explain && plan.to_run.empty()) fmt::print("every run has a valid record.json\n");
+    // A target downstream of a family with runs to do will change too.
+    std::set<std::string> changing;
+    std::set<std::string> ids_to_run;
+    for (const RunTask& task : plan.to_run) ids_to_run.insert(task.run.id);
+    for (const Target* t : targets) {
+      if (t->kind == TargetKind::kFamily) {
+        for (const PlannedRun& run : t->family->runs) {
+          if (ids_to_run.count(run.id)) changing.insert(t->name);
+        }
+        continue;
+      }
+      TargetStaleness s = TargetIsStale(results, workflow, *t);
+      for (const std::string& dep : t->depends) {
+        if (!s.stale && changing.count(dep)) s = {true, fmt::format("its input {} will change", dep)};
+      }
+      if (s.stale) changing.insert(t->name);
+      if (s.stale) {
+        fmt::print("{} target {}{}\n", options.dry_run ? "would build" : "build", t->name,
+                   options.explain ? ": " + s.reason : "");
+      } else if (options.explain) {
+        fmt::print("target {} is up to date\n", t->name);
+      }
+    }
+    if (options.dry_run) return 0;
+  }
+
+  if (!plan.to_run.empty()) {
+    if (options.backend == Backend::kSlurm) {
+      return SubmitToSlurm(results, workflow, plan.to_run, EffectiveSlurm(workflow, options),
+                           options.runner.empty() ? DefaultRunner() : options.runner);
+    }
+    LocalOptions local{results, options.runner, options.jobs, options.keep_going};
+    ExecutionReport report = ExecuteLocally(plan.to_run, local);
+    fmt::print("runs: {} done, {} failed, {} skipped{}\n", report.done, report.failed, report.skipped,
+               report.interrupted ? " (interrupted: rerun dst make to resume)" : "");
+    if (report.interrupted) return 1;
+  } else if (!options.explain) {
+    fmt::print("{}: all {} run(s) up to date\n", workflow.name, plan.total_runs);
+  }
+
+  bool all_ok = true;
+  std::set<std::string> built;
+  for (const Target* t : targets) {
+    if (t->kind == TargetKind::kFamily) {
+      if (!FamilyComplete(results, *t->family)) {
+        fmt::print("target {}: incomplete, table not written\n", t->name);
+        all_ok = false;
+        continue;
+      }
+      const std::string path = FamilyTablePath(results, *t->family);
+      if (UpdateFileAtomically(path, BuildFamilyTable(results, *t->family))) fmt::print("wrote {}\n", path);
+      built.insert(t->name);
+      continue;
+    }
+    bool inputs_ready = true;
+    for (const std::string& dep : t->depends) inputs_ready = inputs_ready && built.count(dep);
+    if (!inputs_ready) {
+      fmt::print("target {}: skipped, an input is not built\n", t->name);
+      all_ok = false;
+      continue;
+    }
+    TargetStaleness s = TargetIsStale(results, workflow, *t);
+    if (s.stale) {
+      std::string why;
+      if (!BuildTarget(results, workflow, *t, &why)) {
+        fmt::print("target {}: FAILED: {}\n", t->name, why);
+        all_ok = false;
+        if (!options.keep_going) break;
+        continue;
+      }
+      fmt::print("built target {}\n", t->name);
+    }
+    built.insert(t->name);
+  }
+  return all_ok ? 0 : 1;
+}
+
+int Status(const std::string& workflow_path, const MakeOptions& options) {
+  Workflow workflow;
+  std::vector<const Target*> targets;
+  try {
+    ExpansionLimits limits{options.max_runs, options.force};
+    workflow = LoadWorkflow(workflow_path, limits);
+    targets = SelectTargets(workflow, options.targets);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return 2;
+  }
+  PrintSlurmStatus(options.results_dir, workflow);
+  fmt::print("{:<24} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", "family", "runs", "done", "running", "failed",
+             "partial", "missing");
+  bool complete = true;
+  for (const Target* t : targets) {
+    if (t->kind != TargetKind::kFamily) continue;
+    std::map<RunState, int> counts;
+    for (const PlannedRun& run : t->family->runs) ++counts[InspectRun(options.results_dir, run.id).state];
+    int missing = counts[RunState::kMissing] + counts[RunState::kInvalid];
+    fmt::print("{:<24} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", t->family->name, t->family->runs.size(),
+               counts[RunState::kDone], counts[RunState::kRunning], counts[RunState::kFailed],
+               counts[RunState::kPartial], missing);
+    complete = complete && counts[RunState::kDone] == static_cast<int>(t->family->runs.size());
+    if (options.explain) {
+      for (const PlannedRun& run : t->family->runs) {
+        RunStatus s = InspectRun(options.results_dir, run.id);
+        fmt::print("  {} {:<8} {} — {}\n", run.id, ToString(s.state), run.label, s.reason);
+      }
+    }
+  }
+  for (const Target* t : targets) {
+    if (t->kind == TargetKind::kFamily) continue;
+    TargetStaleness s = TargetIsStale(options.results_dir, workflow, *t);
+    fmt::print("target {:<17} {}\n", t->name, s.stale ? "stale: " + s.reason : "up to date");
+  }
+  return complete ? 0 : 1;
+}
+
+}  // namespace dst::sweep

@@ -1,0 +1,125 @@
+#include "dst/sweep/record.hpp"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "dst/engine/config.hpp"
+#include "dst/sweep/claim.hpp"
+#include "dst/sweep/files.hpp"
+
+namespace dst::sweep {
+
+namespace fs = std::filesystem;
+
+RunPaths PathsFor(const std::string& results_dir, const std::string& run_id) {
+  RunPaths p;
+  p.dir = (fs::path(results_dir) / "runs" / run_id).string();
+  auto in = [&](const char* name) { return (fs::path(p.dir) / name).string(); };
+  p.record = in("record.json");
+  p.run_yaml = in("run.yaml");
+  p.summary = in("summary.json");
+  p.run_h5 = in("run.h5");
+  p.checkpoint = in("checkpoint.h5");
+  p.log = in("log.txt");
+  p.failed = in("failed.json");
+  p.claim = in("claim.lock");
+  return p;
+}
+
+const char* ToString(RunState s) {
+  switch (s) {
+    case RunState::kDone: return "done";
+    case RunState::kRunning: return "running";
+    case RunState::kFailed: return "failed";
+    case RunState::kPartial: return "partial";
+    case RunState::kInvalid: return "invalid";
+    case RunState::kMissing: return "missing";
+  }
+  return "?";
+}
+
+bool IsSuccessfulTermination(const std::string& termination) {
+  return termination == "completed" || termination == "target_error_reached";
+}
+
+std::string SummaryProblem(const nlohmann::json& summary) {
+  if (!summary.is_object()) return "not a JSON object";
+  if (summary.value("schema", "") != kSummarySchema) return "schema is not dst.run_summary";
+  if (!summary.contains("schema_version") || !summary["schema_version"].is_number_integer() ||
+      summary["schema_version"].get<int>() != kSummarySchemaVersion) {
+    return fmt::format("schema_version is not {}", kSummarySchemaVersion);
+  }
+  static const char* kNumbers[] = {"phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err",
+                                   "z", "z_err", "pressure", "pressure_err", "J", "fcl_pd", "rate", "strain",
+                                   "steps", "wall_seconds", "transient_strain"};
+  for (const char* key : kNumbers) {
+    // nlohmann writes NaN as null: accept it, the table prints nan.
+    if (!summary.contains(key) || !(summary[key].is_number() || summary[key].is_null())) {
+      return fmt::format("key {} missing or not a number", key);
+    }
+  }
+  if (!summary.contains("termination") || !summary["termination"].is_string()) return "termination missing";
+  return "";
+}
+
+namespace {
+
+RunStatus InspectRecord(const std::string& path, const std::string& run_id) {
+  auto text = ReadFileText(path);
+  if (!text) return {RunState::kMissing, "record.json missing"};
+  nlohmann::json record = nlohmann::json::parse(*text, nullptr, false);
+  if (record.is_discarded() || !record.is_object()) return {RunState::kInvalid, "record.json does not parse"};
+  if (record.value("schema", "") != kRecordSchema) return {RunState::kInvalid, "record.json has another schema"};
+  if (record.value("schema_version", -1) != kRecordSchemaVersion) {
+    return {RunState::kInvalid, fmt::format("record schema_version {} != {}", record.value("schema_version", -1),
+                                            kRecordSchemaVersion)};
+  }
+  if (record.value("id", "") != run_id) return {RunState::kInvalid, "record.json names another id"};
+  if (record.value("physics_version", -1) != dst::kPhysicsVersion) {
+    return {RunState::kInvalid, fmt::format("physics_version {} != {}", record.value("physics_version", -1),
+                                            dst::kPhysicsVersion)};
+  }
+  if (!record.contains("summary") || !SummaryProblem(record["summary"]).empty()) {
+    return {RunState::kInvalid, "record.json summary invalid"};
+  }
+  std::string termination = record["summary"]["termination"].get<std::string>();
+  if (!IsSuccessfulTermination(termination)) return {RunState::kInvalid, "record.json termination " + termination};
+  return {RunState::kDone, "record.json valid"};
+}
+
+}  // namespace
+
+RunStatus InspectRun(const std::string& results_dir, const std::string& run_id) {
+  RunPaths p = PathsFor(results_dir, run_id);
+  RunStatus record = InspectRecord(p.record, run_id);
+  if (record.state == RunState::kDone || record.state == RunState::kInvalid) return record;
+  if (!fs::exists(p.dir)) return {RunState::kMissing, "never run (no results/runs/<id>/)"};
+  if (ClaimHolderAlive(p.claim)) return {RunState::kRunning, "claimed by " + ReadClaimHolder(p.claim)};
+  if (fs::exists(p.failed)) {
+    auto failed = nlohmann::json::parse(ReadFileText(p.failed).value_or("{}"), nullptr, false);
+    std::string why = failed.is_object() ? failed.value("reason", "failed") : "failed";
+    return {RunState::kFailed, "last attempt failed: " + why};
+  }
+  if (fs::exists(p.checkpoint) || fs::exists(p.summary) || fs::exists(p.log)) {
+    return {RunState::kPartial, "an earlier attempt stopped before its record was written"};
+  }
+  return {RunState::kMissing, "record.json missing"};
+}
+
+void WriteRecord(const std::string& results_dir, const RecordInput& input) {
+  nlohmann::ordered_json record;
+  record["schema"] = kRecordSchema;
+  record["schema_version"] = kRecordSchemaVersion;
+  record["id"] = input.id;
+  record["physics_version"] = dst::kPhysicsVersion;
+  record["families"] = input.families;
+  record["warm_start_from"] = input.warm_start_from;
+  record["resolved_yaml"] = input.resolved_yaml;
+  record["summary"] = input.summary;
+  record["provenance"] = input.provenance;
+  record["wall_seconds"] = input.wall_seconds;
+  WriteFileAtomically(PathsFor(results_dir, input.id).record, record.dump(2) + "\n");
+}
+
+}  // namespace dst::sweep

@@ -1,0 +1,137 @@
+#include "dst/sweep/target_step.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "dst/sweep/files.hpp"
+#include "dst/sweep/process.hpp"
+#include "dst/sweep/sha256.hpp"
+
+namespace dst::sweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string InResults(const std::string& results_dir, const std::string& relative) {
+  return (fs::path(results_dir) / relative).string();
+}
+
+// Files whose content decides whether the target is stale.
+std::vector<std::string> InputFiles(const std::string& results_dir, const Workflow& workflow, const Target& t) {
+  std::vector<std::string> files;
+  if (t.kind == TargetKind::kFigure) files.push_back(t.script);
+  for (const std::string& dep : t.depends) {
+    const Target* d = workflow.Find(dep);
+    if (d) files.push_back(InResults(results_dir, TargetOutput(*d)));
+  }
+  return files;
+}
+
+// A file's hash, or a folder's (its files' names and hashes, sorted); "" if absent.
+std::string ContentHash(const std::string& path) {
+  if (fs::is_regular_file(path)) return Sha256Hex(ReadFileText(path).value_or(""));
+  if (!fs::is_directory(path)) return "";
+  std::vector<std::string> lines;
+  for (const auto& entry : fs::recursive_directory_iterator(path)) {
+    if (entry.is_regular_file()) {
+      lines.push_back(fs::relative(entry.path(), path).string() + " " + Sha256Hex(ReadFileText(entry.path()).value_or("")));
+    }
+  }
+  std::sort(lines.begin(), lines.end());
+  return Sha256Hex(fmt::format("{}", fmt::join(lines, "\n")));
+}
+
+std::string StampPath(const std::string& results_dir, const Target& t) {
+  return InResults(results_dir, ".stamps/" + t.name + ".json");
+}
+
+nlohmann::json CurrentStamp(const std::string& results_dir, const Workflow& workflow, const Target& t) {
+  nlohmann::json stamp;
+  stamp["argv"] = TargetArgv(results_dir, workflow, t);
+  stamp["argv"][0] = fs::path(stamp["argv"][0].get<std::string>()).filename().string();  // a moved binary is no change
+  nlohmann::json inputs = nlohmann::json::object();
+  for (const std::string& f : InputFiles(results_dir, workflow, t)) inputs[f] = ContentHash(f);
+  stamp["inputs"] = inputs;
+  return stamp;
+}
+
+}  // namespace
+
+std::vector<std::string> TargetArgv(const std::string& results_dir, const Workflow& workflow, const Target& t) {
+  const std::string output = InResults(results_dir, TargetOutput(t));
+  auto output_of = [&](const std::string& name) { return InResults(results_dir, TargetOutput(*workflow.Find(name))); };
+  std::vector<std::string> argv;
+  switch (t.kind) {
+    case TargetKind::kFit:
+      argv = {SelfExecutable(), "fit", t.subkind};
+      for (const std::string& dep : t.depends) {
+        if (dep != t.binary_fit) argv.push_back(output_of(dep));
+      }
+      argv.insert(argv.end(), {"-o", output});
+      if (!t.binary_fit.empty()) argv.insert(argv.end(), {"--binary-fit", output_of(t.binary_fit)});
+      break;
+    case TargetKind::kPredict:
+      argv = {SelfExecutable(), "predict", t.subkind, "--fit", output_of(t.fit_target), "-o", output};
+      break;
+    case TargetKind::kFigure:
+      argv = {"/usr/bin/python3", t.script, "--results", results_dir, "--output", output};
+      for (const std::string& dep : t.depends) argv.insert(argv.end(), {"--input", output_of(dep)});
+      break;
+    case TargetKind::kFamily: break;
+  }
+  argv.insert(argv.end(), t.args.begin(), t.args.end());
+  return argv;
+}
+
+TargetStaleness TargetIsStale(const std::string& results_dir, const Workflow& workflow, const Target& t) {
+  if (t.kind == TargetKind::kFigure && !fs::exists(t.script)) {
+    return {true, fmt::format("figure script {} does not exist", t.script)};
+  }
+  const std::string output = InResults(results_dir, TargetOutput(t));
+  if (!fs::exists(output)) return {true, fmt::format("output {} missing", output)};
+  auto text = ReadFileText(StampPath(results_dir, t));
+  if (!text) return {true, "no stamp (never built by dst make)"};
+  nlohmann::json old = nlohmann::json::parse(*text, nullptr, false);
+  nlohmann::json now = CurrentStamp(results_dir, workflow, t);
+  if (old.is_discarded() || old.value("argv", nlohmann::json()) != now["argv"]) return {true, "its command changed"};
+  for (auto& [path, hash] : now["inputs"].items()) {
+    if (!old["inputs"].contains(path)) return {true, fmt::format("new input {}", path)};
+    if (old["inputs"][path] != hash) return {true, fmt::format("input {} changed", path)};
+  }
+  return {false, "stamp matches its inputs"};
+}
+
+bool BuildTarget(const std::string& results_dir, const Workflow& workflow, const Target& t, std::string* why) {
+  if (t.kind == TargetKind::kFigure && !fs::exists(t.script)) {
+    *why = fmt::format("figure script {} does not exist (write it, or leave the target out)", t.script);
+    return false;
+  }
+  const std::string output = InResults(results_dir, TargetOutput(t));
+  fs::create_directories(fs::path(output).parent_path());
+  const std::string log = InResults(results_dir, ".logs/" + t.name + ".log");
+  fs::create_directories(fs::path(log).parent_path());
+  std::vector<std::string> argv = TargetArgv(results_dir, workflow, t);
+  int code = 0;
+  try {
+    code = RunLogged(argv, log);
+  } catch (const std::exception& e) {
+    *why = e.what();
+    return false;
+  }
+  if (code != 0) {
+    *why = fmt::format("`{}` exited with {}; log: {}", fmt::join(argv, " "), code, log);
+    return false;
+  }
+  if (!fs::exists(output)) {
+    *why = fmt::format("`{}` wrote no {}; log: {}", fmt::join(argv, " "), output, log);
+    return false;
+  }
+  WriteFileAtomically(StampPath(results_dir, t), CurrentStamp(results_dir, workflow, t).dump(2) + "\n");
+  return true;
+}
+
+}  // namespace dst::sweep
