@@ -1,0 +1,22 @@
+# Every simulation of the paper, its fits and figures. Do not run on a laptop:
+#   dst make workflows/paper.yaml -n --explain     # what would run, and why
+workflow: paper
+slurm:
+  time: "24:00:00"
+  memory: 2G
+  runs_per_task: 1
+  max_parallel: 64
+targets:
+  const_phi: {family: paper_const_phi.yaml}
+  binary: {family: paper_binary.yaml}
+  references: {family: paper_references.yaml}
+  clm_pd: {family: paper_clm_pd.yaml}
+  clm_gd: {family: paper_clm_gd.yaml}
+  d_family: {family: paper_d_family.yaml}
+  binary_fit: {fit: binary, tables: [binary], output: fits/binary.json}
+  clm_fit: {fit: clm, tables: [clm_pd, clm_gd], binary_fit: binary_fit, output: fits/clm.json}
+  figures:
+    figure: ../scripts/figures/paper.py
+    inputs: [const_phi, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit]
+    output: figures/paper
+    default: false

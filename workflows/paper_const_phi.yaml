@@ -1,0 +1,12 @@
+# The paper's four constant-phi series (volume control, CLM): rate = gammadot eta0 d / f_cl,
+# so f_cl/(gammadot eta0 d) = 1/rate spans both sides of the cusp near 300.
+family: paper_const_phi
+protocol: const_phi
+base:
+  system: {n: 948, lx: 47}
+  contact: {kn: 2000}
+  run: {strain: 20}
+  friction: {model: clm}
+values:
+  phi: [0.43, 0.54, 0.63, 0.76]
+  rate: {from: 1.0e-4, to: 1.0, points: 9, spacing: log}

@@ -1,0 +1,13 @@
+# The D-family: f_cl/(P d) = D (J/J0)^-alpha, J0 = 0.001, D = 1.
+# J avoids J0 itself: there every alpha gives f_cl/(P d) = D, the same run.
+family: paper_d_family
+protocol: d_family
+base:
+  system: {n: 948, lx: 47}
+  contact: {kn: 2000}
+  run: {strain: 20}
+values:
+  D: 1
+  J0: 1.0e-3
+  alpha: [-2, -1.5, -0.5, 0.5, 1]
+  J: [1.0e-4, 3.0e-4, 2.0e-3, 5.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
