@@ -155,6 +155,10 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
 FinishedRun ExecuteOne(const std::string& results_dir, const RunTask& task, const std::string& runner) {
   const RunPaths paths = PathsFor(results_dir, task.run.id);
   if (!TryClaim(paths.claim)) return {RunOutcome::kClaimedElsewhere, "claimed by " + ReadClaimHolder(paths.claim), 0};
+  if (InspectRun(results_dir, task.run.id).state == RunState::kDone) {
+    ReleaseClaim(paths.claim);  // finished by someone else since it was planned
+    return {RunOutcome::kDone, "done by another process", 0};
+  }
   FinishedRun finished;
   try {
     auto start = Clock::now();
@@ -265,6 +269,14 @@ class LocalPool {
       Print(fmt::format("wait {} ({} {}): {} is running it", task.run.id, task.run.family, task.run.label,
                         ReadClaimHolder(paths.claim)));
       waiting_.insert(index);
+      return;
+    }
+    // Another dst make may have finished it between our plan and our claim.
+    if (InspectRun(options_.results_dir, task.run.id).state == RunState::kDone) {
+      ReleaseClaim(paths.claim);
+      done_ids_.insert(task.run.id);
+      ++report_.done;
+      Print(fmt::format("done {} ({} {}) by another dst make", task.run.id, task.run.family, task.run.label));
       return;
     }
     try {

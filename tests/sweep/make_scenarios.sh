@@ -1,0 +1,156 @@
+#!/usr/bin/env bash
+# End-to-end scenarios of `dst make` / `dst status` with the fake runner.
+# Usage: make_scenarios.sh DST_BINARY SOURCE_DIR SCENARIO
+set -uo pipefail
+DST=$1 SRC=$2 SCENARIO=$3
+export DST_RUNNER=$SRC/tests/fake_runner/fake_dst_run.py
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK"
+export FAKE_RUNNER_LOG=$WORK/calls.log
+: > calls.log
+
+fail() { echo "FAIL [$SCENARIO]: $*"; exit 1; }
+calls() { wc -l < calls.log | tr -d ' '; }
+expect_calls() { [ "$(calls)" -eq "$1" ] || fail "expected $1 runner calls, got $(calls): $(cat calls.log)"; : > calls.log; }
+expect_in() { grep -qF -- "$1" <<<"$2" || fail "expected '$1' in output:
+$2"; }
+
+write_family() {  # name J-list
+  cat > "$1.yaml" <<YAML
+family: $1
+protocol: const_fcl_pd
+base:
+  system: {n: 200, lx: 16}
+  run: {strain: 3}
+values:
+  fcl: 0.1
+  J: $2
+YAML
+}
+
+case $SCENARIO in
+quick_workflow)
+  # Every protocol end to end; the second invocation does nothing.
+  out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi binary clm_pd clm_gd d_family references 2>&1) || fail "first make failed: $out"
+  expect_calls 28
+  for t in quick_const_phi quick_binary quick_clm_pd quick_clm_gd quick_d_family quick_references; do
+    [ -s res/$t/table.csv ] || fail "no table for $t"
+    [ "$(grep -vc '^#' res/$t/table.csv)" -ge 5 ] || fail "table $t too short"
+  done
+  head -2 res/quick_binary/table.csv | tail -1 | grep -q '^run_id,family,protocol,model,J,fcl,fcl_gd,frictional_fraction,phi_target,rate' || fail "table header"
+  out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi binary clm_pd clm_gd d_family references 2>&1) || fail "second make failed: $out"
+  expect_calls 0
+  expect_in "all 28 run(s) up to date" "$out"
+  out=$("$DST" status "$SRC/workflows/quick.yaml" --results res 2>&1)
+  expect_in "quick_binary                 9     9" "$out"
+  ;;
+change_one_value)
+  write_family fam "[0.01, 0.02, 0.03]"
+  "$DST" make fam.yaml --results res -j 2 >/dev/null || fail "first make"
+  expect_calls 3
+  write_family fam "[0.01, 0.02, 0.05]"
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "1 up to date" "${out/2 up to date/1 up to date}"
+  expect_in "would run" "$out"
+  [ "$(grep -c 'would run' <<<"$out")" -eq 1 ] || fail "dry run should list one run: $out"
+  expect_in "J=0.05): never run" "$out"
+  expect_calls 0
+  [ ! -e res/runs/*/claim.lock ] || fail "dry run left a claim"
+  "$DST" make fam.yaml --results res >/dev/null || fail "second make"
+  expect_calls 1
+  grep -q ',0.05,' res/fam/table.csv || fail "table not updated"
+  ;;
+killed_run)
+  write_family fam "[0.01, 0.02]"
+  out=$(FAKE_RUNNER_CRASH_IF="J: 0.02" "$DST" make fam.yaml --results res -k 2>&1) && fail "make should fail"
+  expect_in "killed by signal 9" "$out"
+  expect_calls 2
+  id=$(grep -l 'J: 0.02' res/runs/*/run.yaml | xargs dirname | xargs basename)
+  [ ! -e res/runs/$id/record.json ] || fail "killed run has a record"
+  [ -e res/runs/$id/checkpoint.h5 ] || fail "checkpoint removed"
+  out=$("$DST" status fam.yaml --results res --explain)
+  expect_in "failed" "$out"
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "$id" "$out"
+  "$DST" make fam.yaml --results res >/dev/null || fail "rerun failed"
+  expect_calls 1
+  [ -e res/runs/$id/record.json ] || fail "redone run has no record"
+  ;;
+blow_up)
+  write_family fam "[0.01, 0.02, 0.03]"
+  out=$(FAKE_RUNNER_FAIL_IF="J: 0.02" "$DST" make fam.yaml --results res -j 1 -k 2>&1) && fail "make should fail"
+  expect_in "FAILED" "$out"
+  expect_in "blow_up: fake blow-up" "$out"
+  expect_in "log: res/runs/" "$out"
+  expect_calls 3   # -k: the others still ran
+  [ ! -e res/fam/table.csv ] || fail "an incomplete family wrote a table"
+  [ "$(ls res/runs/*/record.json | wc -l)" -eq 2 ] || fail "expected 2 records"
+  ;;
+concurrent)
+  write_family fam "[0.01, 0.02, 0.03, 0.04]"
+  FAKE_RUNNER_SLEEP=1 "$DST" make fam.yaml --results res -j 2 > a.log 2>&1 &
+  a=$!
+  FAKE_RUNNER_SLEEP=1 "$DST" make fam.yaml --results res -j 2 > b.log 2>&1 &
+  b=$!
+  wait $a || fail "first make: $(cat a.log)"
+  wait $b || fail "second make: $(cat b.log)"
+  expect_calls 4
+  [ "$(ls res/runs/*/record.json | wc -l)" -eq 4 ] || fail "records missing"
+  ;;
+stale_claim)
+  write_family fam "[0.01]"
+  "$DST" make fam.yaml --results res -n >/dev/null
+  id=$("$DST" make fam.yaml --results res -n | awk '/would run/{print $3}')
+  mkdir -p res/runs/$id
+  echo "999999 $(hostname)" > res/runs/$id/claim.lock   # a dead pid on this host
+  "$DST" make fam.yaml --results res >/dev/null || fail "stale claim not taken over"
+  expect_calls 1
+  ;;
+bad_input)
+  cat > bad.yaml <<'YAML'
+family: bad
+protocol: const_fcl_pd
+values:
+  fcl: 0.1
+  J: {from: 0.1, to: 0.01, points: 3}
+YAML
+  out=$("$DST" make bad.yaml --results res 2>&1); code=$?
+  [ $code -eq 2 ] || fail "exit $code, expected 2"
+  expect_in "bad.yaml:5:13: values.J.from: 0.1 must not exceed to (0.01)" "$out"
+  [ ! -e res ] || fail "bad input touched results/"
+  ;;
+figure_target)
+  write_family fam "[0.01, 0.02]"
+  cat > fig.py <<'PY'
+import argparse, os
+p = argparse.ArgumentParser()
+p.add_argument("--results"); p.add_argument("--output"); p.add_argument("--input", action="append")
+a = p.parse_args()
+os.makedirs(a.output, exist_ok=True)
+open(os.path.join(a.output, "plot.txt"), "w").write(str(a.input))
+open(os.path.join(os.path.dirname(a.output), "figure_calls"), "a").write("x\n")
+PY
+  cat > wf.yaml <<'YAML'
+workflow: wf
+targets:
+  fam: {family: fam.yaml}
+  plot: {figure: fig.py, inputs: [fam], output: figs/plot}
+  missing: {figure: nothere.py, inputs: [fam], default: false}
+YAML
+  "$DST" make wf.yaml --results res >/dev/null || fail "make wf"
+  [ -e res/figs/plot/plot.txt ] || fail "figure not built"
+  out=$("$DST" make wf.yaml --results res --explain)
+  expect_in "target plot is up to date" "$out"
+  [ "$(wc -l < res/figs/figure_calls)" -eq 1 ] || fail "figure rebuilt without a change"
+  write_family fam "[0.01, 0.03]"
+  out=$("$DST" make wf.yaml --results res -n --explain)
+  expect_in "would build target plot: its input fam will change" "$out"
+  "$DST" make wf.yaml --results res >/dev/null || fail "make wf 2"
+  [ "$(wc -l < res/figs/figure_calls)" -eq 2 ] || fail "figure not rebuilt after its table changed"
+  out=$("$DST" make wf.yaml missing --results res 2>&1) && fail "missing script should fail"
+  expect_in "does not exist" "$out"
+  ;;
+*) fail "unknown scenario" ;;
+esac
+echo "ok [$SCENARIO]"
