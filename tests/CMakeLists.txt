@@ -18,3 +18,8 @@ foreach(SCENARIO quick_workflow change_one_value killed_run blow_up concurrent s
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/make_scenarios.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR} ${SCENARIO})
   set_tests_properties(sweep_make.${SCENARIO} PROPERTIES LABELS integration TIMEOUT 300)
 endforeach()
+
+# The Slurm backend against a one-machine Slurm the test starts itself (as root);
+# skipped (77) where slurmctld/slurmd/munge are not installed.
+add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
+set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
