@@ -1,1 +1,25 @@
 # Integration tests: the dst binary end to end, bad-input catalogue.
+
+# Every tests/bad_inputs/<kind>/NAME.yaml must make `dst check` exit 2 with the
+# text of NAME.expected; one ctest per file so a failure names its input.
+file(GLOB DST_BAD_INPUTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/*/*.yaml)
+foreach(BAD_INPUT IN LISTS DST_BAD_INPUTS)
+  get_filename_component(NAME ${BAD_INPUT} NAME_WE)
+  get_filename_component(DIR ${BAD_INPUT} DIRECTORY)
+  get_filename_component(KIND ${DIR} NAME)
+  add_test(NAME bad_input.${KIND}.${NAME}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_one.sh $<TARGET_FILE:dst> ${DIR} ${NAME})
+  set_tests_properties(bad_input.${KIND}.${NAME} PROPERTIES LABELS integration)
+endforeach()
+
+# dst make / status end to end with the fake runner (tests/fake_runner).
+foreach(SCENARIO quick_workflow change_one_value killed_run blow_up concurrent stale_claim bad_input figure_target)
+  add_test(NAME sweep_make.${SCENARIO}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/make_scenarios.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR} ${SCENARIO})
+  set_tests_properties(sweep_make.${SCENARIO} PROPERTIES LABELS integration TIMEOUT 300)
+endforeach()
+
+# The Slurm backend against a one-machine Slurm the test starts itself (as root);
+# skipped (77) where slurmctld/slurmd/munge are not installed.
+add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
+set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
