@@ -1,4 +1,252 @@
+// dst run RUN.yaml [-o DIR] [--set k=v ...] and dst show RUN.h5 [--json].
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "dst/engine/run_file.hpp"
+#include "dst/engine/simulation.hpp"
+#include "dst/sweep/run_file.hpp"
+#include "dst/version.hpp"
+
 namespace dst::app {
-void register_run_commands(CLI::App&) {}
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void HandleStopSignal(int) { g_stop.store(true); }
+
+// The summary as one flat JSON object (schema dst.run_summary): what `dst show
+// --json` prints and what `dst run` leaves in DIR/summary.json for the sweep.
+nlohmann::json SummaryJson(const RunSummary& s, const Provenance& p) {
+  nlohmann::json j;
+  j["schema"] = "dst.run_summary";
+  j["schema_version"] = 1;
+  auto put = [&](const char* name, const Estimate& e) {
+    j[name] = e.value;
+    j[std::string(name) + "_err"] = e.err;
+  };
+  put("phi", s.phi);
+  put("eta", s.eta);
+  put("mu", s.mu);
+  put("chi_f", s.chi_f);
+  put("z", s.z);
+  put("pressure", s.pressure);
+  put("sigma_xy", s.sigma_xy);
+  j["J"] = s.J;
+  j["fcl_pd"] = s.fcl_pd;
+  j["rate"] = s.rate;  // null when f_cl = 0 (infinite)
+  j["gammadot"] = s.gammadot;
+  j["velocity_slope"] = s.velocity_slope;
+  j["mean_overlap"] = s.mean_overlap;
+  j["max_overlap"] = s.max_overlap;
+  j["strain"] = s.strain;
+  j["transient_strain"] = s.transient_strain;
+  j["transient_detected"] = s.transient_detected;
+  j["samples"] = s.samples;
+  j["steps"] = s.steps;
+  j["dt"] = s.dt;
+  j["wall_seconds"] = s.wall_seconds;
+  j["termination"] = ToString(s.termination);
+  j["message"] = s.message;
+  j["config_hash"] = p.config_hash;
+  j["git_describe"] = p.git_describe.empty() ? kGitDescribe : p.git_describe;
+  j["seed"] = p.seed;
+  return j;
+}
+
+void WriteJsonAtomically(const std::string& path, const nlohmann::json& j) {
+  const std::string part = path + ".part";
+  {
+    std::ofstream out(part);
+    out << j.dump(2) << "\n";
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(part, ignored);
+      throw std::runtime_error("cannot write " + path + " (disk full or read-only?)");
+    }
+  }
+  std::filesystem::rename(part, path);
+}
+
+std::string HumanDuration(double seconds) {
+  if (seconds < 0) return "?";
+  if (seconds < 120) return fmt::format("{:.0f}s", seconds);
+  if (seconds < 7200) return fmt::format("{:.1f}min", seconds / 60);
+  return fmt::format("{:.1f}h", seconds / 3600);
+}
+
+// On a terminal one line redrawn in place; in a log, plain lines at most every 30 s.
+std::function<void(const Progress&)> MakeProgressPrinter(bool tty) {
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [tty, last](const Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty && now - *last < std::chrono::seconds(30)) return;
+    *last = now;
+    std::string line;
+    if (p.phase == Phase::kCompaction) {
+      line = fmt::format("compaction: gap {:.3f} d, step {}, {}", p.strain, p.step,
+                         HumanDuration(p.elapsed_seconds));
+    } else {
+      line = fmt::format("{}: strain {:.3f}/{:.3f}  phi {:.4f}  eta {:.4g}  elapsed {}  ETA {}",
+                         ToString(p.phase), p.strain, p.strain_target, p.phi, p.eta,
+                         HumanDuration(p.elapsed_seconds), HumanDuration(p.eta_seconds));
+    }
+    if (tty)
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    else
+      std::fprintf(stderr, "%s\n", line.c_str());
+    std::fflush(stderr);
+  };
+}
+
+void PrintHumanSummary(const RunSummary& s) {
+  auto row = [](const char* name, const Estimate& e) {
+    fmt::print("  {:<10} {:>12.6g} ± {:.2g}\n", name, e.value, e.err);
+  };
+  fmt::print("termination: {}{}\n", ToString(s.termination), s.message.empty() ? "" : " — " + s.message);
+  row("phi", s.phi);
+  row("eta/eta0", s.eta);
+  row("mu", s.mu);
+  row("chi_f", s.chi_f);
+  row("z", s.z);
+  row("pressure", s.pressure);
+  fmt::print("  J = {:.4g}, f_cl/(P d) = {:.4g}, strain {:.3g} (transient {:.3g}{}), {} samples, {} steps, {:.1f} s\n",
+             s.J, s.fcl_pd, s.strain, s.transient_strain, s.transient_detected ? ", detected" : "",
+             s.samples, s.steps, s.wall_seconds);
+}
+
+std::string JoinCommandLine() {
+  std::string out;
+  for (const auto& a : command_line()) {
+    if (!out.empty()) out += ' ';
+    out += a;
+  }
+  return out;
+}
+
+struct RunArgs {
+  std::string file;
+  std::string out_dir;
+  std::vector<std::string> sets;
+  bool no_resume = false;
+  bool quiet = false;
+};
+
+int RunCommand(const RunArgs& args) {
+  sweep::ResolvedRun resolved;
+  try {
+    resolved = sweep::LoadRunFile(args.file, args.sets);
+  } catch (const sweep::ConfigError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  if (!resolved.config.initial.from.empty()) {
+    std::string why;
+    if (!IsRunFile(resolved.config.initial.from, &why)) {
+      std::fprintf(stderr, "%s: initial.from: %s\n", args.file.c_str(), why.c_str());
+      return kExitBadInput;
+    }
+  }
+  const std::string out_dir = args.out_dir.empty()
+                                  ? (std::filesystem::path(args.file).parent_path() /
+                                     std::filesystem::path(args.file).stem())
+                                        .string()
+                                  : args.out_dir;
+  Provenance prov;
+  prov.resolved_yaml = resolved.resolved_yaml;
+  prov.config_hash = resolved.config_hash;
+  prov.command_line = JoinCommandLine();
+  prov.git_describe = kGitDescribe;
+  prov.seed = resolved.config.system.seed;
+
+  RunOptions opt;
+  opt.output_dir = out_dir;
+  opt.resume = !args.no_resume;
+  opt.stop_requested = &g_stop;
+  if (!args.quiet) opt.on_progress = MakeProgressPrinter(isatty(STDERR_FILENO));
+  std::signal(SIGINT, HandleStopSignal);
+  std::signal(SIGTERM, HandleStopSignal);
+
+  RunSummary summary;
+  try {
+    summary = RunSimulation(resolved.config, prov, opt);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "\n%s: %s\n", args.file.c_str(), e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\ndst run: %s\n", e.what());
+    return kExitFailure;
+  }
+  if (opt.on_progress && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+  try {
+    WriteJsonAtomically((std::filesystem::path(out_dir) / "summary.json").string(),
+                        SummaryJson(summary, prov));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dst run: %s\n", e.what());
+    return kExitFailure;
+  }
+  PrintHumanSummary(summary);
+  switch (summary.termination) {
+    case Termination::kCompleted:
+    case Termination::kTargetErrorReached:
+      fmt::print("wrote {}\n", (std::filesystem::path(out_dir) / "run.h5").string());
+      return kExitOk;
+    case Termination::kInterrupted: return 3;
+    case Termination::kBlowUp:
+      std::fprintf(stderr, "dst run: the run failed: %s\n", summary.message.c_str());
+      return kExitFailure;
+  }
+  return kExitFailure;
+}
+
+int ShowCommand(const std::string& path, bool json) {
+  try {
+    Provenance prov;
+    const RunSummary s = ReadRunSummary(path, &prov);
+    if (json) {
+      fmt::print("{}\n", SummaryJson(s, prov).dump());
+    } else {
+      PrintHumanSummary(s);
+      fmt::print("config hash {}, {}, seed {}\n", prov.config_hash, prov.git_describe, prov.seed);
+    }
+    return kExitOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dst show: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+void register_run_commands(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* run = app.add_subcommand("run", "Run one simulation from a run file");
+  run->add_option("file", args->file, "run file (YAML)")->required();
+  run->add_option("-o,--output", args->out_dir, "output folder (default: next to the run file, named after it)");
+  run->add_option("--set", args->sets, "override a key, e.g. --set control.J=1e-3 (repeatable)");
+  run->add_flag("--no-resume", args->no_resume, "ignore an existing checkpoint.h5 (it is overwritten)");
+  run->add_flag("-q,--quiet", args->quiet, "no progress output");
+  run->callback([args] { exit_code() = RunCommand(*args); });
+
+  auto show_file = std::make_shared<std::string>();
+  auto show_json = std::make_shared<bool>(false);
+  auto* show = app.add_subcommand("show", "Print the summary of a run file");
+  show->add_option("file", *show_file, "run.h5")->required();
+  show->add_flag("--json", *show_json, "one JSON object");
+  show->callback([show_file, show_json] { exit_code() = ShowCommand(*show_file, *show_json); });
+}
+
 }  // namespace dst::app

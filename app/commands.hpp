@@ -2,6 +2,9 @@
 // the command line; each register_* function turns options into library calls.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include <CLI/CLI.hpp>
 
 namespace dst::app {
@@ -18,5 +21,7 @@ void register_bench_commands(CLI::App& app);  // dst bench               (cmd_be
 
 // Set by a subcommand's callback; main returns it.
 int& exit_code();
+// argv as given, recorded in every output file.
+std::vector<std::string>& command_line();
 
 }  // namespace dst::app

@@ -1,19 +1,27 @@
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "dst/version.hpp"
 
 namespace dst::app {
 int& exit_code() {
   static int code = kExitOk;
   return code;
 }
+std::vector<std::string>& command_line() {
+  static std::vector<std::string> args;
+  return args;
+}
 }  // namespace dst::app
 
 int main(int argc, char** argv) {
+  dst::app::command_line().assign(argv, argv + argc);
   CLI::App app{"dst: discontinuous shear thickening of dense suspensions under pressure"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "dst 0.1");
+  app.set_version_flag("--version", std::string("dst ") + dst::kGitDescribe);
   dst::app::register_run_commands(app);
   dst::app::register_fit_commands(app);
   dst::app::register_sweep_commands(app);

@@ -40,6 +40,7 @@ void ForEachField(Config& c, Visitor&& visit) {
   visit("control.rate", c.control.rate);
   visit("run.strain", c.run.strain);
   visit("run.transient", c.run.transient);
+  visit("run.settle_strain", c.run.settle_strain);
   visit("run.dt_factor", c.run.dt_factor);
   visit("run.integrator", c.run.integrator);
   visit("run.max_displacement", c.run.max_displacement);
