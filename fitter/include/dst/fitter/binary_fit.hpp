@@ -1,0 +1,68 @@
+// Binary-series fit (paper, section on constant chi_f): per-group divergence
+// fits (Eq. eta-phi), then the combination laws phic(chi), k(chi), m(chi)
+// (Eq. phic and eta-chi), both in two stages and jointly over all raw points.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dst/fitter/combination.hpp"
+#include "dst/fitter/divergence_fit.hpp"
+#include "dst/fitter/table.hpp"
+
+namespace dst::fitter {
+
+struct BinaryFitOptions {
+  // Empty: "group" if the table has it, else "frictional_fraction" (sweep tables).
+  std::string group_column;
+  Loss loss = Loss::none;
+  double loss_scale = 1.0;
+  bool joint = true;
+  DivergenceOptions divergence;
+};
+
+// The raw points of one group, as read from the table.
+struct GroupData {
+  std::string label;
+  double sort_key = 0;  // numeric value of the label when it is a number
+  std::vector<double> chi_f;
+  std::vector<DivergencePoint> points;
+};
+
+// phic(chi), k(chi), m(chi) with their errors: the nine numbers of FIT.json.
+struct CombinationSet {
+  CombinationFit phic, k, m;
+  bool determined() const { return phic.determined && k.determined && m.determined; }
+};
+
+struct JointFit {
+  CombinationSet laws;  // same shape as the two-stage result
+  bool determined = false;
+  std::string reason;
+  SolverReport solver;
+};
+
+struct BinaryFit {
+  std::string group_column;
+  std::vector<GroupFit> groups;
+  CombinationSet two_stage;
+  JointFit joint;
+  std::string method;  // "joint", "two_stage" or "none"
+  const CombinationSet* chosen() const;
+};
+
+// Reads and validates the binary table: required columns group, chi_f, phi,
+// eta; optional eta_err. Throws TableError naming file:line:col.
+std::vector<GroupData> read_binary_groups(const Table& table, const std::string& group_column);
+std::string resolve_group_column(const Table& table, const std::string& requested);
+
+BinaryFit fit_binary(const std::vector<GroupData>& groups, const BinaryFitOptions& options);
+JointFit fit_joint(const std::vector<GroupData>& groups, const std::vector<GroupFit>& group_fits,
+                   const CombinationSet& seed, const BinaryFitOptions& options);
+
+// The JSON body of a binary fit (without the provenance keys added by the app).
+nlohmann::json to_json(const BinaryFit& fit);
+nlohmann::json to_json(const CombinationSet& laws);
+
+}  // namespace dst::fitter

@@ -1,0 +1,56 @@
+// Combination form, paper Eq. (phic):  y(chi) = y_f g(chi) + y_nf (1 - g(chi)),
+// g(chi) = chi^b, used for phic, k and m (and k' of the CLM phi fit).
+// chi is the measured fraction of frictional contacts chi_f; y_f and y_nf are
+// the fully frictional (chi = 1) and frictionless (chi = 0) limits.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "dst/fitter/estimate.hpp"
+
+namespace dst::fitter {
+
+// The three numbers of one combination law, as plain values.
+struct CombinationLaw {
+  double frictional = kNaN;    // y_f
+  double frictionless = kNaN;  // y_nf
+  double b = kNaN;             // exponent of g(chi) = chi^b, b > 0
+  double operator()(double chi) const;
+};
+
+// g(chi) = chi^b with g(0) = 0 exactly (b > 0), templated for autodiff.
+template <typename T>
+T combination_weight(double chi, const T& b) {
+  if (chi <= 0) return T(0.0);
+  if (chi >= 1) return T(1.0);
+  using std::exp;
+  return exp(b * std::log(chi));
+}
+
+struct CombinationPoint {
+  double chi = kNaN;
+  double y = kNaN;
+  double err = kNaN;  // one standard error of y; NaN -> unweighted fit
+};
+
+struct CombinationFit {
+  std::string quantity;  // "phic", "k", "m", ...
+  Estimate frictional, frictionless, b;
+  std::vector<double> covariance;  // of (y_f, y_nf, b), row-major
+  bool determined = false;
+  std::string reason;
+  SolverReport solver;
+  CombinationLaw law() const { return {frictional.value, frictionless.value, b.value}; }
+};
+
+// Weighted fit of y(chi); needs at least 4 points (parameters + 1).
+// b is fitted as b = exp(beta) so that it stays positive without a bound.
+CombinationFit fit_combination(const std::string& quantity,
+                               const std::vector<CombinationPoint>& points, Loss loss,
+                               double loss_scale);
+
+nlohmann::json to_json(const CombinationFit& fit);
+
+}  // namespace dst::fitter

@@ -1,0 +1,60 @@
+// Per-group divergence fit, paper Eq. (eta-phi):  eta/eta0 = k (phic - phi)^(-m),
+// fitted in log form  log eta = log k - m log(phic - phi).
+//
+// phic is kept strictly above the largest phi of the group by the
+// reparametrisation phic = max(phi) + exp(u): log of a negative gap would be NaN
+// (REFERENCE.md, Ceres pitfalls), and a bound constraint would leave a parameter
+// sitting on its bound with no meaningful error.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dst/fitter/estimate.hpp"
+
+namespace dst::fitter {
+
+struct DivergencePoint {
+  double phi = kNaN;
+  double eta = kNaN;
+  double eta_err = kNaN;  // absolute error of eta; NaN when the table has none
+};
+
+struct DivergenceOptions {
+  Loss loss = Loss::none;
+  double loss_scale = 1.0;  // in units of one residual error (see divergence_fit.cpp)
+  // phic - max(phi) below this is "on the bound": the data do not locate phic.
+  double min_gap = 1e-6;
+  // phic above this is unphysical for disks (and means the data are too far
+  // from the divergence to locate it).
+  double max_phic = 1.0;
+  // The distance to divergence, phic - max(phi), must be known to this relative
+  // precision; otherwise phic, k and m are degenerate and reported undetermined.
+  double max_relative_gap_error = 0.5;
+};
+
+struct GroupFit {
+  std::string label;       // value of the group column
+  double chi = kNaN;       // mean measured chi_f of the group
+  double chi_err = kNaN;   // standard error of that mean (not propagated)
+  int points = 0;
+  double max_phi = kNaN;
+  Estimate phic, k, m, log_k;
+  // Covariance of (phic, log k, m), row-major, after scaling.
+  std::vector<double> covariance;
+  bool determined = false;
+  std::string reason;      // why not determined; empty when determined
+  double residual_rms_log_eta = kNaN;  // RMS of log eta residuals at the optimum
+  SolverReport solver;
+};
+
+GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
+                        const std::vector<DivergencePoint>& points,
+                        const DivergenceOptions& options);
+
+// log eta predicted by the fit, for tests and plots.
+double divergence_log_eta(double phi, double phic, double log_k, double m);
+
+nlohmann::json to_json(const GroupFit& g);
+
+}  // namespace dst::fitter

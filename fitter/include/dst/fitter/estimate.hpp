@@ -1,0 +1,55 @@
+// Small value types shared by every fit: an estimate with its standard error,
+// the solver's report, robust-loss choice, and their JSON forms.
+#pragma once
+
+#include <ceres/ceres.h>
+#include <nlohmann/json.hpp>
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dst::fitter {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A fitted quantity. err is one standard error; NaN when unknown.
+struct Estimate {
+  double value = kNaN;
+  double err = kNaN;
+};
+
+// Third tier of Ceres errors: what the solver said, kept in FIT.json.
+struct SolverReport {
+  std::string termination = "NOT_RUN";  // ceres::TerminationTypeToString
+  std::string message;                  // summary.message
+  int iterations = 0;                   // successful + unsuccessful steps
+  double final_cost = kNaN;             // 0.5 * sum of squared (normalised) residuals
+  int points = 0;
+  int parameters = 0;
+  bool weighted = false;      // residuals divided by data errors
+  double reduced_chi2 = kNaN; // 2 * final_cost / (points - parameters)
+};
+
+enum class Loss { none, huber, cauchy };
+Loss parse_loss(const std::string& name);  // throws std::invalid_argument
+std::string loss_name(Loss loss);
+// A new ceres loss (owned by the problem) or nullptr for plain least squares.
+// `scale` is in units of the normalised residual (one data error).
+ceres::LossFunction* make_loss(Loss loss, double scale);
+
+// Solver options shared by all the fits: small dense problems, quiet.
+ceres::Solver::Options small_problem_options();
+SolverReport make_report(const ceres::Solver::Summary& summary, int points, int parameters,
+                         bool weighted);
+bool converged(const SolverReport& report);
+
+// Covariance of one parameter block of size n, or false if Ceres reports it
+// rank-deficient. Ceres assumes unit-variance residuals; the caller scales.
+bool block_covariance(ceres::Problem& problem, double* block, int n, std::vector<double>& cov);
+
+nlohmann::json to_json(const Estimate& e);
+nlohmann::json to_json(const SolverReport& r);
+
+}  // namespace dst::fitter

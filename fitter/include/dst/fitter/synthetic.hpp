@@ -1,0 +1,37 @@
+// Synthetic tables drawn from known parameters, for recovery tests and the
+// worked example in docs/fitting.md.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dst/fitter/binary_fit.hpp"
+#include "dst/fitter/combination.hpp"
+
+namespace dst::fitter {
+
+struct BinaryTruth {
+  CombinationLaw phic{0.78, 0.84, 2.0};
+  CombinationLaw k{1.0, 0.5, 0.4};
+  CombinationLaw m{2.0, 1.5, 2.2};
+};
+
+struct SyntheticBinaryOptions {
+  std::vector<double> chi{0.0, 0.2, 0.4, 0.6, 0.8, 1.0};
+  int points_per_group = 20;
+  double phi_min = 0.6;        // loosest packing of each group
+  double closest_gap = 0.005;  // phic - phi of the densest point
+  double noise = 0.03;         // relative (log-normal) noise on eta
+  bool with_errors = true;     // write eta_err = noise * eta
+};
+
+// Each group's gaps phic - phi are log-spaced, as they are when J is
+// log-spaced and phi = phic + k' J^0.45 (paper Eq. phi).
+std::vector<GroupData> synthesize_binary(const BinaryTruth& truth, const SyntheticBinaryOptions& options,
+                                         std::mt19937_64& rng);
+// CSV with columns group,chi_f,phi,eta[,eta_err].
+std::string binary_table_csv(const std::vector<GroupData>& groups, bool with_errors);
+
+}  // namespace dst::fitter

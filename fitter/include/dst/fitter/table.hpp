@@ -1,0 +1,67 @@
+// CSV tables read by the fitter. The fitter knows no engine: every input is a
+// table with a header line of column names, numeric cells, and optional comment
+// lines starting with '#' (the sweep writes a units comment line).
+//
+// Errors name the place: "TABLE.csv:LINE:COL: column: message", with 1-based
+// line and character column, so a user can jump straight to the bad cell.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dst::fitter {
+
+// Thrown for any rejected table; what() is the full "file:line:col: ..." text.
+class TableError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Where one cell came from, for error messages raised after parsing
+// (e.g. a negative viscosity found by the fitter).
+struct CellPlace {
+  std::size_t line = 0;    // 1-based line in the file
+  std::size_t column = 0;  // 1-based character column where the cell starts
+};
+
+class Table {
+ public:
+  // Reads and parses the whole file. Cells that are not numbers are kept as
+  // NaN with their text; only columns actually requested must be numeric.
+  static Table read(const std::string& path);
+  // Parses text already in memory; `path` is only used in messages.
+  static Table parse(const std::string& text, const std::string& path);
+
+  const std::string& path() const { return path_; }
+  std::size_t rows() const { return cells_.size(); }
+  const std::vector<std::string>& column_names() const { return names_; }
+  bool has_column(const std::string& name) const;
+
+  // Index of a column or TableError "path:HEADER_LINE:1: column 'name': missing".
+  std::size_t require_column(const std::string& name) const;
+
+  // The numeric values of a column; any cell that is not a finite number is a
+  // TableError naming its line and column.
+  std::vector<double> numeric_column(const std::string& name) const;
+  // Same, but empty cells / NaN are allowed (returned as NaN): for optional
+  // error columns like eta_err.
+  std::vector<double> numeric_column_allow_missing(const std::string& name) const;
+  // The raw text of a column (for grouping by label).
+  std::vector<std::string> text_column(const std::string& name) const;
+
+  CellPlace place(std::size_t row, std::size_t column) const;
+  // "path:line:col: column 'name': message" for a cell.
+  std::string cell_message(std::size_t row, const std::string& column,
+                           const std::string& message) const;
+
+ private:
+  std::string path_;
+  std::size_t header_line_ = 1;
+  std::vector<std::string> names_;
+  std::vector<std::vector<std::string>> cells_;
+  std::vector<std::vector<CellPlace>> places_;
+};
+
+}  // namespace dst::fitter

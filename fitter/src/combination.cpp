@@ -1,0 +1,140 @@
+#include "dst/fitter/combination.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace dst::fitter {
+namespace {
+
+constexpr int kParams = 3;  // y_f, y_nf, beta = log b
+
+struct CombinationResidual {
+  double chi, y, sigma;
+  template <typename T>
+  bool operator()(const T* p, T* residual) const {
+    const T g = combination_weight(chi, T(exp(p[2])));
+    residual[0] = (y - (p[0] * g + p[1] * (T(1.0) - g))) / sigma;
+    return true;
+  }
+};
+
+// For fixed b the law is linear in (y_f, y_nf): scan b and solve 2x2 weighted
+// least squares to seed the nonlinear fit.
+std::array<double, 3> scan_seed(const std::vector<CombinationPoint>& pts,
+                                const std::vector<double>& w) {
+  std::array<double, 3> best{pts.front().y, pts.back().y, 0.0};
+  double best_rss = INFINITY;
+  for (int i = 0; i <= 80; ++i) {
+    const double b = std::pow(10.0, -2.0 + 3.5 * i / 80.0);  // 0.01 .. ~30
+    double a11 = 0, a12 = 0, a22 = 0, r1 = 0, r2 = 0;
+    for (std::size_t j = 0; j < pts.size(); ++j) {
+      const double g = combination_weight(pts[j].chi, b), h = 1 - g;
+      a11 += w[j] * g * g; a12 += w[j] * g * h; a22 += w[j] * h * h;
+      r1 += w[j] * g * pts[j].y; r2 += w[j] * h * pts[j].y;
+    }
+    const double det = a11 * a22 - a12 * a12;
+    if (!(std::abs(det) > 1e-300)) continue;
+    const double yf = (r1 * a22 - r2 * a12) / det, ynf = (a11 * r2 - a12 * r1) / det;
+    double rss = 0;
+    for (std::size_t j = 0; j < pts.size(); ++j) {
+      const double g = combination_weight(pts[j].chi, b);
+      const double r = pts[j].y - yf * g - ynf * (1 - g);
+      rss += w[j] * r * r;
+    }
+    if (rss < best_rss) { best_rss = rss; best = {yf, ynf, std::log(b)}; }
+  }
+  return best;
+}
+
+}  // namespace
+
+double CombinationLaw::operator()(double chi) const {
+  const double g = combination_weight(chi, b);
+  return frictional * g + frictionless * (1 - g);
+}
+
+CombinationFit fit_combination(const std::string& quantity,
+                               const std::vector<CombinationPoint>& points, Loss loss,
+                               double loss_scale) {
+  CombinationFit fit;
+  fit.quantity = quantity;
+  const int n = static_cast<int>(points.size());
+  fit.solver.points = n;
+  fit.solver.parameters = kParams;
+  if (n < kParams + 1) {
+    fit.reason = fmt::format("{} determined groups, fewer than parameters+1 = {}", n, kParams + 1);
+    return fit;
+  }
+  bool weighted = true;
+  for (const auto& p : points) weighted = weighted && p.err > 0 && std::isfinite(p.err);
+  std::vector<double> w(points.size(), 1.0);
+  if (weighted)
+    for (std::size_t j = 0; j < points.size(); ++j) w[j] = 1 / (points[j].err * points[j].err);
+  auto seed = scan_seed(points, w);
+  double sigma_unweighted = 1.0;
+  if (!weighted) {
+    double rss = 0;
+    for (const auto& p : points) {
+      const double r = p.y - CombinationLaw{seed[0], seed[1], std::exp(seed[2])}(p.chi);
+      rss += r * r;
+    }
+    sigma_unweighted = std::max(std::sqrt(rss / (n - kParams)), 1e-12);
+  }
+  double p[kParams] = {seed[0], seed[1], seed[2]};
+  ceres::Problem problem;
+  for (const auto& pt : points) {
+    auto* cost = new ceres::AutoDiffCostFunction<CombinationResidual, 1, kParams>(
+        new CombinationResidual{pt.chi, pt.y, weighted ? pt.err : sigma_unweighted});
+    problem.AddResidualBlock(cost, make_loss(loss, loss_scale), p);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(small_problem_options(), &problem, &summary);
+  fit.solver = make_report(summary, n, kParams, weighted);
+  const double b = std::exp(p[2]);
+  fit.frictional.value = p[0];
+  fit.frictionless.value = p[1];
+  fit.b.value = b;
+  auto undetermined = [&](std::string why) {
+    fit.determined = false;
+    fit.reason = std::move(why);
+    return fit;
+  };
+  if (!converged(fit.solver))
+    return undetermined(fmt::format("solver did not converge: {} ({})", fit.solver.termination,
+                                    fit.solver.message));
+  std::vector<double> cov;
+  if (!block_covariance(problem, p, kParams, cov))
+    return undetermined("covariance rank-deficient: chi values do not separate y_f, y_nf and b");
+  const double scale = weighted ? 1.0 : fit.solver.reduced_chi2;
+  // (y_f, y_nf, beta) -> (y_f, y_nf, b): db/dbeta = b.
+  const double jac[3] = {1, 1, b};
+  fit.covariance.assign(9, 0.0);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) fit.covariance[i * 3 + j] = jac[i] * cov[i * 3 + j] * jac[j] * scale;
+  fit.frictional.err = std::sqrt(fit.covariance[0]);
+  fit.frictionless.err = std::sqrt(fit.covariance[4]);
+  fit.b.err = std::sqrt(fit.covariance[8]);
+  if (!(fit.b.err < 10 * b) || b < 1e-3 || b > 1e3)
+    return undetermined(fmt::format("exponent b = {:.3g} +- {:.3g} not determined", b, fit.b.err));
+  fit.determined = true;
+  return fit;
+}
+
+nlohmann::json to_json(const CombinationFit& fit) {
+  nlohmann::json j;
+  j["quantity"] = fit.quantity;
+  j["determined"] = fit.determined;
+  if (fit.determined) {
+    j["frictional"] = to_json(fit.frictional);
+    j["frictionless"] = to_json(fit.frictionless);
+    j["b"] = to_json(fit.b);
+    j["covariance_f_nf_b"] = fit.covariance;
+  } else {
+    j["reason"] = fit.reason;
+  }
+  j["solver"] = to_json(fit.solver);
+  return j;
+}
+
+}  // namespace dst::fitter

@@ -1,0 +1,192 @@
+#include "dst/fitter/divergence_fit.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace dst::fitter {
+namespace {
+
+constexpr int kParams = 3;  // log k, m, u
+
+// Residual of one point, normalised by the error of log eta (paper Eq. eta-phi).
+struct DivergenceResidual {
+  double phi, log_eta, sigma_log_eta, max_phi;
+  template <typename T>
+  bool operator()(const T* p, T* residual) const {
+    // p = (log k, m, u); phic = max_phi + exp(u) keeps the gap positive.
+    const T gap = max_phi + exp(p[2]) - phi;
+    residual[0] = (log_eta - (p[0] - p[1] * log(gap))) / sigma_log_eta;
+    return true;
+  }
+};
+
+// Seed: for a fixed phic the model is linear in (log k, m), so a scan over the
+// gap phic - max(phi) with weighted linear least squares finds the basin the
+// nonlinear fit should start in.
+struct Seed {
+  double log_k = 0, m = 2, u = std::log(0.01), rss = INFINITY;
+};
+Seed scan_seed(const std::vector<double>& phi, const std::vector<double>& log_eta,
+               const std::vector<double>& w, double max_phi) {
+  Seed best;
+  for (int i = 0; i <= 60; ++i) {
+    const double gap = std::pow(10.0, -6.0 + 6.0 * i / 60.0);  // 1e-6 .. 1
+    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t j = 0; j < phi.size(); ++j) {
+      const double x = -std::log(max_phi + gap - phi[j]);
+      sw += w[j]; sx += w[j] * x; sy += w[j] * log_eta[j];
+      sxx += w[j] * x * x; sxy += w[j] * x * log_eta[j];
+    }
+    const double det = sw * sxx - sx * sx;
+    if (!(std::abs(det) > 0)) continue;
+    const double m = (sw * sxy - sx * sy) / det;
+    const double a = (sy - m * sx) / sw;
+    double rss = 0;
+    for (std::size_t j = 0; j < phi.size(); ++j) {
+      const double r = log_eta[j] - a - m * (-std::log(max_phi + gap - phi[j]));
+      rss += w[j] * r * r;
+    }
+    if (rss < best.rss) best = {a, m, std::log(gap), rss};
+  }
+  return best;
+}
+
+}  // namespace
+
+double divergence_log_eta(double phi, double phic, double log_k, double m) {
+  return log_k - m * std::log(phic - phi);
+}
+
+GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
+                        const std::vector<DivergencePoint>& points,
+                        const DivergenceOptions& options) {
+  GroupFit fit;
+  fit.label = label;
+  fit.chi = chi;
+  fit.chi_err = chi_err;
+  fit.points = static_cast<int>(points.size());
+  fit.solver.parameters = kParams;
+  fit.solver.points = fit.points;
+  if (fit.points < kParams + 1) {
+    fit.reason = fmt::format("{} points, fewer than parameters+1 = {}", fit.points, kParams + 1);
+    return fit;
+  }
+  std::vector<double> phi, log_eta, sigma;
+  bool weighted = true;
+  for (const auto& p : points) {
+    assert(p.eta > 0 && "the table reader rejects non-positive eta");
+    phi.push_back(p.phi);
+    log_eta.push_back(std::log(p.eta));
+    // eta_err is an absolute error of eta; its relative error is the error of log eta.
+    const double s = p.eta_err / p.eta;
+    if (!(s > 0) || !std::isfinite(s)) weighted = false;
+    sigma.push_back(s);
+  }
+  fit.max_phi = *std::max_element(phi.begin(), phi.end());
+
+  std::vector<double> w(phi.size(), 1.0);
+  if (weighted)
+    for (std::size_t j = 0; j < phi.size(); ++j) w[j] = 1.0 / (sigma[j] * sigma[j]);
+  const Seed seed = scan_seed(phi, log_eta, w, fit.max_phi);
+  if (!weighted) {
+    // Without data errors, normalise residuals by the seed's RMS so that the
+    // robust-loss scale means "so many typical residuals"; the covariance is
+    // rescaled by the final residual variance below, so this choice cancels.
+    const double rms = std::sqrt(seed.rss / (fit.points - kParams));
+    std::fill(sigma.begin(), sigma.end(), rms > 1e-12 ? rms : 1e-12);
+  }
+
+  double p[kParams] = {seed.log_k, seed.m, seed.u};
+  ceres::Problem problem;
+  for (std::size_t j = 0; j < phi.size(); ++j) {
+    auto* cost = new ceres::AutoDiffCostFunction<DivergenceResidual, 1, kParams>(
+        new DivergenceResidual{phi[j], log_eta[j], sigma[j], fit.max_phi});
+    problem.AddResidualBlock(cost, make_loss(options.loss, options.loss_scale), p);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(small_problem_options(), &problem, &summary);
+  fit.solver = make_report(summary, fit.points, kParams, weighted);
+
+  const double gap = std::exp(p[2]);
+  const double phic = fit.max_phi + gap;
+  fit.phic.value = phic;
+  fit.log_k.value = p[0];
+  fit.k.value = std::exp(p[0]);
+  fit.m.value = p[1];
+  double ss = 0;
+  for (std::size_t j = 0; j < phi.size(); ++j) {
+    const double r = log_eta[j] - divergence_log_eta(phi[j], phic, p[0], p[1]);
+    ss += r * r;
+  }
+  fit.residual_rms_log_eta = std::sqrt(ss / fit.points);
+
+  auto undetermined = [&](std::string why) {
+    fit.determined = false;
+    fit.reason = std::move(why);
+    fit.phic.err = fit.k.err = fit.m.err = fit.log_k.err = kNaN;
+    return fit;
+  };
+  if (!converged(fit.solver))
+    return undetermined(fmt::format("solver did not converge: {} ({})", fit.solver.termination,
+                                    fit.solver.message));
+  if (gap < options.min_gap)
+    return undetermined(fmt::format("phic sits on its bound max(phi) = {:.6g} (gap {:.3g} < {:.3g})",
+                                    fit.max_phi, gap, options.min_gap));
+  if (phic > options.max_phic)
+    return undetermined(fmt::format("phic = {:.6g} above {:.3g}: data too far from the divergence",
+                                    phic, options.max_phic));
+
+  std::vector<double> cov;
+  if (!block_covariance(problem, p, kParams, cov))
+    return undetermined("covariance rank-deficient: phic, k and m are not separately determined");
+  // Ceres assumes unit-variance residuals; without data errors, scale by the
+  // residual variance 2 F / (N - p).
+  const double scale = weighted ? 1.0 : fit.solver.reduced_chi2;
+  for (double& c : cov) c *= scale;
+  // Map (log k, m, u) -> (phic, log k, m): d phic / d u = exp(u) = gap.
+  const double jac[3][3] = {{0, 0, gap}, {1, 0, 0}, {0, 1, 0}};
+  fit.covariance.assign(9, 0.0);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) fit.covariance[a * 3 + b] += jac[a][i] * cov[i * 3 + j] * jac[b][j];
+  fit.phic.err = std::sqrt(fit.covariance[0]);
+  fit.log_k.err = std::sqrt(fit.covariance[4]);
+  fit.m.err = std::sqrt(fit.covariance[8]);
+  fit.k.err = fit.k.value * fit.log_k.err;
+  if (!std::isfinite(fit.phic.err) || !std::isfinite(fit.m.err) || !std::isfinite(fit.k.err))
+    return undetermined("non-finite standard errors");
+  if (fit.phic.err > options.max_relative_gap_error * gap)
+    return undetermined(fmt::format(
+        "distance to divergence phic - max(phi) = {:.3g} +- {:.3g} not determined to {:.0f}%",
+        gap, fit.phic.err, 100 * options.max_relative_gap_error));
+  fit.determined = true;
+  fit.reason.clear();
+  return fit;
+}
+
+nlohmann::json to_json(const GroupFit& g) {
+  nlohmann::json j;
+  j["group"] = g.label;
+  j["chi"] = to_json(Estimate{g.chi, g.chi_err});
+  j["points"] = g.points;
+  j["max_phi"] = std::isfinite(g.max_phi) ? nlohmann::json(g.max_phi) : nlohmann::json(nullptr);
+  j["determined"] = g.determined;
+  if (g.determined) {
+    j["phic"] = to_json(g.phic);
+    j["k"] = to_json(g.k);
+    j["log_k"] = to_json(g.log_k);
+    j["m"] = to_json(g.m);
+    j["covariance_phic_logk_m"] = g.covariance;
+  } else {
+    j["reason"] = g.reason;
+  }
+  j["residual_rms_log_eta"] = std::isfinite(g.residual_rms_log_eta) ? nlohmann::json(g.residual_rms_log_eta) : nlohmann::json(nullptr);
+  j["solver"] = to_json(g.solver);
+  return j;
+}
+
+}  // namespace dst::fitter

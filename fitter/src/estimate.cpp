@@ -1,0 +1,97 @@
+#include "dst/fitter/estimate.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dst::fitter {
+
+Loss parse_loss(const std::string& name) {
+  if (name == "none" || name.empty()) return Loss::none;
+  if (name == "huber") return Loss::huber;
+  if (name == "cauchy") return Loss::cauchy;
+  throw std::invalid_argument("loss: '" + name + "' is not one of none, huber, cauchy");
+}
+
+std::string loss_name(Loss loss) {
+  switch (loss) {
+    case Loss::none: return "none";
+    case Loss::huber: return "huber";
+    case Loss::cauchy: return "cauchy";
+  }
+  return "none";
+}
+
+ceres::LossFunction* make_loss(Loss loss, double scale) {
+  switch (loss) {
+    case Loss::none: return nullptr;
+    case Loss::huber: return new ceres::HuberLoss(scale);
+    case Loss::cauchy: return new ceres::CauchyLoss(scale);
+  }
+  return nullptr;
+}
+
+ceres::Solver::Options small_problem_options() {
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 500;
+  options.function_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-12;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  options.num_threads = 1;
+  return options;
+}
+
+SolverReport make_report(const ceres::Solver::Summary& summary, int points, int parameters,
+                         bool weighted) {
+  SolverReport r;
+  r.termination = ceres::TerminationTypeToString(summary.termination_type);
+  r.message = summary.message;
+  r.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  r.final_cost = summary.final_cost;
+  r.points = points;
+  r.parameters = parameters;
+  r.weighted = weighted;
+  if (points > parameters) r.reduced_chi2 = 2.0 * summary.final_cost / (points - parameters);
+  return r;
+}
+
+bool converged(const SolverReport& report) { return report.termination == "CONVERGENCE"; }
+
+bool block_covariance(ceres::Problem& problem, double* block, int n, std::vector<double>& cov) {
+  ceres::Covariance::Options options;
+  // Dense SVD detects rank deficiency through the reciprocal condition number
+  // instead of failing deep inside a sparse factorisation.
+  options.algorithm_type = ceres::DENSE_SVD;
+  options.null_space_rank = 0;
+  options.min_reciprocal_condition_number = 1e-14;
+  options.num_threads = 1;
+  ceres::Covariance covariance(options);
+  std::vector<std::pair<const double*, const double*>> blocks{{block, block}};
+  if (!covariance.Compute(blocks, &problem)) return false;
+  cov.assign(static_cast<std::size_t>(n * n), 0.0);
+  if (!covariance.GetCovarianceBlock(block, block, cov.data())) return false;
+  for (double c : cov)
+    if (!std::isfinite(c)) return false;
+  for (int i = 0; i < n; ++i)
+    if (!(cov[static_cast<std::size_t>(i * n + i)] >= 0)) return false;
+  return true;
+}
+
+static nlohmann::json number_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
+nlohmann::json to_json(const Estimate& e) {
+  return {{"value", number_or_null(e.value)}, {"err", number_or_null(e.err)}};
+}
+
+nlohmann::json to_json(const SolverReport& r) {
+  return {{"termination", r.termination}, {"message", r.message},
+          {"iterations", r.iterations},   {"final_cost", number_or_null(r.final_cost)},
+          {"points", r.points},           {"parameters", r.parameters},
+          {"weighted", r.weighted},       {"reduced_chi2", number_or_null(r.reduced_chi2)}};
+}
+
+}  // namespace dst::fitter

@@ -1,0 +1,43 @@
+#include "dst/fitter/synthetic.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace dst::fitter {
+
+std::vector<GroupData> synthesize_binary(const BinaryTruth& truth, const SyntheticBinaryOptions& options,
+                                         std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<GroupData> groups;
+  for (double chi : options.chi) {
+    GroupData g;
+    g.label = fmt::format("{:g}", chi);
+    g.sort_key = chi;
+    const double phic = truth.phic(chi), k = truth.k(chi), m = truth.m(chi);
+    const double widest = phic - options.phi_min;
+    for (int i = 0; i < options.points_per_group; ++i) {
+      const double t = options.points_per_group > 1 ? double(i) / (options.points_per_group - 1) : 0.0;
+      const double gap = options.closest_gap * std::pow(widest / options.closest_gap, t);
+      const double eta = k * std::pow(gap, -m) * std::exp(options.noise * gauss(rng));
+      g.chi_f.push_back(chi);
+      g.points.push_back({phic - gap, eta, options.with_errors ? options.noise * eta : kNaN});
+    }
+    groups.push_back(std::move(g));
+  }
+  return groups;
+}
+
+std::string binary_table_csv(const std::vector<GroupData>& groups, bool with_errors) {
+  std::string out = "# synthetic binary series: eta in units of eta0\n";
+  out += with_errors ? "group,chi_f,phi,eta,eta_err\n" : "group,chi_f,phi,eta\n";
+  for (const auto& g : groups)
+    for (std::size_t i = 0; i < g.points.size(); ++i) {
+      const auto& p = g.points[i];
+      out += fmt::format("{},{:.17g},{:.17g},{:.17g}", g.label, g.chi_f[i], p.phi, p.eta);
+      out += with_errors ? fmt::format(",{:.17g}\n", p.eta_err) : "\n";
+    }
+  return out;
+}
+
+}  // namespace dst::fitter

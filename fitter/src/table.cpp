@@ -1,0 +1,168 @@
+#include "dst/fitter/table.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace dst::fitter {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+// Splits one line at commas, recording the 1-based character column of each
+// field's first non-blank character. Quoting is not supported: the tables we
+// read are numeric, and a quote is reported instead of silently misparsed.
+struct Field {
+  std::string text;
+  std::size_t column;
+};
+std::vector<Field> split_line(const std::string& line) {
+  std::vector<Field> fields;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    const auto end = comma == std::string::npos ? line.size() : comma;
+    const std::string raw = line.substr(start, end - start);
+    const auto lead = raw.find_first_not_of(" \t");
+    const std::size_t col = start + 1 + (lead == std::string::npos ? 0 : lead);
+    fields.push_back({trim(raw), col});
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+bool is_blank_or_comment(const std::string& line) {
+  const std::string t = trim(line);
+  return t.empty() || t[0] == '#';
+}
+
+// Strict number parse: the whole cell must be consumed.
+bool parse_double(const std::string& text, double& out) {
+  if (text.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno != ERANGE;
+}
+
+}  // namespace
+
+Table Table::read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw TableError(fmt::format("{}:1:1: file: cannot open for reading", path));
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return parse(buffer.str(), path);
+}
+
+Table Table::parse(const std::string& text, const std::string& path) {
+  Table table;
+  table.path_ = path;
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_number = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (is_blank_or_comment(line)) continue;
+    if (line.find('"') != std::string::npos)
+      throw TableError(fmt::format("{}:{}:{}: csv: quoted fields are not supported", path,
+                                   line_number, line.find('"') + 1));
+    auto fields = split_line(line);
+    if (!have_header) {
+      have_header = true;
+      table.header_line_ = line_number;
+      for (const auto& f : fields) {
+        if (f.text.empty())
+          throw TableError(fmt::format("{}:{}:{}: header: empty column name", path,
+                                       line_number, f.column));
+        for (const auto& existing : table.names_)
+          if (existing == f.text)
+            throw TableError(fmt::format("{}:{}:{}: column '{}': duplicated in header", path,
+                                         line_number, f.column, f.text));
+        table.names_.push_back(f.text);
+      }
+      continue;
+    }
+    if (fields.size() != table.names_.size())
+      throw TableError(fmt::format("{}:{}:1: row: has {} fields, header has {}", path,
+                                   line_number, fields.size(), table.names_.size()));
+    std::vector<std::string> row;
+    std::vector<CellPlace> places;
+    for (const auto& f : fields) {
+      row.push_back(f.text);
+      places.push_back({line_number, f.column});
+    }
+    table.cells_.push_back(std::move(row));
+    table.places_.push_back(std::move(places));
+  }
+  if (!have_header) throw TableError(fmt::format("{}:1:1: header: no header line (empty table)", path));
+  return table;
+}
+
+bool Table::has_column(const std::string& name) const {
+  for (const auto& n : names_)
+    if (n == name) return true;
+  return false;
+}
+
+std::size_t Table::require_column(const std::string& name) const {
+  for (std::size_t i = 0; i < names_.size(); ++i)
+    if (names_[i] == name) return i;
+  throw TableError(fmt::format("{}:{}:1: column '{}': missing", path_, header_line_, name));
+}
+
+CellPlace Table::place(std::size_t row, std::size_t column) const { return places_.at(row).at(column); }
+
+std::string Table::cell_message(std::size_t row, const std::string& column,
+                                const std::string& message) const {
+  const auto c = require_column(column);
+  const auto p = place(row, c);
+  return fmt::format("{}:{}:{}: column '{}': {}", path_, p.line, p.column, column, message);
+}
+
+std::vector<double> Table::numeric_column(const std::string& name) const {
+  const auto c = require_column(name);
+  std::vector<double> values(rows());
+  for (std::size_t r = 0; r < rows(); ++r) {
+    const std::string& cell = cells_[r][c];
+    if (!parse_double(cell, values[r]))
+      throw TableError(cell_message(r, name, fmt::format("'{}' is not a number", cell)));
+    if (!std::isfinite(values[r]))
+      throw TableError(cell_message(r, name, fmt::format("'{}' is not a finite number", cell)));
+  }
+  return values;
+}
+
+std::vector<double> Table::numeric_column_allow_missing(const std::string& name) const {
+  const auto c = require_column(name);
+  std::vector<double> values(rows(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t r = 0; r < rows(); ++r) {
+    const std::string& cell = cells_[r][c];
+    if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA") continue;
+    if (!parse_double(cell, values[r]))
+      throw TableError(cell_message(r, name, fmt::format("'{}' is not a number", cell)));
+  }
+  return values;
+}
+
+std::vector<std::string> Table::text_column(const std::string& name) const {
+  const auto c = require_column(name);
+  std::vector<std::string> values;
+  values.reserve(rows());
+  for (const auto& row : cells_) values.push_back(row[c]);
+  return values;
+}
+
+}  // namespace dst::fitter
