@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <memory>
 #include <random>
@@ -13,7 +14,9 @@
 
 #include "commands.hpp"
 #include "dst/fitter/binary_fit.hpp"
+#include "dst/fitter/clm_fit.hpp"
 #include "dst/fitter/hash.hpp"
+#include "dst/fitter/predict.hpp"
 #include "dst/fitter/synthetic.hpp"
 #include "dst/fitter/table.hpp"
 
@@ -58,8 +61,12 @@ void write_atomically(const std::string& path, const std::string& text) {
 json provenance(const std::vector<std::string>& inputs) {
   json in = json::array();
   for (const auto& path : inputs) in.push_back({{"path", path}, {"fnv1a64", fitter::file_fnv1a64_hex(path)}});
+  // One table: its own hash. Several: the hash of their hashes, in order.
+  std::string joined;
+  for (const auto& i : in) joined += i["fnv1a64"].get<std::string>();
   return {{"schema", "dst.fit"}, {"schema_version", 1}, {"command_line", current_command_line()},
-          {"inputs", in}, {"input_hash", in.size() == 1 ? in[0]["fnv1a64"] : json(nullptr)}};
+          {"inputs", in}, {"input_hash_algorithm", "fnv1a64"},
+          {"input_hash", in.size() == 1 ? in[0]["fnv1a64"].get<std::string>() : fitter::fnv1a64_hex(joined)}};
 }
 
 // Runs a command body, mapping the three error tiers to exit codes.
@@ -159,13 +166,182 @@ void register_fit_synth(CLI::App& fit) {
   });
 }
 
+json read_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(fmt::format("{}:1:1: file: cannot open for reading", path));
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(fmt::format("{}:1:{}: json: {}", path, e.byte, e.what()));
+  }
+}
+
+struct ClmArgs {
+  std::vector<std::string> tables;
+  std::string output, binary, fcl_column = "fcl";
+  double phi_exponent = 0.45;
+  bool fit_phi_exponent = false;
+};
+
+int run_fit_clm(const ClmArgs& a) {
+  std::vector<fitter::ClmRow> rows;
+  for (const auto& path : a.tables) {
+    const auto part = fitter::read_clm_rows(fitter::Table::read(path), a.fcl_column);
+    rows.insert(rows.end(), part.begin(), part.end());
+  }
+  if (!(a.phi_exponent > 0)) throw std::invalid_argument(fmt::format("--phi-exponent: {} must be > 0", a.phi_exponent));
+  fitter::PhiFitOptions phi_options;
+  phi_options.exponent = a.phi_exponent;
+  phi_options.fit_exponent = a.fit_phi_exponent;
+  json binary;
+  std::vector<std::string> inputs = a.tables;
+  if (!a.binary.empty()) {
+    binary = read_json_file(a.binary);
+    const auto law = [&](const std::string& name) {
+      for (const std::string& key : {name + "_f", name + "_nf", "b_" + name})
+        if (!binary.contains(key) || !binary[key].contains("value") || !binary[key]["value"].is_number())
+          throw std::invalid_argument(fmt::format("{}: key '{}': missing or not determined", a.binary, key));
+      return fitter::CombinationLaw{binary[name + "_f"]["value"].get<double>(), binary[name + "_nf"]["value"].get<double>(),
+                                    binary["b_" + name]["value"].get<double>()};
+    };
+    phi_options.fixed_phic = law("phic");
+    law("k");
+    law("m");
+  }
+  const auto chi = fitter::fit_chi(rows);
+  const auto phi = fitter::fit_phi(rows, phi_options);
+  json out = provenance(inputs);
+  out["kind"] = "clm";
+  out["fcl_column"] = a.fcl_column;
+  out["chi_f_model"] = fitter::to_json(chi);
+  out["phi_model"] = fitter::to_json(phi);
+  out["solver"] = {{"chi_f", {{"termination", chi.method == "joint" ? chi.joint.solver.termination : "see chi_f_model.two_stage"},
+                              {"iterations", chi.joint.solver.iterations}}},
+                   {"phi", {{"termination", phi.solver.termination}, {"iterations", phi.solver.iterations}}}};
+  out["reduced_chi2"] = {{"chi_f", chi.joint.solver.reduced_chi2}, {"phi", phi.solver.reduced_chi2}};
+  if (!a.binary.empty()) {
+    // Copy the binary laws so that `dst predict` needs this file only.
+    json copied{{"path", a.binary}, {"fnv1a64", fitter::file_fnv1a64_hex(a.binary)},
+                {"method", binary.value("method", "")}, {"input_hash", binary.value("input_hash", "")}};
+    for (const char* key : {"phic_f", "phic_nf", "b_phic", "k_f", "k_nf", "b_k", "m_f", "m_nf", "b_m"}) {
+      out[key] = binary[key];
+      copied[key] = binary[key];
+    }
+    out["binary"] = copied;
+  }
+  out["determined"] = chi.method != "none" && phi.determined && !a.binary.empty();
+  write_atomically(a.output, out.dump(2) + "\n");
+  for (const auto& g : chi.groups)
+    if (!g.determined) fmt::print(stderr, "chi_f group fcl={}: not determined: {}\n", g.label, g.reason);
+  fmt::print(stderr, "{}: chi_f fit method {}, phi fit {}\n", a.output, chi.method,
+             phi.determined ? "determined" : "not determined: " + phi.reason);
+  if (a.binary.empty()) fmt::print(stderr, "{}: no --binary: dst predict needs k(chi), m(chi) from a binary fit\n", a.output);
+  return chi.method != "none" && phi.determined ? kExitOk : kExitFailure;
+}
+
+void register_fit_clm(CLI::App& fit) {
+  auto args = std::make_shared<ClmArgs>();
+  auto* cmd = fit.add_subcommand("clm", "fit chi_f(f_cl/Pd, J) and phi(chi_f, J) of a CLM series");
+  cmd->add_option("tables", args->tables, "CSV tables with columns fcl (f_cl/Pd), J, chi_f, phi, eta")->required();
+  cmd->add_option("-o,--output", args->output, "FIT.json to write")->required();
+  cmd->add_option("--binary", args->binary, "FIT.json of `dst fit binary`: phic(chi), k(chi), m(chi)");
+  cmd->add_option("--fcl-column", args->fcl_column, "column holding f_cl/(P d) (default fcl)");
+  cmd->add_option("--phi-exponent", args->phi_exponent, "exponent e of phi = phic + k' J^e (default 0.45)");
+  cmd->add_flag("--fit-phi-exponent", args->fit_phi_exponent, "fit e instead of fixing it");
+  cmd->callback([args] { run_guarded([&] { return run_fit_clm(*args); }); });
+}
+
+struct PredictArgs {
+  std::string fit, output, protocol = "d_family", D = "1";
+  std::vector<double> fcl, fcl_gd, alpha;
+  double J0 = 1e-3, J_min = 1e-5, J_max = 1e-1;
+  int points = 200;
+};
+
+double parse_D(const std::string& text) {
+  if (text == "inf" || text == "infinity" || text == "Inf") return std::numeric_limits<double>::infinity();
+  char* end = nullptr;
+  const double D = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !(D >= 0))
+    throw std::invalid_argument(fmt::format("--D: '{}' must be a number >= 0 or inf", text));
+  return D;
+}
+
+int run_predict(const PredictArgs& a) {
+  const auto model = fitter::load_prediction_model(read_json_file(a.fit), a.fit);
+  const auto protocol = fitter::parse_protocol(a.protocol);
+  const auto J = fitter::log_spaced(a.J_min, a.J_max, a.points);
+  const std::vector<double>& params = protocol == fitter::Protocol::const_fcl_pd   ? a.fcl
+                                      : protocol == fitter::Protocol::const_fcl_gd ? a.fcl_gd
+                                                                                   : a.alpha;
+  const char* option = protocol == fitter::Protocol::const_fcl_pd   ? "--fcl"
+                       : protocol == fitter::Protocol::const_fcl_gd ? "--fcl-gd"
+                                                                    : "--alpha";
+  if (params.empty()) throw std::invalid_argument(fmt::format("{}: required by --protocol {}", option, a.protocol));
+  for (double p : params)
+    if (protocol != fitter::Protocol::d_family && !(p >= 0))
+      throw std::invalid_argument(fmt::format("{}: {} must be >= 0", option, p));
+  if (!(a.J0 > 0)) throw std::invalid_argument(fmt::format("--J0: {} must be > 0", a.J0));
+  const double D = parse_D(a.D);
+  std::vector<fitter::Curve> curves;
+  for (double p : params) curves.push_back(fitter::predict_curve(model, {protocol, p, D, a.J0}, J));
+  write_atomically(a.output, fitter::curves_csv(curves));
+  json side = fitter::curves_json(curves);
+  side["fit"] = {{"path", a.fit}, {"fnv1a64", fitter::file_fnv1a64_hex(a.fit)}};
+  side["command_line"] = current_command_line();
+  write_atomically(a.output + ".json", side.dump(2) + "\n");
+  int invalid = 0;
+  for (const auto& c : curves) invalid += c.invalid_points;
+  if (invalid > 0)
+    fmt::print(stderr, "{}: {} points with phi >= phic(chi_f) (valid=0, eta NaN)\n", a.output, invalid);
+  return kExitOk;
+}
+
+void register_predict(CLI::App& app) {
+  auto args = std::make_shared<PredictArgs>();
+  auto* cmd = app.add_subcommand("predict", "eta, phi, chi_f along curves of the (J, f_cl/Pd) plane");
+  cmd->add_option("fit", args->fit, "FIT.json of `dst fit clm --binary ...`")->required();
+  cmd->add_option("-o,--output", args->output, "CURVES.csv to write (sidecar CURVES.csv.json)")->required();
+  cmd->add_option("--protocol", args->protocol, "const_fcl_pd, const_fcl_gd or d_family")
+      ->check(CLI::IsMember({"const_fcl_pd", "const_fcl_gd", "d_family"}));
+  cmd->add_option("--fcl", args->fcl, "f_cl/(P d) values (const_fcl_pd)")->delimiter(',');
+  cmd->add_option("--fcl-gd", args->fcl_gd, "f_cl/(gamma-dot eta0 d) values (const_fcl_gd)")->delimiter(',');
+  cmd->add_option("--alpha", args->alpha, "alpha values (d_family)")->delimiter(',')->allow_extra_args(false);
+  cmd->add_option("--D", args->D, "D of Eq. D (d_family); 0 = frictional, inf = frictionless");
+  cmd->add_option("--J0", args->J0, "reference J0 of Eq. D (default 1e-3)");
+  cmd->add_option("--J-min", args->J_min, "smallest J (default 1e-5)");
+  cmd->add_option("--J-max", args->J_max, "largest J (default 1e-1)");
+  cmd->add_option("--points", args->points, "points per curve, log-spaced in J (default 200)");
+  cmd->callback([args] { run_guarded([&] { return run_predict(*args); }); });
+}
+
+void register_fit_synth_clm(CLI::App& fit) {
+  auto args = std::make_shared<SynthArgs>();
+  auto* cmd = fit.add_subcommand("synth-clm", "write a synthetic CLM table from known parameters (for tests and docs)");
+  cmd->add_option("output", args->output, "CSV to write")->required();
+  cmd->add_option("--seed", args->seed, "random seed");
+  cmd->add_option("--points", args->points, "points per f_cl/Pd group (default 12)");
+  cmd->callback([args] {
+    run_guarded([&] {
+      std::mt19937_64 rng(args->seed);
+      fitter::SyntheticClmOptions o;
+      if (args->points != 20) o.points_per_group = args->points;
+      write_atomically(args->output, fitter::clm_table_csv(fitter::synthesize_clm(fitter::ClmTruth{}, o, rng)));
+      return kExitOk;
+    });
+  });
+}
+
 }  // namespace
 
 void register_fit_commands(CLI::App& app) {
   auto* fit = app.add_subcommand("fit", "fit tables of steady states (binary series, CLM series)");
   fit->require_subcommand(1);
   register_fit_binary(*fit);
+  register_fit_clm(*fit);
   register_fit_synth(*fit);
+  register_fit_synth_clm(*fit);
+  register_predict(app);
 }
 
 }  // namespace dst::app

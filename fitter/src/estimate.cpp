@@ -1,5 +1,7 @@
 #include "dst/fitter/estimate.hpp"
 
+#include <glog/logging.h>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -60,6 +62,9 @@ SolverReport make_report(const ceres::Solver::Summary& summary, int points, int 
 bool converged(const SolverReport& report) { return report.termination == "CONVERGENCE"; }
 
 bool block_covariance(ceres::Problem& problem, double* block, int n, std::vector<double>& cov) {
+  // A rank-deficient covariance is an expected outcome here, reported as
+  // "not determined"; silence glog's ERROR line about it.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   ceres::Covariance::Options options;
   // Dense SVD detects rank deficiency through the reciprocal condition number
   // instead of failing deep inside a sparse factorisation.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace dst::fitter {
@@ -37,6 +38,35 @@ std::string binary_table_csv(const std::vector<GroupData>& groups, bool with_err
       out += fmt::format("{},{:.17g},{:.17g},{:.17g}", g.label, g.chi_f[i], p.phi, p.eta);
       out += with_errors ? fmt::format(",{:.17g}\n", p.eta_err) : "\n";
     }
+  return out;
+}
+
+std::vector<ClmRow> synthesize_clm(const ClmTruth& truth, const SyntheticClmOptions& options, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<ClmRow> rows;
+  for (double x : options.fcl)
+    for (int i = 0; i < options.points_per_group; ++i) {
+      const double t = double(i) / (options.points_per_group - 1);
+      const double J = options.J_min * std::pow(options.J_max / options.J_min, t);
+      const double chi = truth.chi(x, J);
+      const double phic = truth.binary.phic(chi);
+      const double phi = phic + truth.kprime(chi) * std::pow(J, truth.phi_exponent);
+      const double eta = truth.binary.k(chi) * std::pow(phic - phi, -truth.binary.m(chi));
+      ClmRow row;
+      row.fcl = x;
+      row.J = J;
+      row.chi_f = std::clamp(chi + options.chi_noise * gauss(rng), 0.0, 1.0);
+      row.phi = phi + options.phi_noise * gauss(rng);
+      row.eta = eta * std::exp(options.eta_noise * gauss(rng));
+      rows.push_back(row);
+    }
+  return rows;
+}
+
+std::string clm_table_csv(const std::vector<ClmRow>& rows) {
+  std::string out = "# synthetic CLM series: fcl = f_cl/(P d), eta in units of eta0\nfcl,J,chi_f,phi,eta\n";
+  for (const auto& r : rows)
+    out += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", r.fcl, r.J, r.chi_f, r.phi, r.eta);
   return out;
 }
 
