@@ -93,6 +93,43 @@ std::vector<double> log_spaced(double lo, double hi, int n) {
   return J;
 }
 
+StatePoint model_state(const PredictionModel& model, double x, double J) {
+  const double chi = model.chi(x, J);
+  return {chi, model.phi_phic(chi) + model.kprime(chi) * std::pow(J, model.phi_exponent)};
+}
+
+namespace {
+
+// Contiguous runs of flagged segments -> ranges.
+class RangeCollector {
+ public:
+  void add(bool flagged, const CurvePoint& q, const CurvePoint& p) {
+    if (flagged) {
+      if (!open_) current_ = {q.J, p.J, std::min(q.phi, p.phi), std::max(q.phi, p.phi),
+                              std::min(q.pressure, p.pressure), std::max(q.pressure, p.pressure)};
+      current_.J_hi = p.J;
+      current_.phi_lo = std::min(current_.phi_lo, p.phi);
+      current_.phi_hi = std::max(current_.phi_hi, p.phi);
+      current_.pressure_lo = std::min(current_.pressure_lo, p.pressure);
+      current_.pressure_hi = std::max(current_.pressure_hi, p.pressure);
+      open_ = true;
+    } else {
+      close();
+    }
+  }
+  void close() {
+    if (open_) ranges.push_back(current_);
+    open_ = false;
+  }
+  std::vector<Range> ranges;
+
+ private:
+  bool open_ = false;
+  Range current_{};
+};
+
+}  // namespace
+
 Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const std::vector<double>& J) {
   Curve curve;
   curve.spec = spec;
@@ -101,80 +138,71 @@ Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const s
     p.J = j;
     p.fcl = fcl_pd(spec, j);
     p.pressure = 1.0 / p.fcl;
-    p.chi_f = model.chi(p.fcl, j);
-    p.phi = model.phi_phic(p.chi_f) + model.kprime(p.chi_f) * std::pow(j, model.phi_exponent);
+    const auto state = model_state(model, p.fcl, j);
+    p.chi_f = state.chi_f;
+    p.phi = state.phi;
     const double gap = model.phic(p.chi_f) - p.phi;
     p.valid = gap > 0 && std::isfinite(p.phi);
     p.eta = p.valid ? model.k(p.chi_f) * std::pow(gap, -model.m(p.chi_f)) : std::numeric_limits<double>::quiet_NaN();
     if (!p.valid) ++curve.invalid_points;
+    // Fixed gamma-dot: log J and log x both fall by d log P (central difference).
+    const double h = 1e-4;
+    const double up = model_state(model, p.fcl * std::exp(-h), j * std::exp(-h)).phi;
+    const double down = model_state(model, p.fcl * std::exp(h), j * std::exp(h)).phi;
+    p.dphi_dlogP = (up - down) / (2 * h);
+    p.negative_compressibility = p.dphi_dlogP < 0 ? 1 : 0;
     curve.points.push_back(p);
   }
-  // P is constant along the curve when x is: no compressibility to speak of.
   const double x0 = curve.points.front().fcl;
-  curve.compressibility_applicable = std::isfinite(std::log(x0)) && x0 > 0;
   bool varies = false;
   for (const auto& p : curve.points) varies = varies || p.fcl != x0;
-  curve.compressibility_applicable = curve.compressibility_applicable && varies;
+  curve.along_curve_applicable = varies && x0 > 0 && std::isfinite(x0);
 
-  // Walk along J: segment i joins points i-1 and i.
+  RangeCollector fixed_rate, along;
   int branch = 0, last_deta_dphi_sign = 0, last_dphi_sign = 0, last_deta_sign = 0;
-  bool in_range = false;
-  Range range{};
   for (std::size_t i = 0; i < curve.points.size(); ++i) {
     auto& p = curve.points[i];
-    p.negative_compressibility = curve.compressibility_applicable ? 0 : -1;
+    p.phi_falls_as_P_rises = curve.along_curve_applicable ? 0 : -1;
     if (i == 0) continue;
     const auto& q = curve.points[i - 1];
+    fixed_rate.add(p.negative_compressibility == 1 && q.negative_compressibility == 1, q, p);
     if (!p.valid || !q.valid) {
       p.branch = branch;
       continue;
     }
+    // Segment q -> p along increasing J.
     const double dphi = p.phi - q.phi, deta = p.eta - q.eta;
-    const int sphi = (dphi > 0) - (dphi < 0), seta = (deta > 0) - (deta < 0);
-    const int s = sphi * seta;
-    if (last_dphi_sign != 0 && sphi != 0 && sphi != last_dphi_sign)
-      curve.cusps.push_back({q.J, q.phi, q.eta, "phi_turning"});
-    if (last_deta_sign != 0 && seta != 0 && seta != last_deta_sign)
-      curve.cusps.push_back({q.J, q.phi, q.eta, "eta_turning"});
+    const int sphi = (dphi > 0) - (dphi < 0), seta = (deta > 0) - (deta < 0), s = sphi * seta;
+    if (last_dphi_sign != 0 && sphi != 0 && sphi != last_dphi_sign) curve.cusps.push_back({q.J, q.phi, q.eta, "phi_turning"});
+    if (last_deta_sign != 0 && seta != 0 && seta != last_deta_sign) curve.cusps.push_back({q.J, q.phi, q.eta, "eta_turning"});
     if (last_deta_dphi_sign != 0 && s != 0 && s != last_deta_dphi_sign) ++branch;
     if (sphi != 0) last_dphi_sign = sphi;
     if (seta != 0) last_deta_sign = seta;
     if (s != 0) last_deta_dphi_sign = s;
     p.branch = branch;
-    if (curve.compressibility_applicable) {
+    if (curve.along_curve_applicable) {
       const double dlogP = std::log(p.pressure) - std::log(q.pressure);
-      const bool negative = dlogP != 0 && dphi / dlogP < 0;
-      p.negative_compressibility = negative ? 1 : 0;
-      if (negative && !in_range) {
-        range = {q.J, p.J, std::min(q.phi, p.phi), std::max(q.phi, p.phi), std::min(q.pressure, p.pressure),
-                 std::max(q.pressure, p.pressure)};
-        in_range = true;
-      } else if (negative) {
-        range.J_hi = p.J;
-        range.phi_lo = std::min(range.phi_lo, p.phi);
-        range.phi_hi = std::max(range.phi_hi, p.phi);
-        range.pressure_lo = std::min(range.pressure_lo, p.pressure);
-        range.pressure_hi = std::max(range.pressure_hi, p.pressure);
-      }
-      if (!negative && in_range) {
-        curve.negative_compressibility.push_back(range);
-        in_range = false;
-      }
+      p.phi_falls_as_P_rises = dlogP != 0 && dphi / dlogP < 0 ? 1 : 0;
+      along.add(p.phi_falls_as_P_rises == 1, q, p);
     }
   }
-  if (in_range) curve.negative_compressibility.push_back(range);
+  fixed_rate.close();
+  along.close();
+  curve.negative_compressibility = fixed_rate.ranges;
+  curve.phi_falls_as_P_rises = along.ranges;
   return curve;
 }
 
 std::string curves_csv(const std::vector<Curve>& curves) {
   if (curves.empty()) return {};
-  std::string out = fmt::format("{},J,fcl,chi_f,phi,eta,pressure,branch,negative_compressibility,valid\n",
+  std::string out = fmt::format(
+      "{},J,fcl,chi_f,phi,eta,pressure,branch,dphi_dlogP,negative_compressibility,phi_falls_as_P_rises,valid\n",
                                 protocol_parameter_name(curves.front().spec.protocol));
   for (const auto& c : curves)
     for (const auto& p : c.points)
-      out += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{}\n", c.spec.parameter, p.J,
-                         p.fcl, p.chi_f, p.phi, p.eta, p.pressure, p.branch, p.negative_compressibility,
-                         p.valid ? 1 : 0);
+      out += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{},{}\n",
+                         c.spec.parameter, p.J, p.fcl, p.chi_f, p.phi, p.eta, p.pressure, p.branch, p.dphi_dlogP,
+                         p.negative_compressibility, p.phi_falls_as_P_rises, p.valid ? 1 : 0);
   return out;
 }
 
@@ -204,15 +232,19 @@ nlohmann::json curves_json(const std::vector<Curve>& curves) {
       j["cusps"].push_back({{"J", k.J}, {"phi", k.phi}, {"eta", k.eta}, {"kind", k.kind}});
       if (k.kind == "phi_turning") j["multi_valued_eta"] = true;
     }
-    if (!c.compressibility_applicable) {
-      j["negative_compressibility"] = "not_applicable: f_cl/(P d) is constant along this curve, so P is";
-    } else {
-      j["negative_compressibility"] = nlohmann::json::array();
-      for (const auto& r : c.negative_compressibility)
-        j["negative_compressibility"].push_back({{"J", {r.J_lo, r.J_hi}},
-                                                 {"phi", {r.phi_lo, r.phi_hi}},
-                                                 {"pressure", {finite_or_string(r.pressure_lo), finite_or_string(r.pressure_hi)}}});
-    }
+    const auto ranges = [](const std::vector<Range>& rs) {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& r : rs)
+        out.push_back({{"J", {r.J_lo, r.J_hi}},
+                       {"phi", {r.phi_lo, r.phi_hi}},
+                       {"pressure", {finite_or_string(r.pressure_lo), finite_or_string(r.pressure_hi)}}});
+      return out;
+    };
+    j["negative_compressibility"] = ranges(c.negative_compressibility);
+    if (c.along_curve_applicable)
+      j["phi_falls_as_P_rises"] = ranges(c.phi_falls_as_P_rises);
+    else
+      j["phi_falls_as_P_rises"] = "not_applicable: f_cl/(P d) is constant along this curve, so P is";
     list.push_back(j);
   }
   return {{"schema", "dst.curves"},
@@ -225,7 +257,9 @@ nlohmann::json curves_json(const std::vector<Curve>& curves) {
             {"eta", "viscosity eta/eta0 (NaN where invalid)"},
             {"pressure", "P d / f_cl = 1/fcl (pressure at fixed f_cl)"},
             {"branch", "index of the monotonic branch of eta(phi); increments where d eta/d phi changes sign"},
-            {"negative_compressibility", "1 where d phi/d log P < 0 on the segment ending here, 0 otherwise, -1 not applicable"},
+            {"dphi_dlogP", "d phi/d log P at fixed gamma-dot and f_cl (the paper's dynamic compressibility times phi)"},
+            {"negative_compressibility", "1 where dphi_dlogP < 0"},
+            {"phi_falls_as_P_rises", "1 where phi falls while P = f_cl/(d fcl) rises along the curve (segment ending here), 0 otherwise, -1 not applicable"},
             {"valid", "1 if phi < phic(chi_f)"}}},
           {"curves", list}};
 }

@@ -8,11 +8,19 @@
 //   d_family     : x = D (J/J0)^(-alpha)     (Eq. D: D = x (J/J0)^alpha)
 // D = 0 gives x = 0 (chi_f = 1, frictional), D = inf gives x = inf (chi_f = 0).
 //
-// "P rises": at fixed f_cl (the particle property), P d / f_cl = 1/x, so along
-// any curve log P = -log x + const. Negative dynamic compressibility is
-// d phi / d log P < 0, i.e. d phi / d log x > 0. When x is constant along the
-// curve (const_fcl_pd, alpha = 0, D = 0 or inf) P does not change and the
-// compressibility along the curve is not defined ("not_applicable").
+// "P rises". f_cl is a particle property, so it is held fixed; then
+// P d / f_cl = 1/x and log P = -log x + const along any curve. Two statements:
+//  * along the curve: phi falls while P rises, d phi / d log P < 0 with P = 1/x.
+//    Not defined where x is constant along the curve (const_fcl_pd, alpha = 0,
+//    D = 0 or inf): P does not change there ("not_applicable"). Along a
+//    d_family curve gamma-dot changes too (P ~ gamma-dot^(alpha/(1+alpha))), so
+//    this mixes compression with shear-rate dilation.
+//  * the dynamic compressibility of the paper: d phi / d log P at fixed
+//    gamma-dot (and f_cl). Raising P by d log P at fixed gamma-dot lowers both
+//    log J and log x by d log P, i.e. moves along the local const_fcl_gd line,
+//    so d phi/d log P|_rate = -(d phi/d log J + d phi/d log x). This is a
+//    property of the point, defined on every curve; on const_fcl_gd curves the
+//    two statements coincide (P ~ 1/J there).
 #pragma once
 
 #include <string>
@@ -54,7 +62,9 @@ struct CurvePoint {
   double pressure = 0;  // P d / f_cl = 1/x (inf at x = 0)
   bool valid = true;    // phi < phic(chi_f): inside the divergence law
   int branch = 0;       // increments where d eta / d phi changes sign
-  int negative_compressibility = 0;  // 1 on segments with d phi / d log P < 0, -1 if not applicable
+  double dphi_dlogP = 0;  // d phi / d log P at fixed gamma-dot and f_cl (local)
+  int negative_compressibility = 0;  // 1 where dphi_dlogP < 0
+  int phi_falls_as_P_rises = 0;      // along the curve on the segment ending here: 1, 0, or -1 not applicable
 };
 
 struct Cusp {
@@ -69,15 +79,23 @@ struct Curve {
   CurveSpec spec;
   std::vector<CurvePoint> points;
   std::vector<Cusp> cusps;
-  bool compressibility_applicable = true;
-  std::vector<Range> negative_compressibility;
+  bool along_curve_applicable = true;   // P varies along the curve
+  std::vector<Range> negative_compressibility;  // fixed gamma-dot (paper's definition)
+  std::vector<Range> phi_falls_as_P_rises;      // along the curve
   int invalid_points = 0;
 };
+
+// phi and chi_f of the model at one point of the (J, x) plane.
+struct StatePoint {
+  double chi_f, phi;
+};
+StatePoint model_state(const PredictionModel& model, double x, double J);
 
 std::vector<double> log_spaced(double lo, double hi, int n);
 Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const std::vector<double>& J);
 
-// CSV with columns <param>,J,fcl,chi_f,phi,eta,pressure,branch,negative_compressibility,valid.
+// CSV with columns <param>,J,fcl,chi_f,phi,eta,pressure,branch,dphi_dlogP,
+// negative_compressibility,phi_falls_as_P_rises,valid.
 std::string curves_csv(const std::vector<Curve>& curves);
 nlohmann::json curves_json(const std::vector<Curve>& curves);
 
