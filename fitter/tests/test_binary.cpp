@@ -1,0 +1,89 @@
+// Binary fits: combination laws (paper Eq. phic, eta-chi), two-stage and joint.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "dst/fitter/binary_fit.hpp"
+#include "dst/fitter/synthetic.hpp"
+
+using namespace dst::fitter;
+
+namespace {
+void expect_law_within(const CombinationFit& fit, const CombinationLaw& truth, double sigmas) {
+  ASSERT_TRUE(fit.determined) << fit.quantity << ": " << fit.reason;
+  EXPECT_LT(std::abs(fit.frictional.value - truth.frictional), sigmas * fit.frictional.err) << fit.quantity << "_f";
+  EXPECT_LT(std::abs(fit.frictionless.value - truth.frictionless), sigmas * fit.frictionless.err) << fit.quantity << "_nf";
+  EXPECT_LT(std::abs(fit.b.value - truth.b), sigmas * fit.b.err) << "b_" << fit.quantity;
+}
+}  // namespace
+
+class BinaryRecovery : public ::testing::TestWithParam<BinaryTruth> {};
+
+TEST_P(BinaryRecovery, JointAndTwoStageWithinThreeSigma) {
+  std::mt19937_64 rng(2024);
+  const auto truth = GetParam();
+  const auto groups = synthesize_binary(truth, {}, rng);
+  const auto fit = fit_binary(groups, {});
+  ASSERT_EQ(fit.method, "joint") << fit.joint.reason;
+  for (const auto* set : {&fit.joint.laws, &fit.two_stage}) {
+    expect_law_within(set->phic, truth.phic, 3);
+    expect_law_within(set->k, truth.k, 3);
+    expect_law_within(set->m, truth.m, 3);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ParameterSets, BinaryRecovery,
+    ::testing::Values(BinaryTruth{},  // phic 0.78/0.84 b=2, k 1/0.5 b=0.4, m 2/1.5 b=2.2
+                      BinaryTruth{{0.76, 0.83, 1.2}, {2.0, 0.8, 1.0}, {2.4, 1.3, 0.7}},
+                      BinaryTruth{{0.80, 0.845, 3.0}, {0.6, 1.5, 0.6}, {1.8, 2.2, 1.5}}));
+
+TEST(BinaryFit, OneGroupCombinationNotDetermined) {
+  std::mt19937_64 rng(5);
+  SyntheticBinaryOptions o;
+  o.chi = {0.5};
+  const auto fit = fit_binary(synthesize_binary({}, o, rng), {});
+  ASSERT_EQ(fit.groups.size(), 1u);
+  EXPECT_TRUE(fit.groups[0].determined);
+  EXPECT_EQ(fit.method, "none");
+  EXPECT_EQ(fit.chosen(), nullptr);
+  const auto j = to_json(fit);
+  EXPECT_TRUE(j["phic_f"]["value"].is_null());
+  EXPECT_FALSE(j["phic_f"]["determined"].get<bool>());
+  EXPECT_FALSE(j["two_stage"]["determined"].get<bool>());
+}
+
+TEST(BinaryFit, ThreeGroupsTwoStageNotDetermined) {
+  std::mt19937_64 rng(5);
+  SyntheticBinaryOptions o;
+  o.chi = {0.0, 0.5, 1.0};
+  const auto fit = fit_binary(synthesize_binary({}, o, rng), {});
+  EXPECT_FALSE(fit.two_stage.phic.determined);
+  EXPECT_NE(fit.two_stage.phic.reason.find("fewer than parameters+1"), std::string::npos);
+}
+
+TEST(BinaryFit, UndeterminedGroupIsSkippedNotUsed) {
+  std::mt19937_64 rng(9);
+  auto groups = synthesize_binary({}, {}, rng);
+  groups[2].points.resize(3);  // too few points
+  groups[2].chi_f.resize(3);
+  const auto fit = fit_binary(groups, {});
+  EXPECT_FALSE(fit.groups[2].determined);
+  EXPECT_EQ(fit.two_stage.phic.solver.points, 5);
+  const auto j = to_json(fit);
+  EXPECT_FALSE(j["groups"][2].contains("phic"));
+  EXPECT_TRUE(j["groups"][2].contains("reason"));
+}
+
+TEST(BinaryFit, JsonHasTopLevelKeys) {
+  std::mt19937_64 rng(1);
+  const auto j = to_json(fit_binary(synthesize_binary({}, {}, rng), {}));
+  for (const char* key : {"phic_f", "phic_nf", "b_phic", "k_f", "k_nf", "b_k", "m_f", "m_nf", "b_m"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    EXPECT_TRUE(j[key]["value"].is_number()) << key;
+    EXPECT_TRUE(j[key]["err"].is_number()) << key;
+  }
+  for (const char* key : {"method", "two_stage", "joint", "groups", "solver", "reduced_chi2"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["solver"]["termination"], "CONVERGENCE");
+}

@@ -1,0 +1,90 @@
+// Calibration of the reported errors over noisy replicas: the pull
+// (fit - truth) / err must have std in [0.7, 1.4] and |mean| < 0.3.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "dst/fitter/binary_fit.hpp"
+#include "dst/fitter/synthetic.hpp"
+
+using namespace dst::fitter;
+
+namespace {
+
+constexpr int kReplicas = 200;
+
+struct PullStats {
+  std::vector<double> pulls;
+  void add(double fit, double truth, double err) { pulls.push_back((fit - truth) / err); }
+  double mean() const {
+    double s = 0;
+    for (double p : pulls) s += p;
+    return s / pulls.size();
+  }
+  double std() const {
+    const double mu = mean();
+    double s = 0;
+    for (double p : pulls) s += (p - mu) * (p - mu);
+    return std::sqrt(s / (pulls.size() - 1));
+  }
+};
+
+void expect_calibrated(const PullStats& s, const std::string& name) {
+  ASSERT_GE(s.pulls.size(), kReplicas * 9 / 10u) << name << ": too many replicas not determined";
+  EXPECT_GT(s.std(), 0.7) << name;
+  EXPECT_LT(s.std(), 1.4) << name;
+  EXPECT_LT(std::abs(s.mean()), 0.3) << name;
+}
+
+}  // namespace
+
+TEST(Calibration, GroupFitErrorsWeightedAndUnweighted) {
+  for (bool with_errors : {true, false}) {
+    PullStats phic, m, log_k;
+    std::mt19937_64 rng(12345);
+    SyntheticBinaryOptions o;
+    o.chi = {0.5};
+    o.with_errors = with_errors;
+    const BinaryTruth truth;
+    for (int r = 0; r < kReplicas; ++r) {
+      const auto g = synthesize_binary(truth, o, rng).front();
+      const auto fit = fit_divergence("g", 0.5, 0, g.points, {});
+      if (!fit.determined) continue;
+      phic.add(fit.phic.value, truth.phic(0.5), fit.phic.err);
+      m.add(fit.m.value, truth.m(0.5), fit.m.err);
+      log_k.add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
+    }
+    const std::string tag = with_errors ? " (eta_err)" : " (no eta_err)";
+    expect_calibrated(phic, "phic" + tag);
+    expect_calibrated(m, "m" + tag);
+    expect_calibrated(log_k, "log_k" + tag);
+  }
+}
+
+TEST(Calibration, CombinationErrorsJointAndTwoStage) {
+  const BinaryTruth truth;
+  std::mt19937_64 rng(777);
+  std::map<std::string, PullStats> pulls;
+  for (int r = 0; r < kReplicas; ++r) {
+    const auto fit = fit_binary(synthesize_binary(truth, {}, rng), {});
+    const std::pair<const char*, const CombinationSet*> sets[] = {{"joint", fit.joint.determined ? &fit.joint.laws : nullptr},
+                                                                  {"two_stage", fit.two_stage.determined() ? &fit.two_stage : nullptr}};
+    for (const auto& [method, set] : sets) {
+      if (set == nullptr) continue;
+      const std::string p = std::string(method) + ".";
+      for (const auto& [name, law, t] : {std::tuple{"phic", &set->phic, truth.phic}, std::tuple{"k", &set->k, truth.k},
+                                         std::tuple{"m", &set->m, truth.m}}) {
+        pulls[p + name + "_f"].add(law->frictional.value, t.frictional, law->frictional.err);
+        pulls[p + name + "_nf"].add(law->frictionless.value, t.frictionless, law->frictionless.err);
+        pulls[p + "b_" + name].add(law->b.value, t.b, law->b.err);
+      }
+    }
+  }
+  ASSERT_EQ(pulls.size(), 18u);
+  for (const auto& [name, stats] : pulls) {
+    SCOPED_TRACE(name);
+    RecordProperty(name + "_pull_std", std::to_string(stats.std()));
+    expect_calibrated(stats, name);
+  }
+}

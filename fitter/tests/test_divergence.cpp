@@ -1,0 +1,91 @@
+// Per-group divergence fits (paper Eq. eta-phi): recovery and failure modes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "dst/fitter/divergence_fit.hpp"
+#include "dst/fitter/synthetic.hpp"
+
+using namespace dst::fitter;
+
+namespace {
+std::vector<DivergencePoint> one_group(double phic, double k, double m, double noise, std::uint64_t seed,
+                                       bool with_errors = true, int n = 20, double phi_min = 0.6,
+                                       double closest = 0.005) {
+  BinaryTruth truth{{phic, phic, 1.0}, {k, k, 1.0}, {m, m, 1.0}};
+  SyntheticBinaryOptions o;
+  o.chi = {0.5};
+  o.noise = noise;
+  o.points_per_group = n;
+  o.phi_min = phi_min;
+  o.closest_gap = closest;
+  o.with_errors = with_errors;
+  std::mt19937_64 rng(seed);
+  return synthesize_binary(truth, o, rng).front().points;
+}
+}  // namespace
+
+struct TruthCase {
+  double phic, k, m;
+};
+
+class DivergenceRecovery : public ::testing::TestWithParam<TruthCase> {};
+
+TEST_P(DivergenceRecovery, WithinThreeSigma) {
+  const auto truth = GetParam();
+  for (bool with_errors : {true, false}) {
+    const auto fit = fit_divergence("g", 0.5, 0.0, one_group(truth.phic, truth.k, truth.m, 0.03, 7, with_errors), {});
+    ASSERT_TRUE(fit.determined) << fit.reason;
+    EXPECT_EQ(fit.solver.termination, "CONVERGENCE");
+    EXPECT_LT(std::abs(fit.phic.value - truth.phic), 3 * fit.phic.err);
+    EXPECT_LT(std::abs(fit.m.value - truth.m), 3 * fit.m.err);
+    EXPECT_LT(std::abs(fit.log_k.value - std::log(truth.k)), 3 * fit.log_k.err);
+    EXPECT_GT(fit.phic.err, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ParameterSets, DivergenceRecovery,
+                         ::testing::Values(TruthCase{0.78, 1.0, 2.0}, TruthCase{0.84, 0.5, 1.5},
+                                           TruthCase{0.81, 3.0, 2.6}, TruthCase{0.70, 0.2, 1.2}));
+
+TEST(DivergenceFit, TooFewPointsNotDetermined) {
+  auto pts = one_group(0.8, 1, 2, 0.03, 1);
+  pts.resize(3);
+  const auto fit = fit_divergence("g", 0.5, 0, pts, {});
+  EXPECT_FALSE(fit.determined);
+  EXPECT_NE(fit.reason.find("fewer than parameters+1"), std::string::npos) << fit.reason;
+}
+
+TEST(DivergenceFit, FarFromDivergenceNotDetermined) {
+  // phi in 0.5 .. 0.6 while phic = 0.84: a gap of 0.24 or more.
+  const auto pts = one_group(0.84, 0.5, 1.5, 0.03, 3, true, 20, 0.5, 0.24);
+  const auto fit = fit_divergence("g", 0.5, 0, pts, {});
+  EXPECT_FALSE(fit.determined);
+  EXPECT_FALSE(fit.reason.empty());
+}
+
+TEST(DivergenceFit, PhicOnItsBoundNotDetermined) {
+  // Noiseless data diverging 1e-9 above the last point: the fit cannot place
+  // phic anywhere but on the bound max(phi).
+  std::vector<DivergencePoint> pts;
+  for (int i = 0; i < 10; ++i) {
+    const double phi = 0.70 + 0.01 * i;
+    pts.push_back({phi, std::pow(0.79 + 1e-9 - phi, -2.0), kNaN});
+  }
+  const auto fit = fit_divergence("g", 0.5, 0, pts, {});
+  EXPECT_FALSE(fit.determined);
+  EXPECT_NE(fit.reason.find("bound"), std::string::npos) << fit.reason;
+}
+
+TEST(DivergenceFit, RobustLossResistsOutlier) {
+  auto pts = one_group(0.80, 1.0, 2.0, 0.02, 11);
+  pts[10].eta *= 5;  // one wild point
+  DivergenceOptions plain, cauchy;
+  cauchy.loss = Loss::cauchy;
+  const auto a = fit_divergence("g", 0.5, 0, pts, plain);
+  const auto b = fit_divergence("g", 0.5, 0, pts, cauchy);
+  ASSERT_TRUE(b.determined) << b.reason;
+  EXPECT_LT(std::abs(b.m.value - 2.0), std::abs(a.m.value - 2.0));
+  EXPECT_LT(std::abs(b.m.value - 2.0), 3 * b.m.err);
+}

@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include "dst/fitter/binary_fit.hpp"
+#include "dst/fitter/hash.hpp"
+#include "dst/fitter/table.hpp"
+
+using namespace dst::fitter;
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const TableError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST(Table, ReadsCommentsAndHeader) {
+  const auto t = Table::parse("# units: eta in eta0\ngroup, phi ,eta\n0,0.7,10\n# mid comment\n1,0.71,12\n", "T.csv");
+  EXPECT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.column_names()[1], "phi");
+  EXPECT_DOUBLE_EQ(t.numeric_column("eta")[1], 12.0);
+}
+
+TEST(Table, MissingColumnNamesHeaderLine) {
+  const auto t = Table::parse("group,chi_f,eta\n0,0,1\n", "TABLE.csv");
+  EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), "TABLE.csv:1:1: column 'phi': missing");
+}
+
+TEST(Table, NaNEtaNamesLineAndColumn) {
+  const auto t = Table::parse("group,chi_f,phi,eta\n0,0,0.7,10\n0,0,0.71,nan\n", "T.csv");
+  EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), "T.csv:3:10: column 'eta': 'nan' is not a finite number");
+}
+
+TEST(Table, NegativeEtaRejected) {
+  const auto t = Table::parse("group,chi_f,phi,eta\n0,0,0.7,-3\n", "T.csv");
+  EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), "T.csv:2:9: column 'eta': -3 must be > 0 (log eta is fitted)");
+}
+
+TEST(Table, TextInNumericColumnRejected) {
+  const auto t = Table::parse("group,chi_f,phi,eta\n0,0,abc,3\n", "T.csv");
+  EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), "T.csv:2:5: column 'phi': 'abc' is not a number");
+}
+
+TEST(Table, WrongFieldCountRejected) {
+  EXPECT_EQ(error_of([] { Table::parse("a,b\n1,2,3\n", "T.csv"); }), "T.csv:2:1: row: has 3 fields, header has 2");
+}
+
+TEST(Table, EmptyFileRejected) {
+  EXPECT_EQ(error_of([] { Table::parse("# only a comment\n", "T.csv"); }), "T.csv:1:1: header: no header line (empty table)");
+}
+
+TEST(Table, SweepFormatGroupsByFrictionalFraction) {
+  const std::string text =
+      "# units: phi [-], eta [eta0], J [-]\n"
+      "frictional_fraction,J,J_err,chi_f,chi_f_err,phi,phi_err,eta,eta_err,mu\n"
+      "0.5,1e-3,0,0.4,0.01,0.80,0.001,100,3,0.3\n"
+      "0.5,1e-2,0,0.4,0.01,0.78,0.001,50,,0.3\n"
+      "1,1e-3,0,1,0.01,0.76,0.001,90,3,0.4\n";
+  const auto t = Table::parse(text, "sweep.csv");
+  const auto groups = read_binary_groups(t, "");
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].label, "0.5");
+  EXPECT_EQ(groups[0].points.size(), 2u);
+  EXPECT_TRUE(std::isnan(groups[0].points[1].eta_err));  // empty eta_err is "no error"
+  EXPECT_EQ(resolve_group_column(t, ""), "frictional_fraction");
+}
+
+TEST(Hash, Fnv1a64KnownVectors) {
+  // Test vectors from the FNV reference implementation.
+  EXPECT_EQ(fnv1a64_hex(""), "cbf29ce484222325");
+  EXPECT_EQ(fnv1a64_hex("a"), "af63dc4c8601ec8c");
+  EXPECT_EQ(fnv1a64_hex("foobar"), "85944171f73967e8");
+}
