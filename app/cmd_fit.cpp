@@ -268,7 +268,6 @@ double parse_D(const std::string& text) {
 }
 
 int run_predict(const PredictArgs& a) {
-  const auto model = fitter::load_prediction_model(read_json_file(a.fit), a.fit);
   const auto protocol = fitter::parse_protocol(a.protocol);
   const auto J = fitter::log_spaced(a.J_min, a.J_max, a.points);
   const std::vector<double>& params = protocol == fitter::Protocol::const_fcl_pd   ? a.fcl
@@ -283,6 +282,8 @@ int run_predict(const PredictArgs& a) {
       throw std::invalid_argument(fmt::format("{}: {} must be >= 0", option, p));
   if (!(a.J0 > 0)) throw std::invalid_argument(fmt::format("--J0: {} must be > 0", a.J0));
   const double D = parse_D(a.D);
+  // Options first, then the file: a usage error should not wait on a bad fit.
+  const auto model = fitter::load_prediction_model(read_json_file(a.fit), a.fit);
   std::vector<fitter::Curve> curves;
   for (double p : params) curves.push_back(fitter::predict_curve(model, {protocol, p, D, a.J0}, J));
   write_atomically(a.output, fitter::curves_csv(curves));
