@@ -58,11 +58,14 @@ TEST(DivergenceFit, TooFewPointsNotDetermined) {
 }
 
 TEST(DivergenceFit, FarFromDivergenceNotDetermined) {
-  // phi in 0.5 .. 0.6 while phic = 0.84: a gap of 0.24 or more.
-  const auto pts = one_group(0.84, 0.5, 1.5, 0.03, 3, true, 20, 0.5, 0.24);
-  const auto fit = fit_divergence("g", 0.5, 0, pts, {});
-  EXPECT_FALSE(fit.determined);
-  EXPECT_FALSE(fit.reason.empty());
+  // phi in 0.5 .. 0.6 while phic = 0.84: a gap of 0.24 or more. Over many
+  // replicas none may come out "determined" (a number would be wrong there).
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const auto pts = one_group(0.84, 0.5, 1.5, 0.03, seed, true, 20, 0.5, 0.24);
+    const auto fit = fit_divergence("g", 0.5, 0, pts, {});
+    EXPECT_FALSE(fit.determined) << "seed " << seed << ": phic " << fit.phic.value << " +- " << fit.phic.err;
+    EXPECT_FALSE(fit.reason.empty());
+  }
 }
 
 TEST(DivergenceFit, PhicOnItsBoundNotDetermined) {

@@ -93,8 +93,9 @@ TEST(Predict, PhiAbovePhicIsFlaggedNotComputed) {
   model.phi_phic = {0.86, 0.90, 2.0};  // phi model's phic above the divergence law's
   const auto curve = predict_curve(model, {Protocol::const_fcl_pd, 1.0}, log_spaced(1e-5, 1e-1, 40));
   EXPECT_GT(curve.invalid_points, 0);
-  for (const auto& p : curve.points)
+  for (const auto& p : curve.points) {
     if (!p.valid) EXPECT_TRUE(std::isnan(p.eta));
+  }
   EXPECT_EQ(curves_json({curve})["curves"][0]["invalid_points"], curve.invalid_points);
 }
 

@@ -30,7 +30,9 @@ struct DivergenceOptions {
   double max_phic = 1.0;
   // The distance to divergence, phic - max(phi), must be known to this relative
   // precision; otherwise phic, k and m are degenerate and reported undetermined.
-  double max_relative_gap_error = 0.5;
+  // 0.25: with 0.5, data whose closest point sits 0.1-0.24 below phic were
+  // occasionally "determined" with errors several times too small.
+  double max_relative_gap_error = 0.25;
 };
 
 struct GroupFit {
