@@ -94,7 +94,9 @@ TEST(Predict, PhiAbovePhicIsFlaggedNotComputed) {
   const auto curve = predict_curve(model, {Protocol::const_fcl_pd, 1.0}, log_spaced(1e-5, 1e-1, 40));
   EXPECT_GT(curve.invalid_points, 0);
   for (const auto& p : curve.points) {
-    if (!p.valid) EXPECT_TRUE(std::isnan(p.eta));
+    if (!p.valid) {
+      EXPECT_TRUE(std::isnan(p.eta));
+    }
   }
   EXPECT_EQ(curves_json({curve})["curves"][0]["invalid_points"], curve.invalid_points);
 }
