@@ -68,6 +68,11 @@ BinaryFit fit_binary(const std::vector<GroupData>& groups, const BinaryFitOption
     fit.joint.reason = options.joint ? "two-stage fit not determined: no seed for the joint fit"
                                      : "joint fit not requested";
   }
+  if (!fit.joint.determined)
+    for (auto* law : {&fit.joint.laws.phic, &fit.joint.laws.k, &fit.joint.laws.m}) {
+      law->determined = false;
+      if (law->reason.empty()) law->reason = fit.joint.reason;
+    }
   fit.method = fit.joint.determined ? "joint" : fit.two_stage.determined() ? "two_stage" : "none";
   return fit;
 }
