@@ -90,7 +90,13 @@ struct BinaryArgs {
   std::string table, output, group_column, loss = "none";
   double loss_scale = 1.0;
   bool no_joint = false;
+  bool skip_invalid_rows = false;
 };
+
+void report_skipped(const std::vector<std::string>& skipped, json& out) {
+  for (const auto& message : skipped) fmt::print(stderr, "{} (row skipped)\n", message);
+  out["skipped_rows"] = skipped;
+}
 
 int run_fit_binary(const BinaryArgs& a) {
   const auto table = fitter::Table::read(a.table);
@@ -100,9 +106,11 @@ int run_fit_binary(const BinaryArgs& a) {
   if (!(a.loss_scale > 0)) throw std::invalid_argument(fmt::format("--loss-scale: {} must be > 0", a.loss_scale));
   options.loss_scale = a.loss_scale;
   options.joint = !a.no_joint;
-  const auto groups = fitter::read_binary_groups(table, options.group_column);
+  std::vector<std::string> skipped;
+  const auto groups = fitter::read_binary_groups(table, options.group_column, {a.skip_invalid_rows, &skipped});
   const auto fit = fitter::fit_binary(groups, options);
   json out = provenance({a.table});
+  report_skipped(skipped, out);
   out["kind"] = "binary";
   out["loss"] = {{"name", a.loss}, {"scale", a.loss_scale}};
   out.update(fitter::to_json(fit));
@@ -133,6 +141,8 @@ void register_fit_binary(CLI::App& fit) {
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
   cmd->add_option("--loss-scale", args->loss_scale, "robust-loss scale in units of one residual error (default 1)");
   cmd->add_flag("--no-joint", args->no_joint, "skip the joint fit (two-stage only)");
+  cmd->add_flag("--skip-invalid-rows", args->skip_invalid_rows,
+                "drop rows with nan or out-of-range required cells (listed on stderr and in FIT.json) instead of failing");
   cmd->callback([args] { run_guarded([&] { return run_fit_binary(*args); }); });
 }
 
@@ -181,12 +191,14 @@ struct ClmArgs {
   std::string output, binary, fcl_column = "fcl";
   double phi_exponent = 0.45;
   bool fit_phi_exponent = false;
+  bool skip_invalid_rows = false;
 };
 
 int run_fit_clm(const ClmArgs& a) {
   std::vector<fitter::ClmRow> rows;
+  std::vector<std::string> skipped;
   for (const auto& path : a.tables) {
-    const auto part = fitter::read_clm_rows(fitter::Table::read(path), a.fcl_column);
+    const auto part = fitter::read_clm_rows(fitter::Table::read(path), a.fcl_column, {a.skip_invalid_rows, &skipped});
     rows.insert(rows.end(), part.begin(), part.end());
   }
   if (!(a.phi_exponent > 0)) throw std::invalid_argument(fmt::format("--phi-exponent: {} must be > 0", a.phi_exponent));
@@ -211,6 +223,7 @@ int run_fit_clm(const ClmArgs& a) {
   const auto chi = fitter::fit_chi(rows);
   const auto phi = fitter::fit_phi(rows, phi_options);
   json out = provenance(inputs);
+  report_skipped(skipped, out);
   out["kind"] = "clm";
   out["fcl_column"] = a.fcl_column;
   out["chi_f_model"] = fitter::to_json(chi);
@@ -248,6 +261,8 @@ void register_fit_clm(CLI::App& fit) {
   cmd->add_option("--fcl-column", args->fcl_column, "column holding f_cl/(P d) (default fcl)");
   cmd->add_option("--phi-exponent", args->phi_exponent, "exponent e of phi = phic + k' J^e (default 0.45)");
   cmd->add_flag("--fit-phi-exponent", args->fit_phi_exponent, "fit e instead of fixing it");
+  cmd->add_flag("--skip-invalid-rows", args->skip_invalid_rows,
+                "drop rows with nan or out-of-range required cells (listed on stderr and in FIT.json) instead of failing");
   cmd->callback([args] { run_guarded([&] { return run_fit_clm(*args); }); });
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "dst/fitter/binary_fit.hpp"
 
@@ -20,35 +21,43 @@ std::string resolve_group_column(const Table& table, const std::string& requeste
   return "group";
 }
 
-std::vector<GroupData> read_binary_groups(const Table& table, const std::string& group_column) {
+std::vector<GroupData> read_binary_groups(const Table& table, const std::string& group_column,
+                                          const RowPolicy& policy) {
   const std::string column = resolve_group_column(table, group_column);
   // Check presence of every required column first, in a fixed order, so the
   // message for a missing column does not depend on which cell is bad.
   for (const char* name : {"chi_f", "phi", "eta"}) table.require_column(name);
   const auto labels = table.text_column(column);
-  const auto chi = table.numeric_column("chi_f");
-  const auto phi = table.numeric_column("phi");
-  const auto eta = table.numeric_column("eta");
+  // Text that is not a number is always an error (a corrupt table); NaN and
+  // out-of-range values are checked per row below, under the row policy.
+  const auto chi = table.numeric_column_allow_missing("chi_f");
+  const auto phi = table.numeric_column_allow_missing("phi");
+  const auto eta = table.numeric_column_allow_missing("eta");
   std::vector<double> eta_err(table.rows(), kNaN);
   if (table.has_column("eta_err")) eta_err = table.numeric_column_allow_missing("eta_err");
   if (table.rows() == 0) throw TableError(fmt::format("{}:1:1: table: no data rows", table.path()));
+  // Error columns may be empty or nan (no error known); they only weight the fit.
 
   std::map<std::string, GroupData> by_label;
   for (std::size_t r = 0; r < table.rows(); ++r) {
     if (labels[r].empty()) throw TableError(table.cell_message(r, column, "empty group label"));
-    if (!(eta[r] > 0))
-      throw TableError(table.cell_message(r, "eta", fmt::format("{} must be > 0 (log eta is fitted)", eta[r])));
-    if (!(phi[r] > 0 && phi[r] < 1))
-      throw TableError(table.cell_message(r, "phi", fmt::format("{} must be in (0, 1)", phi[r])));
-    if (!(chi[r] >= 0 && chi[r] <= 1))
-      throw TableError(table.cell_message(r, "chi_f", fmt::format("{} must be in [0, 1]", chi[r])));
-    if (!std::isnan(eta_err[r]) && !(eta_err[r] > 0 && std::isfinite(eta_err[r])))
-      throw TableError(table.cell_message(r, "eta_err", fmt::format("{} must be > 0 or empty", eta_err[r])));
+    std::optional<std::string> problem;
+    if (!problem) problem = table.check_cell(r, "chi_f", chi[r], chi[r] >= 0 && chi[r] <= 1, "must be in [0, 1]");
+    if (!problem) problem = table.check_cell(r, "phi", phi[r], phi[r] > 0 && phi[r] < 1, "must be in (0, 1)");
+    if (!problem) problem = table.check_cell(r, "eta", eta[r], eta[r] > 0, "must be > 0 (log eta is fitted)");
+    if (!problem && !std::isnan(eta_err[r]))
+      problem = table.check_cell(r, "eta_err", eta_err[r], eta_err[r] > 0, "must be > 0 or empty");
+    if (problem) {
+      if (!policy.skip_invalid_rows) throw TableError(*problem);
+      if (policy.skipped) policy.skipped->push_back(*problem);
+      continue;
+    }
     auto& g = by_label[labels[r]];
     g.label = labels[r];
     g.chi_f.push_back(chi[r]);
     g.points.push_back({phi[r], eta[r], eta_err[r]});
   }
+  if (by_label.empty()) throw TableError(fmt::format("{}:1:1: table: no valid data rows", table.path()));
   std::vector<GroupData> groups;
   for (auto& [label, g] : by_label) {
     char* end = nullptr;

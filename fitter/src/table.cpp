@@ -123,6 +123,18 @@ std::size_t Table::require_column(const std::string& name) const {
   throw TableError(fmt::format("{}:{}:1: column '{}': missing", path_, header_line_, name));
 }
 
+const std::string& Table::cell_text(std::size_t row, const std::string& column) const {
+  return cells_.at(row).at(require_column(column));
+}
+
+std::optional<std::string> Table::check_cell(std::size_t row, const std::string& column, double value, bool ok,
+                                             const std::string& constraint) const {
+  if (!std::isfinite(value))
+    return cell_message(row, column, fmt::format("'{}' is not a finite number", cell_text(row, column)));
+  if (!ok) return cell_message(row, column, fmt::format("{} {}", value, constraint));
+  return std::nullopt;
+}
+
 CellPlace Table::place(std::size_t row, std::size_t column) const { return places_.at(row).at(column); }
 
 std::string Table::cell_message(std::size_t row, const std::string& column,

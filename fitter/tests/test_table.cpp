@@ -74,3 +74,17 @@ TEST(Hash, Fnv1a64KnownVectors) {
   EXPECT_EQ(fnv1a64_hex("a"), "af63dc4c8601ec8c");
   EXPECT_EQ(fnv1a64_hex("foobar"), "85944171f73967e8");
 }
+
+TEST(Table, SkipInvalidRowsDropsAndRecords) {
+  const auto t = Table::parse("group,chi_f,phi,eta\n0,0,0.7,10\n0,0,0.71,nan\n0,0,0.72,inf\n0,0,0.73,12\n", "T.csv");
+  std::vector<std::string> skipped;
+  const auto groups = read_binary_groups(t, "", {true, &skipped});
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups[0].points.size(), 2u);
+  ASSERT_EQ(skipped.size(), 2u);
+  EXPECT_EQ(skipped[0], "T.csv:3:10: column 'eta': 'nan' is not a finite number");
+  EXPECT_EQ(skipped[1], "T.csv:4:10: column 'eta': 'inf' is not a finite number");
+  // Garbage text is never skipped: the table itself is broken.
+  const auto bad = Table::parse("group,chi_f,phi,eta\n0,0,0.7,ten\n", "B.csv");
+  EXPECT_THROW(read_binary_groups(bad, "", {true, &skipped}), TableError);
+}

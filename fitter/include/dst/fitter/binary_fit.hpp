@@ -54,7 +54,8 @@ struct BinaryFit {
 
 // Reads and validates the binary table: required columns group, chi_f, phi,
 // eta; optional eta_err. Throws TableError naming file:line:col.
-std::vector<GroupData> read_binary_groups(const Table& table, const std::string& group_column);
+std::vector<GroupData> read_binary_groups(const Table& table, const std::string& group_column,
+                                          const RowPolicy& policy = {});
 std::string resolve_group_column(const Table& table, const std::string& requested);
 
 BinaryFit fit_binary(const std::vector<GroupData>& groups, const BinaryFitOptions& options);

@@ -24,7 +24,7 @@ struct ClmRow {
 
 // Required columns fcl (name configurable), J, chi_f, phi, eta; optional
 // chi_f_err, phi_err. Throws TableError naming file:line:col.
-std::vector<ClmRow> read_clm_rows(const Table& table, const std::string& fcl_column);
+std::vector<ClmRow> read_clm_rows(const Table& table, const std::string& fcl_column, const RowPolicy& policy = {});
 
 struct ChiGroupFit {
   std::string label;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +25,14 @@ class TableError : public std::runtime_error {
 struct CellPlace {
   std::size_t line = 0;    // 1-based line in the file
   std::size_t column = 0;  // 1-based character column where the cell starts
+};
+
+// How readers treat rows with an invalid required cell (NaN, out of range):
+// by default the first one is an error; with skip_invalid_rows the row is
+// dropped and its message recorded (the sweep writes "nan" for failed runs).
+struct RowPolicy {
+  bool skip_invalid_rows = false;
+  std::vector<std::string>* skipped = nullptr;  // receives one message per dropped row
 };
 
 class Table {
@@ -50,6 +59,12 @@ class Table {
   std::vector<double> numeric_column_allow_missing(const std::string& name) const;
   // The raw text of a column (for grouping by label).
   std::vector<std::string> text_column(const std::string& name) const;
+
+  const std::string& cell_text(std::size_t row, const std::string& column) const;
+  // A validation message for a cell that is not finite ("'nan' is not a finite
+  // number") or fails its constraint ("-3 must be > 0"), or nullopt if fine.
+  std::optional<std::string> check_cell(std::size_t row, const std::string& column, double value, bool ok,
+                                        const std::string& constraint) const;
 
   CellPlace place(std::size_t row, std::size_t column) const;
   // "path:line:col: column 'name': message" for a cell.
