@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <tuple>
 #include <random>
 
 #include "dst/fitter/binary_fit.hpp"
+#include "dst/fitter/clm_fit.hpp"
 #include "dst/fitter/synthetic.hpp"
 
 using namespace dst::fitter;
@@ -62,12 +65,16 @@ TEST(Calibration, GroupFitErrorsWeightedAndUnweighted) {
   }
 }
 
-TEST(Calibration, CombinationErrorsJointAndTwoStage) {
+class CombinationCalibration : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CombinationCalibration, JointAndTwoStage) {
   const BinaryTruth truth;
   std::mt19937_64 rng(777);
   std::map<std::string, PullStats> pulls;
+  SyntheticBinaryOptions options;
+  options.with_errors = GetParam();
   for (int r = 0; r < kReplicas; ++r) {
-    const auto fit = fit_binary(synthesize_binary(truth, {}, rng), {});
+    const auto fit = fit_binary(synthesize_binary(truth, options, rng), {});
     const std::pair<const char*, const CombinationSet*> sets[] = {{"joint", fit.joint.determined ? &fit.joint.laws : nullptr},
                                                                   {"two_stage", fit.two_stage.determined() ? &fit.two_stage : nullptr}};
     for (const auto& [method, set] : sets) {
@@ -85,6 +92,45 @@ TEST(Calibration, CombinationErrorsJointAndTwoStage) {
   for (const auto& [name, stats] : pulls) {
     SCOPED_TRACE(name);
     RecordProperty(name + "_pull_std", std::to_string(stats.std()));
+    expect_calibrated(stats, name);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EtaErr, CombinationCalibration, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "with_eta_err" : "without_eta_err"; });
+
+// CLM laws: chi_f joint fit (six parameters) and phi fit (k' with binary phic).
+// The phi fit uses the measured chi_f as its regressor, so noise on chi_f
+// biases it (errors in variables, not modelled): at chi_f noise 0.005 the pull
+// of k'_f has mean -0.45; at 0.001 it is calibrated. The phi part therefore
+// runs on tables with chi_f noise 0.001; the chi_f part on the default 0.005.
+TEST(Calibration, ClmChiAndPhiErrors) {
+  const ClmTruth truth;
+  std::mt19937_64 rng(4242);
+  SyntheticClmOptions o;
+  o.fcl = {0.1, 0.3, 1.0, 3.0, 10.0};
+  std::map<std::string, PullStats> pulls;
+  const double chi_truth[6] = {truth.chi.ln_x1, truth.chi.p1, truth.chi.a2, truth.chi.c2, truth.chi.a3, truth.chi.c3};
+  PhiFitOptions phi_options;
+  phi_options.fixed_phic = truth.binary.phic;
+  SyntheticClmOptions precise_chi = o;
+  precise_chi.chi_noise = 0.001;
+  for (int r = 0; r < kReplicas; ++r) {
+    const auto chi = fit_chi(synthesize_clm(truth, o, rng));
+    if (chi.method == "joint")
+      for (int i = 0; i < 6; ++i) pulls["chi." + chi.joint.names[i]].add(chi.joint.params[i].value, chi_truth[i], chi.joint.params[i].err);
+    const auto phi = fit_phi(synthesize_clm(truth, precise_chi, rng), phi_options);
+    if (phi.determined) {
+      pulls["phi.kprime_f"].add(phi.kprime_f.value, truth.kprime.frictional, phi.kprime_f.err);
+      pulls["phi.kprime_nf"].add(phi.kprime_nf.value, truth.kprime.frictionless, phi.kprime_nf.err);
+      pulls["phi.b_kprime"].add(phi.b_kprime.value, truth.kprime.b, phi.b_kprime.err);
+    }
+  }
+  ASSERT_EQ(pulls.size(), 9u);
+  for (const auto& [name, stats] : pulls) {
+    SCOPED_TRACE(name);
+    RecordProperty(name + "_pull_std", std::to_string(stats.std()));
+    RecordProperty(name + "_pull_mean", std::to_string(stats.mean()));
     expect_calibrated(stats, name);
   }
 }
