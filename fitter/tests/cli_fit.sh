@@ -20,6 +20,9 @@ grep -q '"termination": "CONVERGENCE"' FIT.json || fail "no CONVERGENCE"
 # The recorded hash is FNV-1a 64 of the bytes: 16 hex digits.
 grep -Eq '"input_hash": "[0-9a-f]{16}"' FIT.json || fail "input_hash format"
 
+"$dst" fit binary T.csv -o FIT_huber.json --loss huber 2>err.txt || fail "--loss huber exit $?: $(cat err.txt)"
+grep -q '"name": "huber"' FIT_huber.json || fail "loss not recorded"
+
 # Sweep format: frictional_fraction groups, units comment, extra and _err columns.
 {
   echo "# units: phi [-], eta [eta0]"
@@ -35,6 +38,9 @@ for key in chi_f_model phi_model binary phic_f k_f m_f b_m kprime_f; do
   grep -q "\"$key\"" FIT_CLM.json || fail "FIT_CLM.json lacks key $key"
 done
 
+"$dst" fit clm C.csv --binary FIT.json --fit-phi-exponent -o FIT_E.json 2>err.txt || fail "--fit-phi-exponent: $(cat err.txt)"
+grep -q '"exponent_fitted": true' FIT_E.json || fail "exponent not fitted"
+
 "$dst" predict FIT_CLM.json --protocol d_family --D 1 --J0 1e-3 --alpha -2,-1.5,-0.5,0.5,1 -o CURVES.csv \
   || fail "predict d_family exit $?"
 head -1 CURVES.csv | grep -q '^alpha,J,fcl,chi_f,phi,eta,' || fail "CURVES.csv header: $(head -1 CURVES.csv)"
@@ -44,8 +50,14 @@ grep -q '"schema": "dst.curves"' CURVES.csv.json || fail "sidecar"
 head -1 GD.csv | grep -q '^fcl_gd,J,fcl,chi_f,phi,eta,' || fail "GD.csv header"
 grep -q '"phi_turning"' GD.csv.json || fail "no cusp at high fcl_gd"
 "$dst" predict FIT_CLM.json --protocol const_fcl_pd --fcl 0.1,1 --points 20 -o PD.csv || fail "predict pd"
+"$dst" fit clm C.csv --binary FIT.json --fit-phi-exponent -o FIT_E.json 2>err.txt || fail "--fit-phi-exponent: $(cat err.txt)"
+grep -q '"exponent_fitted": true' FIT_E.json || fail "exponent not fitted"
+
 "$dst" predict FIT_CLM.json --protocol d_family --D inf --alpha 1 --points 20 -o INF.csv || fail "predict D=inf"
 awk -F, 'NR > 1 && $4 != 0 {bad=1} END {exit bad}' INF.csv || fail "D=inf must give chi_f = 0"
+"$dst" fit clm C.csv --binary FIT.json --fit-phi-exponent -o FIT_E.json 2>err.txt || fail "--fit-phi-exponent: $(cat err.txt)"
+grep -q '"exponent_fitted": true' FIT_E.json || fail "exponent not fitted"
+
 "$dst" predict FIT_CLM.json --protocol d_family --D 0 --alpha 1 --points 20 -o ZERO.csv || fail "predict D=0"
 awk -F, 'NR > 1 && $4 != 1 {bad=1} END {exit bad}' ZERO.csv || fail "D=0 must give chi_f = 1"
 echo "ok"
