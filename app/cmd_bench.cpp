@@ -1,5 +1,104 @@
-// Placeholder until the bench commands land.
+// dst bench [--json] [--sizes 256,948,...] [--repeats R] [--threads T]
+// Times the hot loop on the reference scene (docs/performance.md): ns per particle
+// per step, steps and seconds per unit strain, for several system sizes.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "dst/engine/step_benchmark.hpp"
+#include "dst/version.hpp"
+
 namespace dst::app {
-void register_bench_commands(CLI::App&) {}
+
+namespace {
+
+struct BenchArgs {
+  std::vector<int> sizes{256, 948, 4096, 16384};
+  int repeats = 3;
+  std::vector<int> threads{1};
+  double seconds = 1.0;  // target time of one measurement
+  bool json = false;
+  std::string work_dir;
+};
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+int BenchCommand(const BenchArgs& a) {
+  const std::string work = a.work_dir.empty()
+                               ? (std::filesystem::temp_directory_path() / "dst-bench").string()
+                               : a.work_dir;
+  nlohmann::json out;
+  out["git_describe"] = kGitDescribe;
+  out["scene"] = "pressure control, CLM f_cl/(P d) = 0.1, J = 1e-3, k_n/P = 2000, dt_factor 0.5";
+  out["sizes"] = nlohmann::json::array();
+  if (!a.json) fmt::print("{:>7} {:>7} {:>12} {:>12} {:>14} {:>10}\n", "N", "threads", "ns/(p step)",
+                          "steps/strain", "s/strain", "pairs/p");
+  for (int n : a.sizes) {
+    const RunConfig scene_config = ReferenceScene(n);
+    const std::string dir = fmt::format("{}/n{}", work, n);
+    std::filesystem::remove_all(dir);
+    const RunArchive scene = PrepareScene(scene_config, dir);
+    for (int threads : a.threads) {
+      // calibrate the step count to about a.seconds per measurement
+      StepTiming probe = TimeSteps(scene_config, scene, 200, threads);
+      const long steps = std::max<long>(500, static_cast<long>(a.seconds / (probe.seconds / 200.0)));
+      std::vector<double> ns;
+      StepTiming t;
+      for (int r = 0; r < a.repeats; ++r) {
+        t = TimeSteps(scene_config, scene, steps, threads);
+        ns.push_back(t.ns_per_particle_step);
+      }
+      const double med = Median(ns);
+      const double sec_per_strain = med * 1e-9 * t.particles * t.steps_per_strain;
+      nlohmann::json row = {{"n", n},
+                            {"particles", t.particles},
+                            {"threads", threads},
+                            {"steps", steps},
+                            {"repeats", a.repeats},
+                            {"ns_per_particle_step", med},
+                            {"ns_per_particle_step_all", ns},
+                            {"steps_per_strain", t.steps_per_strain},
+                            {"seconds_per_strain", sec_per_strain},
+                            {"pairs_per_particle", t.pairs_per_particle},
+                            {"contacts_per_particle", t.contacts_per_particle}};
+      out["sizes"].push_back(row);
+      if (n == 948 && threads == 1) {
+        out["ns_per_particle_step"] = med;
+        out["steps_per_strain"] = t.steps_per_strain;
+        out["seconds_per_strain"] = sec_per_strain;
+      }
+      if (!a.json)
+        fmt::print("{:>7} {:>7} {:>12.2f} {:>12.4g} {:>14.3g} {:>10.2f}\n", n, threads, med,
+                   t.steps_per_strain, sec_per_strain, t.pairs_per_particle);
+    }
+  }
+  if (a.json) fmt::print("{}\n", out.dump(2));
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_bench_commands(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  auto* cmd = app.add_subcommand("bench", "Time the engine's hot loop on the reference scene");
+  cmd->add_option("--sizes", a->sizes, "numbers of free disks")->delimiter(',');
+  cmd->add_option("--threads", a->threads, "OpenMP thread counts to time")->delimiter(',');
+  cmd->add_option("--repeats", a->repeats, "measurements per size (the median is reported)")
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--seconds", a->seconds, "target duration of one measurement");
+  cmd->add_option("--work-dir", a->work_dir, "where the prepared scenes go");
+  cmd->add_flag("--json", a->json, "one JSON object");
+  cmd->callback([a] { exit_code() = BenchCommand(*a); });
+}
+
 }  // namespace dst::app

@@ -4,6 +4,9 @@ family: quick_const_phi
 protocol: const_phi
 base:
   system: {n: 240, lx: 16}
+  # volume control: k_n is in f_cl/d; dense runs at high rate reach P ~ 30 f_cl/d,
+  # so k_n = 2e4 keeps k_n/P above ~600
+  contact: {kn: 2.0e4}
   run: {strain: 4, checkpoint_every: 1}
   output: {snapshot_every: 0}
   friction: {model: clm}

@@ -351,12 +351,17 @@ bool Simulation::Settle() {
   phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
   phase_start_strain_ = 0.0;
   long steps = 0;
-  for (double strain = 0.0; strain < cfg_.run.settle_strain; strain += units_.gammadot * dt) {
+  // The gap dilates at the top wall's drag-limited speed ~ P/zeta (about 0.025 d per
+  // eta0/P): a dilation of a few d takes ~100 eta0/P whatever J, i.e. 10 strain at
+  // J = 0.1. Settle for at least that long.
+  constexpr double kWallSettleTime = 100.0;  // in eta0/P
+  const double settle_strain = std::max(cfg_.run.settle_strain, kWallSettleTime * units_.gammadot);
+  for (double strain = 0.0; strain < settle_strain; strain += units_.gammadot * dt) {
     if (!Forces(dt)) return false;
     AdvanceEuler(s, mp, dt);
     ++a_.counters.compaction_steps;
     if (++steps % 2000 == 0) {
-      Report(Phase::kSettling, strain, cfg_.run.settle_strain, steps);
+      Report(Phase::kSettling, strain, settle_strain, steps);
       if (StopRequested()) break;
     }
   }
@@ -469,7 +474,7 @@ RunSummary Simulation::Summarise(Termination t, const std::string& message) {
 RunSummary Simulation::Shear() {
   SystemState& s = a_.state;
   LoopCounters& c = a_.counters;
-  const MotionParams mp = ShearMotion(/*drained=*/false);
+  const MotionParams mp = ShearMotion(cfg_.control.drained);
   const double dt_stable = StableTimeStep(cfg_, min_zeta_);
   const bool adaptive = cfg_.run.integrator == Integrator::kAdaptive;
   if (c.dt <= 0.0) c.dt = dt_stable;

@@ -38,6 +38,7 @@ void ForEachField(Config& c, Visitor&& visit) {
   visit("control.J", c.control.J);
   visit("control.phi", c.control.phi);
   visit("control.rate", c.control.rate);
+  visit("control.drained", c.control.drained);
   visit("run.strain", c.run.strain);
   visit("run.transient", c.run.transient);
   visit("run.settle_strain", c.run.settle_strain);
@@ -98,6 +99,8 @@ struct FieldReader {
       field = ReadScalar(node).number;
     } else if constexpr (std::is_same_v<T, std::string>) {
       field = node.Scalar();
+    } else if constexpr (std::is_same_v<T, bool>) {
+      field = node.as<bool>();
     } else if constexpr (std::is_same_v<T, FrictionModel>) {
       ParseEnum(node.Scalar(), kFrictionModels, &field);
     } else if constexpr (std::is_same_v<T, ControlMode>) {
@@ -144,6 +147,8 @@ struct FieldWriter {
       text = ShortestDouble(field);
     } else if constexpr (std::is_same_v<T, std::string>) {
       text = QuoteYamlString(field);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      text = field ? "true" : "false";
     } else {
       text = ToString(field);
     }

@@ -166,6 +166,8 @@ TEST(RunSchema, DefaultsMatchRunConfigAndCoverEveryField) {
     const nlohmann::json& d = (*schema)["default"];
     if (d.is_string()) {
       EXPECT_EQ(d.get<std::string>(), expected) << key_path;
+    } else if (d.is_boolean()) {
+      EXPECT_EQ(d.get<bool>() ? "true" : "false", expected) << key_path;
     } else {
       EXPECT_DOUBLE_EQ(d.get<double>(), std::stod(expected)) << key_path;
     }

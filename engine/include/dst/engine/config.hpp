@@ -56,15 +56,20 @@ struct ControlConfig {
   double J = 1e-3;    // pressure mode: eta0 gammadot / P
   double phi = 0.76;  // volume mode: area fraction between the walls
   double rate = 1e-2; // volume mode: gammadot eta0 d / f_cl
+  // Pressure mode: the fluid dilates with the gap, V^a_y = (dh/dt)(y - y_bottom)/h
+  // (a homogeneous dilation, as LF_DEM controls pressure). In steady state dh/dt
+  // averages zero and the paper's V^a = gammadot y x is recovered; without it the
+  // gap can only relax by draining disks through the fluid, which takes ~1e4 eta0/P
+  // (1000 strain at J = 0.1), so high-J runs never reach steady state.
+  bool drained = true;
 };
 
 struct RunSettings {
   double strain = 20.0;      // total sheared strain after compaction (the maximum when
                              // target_rel_error is set)
   double transient = -1.0;   // strain discarded before averaging; < 0: detect it
-  // Pressure control: strain sheared with the fluid following the top wall in y
-  // ("drained") before the measured run, so the gap dilates to its sheared value in
-  // about one strain instead of draining through the fluid for ~10 (REFERENCE.md).
+  // Pressure control: strain sheared, drained, before the measured run starts, so
+  // the gap dilates from the compacted to the sheared density unobserved.
   double settle_strain = 1.0;
   double dt_factor = 0.5;    // dt = dt_factor * min zeta_i / k_n
   Integrator integrator = Integrator::kEuler;

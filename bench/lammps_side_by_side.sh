@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Side-by-side speed of dst and LAMMPS on the same kind of dense frictional scene,
+# measured in one run, interleaved (A B A B), medians reported.
+#   bench/lammps_side_by_side.sh [ANCHOR_DIR] [REPEATS]
+# ANCHOR_DIR holds in.setup and in.bench (default ../shared/anchors/lammps); they
+# are run from a scratch folder and never copied into the project.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+anchor=$(cd "${1:-$here/../shared/anchors/lammps}" && pwd)
+repeats=${2:-3}
+dst=${DST:-$here/build/dst}
+steps=${LAMMPS_STEPS:-20000}
+command -v lmp >/dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq lammps; }
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+cd "$scratch"
+echo "preparing the LAMMPS scene (in.setup, ~2 min)..." >&2
+lmp -in "$anchor/in.setup" -log setup.log >/dev/null
+lammps_ns=()
+dst_ns=()
+for r in $(seq "$repeats"); do
+  # LAMMPS on one core: Loop time / (steps * particles)
+  OMP_NUM_THREADS=1 lmp -in "$anchor/in.bench" -var nsteps "$steps" -log bench.log >/dev/null
+  loop=$(awk '/^Loop time of/{print $4}' bench.log | tail -1)
+  natoms=$(awk '/^Loop time of/{print $(NF-1)}' bench.log | tail -1)
+  lammps_ns+=("$(python3 -c "print($loop*1e9/($steps*$natoms))")")
+  dst_ns+=("$("$dst" bench --json --sizes 948 --repeats 1 | python3 -c 'import json,sys; print(json.load(sys.stdin)["ns_per_particle_step"])')")
+done
+python3 - "$steps" "${lammps_ns[@]}" -- "${dst_ns[@]}" <<'PY'
+import statistics, sys
+args = sys.argv[2:]
+cut = args.index("--")
+lammps = [float(x) for x in args[:cut]]
+dst = [float(x) for x in args[cut + 1:]]
+lm, dm = statistics.median(lammps), statistics.median(dst)
+# Steps per unit strain at the same stiffness ratio S = k_n/(zeta_mean gammadot d):
+# LAMMPS (inertial, kept overdamped with m k_n/zeta^2 = 0.01) needs dt = 0.002 zeta/k_n,
+# i.e. 500 S steps; dst's explicit overdamped Euler takes dt = 0.5 zeta_min/k_n
+# = 0.25 zeta_mean/k_n, i.e. 4 S steps.
+per_strain_steps_ratio = 500.0 / 4.0
+print(f"LAMMPS ns/particle/step: {lm:.1f} (runs {', '.join(f'{x:.1f}' for x in lammps)})")
+print(f"dst    ns/particle/step: {dm:.1f} (runs {', '.join(f'{x:.1f}' for x in dst)})")
+print(f"per step: dst is {lm/dm:.1f}x faster")
+print(f"per unit strain at equal stiffness: dst is {lm/dm*per_strain_steps_ratio:.0f}x faster")
+PY
