@@ -1,10 +1,12 @@
-# Binary mixtures: N_f from frictionless (0) to fully frictional (1).
+# Binary mixtures (paper Fig. 1): a fraction N_f of frictional disks, pressure
+# control. J is the outer axis and descends, so the cheap high-J runs of every N_f
+# finish first (run ids do not depend on the order).
 family: paper_binary
 protocol: binary
 base:
   system: {n: 948, lx: 47}
   contact: {kn: 2000}
-  run: {strain: 20}
+  run: {strain: 20, target_rel_error: 0.03}
 values:
-  frictional_fraction: [0, 0.2, 0.4, 0.5, 0.6, 0.8, 1]
-  J: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}
+  J: [0.1, 0.0316227766017, 0.01, 0.00316227766017, 0.001, 0.000316227766017, 0.0001]
+  frictional_fraction: [0, 0.2, 0.4, 0.6, 0.8, 1]

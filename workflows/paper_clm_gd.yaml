@@ -1,11 +1,11 @@
 # CLM at constant f_cl/(gammadot eta0 d), on both sides of the cusp near 300.
 family: paper_clm_gd
 protocol: const_fcl_gd
-warm_start: along J
+warm_start: along J descending
 base:
   system: {n: 948, lx: 47}
   contact: {kn: 2000}
-  run: {strain: 20}
+  run: {strain: 20, target_rel_error: 0.03}
 values:
   fcl_gd: [30, 100, 300, 1000, 3000]
   J: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}

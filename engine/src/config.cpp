@@ -114,6 +114,8 @@ bool RunConfig::IsValid(std::string* why) const {
             "must be >= 0");
   c.require(run.max_overlap > 0 && run.max_overlap < 1, "run.max_overlap", run.max_overlap,
             "must be in (0, 1)");
+  c.require(run.integrator != Integrator::kHeun, "run.integrator", 1,
+            "heun is not implemented yet; use euler or adaptive");
   c.require(run.threads >= 1 && run.threads <= 256, "run.threads", run.threads,
             "must be in [1, 256]");
   c.require(output.velocity_bins >= 1, "output.velocity_bins", output.velocity_bins,
