@@ -23,3 +23,7 @@ endforeach()
 # skipped (77) where slurmctld/slurmd/munge are not installed.
 add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
 set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+
+# dst run killed with SIGKILL >= 10 times and resumed gives the straight run's summary.
+add_test(NAME reliability.kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_resume.sh $<TARGET_FILE:dst>)
+set_tests_properties(reliability.kill_resume PROPERTIES LABELS integration TIMEOUT 600)

@@ -219,6 +219,7 @@ void WriteCheckpoint(hid_t file, const RunArchive& a) {
   h5::AttrDouble(g, "next_sample", c.next_sample);
   h5::AttrDouble(g, "next_snapshot", c.next_snapshot);
   h5::AttrDouble(g, "next_checkpoint", c.next_checkpoint);
+  h5::AttrDouble(g, "next_target_check", c.next_target_check);
   h5::AttrDouble(g, "dt", c.dt);
   h5::AttrDouble(g, "wall_seconds", c.wall_seconds);
   h5::AttrInt(g, "list_builds", c.list_builds);
@@ -354,6 +355,7 @@ RunArchive ReadRunArchive(const std::string& path) {
     c.next_sample = h5::ReadAttrDouble(g, "next_sample");
     c.next_snapshot = h5::ReadAttrDouble(g, "next_snapshot");
     c.next_checkpoint = h5::ReadAttrDouble(g, "next_checkpoint");
+    c.next_target_check = h5::ReadAttrDouble(g, "next_target_check");
     c.dt = h5::ReadAttrDouble(g, "dt");
     c.wall_seconds = h5::ReadAttrDouble(g, "wall_seconds");
     c.list_builds = h5::ReadAttrInt(g, "list_builds");

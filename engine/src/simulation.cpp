@@ -481,7 +481,8 @@ RunSummary Simulation::Shear() {
   phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
   phase_start_strain_ = c.strain;
   const double target_check_every = cfg_.run.checkpoint_every > 0 ? cfg_.run.checkpoint_every : 1.0;
-  double next_target_check = std::max(cfg_.run.transient, 0.0) + 2.0;
+  // Kept in the counters (and so in checkpoints): a resumed run tests at the same strains.
+  if (c.next_target_check < 0.0) c.next_target_check = std::max(cfg_.run.transient, 0.0) + 2.0;
 
   while (c.strain < cfg_.run.strain) {
     if (cfg_.run.checkpoint_every > 0 && c.strain >= c.next_checkpoint) {
@@ -512,15 +513,10 @@ RunSummary Simulation::Shear() {
       const double speed = moved / c.dt;
       c.dt = speed > 0 ? std::min(dt_stable, cfg_.run.max_displacement / speed) : dt_stable;
     }
-    if ((c.step & 1023) == 0) {
-      Report(Phase::kShear, c.strain, cfg_.run.strain, c.step);
-      if (StopRequested()) {
-        WriteCheckpoint();
-        return Summarise(Termination::kInterrupted, "interrupted by a signal; the checkpoint was written");
-      }
-    }
-    if (cfg_.run.target_rel_error > 0 && c.strain >= next_target_check) {
-      next_target_check += target_check_every;
+    // The target test comes before the stop test so that an interrupted step has
+    // done all its work when the checkpoint is written.
+    if (cfg_.run.target_rel_error > 0 && c.strain >= c.next_target_check) {
+      c.next_target_check += target_check_every;
       const std::size_t first = TransientSamples();
       const Estimate eta = SteadyEstimate("eta", first), phi = SteadyEstimate("phi", first);
       if (eta.err < cfg_.run.target_rel_error * std::abs(eta.value) &&
@@ -529,6 +525,13 @@ RunSummary Simulation::Shear() {
         return Summarise(Termination::kTargetErrorReached,
                          fmt::format("eta and phi standard errors below {} of their means",
                                      cfg_.run.target_rel_error));
+      }
+    }
+    if ((c.step & 1023) == 0) {
+      Report(Phase::kShear, c.strain, cfg_.run.strain, c.step);
+      if (StopRequested()) {
+        WriteCheckpoint();
+        return Summarise(Termination::kInterrupted, "interrupted by a signal; the checkpoint was written");
       }
     }
   }

@@ -55,6 +55,7 @@ struct LoopCounters {
   double next_sample = 0.0;
   double next_snapshot = 0.0;
   double next_checkpoint = 0.0;
+  double next_target_check = -1.0;  // strain of the next target_rel_error test (< 0: unset)
   double dt = 0.0;
   double wall_seconds = 0.0;  // accumulated over all sessions of the run
   long list_builds = 0;

@@ -1,0 +1,141 @@
+"""Shared pieces of the dst figure scripts (matplotlib from Debian, no other deps).
+
+Every figure is drawn from files the workflow produced: family tables
+(RESULTS/<family>/table.csv), fits (RESULTS/fits/*.json) and predictions
+(RESULTS/predictions/*.csv). Restyle freely: nothing here computes physics
+beyond evaluating the fitted laws of the paper (Eqs. phic, eta-chi, chi_f, phi).
+"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+STYLE = {
+    "figure.figsize": (3.4, 2.7),
+    "font.size": 8,
+    "axes.labelsize": 9,
+    "legend.fontsize": 6.5,
+    "lines.markersize": 3.5,
+    "errorbar.capsize": 1.5,
+    "savefig.dpi": 200,
+    "figure.constrained_layout.use": True,
+}
+plt.rcParams.update(STYLE)
+
+
+def read_table(path):
+    """Rows of a dst table as dicts of floats (text columns kept as text)."""
+    if not path or not os.path.exists(path):
+        return []
+    with open(path) as f:
+        lines = [line for line in f if not line.startswith("#")]
+    rows = []
+    for raw in csv.DictReader(lines):
+        row = {}
+        for k, v in raw.items():
+            try:
+                row[k] = float(v)
+            except (TypeError, ValueError):
+                row[k] = v
+        if row.get("termination") in ("completed", "target_error_reached"):
+            rows.append(row)
+    return rows
+
+
+def read_json(path):
+    if not path or not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def value(fit, key):
+    entry = fit.get(key) if fit else None
+    if isinstance(entry, dict):
+        return entry.get("value")
+    return entry
+
+
+def combination(fit, name, chi):
+    """y(chi) = y_f chi^b + y_nf (1 - chi^b) (paper Eq. phic and the same for k, m)."""
+    b = value(fit, "b_" + name)
+    yf = value(fit, name + "_f")
+    ynf = value(fit, name + "_nf")
+    if None in (b, yf, ynf):
+        return None
+    g = chi ** b
+    return yf * g + ynf * (1.0 - g)
+
+
+def eta_model(fit, phi, chi):
+    """eta/eta0 = k(chi) (phic(chi) - phi)^-m(chi) (paper Eq. eta-chi); NaN at or past phic."""
+    phic, k, m = combination(fit, "phic", chi), combination(fit, "k", chi), combination(fit, "m", chi)
+    if None in (phic, k, m) or phi >= phic:
+        return float("nan")
+    return k * (phic - phi) ** (-m)
+
+
+def chi_model(clm_fit, fcl, J):
+    """chi_f(f_cl/Pd, J) of the CLM fit (paper Eq. chi_f with the laws of docs/fitting.md)."""
+    model = (clm_fit or {}).get("chi_f_model", {}).get("model")
+    if not model:
+        return None
+    if fcl <= 0:
+        return 1.0
+    get = lambda k: model[k]["value"] if isinstance(model[k], dict) else model[k]  # noqa: E731
+    lx = math.log(fcl)
+    k1 = 1.0 / (1.0 + math.exp(get("p1") * (lx - get("ln_x1"))))
+    k2 = get("a2") + get("c2") * lx
+    k3 = math.exp(get("a3") + get("c3") * lx)
+    return k1 + (1 - k1) * J ** k2 / (k3 + J ** k2)
+
+
+def git_describe():
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        return subprocess.run(["git", "describe", "--always", "--dirty"], cwd=here,
+                              capture_output=True, text=True, check=True).stdout.strip()
+    except Exception:  # noqa: BLE001 - not a checkout
+        return "unknown"
+
+
+class FigureWriter:
+    """Saves each figure as PNG and PDF and records the command that made it."""
+
+    def __init__(self, output_dir):
+        self.output_dir = output_dir
+        os.makedirs(output_dir, exist_ok=True)
+        self.made = []
+        self.skipped = []
+        self.command = " ".join([os.path.basename(sys.executable)] + sys.argv)
+
+    def save(self, fig, name, inputs):
+        meta_png = {"Software": "dst " + git_describe(), "Description": self.command}
+        meta_pdf = {"Creator": "dst " + git_describe(), "Subject": self.command}
+        for ext, meta in (("png", meta_png), ("pdf", meta_pdf)):
+            path = os.path.join(self.output_dir, f"{name}.{ext}")
+            fig.savefig(path + ".part", format=ext, metadata=meta)
+            os.replace(path + ".part", path)
+        plt.close(fig)
+        self.made.append({"figure": name, "inputs": sorted(set(inputs))})
+
+    def skip(self, name, why):
+        self.skipped.append({"figure": name, "why": why})
+        print(f"figure {name}: skipped ({why})", file=sys.stderr)
+
+    def finish(self):
+        manifest = {"command": self.command, "git_describe": git_describe(),
+                    "figures": self.made, "skipped": self.skipped}
+        path = os.path.join(self.output_dir, "manifest.json")
+        with open(path + ".part", "w") as f:
+            json.dump(manifest, f, indent=2)
+        os.replace(path + ".part", path)
+        print(f"wrote {len(self.made)} figures to {self.output_dir}"
+              + (f" ({len(self.skipped)} skipped, see manifest.json)" if self.skipped else ""))

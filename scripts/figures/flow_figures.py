@@ -1,0 +1,273 @@
+"""The paper's figures (Dong & Trulsson, arXiv 1701.06934) from a dst results folder.
+
+    python3 scripts/figures/flow_figures.py --results results --output results/figures/paper --prefix paper_
+
+Families are found as RESULTS/<prefix><name>/table.csv with name in binary,
+clm_pd, clm_gd, const_phi, references, d_family; fits as RESULTS/fits/*.json;
+predictions as RESULTS/predictions/*.csv. A figure whose inputs are missing is
+skipped and listed in manifest.json (never drawn from made-up data).
+"""
+import argparse
+import glob
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dstfig  # noqa: E402
+from dstfig import plt  # noqa: E402
+
+
+def groups(rows, key):
+    out = {}
+    for r in rows:
+        out.setdefault(r[key], []).append(r)
+    return dict(sorted(out.items()))
+
+
+def errorbar(ax, rows, x, y, **kw):
+    rows = sorted(rows, key=lambda r: r[x])
+    xs = [r[x] for r in rows]
+    ys = [r[y] for r in rows]
+    xe = [r.get(x + "_err", 0) or 0 for r in rows]
+    ye = [r.get(y + "_err", 0) or 0 for r in rows]
+    return ax.errorbar(xs, ys, xerr=xe, yerr=ye, fmt="o", mfc="none", **kw)
+
+
+def colors(n):
+    cmap = plt.get_cmap("viridis")
+    return [cmap(i / max(1, n - 1)) for i in range(n)]
+
+
+def fig_binary(w, tables, fit, fit_path):
+    rows = tables.get("binary", [])
+    if not rows:
+        return w.skip("fig1_eta_phi_binary", "no binary table")
+    fig, ax = plt.subplots()
+    gs = groups(rows, "frictional_fraction")
+    for color, (nf, g) in zip(colors(len(gs)), gs.items()):
+        chi = float(np.mean([r["chi_f"] for r in g]))
+        errorbar(ax, g, "phi", "eta", color=color, label=f"$N_f$={nf:g}, $\\chi_f$={chi:.2f}")
+        if fit and fit.get("determined"):
+            phic = dstfig.combination(fit, "phic", chi)
+            lo = min(r["phi"] for r in g) - 0.02
+            phis = np.linspace(lo, phic - 1e-3, 200)
+            ax.plot(phis, [dstfig.eta_model(fit, p, chi) for p in phis], "--", color=color, lw=0.8)
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"$\eta/\eta_0$")
+    ax.legend(frameon=False)
+    ax.set_title("binary mixtures (dashed: Eq. 4 fit)" if fit else "binary mixtures", fontsize=7)
+    w.save(fig, "fig1_eta_phi_binary", [tables["_paths"]["binary"]] + ([fit_path] if fit else []))
+
+
+def fig_clm(w, tables, fit, fit_path, name, key, label):
+    rows = tables.get(name, [])
+    if not rows:
+        return w.skip(f"fig2_eta_phi_{name}", f"no {name} table")
+    fig, ax = plt.subplots()
+    gs = groups(rows, key)
+    for color, (v, g) in zip(colors(len(gs)), gs.items()):
+        errorbar(ax, g, "phi", "eta", color=color, label=f"{label}={v:g}")
+        if fit and fit.get("determined"):
+            # the binary fit's Eq. 4 evaluated at each run's measured phi and chi_f
+            g = sorted(g, key=lambda r: r["J"])
+            ax.plot([r["phi"] for r in g], [dstfig.eta_model(fit, r["phi"], r["chi_f"]) for r in g],
+                    "--", color=color, lw=0.8)
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"$\eta/\eta_0$")
+    ax.legend(frameon=False)
+    ax.set_title(f"CLM, constant {label} (dashed: binary-fit Eq. 4)", fontsize=7)
+    w.save(fig, f"fig2_eta_phi_{name}", [tables["_paths"][name]] + ([fit_path] if fit else []))
+
+
+def fig_d_family(w, results):
+    paths = sorted(glob.glob(os.path.join(results, "predictions", "*d_family*.csv")))
+    if not paths:
+        return w.skip("fig3_d_family", "no d_family predictions")
+    fig, ax = plt.subplots()
+    for path in paths:
+        rows = read_prediction(path)
+        by = groups(rows, "alpha") if rows and "alpha" in rows[0] else {"": rows}
+        base = os.path.basename(path)
+        for color, (a, g) in zip(colors(len(by)), by.items()):
+            g = [r for r in g if r.get("valid", 1) == 1 and not math.isnan(r["eta"])]
+            if not g:
+                continue
+            style = "-" if "limit" not in base else ":"
+            lab = f"$\\alpha$={a:g}" if a != "" else base
+            if "frictional" in base and "frictionless" not in base:
+                lab, color, style = "D = 0 (frictional)", "k", ":"
+            elif "frictionless" in base:
+                lab, color, style = r"D = $\infty$ (frictionless)", "grey", ":"
+            ax.plot([r["phi"] for r in g], [r["eta"] for r in g], style, color=color, label=lab, lw=1)
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"$\eta/\eta_0$")
+    ax.legend(frameon=False)
+    ax.set_title(r"D-family, $J_0$ = 0.001, D = 1 (Eq. 6)", fontsize=7)
+    w.save(fig, "fig3_d_family", paths)
+
+
+def read_prediction(path):
+    with open(path) as f:
+        import csv
+        rows = []
+        for raw in csv.DictReader(line for line in f if not line.startswith("#")):
+            row = {}
+            for k, v in raw.items():
+                try:
+                    row[k] = float(v)
+                except (TypeError, ValueError):
+                    row[k] = v
+            rows.append(row)
+    return rows
+
+
+def fig_const_phi(w, tables):
+    rows = tables.get("const_phi", [])
+    if not rows:
+        return w.skip("s1_eta_rate_const_phi", "no const_phi table")
+    fig, ax = plt.subplots()
+    gs = groups(rows, "phi_target")
+    for color, (phi, g) in zip(colors(len(gs)), gs.items()):
+        errorbar(ax, g, "rate", "eta", color=color, label=f"$\\phi$={phi:g}")
+        g = sorted(g, key=lambda r: r["rate"])
+        ax.plot([r["rate"] for r in g], [r["eta"] for r in g], "-", color=color, lw=0.6)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\dot\gamma\eta_0/(f_{cl} d)$")
+    ax.set_ylabel(r"$\eta/\eta_0$")
+    ax.legend(frameon=False)
+    ax.set_title("constant volume: DST check", fontsize=7)
+    w.save(fig, "s1_eta_rate_const_phi", [tables["_paths"]["const_phi"]])
+
+
+def fig_coefficients(w, fit, fit_path):
+    if not fit or not fit.get("groups"):
+        return w.skip("s2_k_phic_m_chi", "no binary fit")
+    fig, axes = plt.subplots(1, 3, figsize=(7.0, 2.3))
+    det = [g for g in fit["groups"] if g.get("determined")]
+    chis = np.linspace(0, 1, 101)
+    for ax, name, label in zip(axes, ("k", "phic", "m"), ("$k$", r"$\phi_c$", "$m$")):
+        ax.errorbar([g["chi"]["value"] for g in det], [g[name]["value"] for g in det],
+                    yerr=[g[name]["err"] for g in det], fmt="o", mfc="none", color="C0")
+        curve = [dstfig.combination(fit, name, c) for c in chis]
+        if None not in curve:
+            b = dstfig.value(fit, "b_" + name)
+            ax.plot(chis, curve, "--", color="C1", label=f"b = {b:.2f}")
+            ax.legend(frameon=False)
+        ax.set_xlabel(r"$\chi_f$")
+        ax.set_ylabel(label)
+    w.save(fig, "s2_k_phic_m_chi", [fit_path])
+
+
+def fig_vs_J(w, tables, clm_fit, clm_fit_path, quantity, ylabel, name):
+    have = [n for n in ("clm_pd", "clm_gd") if tables.get(n)]
+    if not have:
+        return w.skip(name, "no CLM tables")
+    fig, axes = plt.subplots(1, len(have), figsize=(3.4 * len(have), 2.6), squeeze=False)
+    for ax, fam in zip(axes[0], have):
+        key, label = ("fcl", r"$f_{cl}/(Pd)$") if fam == "clm_pd" else ("fcl_gd", r"$f_{cl}/(\dot\gamma\eta_0 d)$")
+        gs = groups(tables[fam], key)
+        for color, (v, g) in zip(colors(len(gs)), gs.items()):
+            errorbar(ax, g, "J", quantity, color=color, label=f"{v:g}")
+            if quantity == "chi_f" and clm_fit:
+                Js = np.logspace(math.log10(min(r["J"] for r in g)), math.log10(max(r["J"] for r in g)), 100)
+                fcl = (lambda J: v) if fam == "clm_pd" else (lambda J: v * J)
+                curve = [dstfig.chi_model(clm_fit, fcl(J), J) for J in Js]
+                if None not in curve:
+                    ax.plot(Js, curve, "--", color=color, lw=0.8)
+        ax.set_xscale("log")
+        ax.set_xlabel("$J$")
+        ax.set_ylabel(ylabel)
+        ax.legend(frameon=False, title=label, title_fontsize=6)
+    inputs = [tables["_paths"][f] for f in have] + ([clm_fit_path] if clm_fit and quantity == "chi_f" else [])
+    w.save(fig, name, inputs)
+
+
+def snapshot_figure(w, results, prefix):
+    """CLM and binary snapshots (supplement): wall disks red, disks without frictional
+    contacts white, others blue shaded by their number of frictional contacts."""
+    import h5py
+    picks = []
+    for fam, title in (("clm_pd", "CLM"), ("binary", "binary")):
+        rows = dstfig.read_table(os.path.join(results, prefix + fam, "table.csv"))
+        # the state closest to the paper's chi_f ~ 0.12
+        rows = [r for r in rows if 0 < r["chi_f"] < 0.5]
+        if not rows:
+            continue
+        best = min(rows, key=lambda r: abs(r["chi_f"] - 0.12))
+        h5 = os.path.join(results, "runs", best["run_id"], "run.h5")
+        if os.path.exists(h5):
+            picks.append((title, best, h5))
+    if len(picks) < 1:
+        return w.skip("s6_snapshots", "no run.h5 with 0 < chi_f < 0.5 (trajectories are not committed)")
+    fig, axes = plt.subplots(len(picks), 1, figsize=(7.0, 2.0 * len(picks)), squeeze=False)
+    for ax, (title, row, h5) in zip(axes[:, 0], picks):
+        with h5py.File(h5, "r") as f:
+            pos = f["particles/all/position/value"][-1]
+            fc = f["particles/all/frictional_contacts/value"][-1]
+            d = f["particles/all/diameter"][:]
+            wpos = f["particles/walls/position/value"][-1]
+            wd = f["particles/walls/diameter"][:]
+        from matplotlib.collections import PatchCollection
+        from matplotlib.patches import Circle
+        top = max(1, fc.max())
+        cmap = plt.get_cmap("Blues")
+        patches, face = [], []
+        for (x, y), dd, n in zip(pos, d, fc):
+            patches.append(Circle((x, y), dd / 2))
+            face.append("white" if n == 0 else cmap(0.3 + 0.7 * n / top))
+        ax.add_collection(PatchCollection(patches, facecolor=face, edgecolor="k", linewidth=0.2))
+        ax.add_collection(PatchCollection([Circle((x, y), dd / 2) for (x, y), dd in zip(wpos, wd)],
+                                          facecolor="red", edgecolor="k", linewidth=0.2))
+        ax.set_xlim(0, max(wpos[:, 0].max(), pos[:, 0].max()))
+        ax.set_ylim(wpos[:, 1].min() - 1, wpos[:, 1].max() + 1)
+        ax.set_aspect("equal")
+        ax.set_axis_off()
+        ax.set_title(f"{title}: $\\chi_f$ = {row['chi_f']:.2f}, $\\eta/\\eta_0$ = {row['eta']:.3g}, "
+                     f"J = {row['J']:.2g}", fontsize=7)
+    w.save(fig, "s6_snapshots", [p[2] for p in picks])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--output", required=True)
+    ap.add_argument("--input", action="append", default=[], help="(recorded by dst make; not needed)")
+    ap.add_argument("--prefix", default="paper_")
+    args = ap.parse_args()
+    w = dstfig.FigureWriter(args.output)
+    tables = {"_paths": {}}
+    for name in ("binary", "clm_pd", "clm_gd", "const_phi", "references", "d_family"):
+        path = os.path.join(args.results, args.prefix + name, "table.csv")
+        tables[name] = dstfig.read_table(path)
+        tables["_paths"][name] = path
+    fit_path = os.path.join(args.results, "fits", args.prefix.rstrip("_") + "_binary.json")
+    if not os.path.exists(fit_path):
+        fit_path = os.path.join(args.results, "fits", "binary.json")
+    fit = dstfig.read_json(fit_path)
+    clm_path = os.path.join(args.results, "fits", args.prefix.rstrip("_") + "_clm.json")
+    if not os.path.exists(clm_path):
+        clm_path = os.path.join(args.results, "fits", "clm.json")
+    clm_fit = dstfig.read_json(clm_path)
+
+    fig_binary(w, tables, fit, fit_path)
+    fig_clm(w, tables, fit, fit_path, "clm_pd", "fcl", r"$f_{cl}/(Pd)$")
+    fig_clm(w, tables, fit, fit_path, "clm_gd", "fcl_gd", r"$f_{cl}/(\dot\gamma\eta_0 d)$")
+    fig_d_family(w, args.results)
+    fig_const_phi(w, tables)
+    fig_coefficients(w, fit, fit_path)
+    fig_vs_J(w, tables, clm_fit, clm_path, "chi_f", r"$\chi_f$", "s3_chi_J")
+    fig_vs_J(w, tables, clm_fit, clm_path, "phi", r"$\phi$", "s4_phi_J")
+    fig_vs_J(w, tables, clm_fit, clm_path, "mu", r"$\mu$", "s5_mu_J")
+    snapshot_figure(w, args.results, args.prefix)
+    w.finish()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# A run killed with SIGKILL at random moments (at least 10 times) and resumed each
+# time ends with exactly the same summary as an uninterrupted run; SIGTERM writes
+# a checkpoint and exits with code 3.
+#   kill_resume.sh DST
+set -euo pipefail
+dst=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cat > "$work/run.yaml" <<'YAML'
+system: {n: 160, lx: 14, seed: 11}
+friction: {model: clm, fcl: 0.1}
+control: {mode: pressure, J: 1.0e-2}
+run: {strain: 2.0, settle_strain: 0.2, checkpoint_every: 0.05, sample_every: 0.01}
+output: {snapshot_every: 0.5}
+YAML
+"$dst" run "$work/run.yaml" -o "$work/straight" -q >/dev/null
+
+fields='phi phi_err eta eta_err mu mu_err chi_f chi_f_err z pressure steps strain transient_strain'
+extract() { python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(' '.join(repr(s[k]) for k in sys.argv[2:]))" "$@"; }
+
+# SIGTERM: clean stop with a checkpoint and exit code 3
+set +e
+"$dst" run "$work/run.yaml" -o "$work/term" -q >/dev/null 2>&1 &
+pid=$!
+# once shearing has started (the first checkpoint exists), stop it
+for _ in $(seq 300); do [ -f "$work/term/checkpoint.h5" ] && break; sleep 0.05; done
+sleep 0.3
+kill -TERM $pid
+wait $pid
+rc=$?
+set -e
+if [ -f "$work/term/run.h5" ]; then
+  echo "note: run finished before SIGTERM arrived"
+else
+  [ $rc -eq 3 ] || { echo "FAIL: SIGTERM exit code $rc, expected 3"; exit 1; }
+  [ -f "$work/term/checkpoint.h5" ] || { echo "FAIL: no checkpoint after SIGTERM"; exit 1; }
+fi
+
+kills=0
+attempts=0
+while [ ! -f "$work/killed/run.h5" ]; do
+  attempts=$((attempts + 1))
+  [ $attempts -lt 200 ] || { echo "FAIL: no completion after $attempts attempts"; exit 1; }
+  "$dst" run "$work/run.yaml" -o "$work/killed" -q >/dev/null 2>&1 &
+  pid=$!
+  # random moments between 0.3 and 1.3 s, once at least 10 kills happened let it finish
+  if [ $kills -lt 10 ]; then
+    sleep "$(python3 -c 'import random; print(round(random.uniform(0.3, 1.3), 2))')"
+    if kill -KILL $pid 2>/dev/null; then kills=$((kills + 1)); fi
+  fi
+  wait $pid 2>/dev/null || true
+done
+a=$(extract "$work/straight/summary.json" $fields)
+b=$(extract "$work/killed/summary.json" $fields)
+if [ "$a" != "$b" ]; then
+  echo "FAIL: resumed summary differs from the straight run"
+  echo " straight: $a"
+  echo " resumed:  $b"
+  exit 1
+fi
+echo "ok: $kills SIGKILLs, resumed summary identical to the straight run"
