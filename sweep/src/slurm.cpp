@@ -139,6 +139,29 @@ std::map<int, std::string> TaskStates(const std::string& job_id) {
   return states;
 }
 
+// Final states from accounting, where the cluster keeps it ("JOB_TASK|STATE").
+std::map<int, std::string> AccountedStates(const std::string& job_id) {
+  std::map<int, std::string> states;
+  std::string text;
+  try {
+    if (RunCapture({"sacct", "-n", "-X", "-P", "-j", job_id, "-o", "JobID,State"}, &text) != 0) return states;
+  } catch (const std::exception&) {
+    return states;
+  }
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    auto underscore = line.find('_');
+    auto bar = line.find('|');
+    if (underscore == std::string::npos || bar == std::string::npos || bar < underscore) continue;
+    std::string task = line.substr(underscore + 1, bar - underscore - 1);
+    if (task.empty() || task.front() == '[') continue;
+    std::string state = line.substr(bar + 1);
+    states[std::atoi(task.c_str())] = state.substr(0, state.find(' '));  // "CANCELLED by 0" -> CANCELLED
+  }
+  return states;
+}
+
 std::optional<json> LatestSubmission(const std::string& results_dir, const std::string& workflow) {
   auto dir = ReadFileText(LatestPointer(results_dir, workflow));
   if (!dir) return std::nullopt;
@@ -297,6 +320,7 @@ void PrintSlurmStatus(const std::string& results_dir, const Workflow& workflow) 
   if (!manifest || !manifest->contains("job_id")) return;
   const std::string job_id = (*manifest)["job_id"];
   std::map<int, std::string> queued = TaskStates(job_id);
+  std::map<int, std::string> accounted = AccountedStates(job_id);
   std::map<std::string, int> counts;
   std::vector<int> failed_tasks;
   const json& tasks = (*manifest)["tasks"];
@@ -305,12 +329,15 @@ void PrintSlurmStatus(const std::string& results_dir, const Workflow& workflow) 
       ++counts[queued[t]];
       continue;
     }
-    // Gone from the queue: the runs' records tell whether the task succeeded
-    // (sacct needs accounting storage, which small clusters often lack).
+    // Gone from the queue: sacct says how it ended where accounting is kept;
+    // the runs' records decide otherwise (and overrule a COMPLETED whose runs
+    // did not all finish).
     bool all_done = true;
     for (const json& run : tasks[t]) all_done = all_done && InspectRun(results_dir, run["id"]).state == RunState::kDone;
-    ++counts[all_done ? "COMPLETED" : "FAILED"];
-    if (!all_done) failed_tasks.push_back(t);
+    std::string state = all_done ? "COMPLETED" : "FAILED";
+    if (accounted.count(t) && !(accounted[t] == "COMPLETED" && !all_done)) state = accounted[t];
+    ++counts[state];
+    if (state != "COMPLETED") failed_tasks.push_back(t);
   }
   std::vector<std::string> parts;
   for (auto& [state, n] : counts) parts.push_back(fmt::format("{} {}", n, state));

@@ -79,6 +79,9 @@ Target ReadTarget(const std::string& file, const std::string& name, const YAML::
   Target t;
   t.name = name;
   t.where = where;
+  if (!IsSafeName(name)) {
+    throw ConfigError(where, "targets." + name, "a target name must match [A-Za-z0-9_.-]+ without '..'");
+  }
   t.is_default = !node["default"] || ReadScalar(node["default"]).boolean;
   int kinds = (node["family"] ? 1 : 0) + (node["predict"] ? 1 : 0) + (node["figure"] ? 1 : 0) +
               (node["fit"] && !node["predict"] ? 1 : 0);
@@ -185,6 +188,9 @@ Workflow LoadWorkflow(const std::string& path, const ExpansionLimits& limits) {
                       finding->key_path.empty() ? "(top level)" : finding->key_path, finding->message);
   }
   w.name = root["workflow"].Scalar();
+  if (!IsSafeName(w.name)) {
+    throw ConfigError(At(path, root["workflow"]), "workflow", "the name must match [A-Za-z0-9_.-]+ without '..'");
+  }
   w.slurm = ReadSlurm(root["slurm"]);
   std::vector<Target> targets;
   std::map<std::string, std::string> family_owner;

@@ -1,0 +1,5 @@
+family: x
+protocol: binary
+values:
+  frictional_fraction: []
+  J: 0.1

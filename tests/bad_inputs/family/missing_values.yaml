@@ -1,0 +1,2 @@
+family: x
+protocol: binary

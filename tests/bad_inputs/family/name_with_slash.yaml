@@ -1,0 +1,4 @@
+family: a/b
+protocol: grid
+values:
+  system.seed: 1

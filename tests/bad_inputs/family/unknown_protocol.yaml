@@ -1,0 +1,4 @@
+family: x
+protocol: spiral
+values:
+  J: 0.1

@@ -1,0 +1,4 @@
+family: ../../etc
+protocol: grid
+values:
+  system.seed: 1

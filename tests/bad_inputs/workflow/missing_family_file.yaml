@@ -1,0 +1,3 @@
+workflow: w
+targets:
+  a: {family: nothere.yaml}

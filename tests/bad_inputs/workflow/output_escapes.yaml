@@ -1,0 +1,3 @@
+workflow: w
+targets:
+  f: {figure: x.py, output: ../../etc/x}

@@ -1,0 +1,3 @@
+workflow: w
+targets:
+  fit: {fit: binary, tables: [binray]}

@@ -1,0 +1,3 @@
+workflow: w
+targets:
+  a: {figure: x.py, inptus: [b]}
