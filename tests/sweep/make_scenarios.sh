@@ -151,6 +151,23 @@ YAML
   out=$("$DST" make wf.yaml missing --results res 2>&1) && fail "missing script should fail"
   expect_in "does not exist" "$out"
   ;;
+interrupted)
+  # Ctrl-C stops the runs (they keep their checkpoints), nothing counts as done,
+  # and the next make redoes exactly the interrupted runs.
+  write_family fam "[0.01, 0.02]"
+  FAKE_RUNNER_SLEEP=5 "$DST" make fam.yaml --results res -j 2 > a.log 2>&1 &
+  pid=$!
+  sleep 1.5
+  kill -INT $pid
+  wait $pid && fail "an interrupted make must exit non-zero"
+  grep -q "interrupted" a.log || fail "no interruption message: $(cat a.log)"
+  ls res/runs/*/record.json >/dev/null 2>&1 && fail "records written by interrupted runs"
+  ls res/runs/*/claim.lock >/dev/null 2>&1 && fail "claims left behind"
+  expect_calls 2
+  "$DST" make fam.yaml --results res >/dev/null || fail "resume failed"
+  expect_calls 2
+  [ "$(ls res/runs/*/record.json | wc -l)" -eq 2 ] || fail "records missing after resume"
+  ;;
 *) fail "unknown scenario" ;;
 esac
 echo "ok [$SCENARIO]"
