@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DST = $(BUILD)/dst
 
-.PHONY: deps build test test-all quick paper figures bench clean
+.PHONY: deps build test test-all quick paper paper-plan status slurm-test figures bench clean
 
 deps:
 	@scripts/install-deps.sh
@@ -22,6 +22,17 @@ quick: build
 
 paper: build
 	@$(DST) make workflows/paper.yaml -j $(JOBS)
+
+# What `make paper` would run, and why, without running anything.
+paper-plan: build
+	@$(DST) make workflows/paper.yaml --dry-run --explain
+
+status: build
+	@$(DST) status workflows/paper.yaml
+
+# The Slurm backend against a one-machine Slurm (needs root and the slurm/munge packages).
+slurm-test: build
+	@cd $(BUILD) && ctest --output-on-failure -L slurm
 
 figures: build
 	@$(DST) make workflows/paper.yaml figures

@@ -38,18 +38,22 @@ std::string NowUtc() {
   return buffer;
 }
 
+// The last `count` lines of a log, to show beside a failure.
 std::string LastLines(const std::string& path, int count) {
   std::string text = ReadFileText(path).value_or("");
-  std::size_t pos = text.size();
-  for (int found = 0; pos > 0 && found <= count;) {
-    --pos;
-    if (text[pos] == '\n' && pos + 1 < text.size()) ++found;
-    if (found > count) {
-      ++pos;
-      break;
-    }
+  std::vector<std::string> lines;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    lines.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
   }
-  return text.substr(pos);
+  std::string out;
+  for (std::size_t i = lines.size() > std::size_t(count) ? lines.size() - count : 0; i < lines.size(); ++i) {
+    out += "    " + lines[i] + "\n";
+  }
+  return out;
 }
 
 void WriteFailed(const RunPaths& paths, int exit_code, const std::string& reason) {
@@ -202,7 +206,6 @@ class LocalPool {
     sigaction(SIGINT, &action, &old_int);
     sigaction(SIGTERM, &action, &old_term);
     g_stop_requested = 0;
-    start_ = Clock::now();
     while (!pending_.empty() || !running_.empty() || !waiting_.empty()) {
       if (g_stop_requested) {
         StopAll();
@@ -394,7 +397,6 @@ class LocalPool {
   std::set<std::string> in_plan_, done_ids_, failed_ids_;
   bool stop_starting_ = false;
   ExecutionReport report_;
-  Clock::time_point start_;
   double worker_seconds_ = 0;
   int finished_count_ = 0;
 };

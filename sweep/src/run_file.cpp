@@ -108,13 +108,12 @@ struct FieldReader {
   }
 };
 
+// The shortest text that reads back as the same double: one value, one spelling,
+// so equal configs always hash equally (non-finite values never get here).
 std::string ShortestDouble(double v) {
   char buffer[64];
   auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  std::string text(buffer, end);
-  // Keep every double recognisably a float and valid YAML 1.2 ("2000" would read
-  // back as an integer, harmless, but "inf" would not read back at all).
-  return text;
+  return std::string(buffer, end);
 }
 
 std::string QuoteYamlString(const std::string& s) {
