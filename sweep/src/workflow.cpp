@@ -126,7 +126,7 @@ Target ReadTarget(const std::string& file, const std::string& name, const YAML::
 }
 
 // Orders targets so each follows what it needs; reports unknown names and cycles.
-std::vector<Target> DependencyOrder(const std::string& file, std::vector<Target> targets) {
+std::vector<Target> DependencyOrder(std::vector<Target> targets) {
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < targets.size(); ++i) index[targets[i].name] = i;
   std::vector<int> mark(targets.size(), 0);  // 0 new, 1 visiting, 2 placed
@@ -206,7 +206,7 @@ Workflow LoadWorkflow(const std::string& path, const ExpansionLimits& limits) {
     }
     targets.push_back(std::move(t));
   }
-  w.targets = DependencyOrder(path, std::move(targets));
+  w.targets = DependencyOrder(std::move(targets));
   w.default_targets = Strings(root["default_targets"]);
   for (const std::string& name : w.default_targets) {
     if (!w.Find(name)) throw ConfigError(At(path, root["default_targets"]), "default_targets", "unknown target '" + name + "'");
