@@ -1,0 +1,259 @@
+#include "dst/engine/dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#if defined(DST_HAVE_OPENMP)
+#include <omp.h>
+#endif
+
+#include "dst/engine/contact_law.hpp"
+
+namespace dst {
+
+namespace {
+
+// Pair pass: every pair independently (no scatter), so the loop vectorises and
+// splits across threads without races; the per-particle sums follow serially in
+// a fixed order, which keeps results bitwise identical for any thread count.
+// The physics is contact_law.hpp's, restated branch-free (selects instead of early
+// returns) so the compiler can if-convert and vectorise it; the reference model
+// calls the readable units and the tests hold the two together.
+struct KernelConstants {
+  double lx, inv_lx, kn, kt, inv_kt, dt;
+  int threads;
+};
+
+// GCC honours __restrict only on parameters, and the gathers of particle data
+// vectorise only when it knows they cannot alias the per-pair stores; inlined
+// into its caller the parameters' no-alias facts would be lost, hence noinline.
+template <class Rule>
+__attribute__((noinline)) void PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
+                const int* __restrict pj, const double* __restrict px, const double* __restrict py,
+                const double* __restrict pvx, const double* __restrict pvy,
+                const double* __restrict pom, const double* __restrict prad,
+                const double* __restrict pmu, double* __restrict hx, double* __restrict hy,
+                double* __restrict ofx, double* __restrict ofy, double* __restrict ocross,
+                double* __restrict ofn, double* __restrict omu, double* __restrict obx,
+                double* __restrict oby, double* __restrict orel) {
+  const double lx = c.lx, inv_lx = c.inv_lx, kn = c.kn, kt = c.kt, inv_kt = c.inv_kt, dt = c.dt;
+  for (long k = 0; k < n_pairs; ++k) {
+    const int i = pi[k], j = pj[k];
+    double dx = px[j] - px[i];
+    dx -= lx * std::nearbyint(dx * inv_lx);
+    const double dy = py[j] - py[i];
+    const double ri = prad[i], rj = prad[j];
+    const double reach = ri + rj;
+    const double r2 = dx * dx + dy * dy;
+    const bool touching = r2 < reach * reach;
+    const double r = std::sqrt(r2);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r;  // unit normal from i to j
+    const double overlap = touching ? reach - r : 0.0;
+    const double fn = kn * overlap;  // contact::NormalForce
+    const double mu_ij = touching ? rule(fn, pmu[i], pmu[j]) : 0.0;
+    // Velocity of i's contact point relative to j's (omega x r in 2D: omega (-r_y, r_x)).
+    const double vrx = (pvx[i] - pom[i] * ri * ny) - (pvx[j] + pom[j] * rj * ny);
+    const double vry = (pvy[i] + pom[i] * ri * nx) - (pvy[j] - pom[j] * rj * nx);
+    const double vn = vrx * nx + vry * ny;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny;
+    // contact::TangentialSpring: (a) rotate the spring into the tangent keeping |xi|,
+    const double ox = hx[k], oy = hy[k];
+    const double old_len2 = ox * ox + oy * oy;
+    const double xn = ox * nx + oy * ny;
+    const double tx = ox - xn * nx, ty = oy - xn * ny;
+    const double new_len2 = tx * tx + ty * ty;
+    const double keep = new_len2 > 0.0 ? std::sqrt(old_len2 / new_len2) : 1.0;
+    // (b) integrate the tangential velocity,
+    double xi_x = tx * keep + vtx * dt;
+    double xi_y = ty * keep + vty * dt;
+    // (c) cap at mu f_n (slip rescales the spring); frictional only while mu_ij > 0.
+    const bool frictional = (mu_ij > 0.0) & (kt > 0.0);  // no short-circuit: no branch
+    double ftx = -kt * xi_x, fty = -kt * xi_y;
+    const double ft2 = ftx * ftx + fty * fty;
+    const double cap = mu_ij * fn;
+    const bool slides = ft2 > cap * cap;
+    const double slip = slides ? cap / std::sqrt(ft2) : 1.0;
+    ftx *= slip;
+    fty *= slip;
+    xi_x = slides ? -ftx * inv_kt : xi_x;
+    xi_y = slides ? -fty * inv_kt : xi_y;
+    ftx = frictional ? ftx : 0.0;
+    fty = frictional ? fty : 0.0;
+    hx[k] = frictional ? xi_x : 0.0;  // frictionless or apart: no memory
+    hy[k] = frictional ? xi_y : 0.0;
+    ofx[k] = -fn * nx + ftx;
+    ofy[k] = -fn * ny + fty;
+    ocross[k] = nx * fty - ny * ftx;
+    ofn[k] = fn;
+    omu[k] = mu_ij;
+    obx[k] = dx;
+    oby[k] = dy;
+    orel[k] = overlap / reach;
+  }
+}
+
+
+template <class Rule>
+void PairPass(const SystemState& s, NeighborList& list, const ForceParams& fp, const Rule& rule) {
+  const Particles& p = s.p;
+  PairForces& o = list.forces;
+  const KernelConstants c{s.lx, 1.0 / s.lx, fp.kn, fp.kt, fp.kt > 0.0 ? 1.0 / fp.kt : 0.0, fp.dt,
+                          fp.threads};
+  const long n = static_cast<long>(list.size());
+  // Each thread runs the same vectorised kernel on its own contiguous pair range
+  // (an omp-for around the loop would outline it and lose the no-alias facts).
+  auto run = [&](long begin, long end) {
+    PairKernel(end - begin, c, rule, list.pi.data() + begin, list.pj.data() + begin, p.x.data(),
+               p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(), p.radius.data(), p.mu.data(),
+               list.xi_x.data() + begin, list.xi_y.data() + begin, o.fx.data() + begin,
+               o.fy.data() + begin, o.cross.data() + begin, o.fn.data() + begin,
+               o.mu.data() + begin, o.bx.data() + begin, o.by.data() + begin,
+               o.rel_overlap.data() + begin);
+  };
+#if defined(DST_HAVE_OPENMP)
+  if (fp.threads > 1) {
+#pragma omp parallel num_threads(fp.threads)
+    {
+      const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+      run(n * t / nt, n * (t + 1) / nt);
+    }
+    return;
+  }
+#endif
+  run(0, n);
+}
+
+}  // namespace
+
+ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceParams& fp) {
+  switch (fp.model) {
+    case FrictionModel::kFrictionless:
+      PairPass(s, list, fp, contact::FrictionlessRule{});
+      break;
+    case FrictionModel::kConstant:
+      PairPass(s, list, fp, contact::ConstantRule{fp.mu});
+      break;
+    case FrictionModel::kCriticalLoad:
+      PairPass(s, list, fp, contact::CriticalLoadRule{fp.mu, fp.fcl});
+      break;
+    case FrictionModel::kBinary:
+      PairPass(s, list, fp, contact::BinaryRule{});
+      break;
+  }
+  Particles& p = s.p;
+  std::fill(p.fx.begin(), p.fx.end(), 0.0);
+  std::fill(p.fy.begin(), p.fy.end(), 0.0);
+  std::fill(p.torque.begin(), p.torque.end(), 0.0);
+  const PairForces& f = list.forces;
+  const std::size_t n_pairs = list.size();
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    const int i = list.pi[k], j = list.pj[k];
+    p.fx[i] += f.fx[k];
+    p.fy[i] += f.fy[k];
+    p.fx[j] -= f.fx[k];
+    p.fy[j] -= f.fy[k];
+    p.torque[i] += p.radius[i] * f.cross[k];
+    p.torque[j] += p.radius[j] * f.cross[k];
+  }
+  ForceStats stats;
+  double max_rel = 0.0, sum_fn = 0.0;
+  long touching = 0;
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    max_rel = std::max(max_rel, f.rel_overlap[k]);
+    sum_fn += f.fn[k];
+    touching += f.fn[k] > 0.0 ? 1 : 0;
+  }
+  // NaN anywhere must surface: std::max drops it, so test the sum too.
+  stats.max_rel_overlap = std::isfinite(sum_fn) ? max_rel : std::numeric_limits<double>::quiet_NaN();
+  stats.sum_overlap = sum_fn / fp.kn;
+  stats.touching = touching;
+  return stats;
+}
+
+void LocateWorstOverlap(const NeighborList& list, int* i, int* j) {
+  double worst = -1.0;
+  *i = *j = -1;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const double rel = list.forces.rel_overlap[k];
+    if (!(rel <= worst)) {  // NaN wins
+      worst = rel;
+      *i = list.pi[k];
+      *j = list.pj[k];
+      if (std::isnan(rel)) return;
+    }
+  }
+}
+
+void ComputeVelocities(SystemState& s, const MotionParams& mp) {
+  Particles& p = s.p;
+  const double y_mid = s.y_mid();
+  const double gap = s.gap();
+  // Top wall: pressure control balances the wall's contact force against the load
+  // through the wall's own drag (sum of its disks' Stokes drags).
+  double top_force_y = 0.0;
+  for (int k = s.first_top(); k < s.total(); ++k) top_force_y += p.fy[k];
+  switch (mp.wall) {
+    case WallMotion::kFixedGap: s.v_top = 0.0; break;
+    case WallMotion::kPressureLoad: s.v_top = (top_force_y - mp.load) / mp.zeta_wall; break;
+    case WallMotion::kConstantSpeed: s.v_top = mp.wall_speed; break;
+  }
+  const double drain = mp.drained ? s.v_top / gap : 0.0;
+  for (int k = 0; k < s.n_free; ++k) {
+    // Overdamped balance: zeta (V - V^a) = F_contact, zeta_rot (omega - Omega^a) = T.
+    p.vx[k] = mp.gammadot * (p.y[k] - y_mid) + p.fx[k] / p.zeta[k];
+    p.vy[k] = drain * (p.y[k] - s.y_bottom) + p.fy[k] / p.zeta[k];
+    p.omega[k] = -0.5 * mp.gammadot + p.torque[k] / p.zeta_rot[k];
+  }
+  // Wall disks are glued to their wall, which moves with the affine flow at its height.
+  const double v_bottom_x = mp.gammadot * (s.y_bottom - y_mid);
+  const double v_top_x = mp.gammadot * (s.y_top - y_mid);
+  for (int k = s.first_bottom(); k < s.first_top(); ++k) {
+    p.vx[k] = v_bottom_x;
+    p.vy[k] = 0.0;
+    p.omega[k] = 0.0;
+  }
+  for (int k = s.first_top(); k < s.total(); ++k) {
+    p.vx[k] = v_top_x;
+    p.vy[k] = s.v_top;
+    p.omega[k] = 0.0;
+  }
+}
+
+double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
+  ComputeVelocities(s, mp);
+  // One fused pass over the free disks: move, wrap, track the displacement since
+  // the last list build and the largest non-affine speed.
+  Particles& p = s.p;
+  const double y_mid_before = s.y_mid();
+  const double lx = s.lx, inv_lx = 1.0 / lx, gd = mp.gammadot;
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict th = p.theta.data();
+  double* __restrict ddx = p.dx_build.data();
+  double* __restrict ddy = p.dy_build.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict om = p.omega.data();
+  const int n = s.total();
+  double max_nonaffine2 = 0.0, max_disp2 = s.max_build_displacement2;
+  for (int k = 0; k < n; ++k) {
+    const double ux = vx[k] - gd * (y[k] - y_mid_before);
+    const double nonaffine2 = k < s.n_free ? ux * ux + vy[k] * vy[k] : 0.0;
+    max_nonaffine2 = std::max(max_nonaffine2, nonaffine2);
+    double xn = x[k] + vx[k] * dt;
+    xn -= lx * std::floor(xn * inv_lx);
+    x[k] = xn;
+    y[k] += vy[k] * dt;
+    th[k] += om[k] * dt;
+    ddx[k] += vx[k] * dt;
+    ddy[k] += vy[k] * dt;
+    max_disp2 = std::max(max_disp2, ddx[k] * ddx[k] + ddy[k] * ddy[k]);
+  }
+  s.max_build_displacement2 = max_disp2;
+  s.y_top += s.v_top * dt;
+  return std::sqrt(max_nonaffine2) * dt;
+}
+
+}  // namespace dst

@@ -1,0 +1,102 @@
+// Prediction along curves of the (J, f_cl/Pd) plane (paper Eqs. eta-J and D):
+//   chi_f = chi_f(x, J)                      (Eq. chi_f with the smooth laws)
+//   phi   = phic(chi_f) + k'(chi_f) J^e      (Eq. phi)
+//   eta   = k(chi_f) (phic(chi_f) - phi)^(-m(chi_f))   (Eq. eta-chi)
+// with x = f_cl/(P d) set by the protocol:
+//   const_fcl_pd : x = fcl                   (P fixed at fixed f_cl; gamma-dot varies)
+//   const_fcl_gd : x = fcl_gd J              (gamma-dot fixed; P = gamma-dot eta0 / J)
+//   d_family     : x = D (J/J0)^(-alpha)     (Eq. D: D = x (J/J0)^alpha)
+// D = 0 gives x = 0 (chi_f = 1, frictional), D = inf gives x = inf (chi_f = 0).
+//
+// "P rises". f_cl is a particle property, so it is held fixed; then
+// P d / f_cl = 1/x and log P = -log x + const along any curve. Two statements:
+//  * along the curve: phi falls while P rises, d phi / d log P < 0 with P = 1/x.
+//    Not defined where x is constant along the curve (const_fcl_pd, alpha = 0,
+//    D = 0 or inf): P does not change there ("not_applicable"). Along a
+//    d_family curve gamma-dot changes too (P ~ gamma-dot^(alpha/(1+alpha))), so
+//    this mixes compression with shear-rate dilation.
+//  * the dynamic compressibility of the paper: d phi / d log P at fixed
+//    gamma-dot (and f_cl). Raising P by d log P at fixed gamma-dot lowers both
+//    log J and log x by d log P, i.e. moves along the local const_fcl_gd line,
+//    so d phi/d log P|_rate = -(d phi/d log J + d phi/d log x). This is a
+//    property of the point, defined on every curve; on const_fcl_gd curves the
+//    two statements coincide (P ~ 1/J there).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dst/fitter/chi_model.hpp"
+#include "dst/fitter/combination.hpp"
+
+namespace dst::fitter {
+
+struct PredictionModel {
+  CombinationLaw phic, k, m;   // binary fit (Eq. phic, eta-chi)
+  CombinationLaw phi_phic;     // phic(chi) used in Eq. phi (the same as phic when copied from the binary fit)
+  CombinationLaw kprime;       // k'(chi) of Eq. phi
+  double phi_exponent = 0.45;
+  ChiModel chi;
+};
+
+// Reads a FIT.json produced by `dst fit clm --binary`. Throws
+// std::invalid_argument "FIT.json: key 'phi_model.kprime_f': missing" etc.
+PredictionModel load_prediction_model(const nlohmann::json& fit, const std::string& path);
+
+enum class Protocol { const_fcl_pd, const_fcl_gd, d_family };
+Protocol parse_protocol(const std::string& name);  // throws std::invalid_argument
+std::string protocol_name(Protocol p);
+std::string protocol_parameter_name(Protocol p);    // fcl_pd, fcl_gd, alpha
+
+struct CurveSpec {
+  Protocol protocol = Protocol::d_family;
+  double parameter = 0;  // fcl (const_fcl_pd), fcl_gd (const_fcl_gd) or alpha (d_family)
+  double D = 1, J0 = 1e-3;
+};
+
+// f_cl/(P d) at J for a curve; 0 and inf are allowed (the two limits).
+double fcl_pd(const CurveSpec& spec, double J);
+
+struct CurvePoint {
+  double J = 0, fcl = 0, chi_f = 0, phi = 0, eta = 0;
+  double pressure = 0;  // P d / f_cl = 1/x (inf at x = 0)
+  bool valid = true;    // phi < phic(chi_f): inside the divergence law
+  int branch = 0;       // increments where d eta / d phi changes sign
+  double dphi_dlogP = 0;  // d phi / d log P at fixed gamma-dot and f_cl (local)
+  int negative_compressibility = 0;  // 1 where dphi_dlogP < 0
+  int phi_falls_as_P_rises = 0;      // along the curve on the segment ending here: 1, 0, or -1 not applicable
+};
+
+struct Cusp {
+  double J, phi, eta;
+  std::string kind;  // "phi_turning" (two viscosities at one phi) or "eta_turning"
+};
+struct Range {
+  double J_lo, J_hi, phi_lo, phi_hi, pressure_lo, pressure_hi;
+};
+
+struct Curve {
+  CurveSpec spec;
+  std::vector<CurvePoint> points;
+  std::vector<Cusp> cusps;
+  bool along_curve_applicable = true;   // P varies along the curve
+  std::vector<Range> negative_compressibility;  // fixed gamma-dot (paper's definition)
+  std::vector<Range> phi_falls_as_P_rises;      // along the curve
+  int invalid_points = 0;
+};
+
+// phi and chi_f of the model at one point of the (J, x) plane.
+struct StatePoint {
+  double chi_f, phi;
+};
+StatePoint model_state(const PredictionModel& model, double x, double J);
+
+std::vector<double> log_spaced(double lo, double hi, int n);
+Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const std::vector<double>& J);
+
+// CSV with columns <param>,J,fcl,chi_f,phi,eta,pressure,branch,dphi_dlogP,
+// negative_compressibility,phi_falls_as_P_rises,valid.
+std::string curves_csv(const std::vector<Curve>& curves);
+nlohmann::json curves_json(const std::vector<Curve>& curves);
+
+}  // namespace dst::fitter
