@@ -15,8 +15,10 @@ targets:
   d_family: {family: paper_d_family.yaml}
   binary_fit: {fit: binary, tables: [binary], output: fits/binary.json}
   clm_fit: {fit: clm, tables: [clm_pd, clm_gd], binary_fit: binary_fit, output: fits/clm.json}
+  flow_curves_gd: {predict: const_fcl_gd, fit: clm_fit, output: predictions/const_fcl_gd.csv, args: [--fcl-gd, "30,100,300,1000,3000"]}
+  flow_curves_d: {predict: d_family, fit: clm_fit, output: predictions/d_family.csv, args: [--alpha, "-2,-1.5,-0.5,0.5,1", --D, "1", --J0, "1e-3"]}
   figures:
     figure: ../scripts/figures/paper.py
-    inputs: [const_phi, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit]
+    inputs: [const_phi, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit, flow_curves_gd, flow_curves_d]
     output: figures/paper
     default: false

@@ -9,4 +9,5 @@ base:
   friction: {model: clm}
 values:
   phi: [0.43, 0.54, 0.63, 0.76]
-  rate: {from: 1.0e-4, to: 1.0, points: 9, spacing: log}
+  # Beyond rate ~ 0.1 the pressure at phi = 0.76 overloads k_n = 2000 f_cl/d (blow-up).
+  rate: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}

@@ -13,7 +13,9 @@ targets:
   clm_gd: {family: quick_clm_gd.yaml}
   d_family: {family: quick_d_family.yaml}
   references: {family: quick_references.yaml}
-  binary_fit: {fit: binary, tables: [binary], output: fits/quick_binary.json}
+  # CI-sized data leave the binary laws undetermined (dst fit exits 1), so the fit
+  # is built on request: dst make workflows/quick.yaml binary_fit
+  binary_fit: {fit: binary, tables: [binary], output: fits/quick_binary.json, default: false}
   # scripts/figures/quick.py is written separately; until it exists this target
   # fails with a clear message, so it is left out of the default targets.
   figures:

@@ -1,4 +1,5 @@
-# Binary mixtures at a few frictional fractions N_f; the binary fit reads its table.
+# Binary mixtures at a few frictional fractions N_f; the binary fit reads its table
+# (it needs at least 4 groups of at least 4 J values to determine its laws).
 family: quick_binary
 protocol: binary
 base:
@@ -6,5 +7,5 @@ base:
   run: {strain: 4, checkpoint_every: 1}
   output: {snapshot_every: 0}
 values:
-  frictional_fraction: [0, 0.5, 1]
-  J: {from: 1.0e-2, to: 1.0e-1, points: 3, spacing: log}
+  frictional_fraction: [0, 0.25, 0.5, 0.75, 1]
+  J: {from: 1.0e-2, to: 1.0e-1, points: 5, spacing: log}

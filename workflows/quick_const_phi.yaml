@@ -9,4 +9,4 @@ base:
   friction: {model: clm}
 values:
   phi: [0.54, 0.76]
-  rate: [0.01, 0.1]
+  rate: [3.0e-3, 1.0e-2]   # at rate 0.1 and phi 0.76 the soft CI-sized contacts blow up

@@ -72,10 +72,10 @@ std::vector<std::string> TargetArgv(const std::string& results_dir, const Workfl
         if (dep != t.binary_fit) argv.push_back(output_of(dep));
       }
       argv.insert(argv.end(), {"-o", output});
-      if (!t.binary_fit.empty()) argv.insert(argv.end(), {"--binary-fit", output_of(t.binary_fit)});
+      if (!t.binary_fit.empty()) argv.insert(argv.end(), {"--binary", output_of(t.binary_fit)});
       break;
     case TargetKind::kPredict:
-      argv = {SelfExecutable(), "predict", t.subkind, "--fit", output_of(t.fit_target), "-o", output};
+      argv = {SelfExecutable(), "predict", output_of(t.fit_target), "-o", output, "--protocol", t.subkind};
       break;
     case TargetKind::kFigure:
       argv = {"/usr/bin/python3", t.script, "--results", results_dir, "--output", output};

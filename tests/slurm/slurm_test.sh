@@ -118,7 +118,7 @@ out=$(FAKE_RUNNER_FAIL_IF="model: frictionless" "$DST" make "$WF" --backend slur
   || fail "submission failed: $out"
 echo "$out"
 grep -q "submitted job array" <<<"$out" || fail "no submission"
-grep -q "28 run(s)" <<<"$out" || fail "expected 28 runs submitted"
+grep -q "44 run(s)" <<<"$out" || fail "expected 44 runs submitted"
 grep -q "sbatch" res/slurm/*/manifest.json || fail "manifest lacks the sbatch argv"
 status=$(wait_for_job)
 grep -q "FAILED" <<<"$status" || fail "the blown-up task should show as failed: $status"
@@ -133,7 +133,7 @@ grep -q "FAILED" <<<"$status" && fail "still failing: $status"
 
 # 3. Everything is done: another make submits nothing and writes the tables.
 out=$("$DST" make "$WF" --backend slurm --results res $FAMILIES 2>&1) || fail "final make failed: $out"
-grep -q "all 28 run(s) up to date" <<<"$out" || fail "expected nothing to do: $out"
+grep -q "all 44 run(s) up to date" <<<"$out" || fail "expected nothing to do: $out"
 for t in quick_const_phi quick_binary quick_clm_pd quick_clm_gd quick_d_family quick_references; do
   [ -s "res/$t/table.csv" ] || fail "no table for $t"
 done

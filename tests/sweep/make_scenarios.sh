@@ -33,7 +33,7 @@ case $SCENARIO in
 quick_workflow)
   # Every protocol end to end; the second invocation does nothing.
   out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi binary clm_pd clm_gd d_family references 2>&1) || fail "first make failed: $out"
-  expect_calls 28
+  expect_calls 44
   for t in quick_const_phi quick_binary quick_clm_pd quick_clm_gd quick_d_family quick_references; do
     [ -s res/$t/table.csv ] || fail "no table for $t"
     [ "$(grep -vc '^#' res/$t/table.csv)" -ge 5 ] || fail "table $t too short"
@@ -41,9 +41,9 @@ quick_workflow)
   head -2 res/quick_binary/table.csv | tail -1 | grep -q '^run_id,family,protocol,model,J,fcl,fcl_gd,frictional_fraction,phi_target,rate' || fail "table header"
   out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi binary clm_pd clm_gd d_family references 2>&1) || fail "second make failed: $out"
   expect_calls 0
-  expect_in "all 28 run(s) up to date" "$out"
+  expect_in "all 44 run(s) up to date" "$out"
   out=$("$DST" status "$SRC/workflows/quick.yaml" --results res 2>&1)
-  expect_in "quick_binary                 9     9" "$out"
+  expect_in "quick_binary                25    25" "$out"
   ;;
 change_one_value)
   write_family fam "[0.01, 0.02, 0.03]"

@@ -32,10 +32,10 @@ struct Target {
   bool is_default = true;
   // kFamily
   std::optional<Family> family;
-  // kFit: `dst fit <fit_kind> TABLE... -o OUTPUT [--binary-fit FIT] ARGS...`
-  // kPredict: `dst predict <predict_kind> --fit FIT -o OUTPUT ARGS...`
+  // kFit: `dst fit <fit_kind> TABLE... -o OUTPUT [--binary FIT] ARGS...`
+  // kPredict: `dst predict FIT -o OUTPUT --protocol <predict_kind> ARGS...`
   // kFigure: `python3 SCRIPT --results DIR --output OUTPUT [--input PATH]... ARGS...`
-  std::string subkind;             // fit or predict kind
+  std::string subkind;             // fit kind (binary, clm) or predict protocol
   std::string script;              // kFigure: absolute path
   std::vector<std::string> depends;  // target names (tables, binary_fit, fit, inputs)
   std::string binary_fit;          // kFit: target whose output is passed as --binary-fit
