@@ -151,6 +151,20 @@ YAML
   out=$("$DST" make wf.yaml missing --results res 2>&1) && fail "missing script should fail"
   expect_in "does not exist" "$out"
   ;;
+real_engine)
+  # The real `dst run` (no fake): a volume-controlled family, a grid and a
+  # warm-started chain end to end, then nothing to do.
+  unset DST_RUNNER
+  out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi references clm_pd 2>&1) || fail "make failed: $out"
+  expect_in "runs: 12 done, 0 failed" "$out"
+  grep -q 'from: "/' res/runs/*/run.yaml || fail "no warm-started run"
+  for t in quick_const_phi quick_references quick_clm_pd; do
+    [ "$(grep -vc '^#' res/$t/table.csv)" -eq 5 ] || fail "table $t"
+    grep -q ',completed$' res/$t/table.csv || fail "table $t has no completed rows"
+  done
+  out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi references clm_pd 2>&1) || fail "second make: $out"
+  expect_in "all 12 run(s) up to date" "$out"
+  ;;
 interrupted)
   # Ctrl-C stops the runs (they keep their checkpoints), nothing counts as done,
   # and the next make redoes exactly the interrupted runs.
