@@ -43,9 +43,9 @@ std::string LatestPointer(const std::string& results_dir, const std::string& wor
   return (fs::path(SubmissionsDir(results_dir)) / (workflow + ".latest")).string();
 }
 
-// Warm-start chains are units that cannot be split across tasks; independent
-// runs are packed runs_per_task to a task.
-std::vector<std::vector<const RunTask*>> PackTasks(const std::vector<RunTask>& tasks, int runs_per_task) {
+}  // namespace
+
+std::vector<std::vector<const RunTask*>> PackSlurmTasks(const std::vector<RunTask>& tasks, int runs_per_task) {
   std::map<std::string, const RunTask*> by_id;
   for (const RunTask& t : tasks) by_id[t.run.id] = &t;
   std::map<std::string, std::vector<const RunTask*>> children;
@@ -76,6 +76,8 @@ std::vector<std::vector<const RunTask*>> PackTasks(const std::vector<RunTask>& t
   }
   return packed;
 }
+
+namespace {
 
 json TaskEntry(const RunTask& t) {
   return {{"id", t.run.id},         {"family", t.run.family},     {"families", t.families},
@@ -194,7 +196,7 @@ int SubmitToSlurm(const std::string& results_dir, const Workflow& workflow, cons
                LatestSubmission(results_dir, workflow.name).value()["job_id"].get<std::string>());
     return 0;
   }
-  const auto packed = PackTasks(tasks, std::max(1, options.runs_per_task));
+  const auto packed = PackSlurmTasks(tasks, std::max(1, options.runs_per_task));
   const int max_array = MaxArraySize();
   if (static_cast<int>(packed.size()) > max_array - 1) {
     fmt::print(stderr, "dst make: {} array tasks exceed the cluster's MaxArraySize {}; raise --runs-per-task\n",

@@ -11,6 +11,10 @@
 
 namespace dst::sweep {
 
+// Packs runs into array tasks: independent runs runs_per_task to a task; a
+// warm-start chain always whole, in order, inside one task.
+std::vector<std::vector<const RunTask*>> PackSlurmTasks(const std::vector<RunTask>& tasks, int runs_per_task);
+
 // Writes results/slurm/<workflow>-<stamp>/{manifest.json,job.sh}, submits with
 // sbatch, records the job id. Returns 0 when submitted.
 int SubmitToSlurm(const std::string& results_dir, const Workflow& workflow, const std::vector<RunTask>& tasks,
