@@ -23,6 +23,7 @@ namespace {
 struct ClaimHolder {
   long pid = 0;
   std::string host;
+  long worker_pid = 0;  // the engine process, once started: it may outlive its dst make
 };
 
 bool ReadHolder(const std::string& path, ClaimHolder* holder) {
@@ -30,13 +31,17 @@ bool ReadHolder(const std::string& path, ClaimHolder* holder) {
   if (!text) return false;
   std::istringstream in(*text);
   in >> holder->pid >> holder->host;
+  std::string word;
+  if (in >> word && word == "worker") in >> holder->worker_pid;
   return true;
 }
 
+bool ProcessExists(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
+
 bool IsAlive(const ClaimHolder& h) {
   if (h.host != HostName()) return true;  // cannot check another machine: respect it
-  if (h.pid <= 0) return false;
-  return ::kill(static_cast<pid_t>(h.pid), 0) == 0 || errno == EPERM;
+  // A killed dst make leaves its engine running: the claim holds until both are gone.
+  return ProcessExists(h.pid) || ProcessExists(h.worker_pid);
 }
 
 bool CreateExclusively(const std::string& path) {
@@ -68,6 +73,14 @@ bool TryClaim(const std::string& claim_path) {
   }
   ::unlink(stale.c_str());
   return CreateExclusively(claim_path);
+}
+
+void RecordClaimWorker(const std::string& claim_path, long worker_pid) {
+  int fd = ::open(claim_path.c_str(), O_WRONLY | O_APPEND);
+  if (fd < 0) return;
+  std::string text = "worker " + std::to_string(worker_pid) + "\n";
+  [[maybe_unused]] ssize_t written = ::write(fd, text.data(), text.size());
+  ::close(fd);
 }
 
 void ReleaseClaim(const std::string& claim_path) { ::unlink(claim_path.c_str()); }

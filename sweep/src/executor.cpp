@@ -167,7 +167,12 @@ FinishedRun ExecuteOne(const std::string& results_dir, const RunTask& task, cons
   try {
     auto start = Clock::now();
     std::vector<std::string> argv = PrepareRun(results_dir, task, runner);
-    int code = RunLogged(argv, paths.log);
+    pid_t pid = SpawnLogged(argv, paths.log);
+    RecordClaimWorker(paths.claim, pid);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    int code = ExitCodeOf(status);
     finished = FinishRun(results_dir, task, code, std::chrono::duration<double>(Clock::now() - start).count(), runner);
   } catch (const std::exception& e) {
     WriteFailed(paths, -1, e.what());
@@ -285,6 +290,7 @@ class LocalPool {
     try {
       std::vector<std::string> argv = PrepareRun(options_.results_dir, task, runner_);
       pid_t pid = SpawnLogged(argv, paths.log);
+      RecordClaimWorker(paths.claim, pid);
       running_[pid] = {index, Clock::now()};
     } catch (const std::exception& e) {
       WriteFileAtomically(paths.failed, nlohmann::json({{"exit_code", -1}, {"reason", e.what()}}).dump(2) + "\n");
@@ -344,8 +350,11 @@ class LocalPool {
         done_ids_.insert(task.run.id);
         ++report_.done;
         Print(fmt::format("done {} ({} {}) by another dst make", task.run.id, task.run.family, task.run.label));
+      } else if (status.state == RunState::kFailed) {
+        RecordFailure(*it, "it failed in another dst make: " + status.reason);
       } else {
-        RecordFailure(*it, "the other dst make did not finish it: " + status.reason);
+        // The other make stopped without finishing it (interrupted, killed): run it here.
+        pending_.insert(*it);
       }
       it = waiting_.erase(it);
     }

@@ -151,6 +151,21 @@ YAML
   out=$("$DST" make wf.yaml missing --results res 2>&1) && fail "missing script should fail"
   expect_in "does not exist" "$out"
   ;;
+killed_make)
+  # dst make killed with -9 leaves its engine running: a new make must wait for
+  # that orphan (its pid is in the claim), then redo the run, never overlap it.
+  write_family fam "[0.01]"
+  FAKE_RUNNER_SLEEP=3 "$DST" make fam.yaml --results res > a.log 2>&1 &
+  pid=$!
+  sleep 1
+  kill -9 $pid
+  wait $pid 2>/dev/null
+  grep -q worker res/runs/*/claim.lock || fail "the claim does not name the engine's pid"
+  out=$("$DST" make fam.yaml --results res 2>&1) || fail "second make: $out"
+  expect_in "is running it" "$out"
+  expect_calls 2
+  [ "$(ls res/runs/*/record.json | wc -l)" -eq 1 ] || fail "no record"
+  ;;
 real_engine)
   # The real `dst run` (no fake): a volume-controlled family, a grid and a
   # warm-started chain end to end, then nothing to do.

@@ -8,9 +8,11 @@
 
 namespace dst::sweep {
 
-// True if this process now holds the claim. owner_tag names the claimant
-// ("pid host" is always written first).
+// True if this process now holds the claim (the file holds "pid host").
 bool TryClaim(const std::string& claim_path);
+// Adds the engine's pid ("worker PID") to a claim we hold: a dst make killed
+// with -9 leaves its engine running, and the claim must hold while it does.
+void RecordClaimWorker(const std::string& claim_path, long worker_pid);
 void ReleaseClaim(const std::string& claim_path);
 
 // True if a claim exists and its holder is alive (or on another host, where we
