@@ -21,8 +21,8 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Plan {
-  std::vector<RunTask> to_run;
-  std::vector<std::pair<const PlannedRun*, RunStatus>> up_to_date;
+  std::vector<RunTask> to_run;  // with the reason each must run
+  std::size_t up_to_date = 0;
   std::size_t total_runs = 0;
 };
 
@@ -74,7 +74,7 @@ Plan MakePlan(const std::string& results_dir, std::vector<RunTask> runs) {
     if (needed[i]) {
       plan.to_run.push_back(runs[i]);
     } else {
-      plan.up_to_date.emplace_back(nullptr, status[i]);
+      ++plan.up_to_date;
     }
   }
   return plan;
@@ -117,7 +117,7 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
 
   if (options.dry_run || options.explain) {
     fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,
-               targets.size(), plan.up_to_date.size(), plan.to_run.size());
+               targets.size(), plan.up_to_date, plan.to_run.size());
     for (const RunTask& task : plan.to_run) {
       fmt::print("{} {} ({} {}){}\n", options.dry_run ? "would run" : "run", task.run.id, fmt::join(task.families, ","),
                  task.run.label, options.explain ? ": " + task.reason : "");

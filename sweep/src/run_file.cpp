@@ -176,7 +176,7 @@ void CheckInitialFrom(RunConfig& config, const RunTreeSource& source, const YAML
   std::error_code ec;
   fs::path absolute = fs::weakly_canonical(fs::absolute(from), ec);
   if (ec) absolute = fs::absolute(from).lexically_normal();
-  if (source.check_initial_exists && !fs::is_regular_file(absolute)) {
+  if (!fs::is_regular_file(absolute)) {
     throw ConfigError(LocationOfKey(source, root, "initial.from"), "initial.from",
                       fmt::format("'{}' does not exist (looked for {})", config.initial.from, absolute.string()));
   }

@@ -21,7 +21,6 @@ struct RunTreeSource {
   // Keys whose node came from elsewhere (an override, a generated value): errors
   // on them, or below them, point here instead of at the node's own mark.
   std::map<std::string, SourceLocation> key_origins;
-  bool check_initial_exists = true;
 };
 
 ResolvedRun ResolveRunTree(const YAML::Node& node, const RunTreeSource& source);
