@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "dst/sweep/identity.hpp"
+#include "dst/sweep/value_list.hpp"
 #include "dst/sweep/run_tree.hpp"
 #include "dst/sweep/schema_validator.hpp"
 #include "dst/sweep/yaml_scalar.hpp"
@@ -51,28 +52,6 @@ ProtocolParameters ParametersOf(Protocol p) {
   return {};
 }
 
-// One value list of the Cartesian product.
-struct Axis {
-  std::string name;               // "J", "fcl_gd", or a run key "system.seed"
-  std::vector<YAML::Node> values; // scalar nodes (generated ones carry no mark)
-  SourceLocation location;        // the values.NAME key
-};
-
-// Rounds generated values to 12 significant digits so a log range prints as
-// 0.001, not 0.0010000000000000002; the canonical text and the id stay tidy.
-double Tidy(double v) {
-  std::string text = fmt::format("{:.12g}", v);
-  double out = v;
-  std::from_chars(text.data(), text.data() + text.size(), out);
-  return out;
-}
-
-YAML::Node NumberNode(double v) {
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, Tidy(v));
-  return YAML::Node(std::string(buffer, end));
-}
-
 SourceLocation At(const std::string& file, const YAML::Node& node) {
   YAML::Mark m = node.Mark();
   if (m.is_null()) return {file, 0, 0};
@@ -84,41 +63,6 @@ SourceLocation KeyLocation(const std::string& file, const YAML::Node& map, const
     if (it->first.Scalar() == key) return At(file, it->first);
   }
   return At(file, map);
-}
-
-Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node& node, SourceLocation where) {
-  Axis axis{name, {}, where};
-  const std::string path = "values." + name;
-  if (node.IsScalar()) {
-    axis.values.push_back(node);
-  } else if (node.IsSequence()) {
-    for (const YAML::Node& item : node) axis.values.push_back(item);
-  } else {
-    const double from = ReadScalar(node["from"]).number;
-    const double to = ReadScalar(node["to"]).number;
-    const long points = static_cast<long>(*ReadInt64(node["points"]));
-    const bool log_spacing = node["spacing"] && node["spacing"].Scalar() == "log";
-    if (from > to) {
-      throw ConfigError(At(file, node["from"]), path + ".from",
-                        fmt::format("{} must not exceed to ({})", node["from"].Scalar(), node["to"].Scalar()));
-    }
-    if (log_spacing && from <= 0) {
-      throw ConfigError(At(file, node["from"]), path + ".from",
-                        fmt::format("{} must be > 0 for log spacing", node["from"].Scalar()));
-    }
-    if (points > 1 && from == to) {
-      throw ConfigError(At(file, node["points"]), path + ".points",
-                        fmt::format("{} points between equal bounds would all be the same run", points));
-    }
-    for (long i = 0; i < points; ++i) {
-      double t = points == 1 ? 0.0 : double(i) / double(points - 1);
-      double v = log_spacing ? std::exp(std::log(from) + t * (std::log(to) - std::log(from)))
-                             : from + t * (to - from);
-      if (i == points - 1 && points > 1) v = to;  // land exactly on the bound
-      axis.values.push_back(NumberNode(v));
-    }
-  }
-  return axis;
 }
 
 double NumberOf(const YAML::Node& node) { return ReadScalar(node).number; }

@@ -1,0 +1,30 @@
+// Value lists of a family file: a scalar, a list, or a range
+// {from, to, points, spacing: linear|log}, read into one axis of the product.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "dst/sweep/config_error.hpp"
+
+namespace dst::sweep {
+
+// One value list of the Cartesian product.
+struct Axis {
+  std::string name;                // "J", "fcl_gd", or a run key "system.seed"
+  std::vector<YAML::Node> values;  // scalar nodes (generated ones carry no mark)
+  SourceLocation location;         // the values.NAME key
+};
+
+// Reads values.NAME (already checked against the family schema); range errors
+// (from > to, log spacing from <= 0, several points between equal bounds) are
+// ConfigErrors at the offending key.
+Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node& node, SourceLocation where);
+
+// A generated number as a scalar node, rounded to 12 significant digits so a
+// log range prints as 0.001, not 0.0010000000000000002.
+YAML::Node NumberNode(double v);
+
+}  // namespace dst::sweep
