@@ -100,7 +100,7 @@ struct FieldReader {
     } else if constexpr (std::is_same_v<T, std::string>) {
       field = node.Scalar();
     } else if constexpr (std::is_same_v<T, bool>) {
-      field = node.as<bool>();
+      field = ReadScalar(node).boolean;  // the schema admitted only true or false
     } else if constexpr (std::is_same_v<T, FrictionModel>) {
       ParseEnum(node.Scalar(), kFrictionModels, &field);
     } else if constexpr (std::is_same_v<T, ControlMode>) {

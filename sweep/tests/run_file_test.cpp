@@ -47,7 +47,7 @@ TEST(RunFile, CanonicalYamlRoundTrips) {
   c.system.n = 300;
   c.control.J = 0.1 + 0.2;  // 0.30000000000000004 must survive
   c.friction.model = FrictionModel::kBinary;
-  c.run.integrator = Integrator::kHeun;
+  c.run.integrator = Integrator::kAdaptive;
   c.system.seed = 18446744073709551615ull;
   ResolvedRun r = ResolveRunNode(YAML::Load(CanonicalYaml(c)), "canonical.yaml");
   EXPECT_EQ(r.config.control.J, 0.1 + 0.2);
