@@ -12,4 +12,4 @@ base:
   friction: {model: clm}
 values:
   phi: [0.54, 0.76]
-  rate: [3.0e-3, 1.0e-2]   # at rate 0.1 and phi 0.76 the soft CI-sized contacts blow up
+  rate: [1.0e-2, 1.0e-1]   # slower rates cost ~1/rate steps per strain at this k_n
