@@ -12,4 +12,4 @@ base:
   friction: {model: clm}
 values:
   phi: [0.54, 0.76]
-  rate: [0.01, 0.1]
+  rate: [1.0e-2, 1.0e-1]   # slower rates cost ~1/rate steps per strain at this k_n

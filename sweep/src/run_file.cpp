@@ -100,7 +100,7 @@ struct FieldReader {
     } else if constexpr (std::is_same_v<T, std::string>) {
       field = node.Scalar();
     } else if constexpr (std::is_same_v<T, bool>) {
-      field = node.as<bool>();
+      field = ReadScalar(node).boolean;  // the schema admitted only true or false
     } else if constexpr (std::is_same_v<T, FrictionModel>) {
       ParseEnum(node.Scalar(), kFrictionModels, &field);
     } else if constexpr (std::is_same_v<T, ControlMode>) {
@@ -112,13 +112,12 @@ struct FieldReader {
   }
 };
 
+// The shortest text that reads back as the same double: one value, one spelling,
+// so equal configs always hash equally (non-finite values never get here).
 std::string ShortestDouble(double v) {
   char buffer[64];
   auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  std::string text(buffer, end);
-  // Keep every double recognisably a float and valid YAML 1.2 ("2000" would read
-  // back as an integer, harmless, but "inf" would not read back at all).
-  return text;
+  return std::string(buffer, end);
 }
 
 std::string QuoteYamlString(const std::string& s) {
@@ -182,7 +181,7 @@ void CheckInitialFrom(RunConfig& config, const RunTreeSource& source, const YAML
   std::error_code ec;
   fs::path absolute = fs::weakly_canonical(fs::absolute(from), ec);
   if (ec) absolute = fs::absolute(from).lexically_normal();
-  if (source.check_initial_exists && !fs::is_regular_file(absolute)) {
+  if (!fs::is_regular_file(absolute)) {
     throw ConfigError(LocationOfKey(source, root, "initial.from"), "initial.from",
                       fmt::format("'{}' does not exist (looked for {})", config.initial.from, absolute.string()));
   }

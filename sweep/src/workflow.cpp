@@ -79,6 +79,9 @@ Target ReadTarget(const std::string& file, const std::string& name, const YAML::
   Target t;
   t.name = name;
   t.where = where;
+  if (!IsSafeName(name)) {
+    throw ConfigError(where, "targets." + name, "a target name must match [A-Za-z0-9_.-]+ without '..'");
+  }
   t.is_default = !node["default"] || ReadScalar(node["default"]).boolean;
   int kinds = (node["family"] ? 1 : 0) + (node["predict"] ? 1 : 0) + (node["figure"] ? 1 : 0) +
               (node["fit"] && !node["predict"] ? 1 : 0);
@@ -123,7 +126,7 @@ Target ReadTarget(const std::string& file, const std::string& name, const YAML::
 }
 
 // Orders targets so each follows what it needs; reports unknown names and cycles.
-std::vector<Target> DependencyOrder(const std::string& file, std::vector<Target> targets) {
+std::vector<Target> DependencyOrder(std::vector<Target> targets) {
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < targets.size(); ++i) index[targets[i].name] = i;
   std::vector<int> mark(targets.size(), 0);  // 0 new, 1 visiting, 2 placed
@@ -185,6 +188,9 @@ Workflow LoadWorkflow(const std::string& path, const ExpansionLimits& limits) {
                       finding->key_path.empty() ? "(top level)" : finding->key_path, finding->message);
   }
   w.name = root["workflow"].Scalar();
+  if (!IsSafeName(w.name)) {
+    throw ConfigError(At(path, root["workflow"]), "workflow", "the name must match [A-Za-z0-9_.-]+ without '..'");
+  }
   w.slurm = ReadSlurm(root["slurm"]);
   std::vector<Target> targets;
   std::map<std::string, std::string> family_owner;
@@ -200,7 +206,7 @@ Workflow LoadWorkflow(const std::string& path, const ExpansionLimits& limits) {
     }
     targets.push_back(std::move(t));
   }
-  w.targets = DependencyOrder(path, std::move(targets));
+  w.targets = DependencyOrder(std::move(targets));
   w.default_targets = Strings(root["default_targets"]);
   for (const std::string& name : w.default_targets) {
     if (!w.Find(name)) throw ConfigError(At(path, root["default_targets"]), "default_targets", "unknown target '" + name + "'");

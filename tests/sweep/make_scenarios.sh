@@ -33,7 +33,7 @@ case $SCENARIO in
 quick_workflow)
   # Every protocol end to end; the second invocation does nothing.
   out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi binary clm_pd clm_gd d_family references 2>&1) || fail "first make failed: $out"
-  expect_calls 28
+  expect_calls 44
   for t in quick_const_phi quick_binary quick_clm_pd quick_clm_gd quick_d_family quick_references; do
     [ -s res/$t/table.csv ] || fail "no table for $t"
     [ "$(grep -vc '^#' res/$t/table.csv)" -ge 5 ] || fail "table $t too short"
@@ -41,9 +41,9 @@ quick_workflow)
   head -2 res/quick_binary/table.csv | tail -1 | grep -q '^run_id,family,protocol,model,J,fcl,fcl_gd,frictional_fraction,phi_target,rate' || fail "table header"
   out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi binary clm_pd clm_gd d_family references 2>&1) || fail "second make failed: $out"
   expect_calls 0
-  expect_in "all 28 run(s) up to date" "$out"
+  expect_in "all 44 run(s) up to date" "$out"
   out=$("$DST" status "$SRC/workflows/quick.yaml" --results res 2>&1)
-  expect_in "quick_binary                 9     9" "$out"
+  expect_in "quick_binary                25    25" "$out"
   ;;
 change_one_value)
   write_family fam "[0.01, 0.02, 0.03]"
@@ -150,6 +150,52 @@ YAML
   [ "$(wc -l < res/figs/figure_calls)" -eq 2 ] || fail "figure not rebuilt after its table changed"
   out=$("$DST" make wf.yaml missing --results res 2>&1) && fail "missing script should fail"
   expect_in "does not exist" "$out"
+  ;;
+killed_make)
+  # dst make killed with -9 leaves its engine running: a new make must wait for
+  # that orphan (its pid is in the claim), then redo the run, never overlap it.
+  write_family fam "[0.01]"
+  FAKE_RUNNER_SLEEP=3 "$DST" make fam.yaml --results res > a.log 2>&1 &
+  pid=$!
+  sleep 1
+  kill -9 $pid
+  wait $pid 2>/dev/null
+  grep -q worker res/runs/*/claim.lock || fail "the claim does not name the engine's pid"
+  out=$("$DST" make fam.yaml --results res 2>&1) || fail "second make: $out"
+  expect_in "is running it" "$out"
+  expect_calls 2
+  [ "$(ls res/runs/*/record.json | wc -l)" -eq 1 ] || fail "no record"
+  ;;
+real_engine)
+  # The real `dst run` (no fake): a volume-controlled family, a grid and a
+  # warm-started chain end to end, then nothing to do.
+  unset DST_RUNNER
+  out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi references clm_pd 2>&1) || fail "make failed: $out"
+  expect_in "runs: 12 done, 0 failed" "$out"
+  grep -q 'from: "/' res/runs/*/run.yaml || fail "no warm-started run"
+  for t in quick_const_phi quick_references quick_clm_pd; do
+    [ "$(grep -vc '^#' res/$t/table.csv)" -eq 5 ] || fail "table $t"
+    grep -q ',completed$' res/$t/table.csv || fail "table $t has no completed rows"
+  done
+  out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi references clm_pd 2>&1) || fail "second make: $out"
+  expect_in "all 12 run(s) up to date" "$out"
+  ;;
+interrupted)
+  # Ctrl-C stops the runs (they keep their checkpoints), nothing counts as done,
+  # and the next make redoes exactly the interrupted runs.
+  write_family fam "[0.01, 0.02]"
+  FAKE_RUNNER_SLEEP=5 "$DST" make fam.yaml --results res -j 2 > a.log 2>&1 &
+  pid=$!
+  sleep 1.5
+  kill -INT $pid
+  wait $pid && fail "an interrupted make must exit non-zero"
+  grep -q "interrupted" a.log || fail "no interruption message: $(cat a.log)"
+  ls res/runs/*/record.json >/dev/null 2>&1 && fail "records written by interrupted runs"
+  ls res/runs/*/claim.lock >/dev/null 2>&1 && fail "claims left behind"
+  expect_calls 2
+  "$DST" make fam.yaml --results res >/dev/null || fail "resume failed"
+  expect_calls 2
+  [ "$(ls res/runs/*/record.json | wc -l)" -eq 2 ] || fail "records missing after resume"
   ;;
 *) fail "unknown scenario" ;;
 esac
