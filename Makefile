@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DST = $(BUILD)/dst
 
-.PHONY: deps build test test-all quick paper paper-plan status slurm-test figures bench clean
+.PHONY: deps build test test-validation quick paper paper-plan status slurm-test figures bench clean
 
 deps:
 	@scripts/install-deps.sh
@@ -12,9 +12,14 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The default test suite (unit + validation at reduced size + integration).
+# The default test suite (unit + validation at reduced size + integration + slurm).
+export DST_VALIDATION_SCALE ?= small
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+# The physics validation at full size (several minutes).
+test-validation: build
+	@cd $(BUILD) && DST_VALIDATION_SCALE=full ctest --output-on-failure -L validation
 
 # A small but real sweep -> fit -> figures, into results-quick/.
 quick: build
@@ -34,8 +39,9 @@ status: build
 slurm-test: build
 	@cd $(BUILD) && ctest --output-on-failure -L slurm
 
+# Every figure from the committed results (no simulation is started).
 figures: build
-	@$(DST) make workflows/paper.yaml figures
+	@$(DST) make workflows/paper.yaml figures --no-runs
 
 bench: build
 	@$(DST) bench

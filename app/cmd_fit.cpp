@@ -90,6 +90,7 @@ struct BinaryArgs {
   std::string table, output, group_column, loss = "none";
   double loss_scale = 1.0;
   bool no_joint = false;
+  bool allow_undetermined = false;
   bool skip_invalid_rows = false;
 };
 
@@ -125,7 +126,7 @@ int run_fit_binary(const BinaryArgs& a) {
              undetermined, fit.method);
   if (fit.method == "none") {
     fmt::print(stderr, "{}: combination fit not determined: {}\n", a.output, out.value("reason", ""));
-    return kExitFailure;
+    return a.allow_undetermined ? kExitOk : kExitFailure;
   }
   return kExitOk;
 }
@@ -141,6 +142,8 @@ void register_fit_binary(CLI::App& fit) {
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
   cmd->add_option("--loss-scale", args->loss_scale, "robust-loss scale in units of one residual error (default 1)");
   cmd->add_flag("--no-joint", args->no_joint, "skip the joint fit (two-stage only)");
+  cmd->add_flag("--allow-undetermined", args->allow_undetermined,
+                "exit 0 when the laws are not determined (FIT.json says so), e.g. for exploratory sweeps");
   cmd->add_flag("--skip-invalid-rows", args->skip_invalid_rows,
                 "drop rows with nan or out-of-range required cells (listed on stderr and in FIT.json) instead of failing");
   cmd->callback([args] { run_guarded([&] { return run_fit_binary(*args); }); });
@@ -190,6 +193,7 @@ struct ClmArgs {
   std::vector<std::string> tables;
   std::string output, binary, fcl_column = "fcl";
   double phi_exponent = 0.45;
+  bool allow_undetermined = false;
   bool fit_phi_exponent = false;
   bool skip_invalid_rows = false;
 };
@@ -249,7 +253,7 @@ int run_fit_clm(const ClmArgs& a) {
   fmt::print(stderr, "{}: chi_f fit method {}, phi fit {}\n", a.output, chi.method,
              phi.determined ? "determined" : "not determined: " + phi.reason);
   if (a.binary.empty()) fmt::print(stderr, "{}: no --binary: dst predict needs k(chi), m(chi) from a binary fit\n", a.output);
-  return chi.method != "none" && phi.determined ? kExitOk : kExitFailure;
+  return (chi.method != "none" && phi.determined) || a.allow_undetermined ? kExitOk : kExitFailure;
 }
 
 void register_fit_clm(CLI::App& fit) {
@@ -261,6 +265,8 @@ void register_fit_clm(CLI::App& fit) {
   cmd->add_option("--fcl-column", args->fcl_column, "column holding f_cl/(P d) (default fcl)");
   cmd->add_option("--phi-exponent", args->phi_exponent, "exponent e of phi = phic + k' J^e (default 0.45)");
   cmd->add_flag("--fit-phi-exponent", args->fit_phi_exponent, "fit e instead of fixing it");
+  cmd->add_flag("--allow-undetermined", args->allow_undetermined,
+                "exit 0 when the laws are not determined (FIT.json says so), e.g. for exploratory sweeps");
   cmd->add_flag("--skip-invalid-rows", args->skip_invalid_rows,
                 "drop rows with nan or out-of-range required cells (listed on stderr and in FIT.json) instead of failing");
   cmd->callback([args] { run_guarded([&] { return run_fit_clm(*args); }); });

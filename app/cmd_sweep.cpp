@@ -81,6 +81,8 @@ void register_make_command(CLI::App& app) {
   cmd->add_option("-j,--jobs", args->options.jobs, "parallel runs (default: the number of cores)");
   cmd->add_flag("-n,--dry-run", args->options.dry_run, "say what would run, run nothing");
   cmd->add_flag("-k,--keep-going", args->options.keep_going, "keep starting runs after one failed");
+  cmd->add_flag("--no-runs", args->options.no_runs,
+                "start no run: write tables of the runs that are done (marked partial), then fits and figures");
   cmd->add_option("--backend", args->backend, "local or slurm")->check(CLI::IsMember({"local", "slurm"}));
   cmd->add_option("--runner", args->options.runner, "executable invoked as `RUNNER run RUN.yaml -o DIR` (default: $DST_RUNNER, else dst itself)");
   cmd->add_option("--partition", args->partition, "slurm partition");

@@ -17,8 +17,10 @@ targets:
   clm_fit: {fit: clm, tables: [clm_pd, clm_gd], binary_fit: binary_fit, output: fits/clm.json}
   flow_curves_gd: {predict: const_fcl_gd, fit: clm_fit, output: predictions/const_fcl_gd.csv, args: [--fcl-gd, "30,100,300,1000,3000"]}
   flow_curves_d: {predict: d_family, fit: clm_fit, output: predictions/d_family.csv, args: [--alpha, "-2,-1.5,-0.5,0.5,1", --D, "1", --J0, "1e-3"]}
+  flow_curves_d_frictional: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictional.csv, args: [--alpha, "0", --D, "0"]}
+  flow_curves_d_frictionless: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictionless.csv, args: [--alpha, "0", --D, "inf"]}
   figures:
     figure: ../scripts/figures/paper.py
-    inputs: [const_phi, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit, flow_curves_gd, flow_curves_d]
+    inputs: [const_phi, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit, flow_curves_gd, flow_curves_d, flow_curves_d_frictional, flow_curves_d_frictionless]
     output: figures/paper
     default: false

@@ -13,13 +13,10 @@ targets:
   clm_gd: {family: quick_clm_gd.yaml}
   d_family: {family: quick_d_family.yaml}
   references: {family: quick_references.yaml}
-  # CI-sized data leave the binary laws undetermined (dst fit exits 1), so the fit
-  # is built on request: dst make workflows/quick.yaml binary_fit
-  binary_fit: {fit: binary, tables: [binary], output: fits/quick_binary.json, default: false}
-  # scripts/figures/quick.py is written separately; until it exists this target
-  # fails with a clear message, so it is left out of the default targets.
+  # CI-sized data (small N, J >= 1e-2) rarely determine the binary laws: the fit
+  # says so in its FIT.json and the figures draw the data without fitted curves.
+  binary_fit: {fit: binary, tables: [binary], output: fits/quick_binary.json, args: [--allow-undetermined]}
   figures:
     figure: ../scripts/figures/quick.py
     inputs: [const_phi, binary, clm_pd, clm_gd, d_family, references, binary_fit]
     output: figures/quick
-    default: false

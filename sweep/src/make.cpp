@@ -149,7 +149,10 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
     if (options.dry_run) return 0;
   }
 
-  if (!plan.to_run.empty()) {
+  if (!plan.to_run.empty() && options.no_runs) {
+    fmt::print("{}: {} run(s) not done; --no-runs: building from the {} that are\n", workflow.name,
+               plan.to_run.size(), plan.up_to_date);
+  } else if (!plan.to_run.empty()) {
     if (options.backend == Backend::kSlurm) {
       return SubmitToSlurm(results, workflow, plan.to_run, EffectiveSlurm(workflow, options),
                            options.runner.empty() ? DefaultRunner() : options.runner);
@@ -167,6 +170,13 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
   std::set<std::string> built;
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) {
+      if (!FamilyComplete(results, *t->family) && options.no_runs) {
+        const std::string path = FamilyTablePath(results, *t->family);
+        if (UpdateFileAtomically(path, BuildFamilyTable(results, *t->family, /*only_done=*/true)))
+          fmt::print("wrote {} (partial: only the runs that are done)\n", path);
+        built.insert(t->name);
+        continue;
+      }
       if (!FamilyComplete(results, *t->family)) {
         fmt::print("target {}: incomplete, table not written\n", t->name);
         all_ok = false;

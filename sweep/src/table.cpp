@@ -50,9 +50,17 @@ std::string FamilyTablePath(const std::string& results_dir, const Family& family
   return (std::filesystem::path(results_dir) / family.name / "table.csv").string();
 }
 
-std::string BuildFamilyTable(const std::string& results_dir, const Family& family) {
-  std::string text = std::string(kUnitsLine) + "\n" + fmt::format("{}\n", fmt::join(TableColumns(), ","));
+std::string BuildFamilyTable(const std::string& results_dir, const Family& family, bool only_done) {
+  std::string text = std::string(kUnitsLine) + "\n";
+  if (only_done) {
+    std::size_t done = 0;
+    for (const PlannedRun& run : family.runs) done += InspectRun(results_dir, run.id).state == RunState::kDone;
+    if (done < family.runs.size())
+      text += fmt::format("# partial: {} of {} runs done (dst make --no-runs)\n", done, family.runs.size());
+  }
+  text += fmt::format("{}\n", fmt::join(TableColumns(), ","));
   for (const PlannedRun& run : family.runs) {
+    if (only_done && InspectRun(results_dir, run.id).state != RunState::kDone) continue;
     const RunPaths paths = PathsFor(results_dir, run.id);
     auto record_text = ReadFileText(paths.record);
     nlohmann::json record = record_text ? nlohmann::json::parse(*record_text, nullptr, false) : nlohmann::json();

@@ -19,6 +19,7 @@ struct MakeOptions {
   bool explain = false;
   bool keep_going = false;
   bool force = false;                // lift the per-family expansion limit
+  bool no_runs = false;              // start no run: tables of what is done, then fits and figures
   std::size_t max_runs = 1000;
   Backend backend = Backend::kLocal;
   std::string runner;                // empty: DST_RUNNER, else this binary

@@ -14,7 +14,9 @@ const std::vector<std::string>& TableColumns();
 
 // Builds the table text from the runs' records (all must be done). Throws
 // std::runtime_error naming a run whose record cannot be read.
-std::string BuildFamilyTable(const std::string& results_dir, const Family& family);
+// only_done: leave out runs without a valid done record and say so in a second
+// comment line ("# partial: n of m runs done"); otherwise every run must be done.
+std::string BuildFamilyTable(const std::string& results_dir, const Family& family, bool only_done = false);
 
 // Path of the family's table below results_dir.
 std::string FamilyTablePath(const std::string& results_dir, const Family& family);
