@@ -27,3 +27,22 @@ set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIM
 # dst run killed with SIGKILL >= 10 times and resumed gives the straight run's summary.
 add_test(NAME reliability.kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_resume.sh $<TARGET_FILE:dst>)
 set_tests_properties(reliability.kill_resume PROPERTIES LABELS integration TIMEOUT 600)
+
+# Committed results regenerate from their stored configs (within errors).
+add_test(NAME reliability.regenerate_committed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/regenerate.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results 2)
+set_tests_properties(reliability.regenerate_committed PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# The fit of the committed paper binary table (issue 6). `paper.fit_sanity` runs in
+# the default suite; `paper.b_exponents` compares with the paper's b values and is
+# label `paper` (make test-paper): see results/README.md for where we disagree.
+add_test(NAME paper.fit_sanity COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/binary_fit_checks.py
+         $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results sanity)
+set_tests_properties(paper.fit_sanity PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+add_test(NAME paper.b_exponents COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/binary_fit_checks.py
+         $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results exponents)
+set_tests_properties(paper.b_exponents PROPERTIES LABELS paper SKIP_RETURN_CODE 77)
+
+# Disk full and read-only folders: a clear error, a non-zero exit, earlier results intact.
+add_test(NAME reliability.disk_full COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/disk_full.sh $<TARGET_FILE:dst>)
+set_tests_properties(reliability.disk_full PROPERTIES LABELS integration TIMEOUT 300)

@@ -19,8 +19,9 @@ targets:
   flow_curves_d: {predict: d_family, fit: clm_fit, output: predictions/d_family.csv, args: [--alpha, "-2,-1.5,-0.5,0.5,1", --D, "1", --J0, "1e-3"]}
   flow_curves_d_frictional: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictional.csv, args: [--alpha, "0", --D, "0"]}
   flow_curves_d_frictionless: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictionless.csv, args: [--alpha, "0", --D, "inf"]}
+  # The figures draw what exists (a missing fit or prediction skips its figure, listed
+  # in manifest.json), so they depend only on the tables and the binary fit.
   figures:
     figure: ../scripts/figures/paper.py
-    inputs: [const_phi, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit, flow_curves_gd, flow_curves_d, flow_curves_d_frictional, flow_curves_d_frictionless]
+    inputs: [const_phi, binary, references, clm_pd, clm_gd, d_family, binary_fit]
     output: figures/paper
-    default: false

@@ -67,6 +67,24 @@ Handle CreateFile(const std::string& path) {
                 H5Fclose);
 }
 
+Handle CreateInMemoryFile(const std::string& name) {
+  SilenceErrors();
+  Handle fapl(Check(H5Pcreate(H5P_FILE_ACCESS), "file access plist"), H5Pclose);
+  if (H5Pset_fapl_core(fapl, 1 << 20, /*backing_store=*/0) < 0) Fail("core driver");
+  return Handle(Check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl),
+                      "cannot create in-memory file " + name),
+                H5Fclose);
+}
+
+std::vector<unsigned char> FileImage(hid_t file) {
+  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) Fail("flush of the in-memory file");
+  const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+  if (size <= 0) Fail("file image size");
+  std::vector<unsigned char> image(static_cast<std::size_t>(size));
+  if (H5Fget_file_image(file, image.data(), image.size()) != size) Fail("file image");
+  return image;
+}
+
 Handle OpenFileReadOnly(const std::string& path) {
   SilenceErrors();
   return Handle(Check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),

@@ -38,6 +38,11 @@ class Handle {
 
 void SilenceErrors();
 Handle CreateFile(const std::string& path);
+// An HDF5 file held in memory (core driver, no backing store): nothing touches the
+// disk until FileImage() is written out by the caller, so a full disk can never
+// leave HDF5 half-way through a write.
+Handle CreateInMemoryFile(const std::string& name);
+std::vector<unsigned char> FileImage(hid_t file);
 Handle OpenFileReadOnly(const std::string& path);
 Handle CreateGroup(hid_t loc, const std::string& name);
 Handle OpenGroup(hid_t loc, const std::string& name);

@@ -1,6 +1,11 @@
 #include "dst/engine/run_file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <stdexcept>
@@ -227,11 +232,37 @@ void WriteCheckpoint(hid_t file, const RunArchive& a) {
 
 }  // namespace
 
+namespace {
+
+// Writes bytes to path with every error checked (EFBIG, ENOSPC, EACCES...), then
+// fsyncs, so a rename afterwards publishes only complete files.
+void WriteBytes(const std::string& path, const std::vector<unsigned char>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot create {}: {}", path, std::strerror(errno)));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      throw std::runtime_error(fmt::format("cannot write {}: {} (disk full or read-only?)", path,
+                                           std::strerror(err)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
+}
+
+}  // namespace
+
 void WriteRunArchive(const std::string& path, const RunArchive& a, bool with_checkpoint) {
   const std::string part = path + ".part";
   try {
+    std::vector<unsigned char> image;
     {
-      Handle file = h5::CreateFile(part);
+      Handle file = h5::CreateInMemoryFile(part);
       h5::AttrString(file, "schema", kRunSchemaName);
       h5::AttrInt(file, "schema_version", kRunSchemaVersion);
       {
@@ -248,8 +279,9 @@ void WriteRunArchive(const std::string& path, const RunArchive& a, bool with_che
       WriteParameters(file, a.provenance);
       if (a.has_summary) WriteSummaryGroup(file, a.summary);
       if (with_checkpoint) WriteCheckpoint(file, a);
-      if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: flush failed");
+      image = h5::FileImage(file);
     }
+    WriteBytes(part, image);
     std::filesystem::rename(part, path);
   } catch (const std::exception& e) {
     std::error_code ignored;

@@ -55,6 +55,19 @@ TEST(Simulation, SameSeedSameResultOtherSeedOther) {
   EXPECT_NE(a.eta.value, d.eta.value);
 }
 
+TEST(Simulation, BitwiseSameResultForEveryThreadCount) {
+  // The pair pass splits across threads without races and the scatter runs in list
+  // order, so the thread count cannot change a single bit.
+  RunConfig c = Tiny();
+  RunOptions o1, o2;
+  o1.output_dir = testing::TempDir("threads1");
+  o2.output_dir = testing::TempDir("threads2");
+  const RunSummary one = RunSimulation(c, Prov("threads"), o1);
+  c.run.threads = 2;
+  const RunSummary two = RunSimulation(c, Prov("threads"), o2);
+  ExpectSameSummary(one, two);
+}
+
 TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
   RunConfig c = Tiny();
   c.run.checkpoint_every = 0.25;

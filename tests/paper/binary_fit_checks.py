@@ -1,0 +1,54 @@
+"""Checks of the fitter run on the committed binary table (issue 6).
+
+    binary_fit_checks.py DST RESULTS_DIR sanity|exponents
+
+sanity:    phic_f < phic_nf and every fitted m > 0 (holds for our data)
+exponents: b_phic, b_k, b_m within value +- 2 err (or +- 25 %) of the paper's 2, 0.4, 2.2
+The tolerance is fixed here, before looking at any fit, and is never tuned to data.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+PAPER = {"b_phic": 2.0, "b_k": 0.4, "b_m": 2.2}
+
+
+def main():
+    dst, results, mode = sys.argv[1:4]
+    table = os.path.join(results, "paper_binary", "table.csv")
+    if not os.path.exists(table):
+        print(f"SKIP: {table} is not committed yet")
+        return 77
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "fit.json")
+        subprocess.run([dst, "fit", "binary", table, "-o", out, "--allow-undetermined"], check=True)
+        fit = json.load(open(out))
+    if not fit.get("determined"):
+        print(f"FAIL: the binary fit is not determined: {fit.get('reason')}")
+        return 1
+    ok = True
+    if mode == "sanity":
+        pf, pnf = fit["phic_f"]["value"], fit["phic_nf"]["value"]
+        print(f"phic_f = {pf:.4f}, phic_nf = {pnf:.4f}")
+        ok &= pf < pnf
+        for g in fit["groups"]:
+            if g.get("determined"):
+                print(f"group {g['group']}: m = {g['m']['value']:.3f}")
+                ok &= g["m"]["value"] > 0
+        ok &= fit["m_f"]["value"] > 0 and fit["m_nf"]["value"] > 0
+    else:
+        for key, paper in PAPER.items():
+            v, e = fit[key]["value"], fit[key]["err"]
+            half = max(2 * e, 0.25 * paper)
+            inside = abs(v - paper) <= half
+            ok &= inside
+            print(f"{key}: {v:.3f} +- {e:.3f} (method {fit['method']}); paper {paper}: "
+                  f"{'inside' if inside else 'OUTSIDE'} +-{half:.3f}")
+    print("ok" if ok else "FAIL")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Committed results can never drift from the code: re-run a few committed cheap
+# (high-J, no warm start) runs from the resolved configuration stored in their
+# records and check the new summaries agree with the committed ones within their
+# errors (3 sigma of the combined standard errors).
+#   regenerate.sh DST RESULTS_DIR [COUNT]
+set -euo pipefail
+dst=$1
+results=$2
+count=${3:-2}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mapfile -t picks < <(python3 - "$results" "$count" <<'PY'
+import glob, json, os, sys
+results, count = sys.argv[1], int(sys.argv[2])
+cands = []
+for path in sorted(glob.glob(os.path.join(results, "runs", "*", "record.json"))):
+    r = json.load(open(path))
+    s = r.get("summary", {})
+    if r.get("warm_start_from") or s.get("termination") not in ("completed", "target_error_reached"):
+        continue
+    if "mode: pressure" in r["resolved_yaml"] and s.get("J", 0) >= 0.03:
+        cands.append((s.get("steps", 0), path))
+for _, path in sorted(cands)[:count]:
+    print(path)
+PY
+)
+if [ ${#picks[@]} -eq 0 ]; then
+  echo "SKIP: no committed cheap run records under $results/runs"
+  exit 77
+fi
+fail=0
+for rec in "${picks[@]}"; do
+  id=$(basename "$(dirname "$rec")")
+  python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['resolved_yaml'], end='')" "$rec" > "$work/$id.yaml"
+  "$dst" run "$work/$id.yaml" -o "$work/$id" -q >/dev/null
+  python3 - "$rec" "$work/$id/summary.json" <<'PY' || fail=1
+import json, math, sys
+old = json.load(open(sys.argv[1]))["summary"]
+new = json.load(open(sys.argv[2]))
+bad = []
+for k in ("phi", "eta", "mu", "chi_f", "z", "pressure"):
+    a, b = old[k], new[k]
+    tol = 3 * math.hypot(old[k + "_err"], new[k + "_err"]) + 1e-12 * max(1, abs(a))
+    status = "ok" if abs(a - b) <= tol else "DRIFT"
+    if status != "ok":
+        bad.append(k)
+    print(f"  {k:9s} committed {a:.6g} ± {old[k + '_err']:.2g}  now {b:.6g} ± {new[k + '_err']:.2g}  {status}")
+print(("FAIL " if bad else "ok   ") + sys.argv[1])
+sys.exit(1 if bad else 0)
+PY
+done
+exit $fail
