@@ -14,22 +14,24 @@ namespace dst {
 
 namespace {
 
-// Pair pass: every pair independently (no scatter), so the loop vectorises and
-// splits across threads without races; the per-particle sums follow serially in
-// a fixed order, which keeps results bitwise identical for any thread count.
-// The physics is contact_law.hpp's, restated branch-free (selects instead of early
-// returns) so the compiler can if-convert and vectorise it; the reference model
-// calls the readable units and the tests hold the two together.
+// Pair pass: every pair independently (no scatter), so the loop splits across
+// threads without races; the per-particle sums follow serially in a fixed order,
+// which keeps results bitwise identical for any thread count. The physics is
+// contact_law.hpp's, restated with selects instead of early returns for touching
+// pairs; the reference model calls the readable units and the tests hold the two
+// together.
 struct KernelConstants {
   double lx, inv_lx, kn, kt, inv_kt, dt;
   int threads;
 };
 
-// GCC honours __restrict only on parameters, and the gathers of particle data
-// vectorise only when it knows they cannot alias the per-pair stores; inlined
-// into its caller the parameters' no-alias facts would be lost, hence noinline.
+// Scalar on purpose: auto-vectorised (AVX2 gathers of 14 particle values per pair)
+// this loop ran at 43 ns per particle-step on the reference scene against 33 ns
+// scalar with an early exit for pairs that do not touch (A/B in one session,
+// docs/performance.md). __restrict on parameters (GCC ignores it on locals) and
+// noinline keep the no-alias facts that let the compiler schedule the loads.
 template <class Rule>
-__attribute__((noinline)) void PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
+__attribute__((noinline, optimize("no-tree-vectorize"))) void PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
                 const int* __restrict pj, const double* __restrict px, const double* __restrict py,
                 const double* __restrict pvx, const double* __restrict pvy,
                 const double* __restrict pom, const double* __restrict prad,
@@ -47,6 +49,13 @@ __attribute__((noinline)) void PairKernel(long n_pairs, const KernelConstants c,
     const double reach = ri + rj;
     const double r2 = dx * dx + dy * dy;
     const bool touching = r2 < reach * reach;
+    if (!touching) {  // about a third of the list: no force and no memory
+      hx[k] = hy[k] = 0.0;
+      ofx[k] = ofy[k] = ocross[k] = ofn[k] = omu[k] = orel[k] = 0.0;
+      obx[k] = dx;
+      oby[k] = dy;
+      continue;
+    }
     const double r = std::sqrt(r2);
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r;  // unit normal from i to j

@@ -387,7 +387,7 @@ RunArchive ReadRunArchive(const std::string& path) {
     c.next_sample = h5::ReadAttrDouble(g, "next_sample");
     c.next_snapshot = h5::ReadAttrDouble(g, "next_snapshot");
     c.next_checkpoint = h5::ReadAttrDouble(g, "next_checkpoint");
-    c.next_target_check = h5::ReadAttrDouble(g, "next_target_check");
+    c.next_target_check = h5::HasAttr(g, "next_target_check") ? h5::ReadAttrDouble(g, "next_target_check") : -1.0;
     c.dt = h5::ReadAttrDouble(g, "dt");
     c.wall_seconds = h5::ReadAttrDouble(g, "wall_seconds");
     c.list_builds = h5::ReadAttrInt(g, "list_builds");

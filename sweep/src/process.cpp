@@ -106,7 +106,10 @@ int RunCapture(const std::vector<std::string>& argv, std::string* stdout_text) {
 std::string SelfExecutable() {
   std::error_code ec;
   auto path = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("/proc/self/exe") : path.string();
+  // A binary rebuilt while `dst make` runs leaves the link pointing at
+  // "PATH (deleted)"; /proc/self/exe still executes this very binary.
+  if (ec || !std::filesystem::exists(path, ec)) return "/proc/self/exe";
+  return path.string();
 }
 
 }  // namespace dst::sweep
