@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "dst/sweep/files.hpp"
 #include "dst/fitter/binary_fit.hpp"
 #include "dst/fitter/clm_fit.hpp"
 #include "dst/fitter/hash.hpp"
@@ -47,17 +48,6 @@ std::string current_command_line() {
 }
 
 // Write-then-rename so an interrupted run never leaves a file that looks complete.
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", tmp));
-    out << text;
-    if (!out) throw std::runtime_error(fmt::format("{}: write failed", tmp));
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 json provenance(const std::vector<std::string>& inputs) {
   json in = json::array();
   for (const auto& path : inputs) in.push_back({{"path", path}, {"fnv1a64", fitter::file_fnv1a64_hex(path)}});
@@ -115,7 +105,7 @@ int run_fit_binary(const BinaryArgs& a) {
   out["kind"] = "binary";
   out["loss"] = {{"name", a.loss}, {"scale", a.loss_scale}};
   out.update(fitter::to_json(fit));
-  write_atomically(a.output, out.dump(2) + "\n");
+  sweep::WriteFileAtomically(a.output, out.dump(2) + "\n");
   int undetermined = 0;
   for (const auto& g : fit.groups)
     if (!g.determined) {
@@ -173,7 +163,7 @@ void register_fit_synth(CLI::App& fit) {
       o.points_per_group = args->points;
       o.with_errors = !args->no_errors;
       const auto groups = fitter::synthesize_binary(fitter::BinaryTruth{}, o, rng);
-      write_atomically(args->output, fitter::binary_table_csv(groups, o.with_errors));
+      sweep::WriteFileAtomically(args->output, fitter::binary_table_csv(groups, o.with_errors));
       return kExitOk;
     });
   });
@@ -247,7 +237,7 @@ int run_fit_clm(const ClmArgs& a) {
     out["binary"] = copied;
   }
   out["determined"] = chi.method != "none" && phi.determined && !a.binary.empty();
-  write_atomically(a.output, out.dump(2) + "\n");
+  sweep::WriteFileAtomically(a.output, out.dump(2) + "\n");
   for (const auto& g : chi.groups)
     if (!g.determined) fmt::print(stderr, "chi_f group fcl={}: not determined: {}\n", g.label, g.reason);
   fmt::print(stderr, "{}: chi_f fit method {}, phi fit {}\n", a.output, chi.method,
@@ -307,11 +297,11 @@ int run_predict(const PredictArgs& a) {
   const auto model = fitter::load_prediction_model(read_json_file(a.fit), a.fit);
   std::vector<fitter::Curve> curves;
   for (double p : params) curves.push_back(fitter::predict_curve(model, {protocol, p, D, a.J0}, J));
-  write_atomically(a.output, fitter::curves_csv(curves));
+  sweep::WriteFileAtomically(a.output, fitter::curves_csv(curves));
   json side = fitter::curves_json(curves);
   side["fit"] = {{"path", a.fit}, {"fnv1a64", fitter::file_fnv1a64_hex(a.fit)}};
   side["command_line"] = current_command_line();
-  write_atomically(a.output + ".json", side.dump(2) + "\n");
+  sweep::WriteFileAtomically(a.output + ".json", side.dump(2) + "\n");
   int invalid = 0;
   for (const auto& c : curves) invalid += c.invalid_points;
   if (invalid > 0)
@@ -348,7 +338,7 @@ void register_fit_synth_clm(CLI::App& fit) {
       std::mt19937_64 rng(args->seed);
       fitter::SyntheticClmOptions o;
       if (args->points != 20) o.points_per_group = args->points;
-      write_atomically(args->output, fitter::clm_table_csv(fitter::synthesize_clm(fitter::ClmTruth{}, o, rng)));
+      sweep::WriteFileAtomically(args->output, fitter::clm_table_csv(fitter::synthesize_clm(fitter::ClmTruth{}, o, rng)));
       return kExitOk;
     });
   });

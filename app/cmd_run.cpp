@@ -6,7 +6,6 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "commands.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
+#include "dst/sweep/files.hpp"
 #include "dst/sweep/run_file.hpp"
 #include "dst/version.hpp"
 
@@ -64,21 +64,6 @@ nlohmann::json SummaryJson(const RunSummary& s, const Provenance& p) {
   j["git_describe"] = p.git_describe.empty() ? kGitDescribe : p.git_describe;
   j["seed"] = p.seed;
   return j;
-}
-
-void WriteJsonAtomically(const std::string& path, const nlohmann::json& j) {
-  const std::string part = path + ".part";
-  {
-    std::ofstream out(part);
-    out << j.dump(2) << "\n";
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(part, ignored);
-      throw std::runtime_error("cannot write " + path + " (disk full or read-only?)");
-    }
-  }
-  std::filesystem::rename(part, path);
 }
 
 std::string HumanDuration(double seconds) {
@@ -192,8 +177,8 @@ int RunCommand(const RunArgs& args) {
   }
   if (opt.on_progress && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   try {
-    WriteJsonAtomically((std::filesystem::path(out_dir) / "summary.json").string(),
-                        SummaryJson(summary, prov));
+    sweep::WriteFileAtomically((std::filesystem::path(out_dir) / "summary.json").string(),
+                               SummaryJson(summary, prov).dump(2) + "\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dst run: %s\n", e.what());
     return kExitFailure;

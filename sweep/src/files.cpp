@@ -18,7 +18,12 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out << text;
     out.flush();
-    if (!out) throw std::runtime_error("cannot write " + temporary);
+    if (!out) {
+      out.close();
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+      throw std::runtime_error("cannot write " + path + " (disk full or read-only?)");
+    }
   }
   fs::rename(temporary, target);
 }
