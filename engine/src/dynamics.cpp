@@ -30,8 +30,13 @@ struct KernelConstants {
 // scalar with an early exit for pairs that do not touch (A/B in one session,
 // docs/performance.md). __restrict on parameters (GCC ignores it on locals) and
 // noinline keep the no-alias facts that let the compiler schedule the loads.
+#if defined(__clang__)
+#define DST_SCALAR_KERNEL __attribute__((noinline))
+#else
+#define DST_SCALAR_KERNEL __attribute__((noinline, optimize("no-tree-vectorize")))
+#endif
 template <class Rule>
-__attribute__((noinline, optimize("no-tree-vectorize"))) void PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
+DST_SCALAR_KERNEL void PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
                 const int* __restrict pj, const double* __restrict px, const double* __restrict py,
                 const double* __restrict pvx, const double* __restrict pvy,
                 const double* __restrict pom, const double* __restrict prad,

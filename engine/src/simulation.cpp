@@ -111,7 +111,6 @@ class Simulation {
   ForceStats last_stats_;
   std::string blow_up_;
   bool need_compaction_ = true;
-  double settle_target_ = 0.0;
   double liftoff_gap_ = std::numeric_limits<double>::infinity();
   double min_zeta_ = 0.0;
   Clock::time_point session_start_ = Clock::now();

@@ -1,0 +1,7 @@
+# libFuzzer targets (configure with CXX=clang++ -DDST_FUZZ=ON; see run_fuzzers.sh).
+foreach(T fuzz_run_text fuzz_check_file)
+  add_executable(${T} ${T}.cpp)
+  target_link_libraries(${T} PRIVATE dst_sweep)
+  target_compile_options(${T} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(${T} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
