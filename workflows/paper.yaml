@@ -14,7 +14,9 @@ targets:
   clm_gd: {family: paper_clm_gd.yaml}
   d_family: {family: paper_d_family.yaml}
   binary_fit: {fit: binary, tables: [binary], output: fits/binary.json}
-  clm_fit: {fit: clm, tables: [clm_pd, clm_gd], binary_fit: binary_fit, output: fits/clm.json}
+  # chi_f(f_cl/Pd, J) is fitted per f_cl/Pd group, as the paper fits it (Fig. S3a): on
+  # the constant-f_cl/Pd family; the constant-f_cl/(gammadot eta0 d) runs test it.
+  clm_fit: {fit: clm, tables: [clm_pd], binary_fit: binary_fit, output: fits/clm.json, args: [--skip-invalid-rows]}
   flow_curves_gd: {predict: const_fcl_gd, fit: clm_fit, output: predictions/const_fcl_gd.csv, args: [--fcl-gd, "30,100,300,1000,3000"]}
   flow_curves_d: {predict: d_family, fit: clm_fit, output: predictions/d_family.csv, args: [--alpha, "-2,-1.5,-0.5,0.5,1", --D, "1", --J0, "1e-3"]}
   flow_curves_d_frictional: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictional.csv, args: [--alpha, "0", --D, "0"]}
