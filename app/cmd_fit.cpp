@@ -81,6 +81,7 @@ struct BinaryArgs {
   double loss_scale = 1.0;
   bool no_joint = false;
   bool allow_undetermined = false;
+  double max_J = 0.0;  // > 0: fit only rows with J <= max_J
   bool skip_invalid_rows = false;
 };
 
@@ -90,7 +91,17 @@ void report_skipped(const std::vector<std::string>& skipped, json& out) {
 }
 
 int run_fit_binary(const BinaryArgs& a) {
-  const auto table = fitter::Table::read(a.table);
+  auto table = fitter::Table::read(a.table);
+  std::size_t dropped_by_J = 0;
+  if (a.max_J > 0) {
+    const std::vector<double> J = table.numeric_column("J");
+    std::vector<bool> keep(J.size());
+    for (std::size_t r = 0; r < J.size(); ++r) {
+      keep[r] = J[r] <= a.max_J;
+      dropped_by_J += !keep[r];
+    }
+    table.retain_rows(keep);
+  }
   fitter::BinaryFitOptions options;
   options.group_column = fitter::resolve_group_column(table, a.group_column);
   options.loss = fitter::parse_loss(a.loss);
@@ -104,6 +115,7 @@ int run_fit_binary(const BinaryArgs& a) {
   report_skipped(skipped, out);
   out["kind"] = "binary";
   out["loss"] = {{"name", a.loss}, {"scale", a.loss_scale}};
+  if (a.max_J > 0) out["row_filter"] = {{"max_J", a.max_J}, {"rows_dropped", dropped_by_J}};
   out.update(fitter::to_json(fit));
   sweep::WriteFileAtomically(a.output, out.dump(2) + "\n");
   int undetermined = 0;
@@ -132,6 +144,7 @@ void register_fit_binary(CLI::App& fit) {
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
   cmd->add_option("--loss-scale", args->loss_scale, "robust-loss scale in units of one residual error (default 1)");
   cmd->add_flag("--no-joint", args->no_joint, "skip the joint fit (two-stage only)");
+  cmd->add_option("--max-J", args->max_J, "fit only rows with J <= this (Eq. eta-phi is a law near jamming)");
   cmd->add_flag("--allow-undetermined", args->allow_undetermined,
                 "exit 0 when the laws are not determined (FIT.json says so), e.g. for exploratory sweeps");
   cmd->add_flag("--skip-invalid-rows", args->skip_invalid_rows,

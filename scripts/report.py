@@ -75,6 +75,10 @@ def main():
     if not fit:
         w("No binary fit yet.\n")
     else:
+        rf = fit.get("row_filter")
+        if rf:
+            w(f"Rows with J ≤ {rf['max_J']:g} ({rf['rows_dropped']} rows at higher J left out: Eq. 2 "
+              "is a law near jamming, and those runs are not at steady pressure, see below).\n")
         w(f"Method: **{fit.get('method')}** (the joint fit: "
           f"{fit.get('joint', {}).get('reason') or 'determined'}); reduced χ² of the two-stage "
           f"combination fits: {json.dumps(fit.get('reduced_chi2'))}.\n")
@@ -103,6 +107,11 @@ def main():
           "(±2σ or ±25 %) and fails where we differ; it is kept out of `make test` and CI for "
           "that reason, and the tests are not tuned to the data.\n")
 
+    fit_all = dstfig.read_json(os.path.join(R, "fits", "binary_all_J.json"))
+    if fit_all:
+        w("The same fit over every J (1e-4 … 0.1), `fits/binary_all_J.json`: "
+          + ", ".join(f"{k} = {fmt(fit_all.get(k), 2)}" for k in ("b_phic", "b_k", "b_m", "phic_f", "phic_nf"))
+          + f" (method {fit_all.get('method')}).\n")
     # CLM data against the binary fit's Eq. 4 at the measured phi and chi_f
     w("## CLM runs against the binary-fit prediction\n")
     clm_rows = tables["clm_pd"] + tables["clm_gd"]
@@ -142,14 +151,30 @@ def main():
     else:
         w("Not run yet (lowest priority of this session's compute).\n")
 
+    w("## Steady state: is the band pressure the imposed P?\n")
+    w("Force balance requires the central band's σ_yy to equal P on average in steady "
+      "state. Runs where it differs by more than max(5 %, 3σ):\n")
+    w("| family | J | runs | off by > max(5 %, 3σ) |\n|---|---|---|---|")
+    for name in ("binary", "clm_pd", "clm_gd", "references", "d_family"):
+        byJ = {}
+        for r in tables[name]:
+            byJ.setdefault(r["J"], []).append(r)
+        for J, rs in sorted(byJ.items()):
+            off = [r for r in rs if abs(r["pressure"] - 1) > max(0.05, 3 * r["pressure_err"])]
+            w(f"| paper_{name} | {J:.3g} | {len(rs)} | {len(off)}"
+              + (f" (P from {min(r['pressure'] for r in off):.2f} to {max(r['pressure'] for r in off):.2f})" if off else "")
+              + " |")
+    w("")
     w("## Caveats we know of\n")
     w("- Runs stop once η and φ have standard errors below 3 % (`run.target_rel_error: 0.03`), "
       "checked from 2 strain on, so many runs are only 2–4 strain long after settling. Short "
       "windows can understate errors; the large reduced χ² of the combination fits says the "
       "errors (or Eq. 2 over this J range) do not describe the scatter.")
-    w("- At J = 0.1 the band's σ_yy sits 20–140 % above P: the top wall, limited by its drag, "
-      "has not finished dilating. These highest-J points are the least reliable and lie "
-      "farthest from jamming.")
+    w("- At J ≥ 0.03 many runs are not at steady pressure (table above): the top wall moves "
+      "at (F − P Lx)/ζ_w with ζ_w the sum of its disks' drags, so a gap change of a few d takes "
+      "~1000 η0/P, but the settling phase lasts only max(1 strain, 100 η0/P). These points are "
+      "the least reliable (and the farthest from jamming); the fix (settle ~1000 η0/P, a new "
+      "physics version) makes every run id new, so it waits for the next full recompute.")
     w("- The binary fit uses every J from 1e-4 to 1e-1; Eq. 2 is an asymptotic law near "
       "jamming, and the far points weigh on m and k.")
     open(os.path.join(R, "README.md"), "w").write("\n".join(out) + "\n")

@@ -13,7 +13,11 @@ targets:
   clm_pd: {family: paper_clm_pd.yaml}
   clm_gd: {family: paper_clm_gd.yaml}
   d_family: {family: paper_d_family.yaml}
-  binary_fit: {fit: binary, tables: [binary], output: fits/binary.json}
+  # Eq. eta-phi is a law near jamming, and runs at J >= 0.03 are not at steady
+  # pressure (results/README.md): the principal fit uses J <= 0.01; the fit of every
+  # J is kept beside it.
+  binary_fit: {fit: binary, tables: [binary], output: fits/binary.json, args: [--max-J, "0.01"]}
+  binary_fit_all_J: {fit: binary, tables: [binary], output: fits/binary_all_J.json}
   # chi_f(f_cl/Pd, J) is fitted per f_cl/Pd group, as the paper fits it (Fig. S3a): on
   # the constant-f_cl/Pd family; the constant-f_cl/(gammadot eta0 d) runs test it.
   clm_fit: {fit: clm, tables: [clm_pd], binary_fit: binary_fit, output: fits/clm.json, args: [--skip-invalid-rows]}

@@ -177,4 +177,17 @@ std::vector<std::string> Table::text_column(const std::string& name) const {
   return values;
 }
 
+void Table::retain_rows(const std::vector<bool>& keep) {
+  if (keep.size() != cells_.size()) throw std::logic_error("retain_rows: one flag per row");
+  std::size_t out = 0;
+  for (std::size_t r = 0; r < cells_.size(); ++r) {
+    if (!keep[r]) continue;
+    cells_[out] = std::move(cells_[r]);
+    places_[out] = std::move(places_[r]);
+    ++out;
+  }
+  cells_.resize(out);
+  places_.resize(out);
+}
+
 }  // namespace dst::fitter

@@ -88,3 +88,21 @@ TEST(Table, SkipInvalidRowsDropsAndRecords) {
   const auto bad = Table::parse("group,chi_f,phi,eta\n0,0,0.7,ten\n", "B.csv");
   EXPECT_THROW(read_binary_groups(bad, "", {true, &skipped}), TableError);
 }
+
+TEST(Table, RetainRowsKeepsFileLinesInMessages) {
+  auto t = Table::parse("group,J,phi,eta\n0,0.1,0.7,10\n0,0.01,0.71,nan\n0,0.001,0.72,12\n", "T.csv");
+  t.retain_rows({false, true, true});
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.numeric_column("J"), (std::vector<double>{0.01, 0.001}));
+  // the NaN row keeps its file line (3) in the message
+  EXPECT_THROW(
+      {
+        try {
+          t.numeric_column("eta");
+        } catch (const TableError& e) {
+          EXPECT_NE(std::string(e.what()).find("T.csv:3:"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      TableError);
+}

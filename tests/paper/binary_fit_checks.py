@@ -23,7 +23,9 @@ def main():
         return 77
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "fit.json")
-        subprocess.run([dst, "fit", "binary", table, "-o", out, "--allow-undetermined"], check=True)
+        # the same arguments as the binary_fit target of workflows/paper.yaml
+        subprocess.run([dst, "fit", "binary", table, "-o", out, "--max-J", "0.01", "--allow-undetermined"],
+                       check=True)
         fit = json.load(open(out))
     if not fit.get("determined"):
         print(f"FAIL: the binary fit is not determined: {fit.get('reason')}")

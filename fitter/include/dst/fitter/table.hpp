@@ -66,6 +66,10 @@ class Table {
   std::optional<std::string> check_cell(std::size_t row, const std::string& column, double value, bool ok,
                                         const std::string& constraint) const;
 
+  // Keeps the rows whose flag is true (a row filter chosen by the caller, e.g. a J
+  // range); line numbers in later messages stay those of the file.
+  void retain_rows(const std::vector<bool>& keep);
+
   CellPlace place(std::size_t row, std::size_t column) const;
   // "path:line:col: column 'name': message" for a cell.
   std::string cell_message(std::size_t row, const std::string& column,
