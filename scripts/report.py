@@ -82,6 +82,19 @@ def main():
         w(f"Method: **{fit.get('method')}** (the joint fit: "
           f"{fit.get('joint', {}).get('reason') or 'determined'}); reduced χ² of the two-stage "
           f"combination fits: {json.dumps(fit.get('reduced_chi2'))}.\n")
+        if not fit.get("determined"):
+            w("**The combination laws are not all determined** (the fitter refuses to report "
+              "numbers it cannot support). Two-stage fits of each quantity against χ_f, where "
+              "determined:\n")
+            w("| quantity | frictional | frictionless | b | paper b | state |\n|---|---|---|---|---|---|")
+            for q in ("phic", "k", "m"):
+                t = fit.get("two_stage", {}).get(q, {})
+                if t.get("determined"):
+                    w(f"| {q} | {fmt(t['frictional'])} | {fmt(t['frictionless'])} | {fmt(t['b'], 2)} | "
+                      f"{PAPER_B['b_' + q]} | determined (reduced χ² {t['solver']['reduced_chi2']:.1f}) |")
+                else:
+                    w(f"| {q} | | | | {PAPER_B['b_' + q]} | not determined: {t.get('reason', '?')} |")
+            w("")
         w("| quantity | dst | paper | literature (2D disks) |\n|---|---|---|---|")
         lit = {"phic_nf": "≈ 0.84 (frictionless)", "phic_f": "≈ 0.77–0.81 (μ ≈ 0.4–1)"}
         for key in ("b_phic", "b_k", "b_m", "phic_f", "phic_nf", "k_f", "k_nf", "m_f", "m_nf"):

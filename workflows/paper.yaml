@@ -16,11 +16,11 @@ targets:
   # Eq. eta-phi is a law near jamming, and runs at J >= 0.03 are not at steady
   # pressure (results/README.md): the principal fit uses J <= 0.01; the fit of every
   # J is kept beside it.
-  binary_fit: {fit: binary, tables: [binary], output: fits/binary.json, args: [--max-J, "0.01"]}
-  binary_fit_all_J: {fit: binary, tables: [binary], output: fits/binary_all_J.json}
+  binary_fit: {fit: binary, tables: [binary], output: fits/binary.json, args: [--max-J, "0.01", --allow-undetermined]}
+  binary_fit_all_J: {fit: binary, tables: [binary], output: fits/binary_all_J.json, args: [--allow-undetermined]}
   # chi_f(f_cl/Pd, J) is fitted per f_cl/Pd group, as the paper fits it (Fig. S3a): on
   # the constant-f_cl/Pd family; the constant-f_cl/(gammadot eta0 d) runs test it.
-  clm_fit: {fit: clm, tables: [clm_pd], binary_fit: binary_fit, output: fits/clm.json, args: [--skip-invalid-rows]}
+  clm_fit: {fit: clm, tables: [clm_pd], binary_fit: binary_fit, output: fits/clm.json, args: [--skip-invalid-rows, --allow-undetermined]}
   flow_curves_gd: {predict: const_fcl_gd, fit: clm_fit, output: predictions/const_fcl_gd.csv, args: [--fcl-gd, "30,100,300,1000,3000"]}
   flow_curves_d: {predict: d_family, fit: clm_fit, output: predictions/d_family.csv, args: [--alpha, "-2,-1.5,-0.5,0.5,1", --D, "1", --J0, "1e-3"]}
   flow_curves_d_frictional: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictional.csv, args: [--alpha, "0", --D, "0"]}
