@@ -115,6 +115,10 @@ def main():
             if isinstance(e, dict) and e.get("value") is not None:
                 inside = abs(e["value"] - paper) <= max(2 * e["err"], 0.25 * paper)
                 verdict.append(f"{key} = {e['value']:.2f} ({'agrees with' if inside else 'differs from'} {paper})")
+        if not verdict:
+            verdict.append("the combination laws are not determined, so b_φc, b_k and b_m cannot be "
+                           "compared as the paper states them; the two-stage values above, where "
+                           "determined, differ from the paper's")
         w("**Agreement with the paper:** " + "; ".join(verdict) + ". The test `paper.b_exponents` "
           "(label `paper`, `make test-paper`) checks this with a tolerance fixed beforehand "
           "(±2σ or ±25 %) and fails where we differ; it is kept out of `make test` and CI for "

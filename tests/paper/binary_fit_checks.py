@@ -27,20 +27,28 @@ def main():
         subprocess.run([dst, "fit", "binary", table, "-o", out, "--max-J", "0.01", "--allow-undetermined"],
                        check=True)
         fit = json.load(open(out))
-    if not fit.get("determined"):
-        print(f"FAIL: the binary fit is not determined: {fit.get('reason')}")
-        return 1
     ok = True
     if mode == "sanity":
-        pf, pnf = fit["phic_f"]["value"], fit["phic_nf"]["value"]
+        # phic^f < phic^nf: from the combination fit when determined, else from the
+        # fully frictional (chi = 1) and frictionless (chi = 0) groups themselves
+        groups = {g["chi"]["value"]: g for g in fit["groups"] if g.get("determined")}
+        if fit.get("determined"):
+            pf, pnf = fit["phic_f"]["value"], fit["phic_nf"]["value"]
+            ok &= fit["m_f"]["value"] > 0 and fit["m_nf"]["value"] > 0
+        elif 0.0 in groups and 1.0 in groups:
+            pf, pnf = groups[1.0]["phic"]["value"], groups[0.0]["phic"]["value"]
+        else:
+            print("FAIL: neither the combination nor the chi = 0 and chi = 1 groups are determined")
+            return 1
         print(f"phic_f = {pf:.4f}, phic_nf = {pnf:.4f}")
         ok &= pf < pnf
-        for g in fit["groups"]:
-            if g.get("determined"):
-                print(f"group {g['group']}: m = {g['m']['value']:.3f}")
-                ok &= g["m"]["value"] > 0
-        ok &= fit["m_f"]["value"] > 0 and fit["m_nf"]["value"] > 0
+        for g in groups.values():
+            print(f"group {g['group']}: m = {g['m']['value']:.3f}")
+            ok &= g["m"]["value"] > 0
     else:
+        if not fit.get("determined"):
+            print(f"FAIL: the binary combination fit is not determined: {fit.get('reason')}")
+            return 1
         for key, paper in PAPER.items():
             v, e = fit[key]["value"], fit[key]["err"]
             half = max(2 * e, 0.25 * paper)
