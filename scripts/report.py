@@ -159,7 +159,7 @@ def main():
 
     w("## DST at constant φ\n")
     if tables["const_phi"]:
-        for phi, g in sorted(dstfig_groups(tables["const_phi"], "phi_target").items()):
+        for phi, g in sorted(dstfig.groups(tables["const_phi"], "phi_target").items()):
             g = sorted(g, key=lambda r: r["rate"])
             jumps = [g[i + 1]["eta"] / g[i]["eta"] for i in range(len(g) - 1)]
             w(f"- φ = {phi:g}: η/η0 from {g[0]['eta']:.3g} to {g[-1]['eta']:.3g}; largest jump "
@@ -196,13 +196,6 @@ def main():
       "jamming, and the far points weigh on m and k.")
     open(os.path.join(R, "README.md"), "w").write("\n".join(out) + "\n")
     print(f"wrote {os.path.join(R, 'README.md')}")
-
-
-def dstfig_groups(rows, key):
-    g = {}
-    for r in rows:
-        g.setdefault(r[key], []).append(r)
-    return g
 
 
 if __name__ == "__main__":

@@ -30,8 +30,8 @@ STYLE = {
 plt.rcParams.update(STYLE)
 
 
-def read_table(path):
-    """Rows of a dst table as dicts of floats (text columns kept as text)."""
+def read_csv(path):
+    """Rows of a dst CSV (tables, predictions) as dicts, numbers as floats; '#' lines skipped."""
     if not path or not os.path.exists(path):
         return []
     with open(path) as f:
@@ -44,9 +44,21 @@ def read_table(path):
                 row[k] = float(v)
             except (TypeError, ValueError):
                 row[k] = v
-        if row.get("termination") in ("completed", "target_error_reached"):
-            rows.append(row)
+        rows.append(row)
     return rows
+
+
+def read_table(path):
+    """The runs of a family table that finished (completed or target error reached)."""
+    return [r for r in read_csv(path) if r.get("termination") in ("completed", "target_error_reached")]
+
+
+def groups(rows, key):
+    """Rows grouped by the value of one column, in sorted order."""
+    out = {}
+    for r in rows:
+        out.setdefault(r[key], []).append(r)
+    return dict(sorted(out.items()))
 
 
 def read_json(path):

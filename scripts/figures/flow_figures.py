@@ -20,11 +20,7 @@ import dstfig  # noqa: E402
 from dstfig import plt  # noqa: E402
 
 
-def groups(rows, key):
-    out = {}
-    for r in rows:
-        out.setdefault(r[key], []).append(r)
-    return dict(sorted(out.items()))
+groups = dstfig.groups
 
 
 def errorbar(ax, rows, x, y, **kw):
@@ -90,7 +86,7 @@ def fig_d_family(w, results):
         return w.skip("fig3_d_family", "no d_family predictions")
     fig, ax = plt.subplots()
     for path in paths:
-        rows = read_prediction(path)
+        rows = dstfig.read_csv(path)
         by = groups(rows, "alpha") if rows and "alpha" in rows[0] else {"": rows}
         base = os.path.basename(path)
         for color, (a, g) in zip(colors(len(by)), by.items()):
@@ -110,21 +106,6 @@ def fig_d_family(w, results):
     ax.legend(frameon=False)
     ax.set_title(r"D-family, $J_0$ = 0.001, D = 1 (Eq. 6)", fontsize=7)
     w.save(fig, "fig3_d_family", paths)
-
-
-def read_prediction(path):
-    with open(path) as f:
-        import csv
-        rows = []
-        for raw in csv.DictReader(line for line in f if not line.startswith("#")):
-            row = {}
-            for k, v in raw.items():
-                try:
-                    row[k] = float(v)
-                except (TypeError, ValueError):
-                    row[k] = v
-            rows.append(row)
-    return rows
 
 
 def fig_const_phi(w, tables):
