@@ -132,7 +132,10 @@ def main():
     # CLM data against the binary fit's Eq. 4 at the measured phi and chi_f
     w("## CLM runs against the binary-fit prediction\n")
     clm_rows = tables["clm_pd"] + tables["clm_gd"]
-    if fit and clm_rows:
+    if fit and clm_rows and not fit.get("determined"):
+        w("Not available: the comparison needs determined binary laws φc(χ), k(χ), m(χ) "
+          "(see above).\n")
+    elif fit and clm_rows:
         d = []
         for r in clm_rows:
             pred = dstfig.eta_model(fit, r["phi"], r["chi_f"])
@@ -192,8 +195,9 @@ def main():
       "~1000 η0/P, but the settling phase lasts only max(1 strain, 100 η0/P). These points are "
       "the least reliable (and the farthest from jamming); the fix (settle ~1000 η0/P, a new "
       "physics version) makes every run id new, so it waits for the next full recompute.")
-    w("- The binary fit uses every J from 1e-4 to 1e-1; Eq. 2 is an asymptotic law near "
-      "jamming, and the far points weigh on m and k.")
+    w("- The principal binary fit uses J ≤ 0.01 (`fits/binary.json`); the fit of every J "
+      "(`fits/binary_all_J.json`) is kept beside it. Eq. 2 is an asymptotic law near jamming, "
+      "and the far points weigh on m and k.")
     open(os.path.join(R, "README.md"), "w").write("\n".join(out) + "\n")
     print(f"wrote {os.path.join(R, 'README.md')}")
 
