@@ -1,11 +1,11 @@
-# CLM at constant f_cl/(P d); fcl = 0 is fully frictional.
+# CLM at constant f_cl/(P d). The fully frictional limit (f_cl = 0) is in paper_references.
 family: paper_clm_pd
 protocol: const_fcl_pd
 warm_start: along J descending
 base:
   system: {n: 948, lx: 47}
   contact: {kn: 2000}
-  run: {strain: 20, target_rel_error: 0.03}
+  run: {strain: 20, target_rel_error: 0.03, settle_strain: 0.5}
 values:
-  fcl: [0, 0.01, 0.03, 0.1, 0.3, 1, 3]
+  fcl: [0.01, 0.03, 0.1, 0.3, 1, 3]
   J: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}

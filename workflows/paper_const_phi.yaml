@@ -5,7 +5,7 @@ protocol: const_phi
 base:
   system: {n: 948, lx: 47}
   contact: {kn: 2000}
-  run: {strain: 20, target_rel_error: 0.03}
+  run: {strain: 20, target_rel_error: 0.03, settle_strain: 0.5}
   friction: {model: clm}
 values:
   phi: [0.43, 0.54, 0.63, 0.76]

@@ -5,7 +5,7 @@ protocol: d_family
 base:
   system: {n: 948, lx: 47}
   contact: {kn: 2000}
-  run: {strain: 20, target_rel_error: 0.03}
+  run: {strain: 20, target_rel_error: 0.03, settle_strain: 0.5}
 values:
   D: 1
   J0: 1.0e-3

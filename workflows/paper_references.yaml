@@ -4,7 +4,7 @@ protocol: grid
 base:
   system: {n: 948, lx: 47}
   contact: {kn: 2000}
-  run: {strain: 20, target_rel_error: 0.03}
+  run: {strain: 20, target_rel_error: 0.03, settle_strain: 0.5}
   friction: {mu: 1}
 values:
   friction.model: [frictionless, constant]

@@ -67,13 +67,13 @@ bool RunConfig::IsValid(std::string* why) const {
   const double values[] = {system.lx, system.polydispersity, system.excluded_layers, contact.kn,
                            contact.kt_over_kn, friction.mu, friction.fcl,
                            friction.frictional_fraction, control.J, control.phi, control.rate,
-                           run.strain, run.transient, run.settle_strain, run.dt_factor, run.max_displacement,
+                           run.strain, run.transient, run.settle_strain, run.settle_time, run.dt_factor, run.max_displacement,
                            run.sample_every, run.checkpoint_every, run.target_rel_error,
                            run.max_overlap, output.snapshot_every};
   const char* names[] = {"system.lx", "system.polydispersity", "system.excluded_layers",
                          "contact.kn", "contact.kt_over_kn", "friction.mu", "friction.fcl",
                          "friction.frictional_fraction", "control.J", "control.phi",
-                         "control.rate", "run.strain", "run.transient", "run.settle_strain", "run.dt_factor",
+                         "control.rate", "run.strain", "run.transient", "run.settle_strain", "run.settle_time", "run.dt_factor",
                          "run.max_displacement", "run.sample_every", "run.checkpoint_every",
                          "run.target_rel_error", "run.max_overlap", "output.snapshot_every"};
   for (std::size_t i = 0; i < std::size(values); ++i) c.finite(names[i], values[i]);
@@ -101,6 +101,7 @@ bool RunConfig::IsValid(std::string* why) const {
   }
   c.require(run.strain > 0, "run.strain", run.strain, "must be > 0");
   c.require(run.settle_strain >= 0, "run.settle_strain", run.settle_strain, "must be >= 0");
+  c.require(run.settle_time >= 0, "run.settle_time", run.settle_time, "must be >= 0");
   c.require(run.transient < run.strain, "run.transient", run.transient,
             "must be smaller than run.strain");
   // Euler on one contact between the two smallest disks is stable only for

@@ -113,6 +113,16 @@ class Simulation {
   bool need_compaction_ = true;
   double liftoff_gap_ = std::numeric_limits<double>::infinity();
   double min_zeta_ = 0.0;
+  // Where a fault happened: shear steps count in a_.counters; compaction and
+  // settling count their own steps (the shear step counter is still 0 there).
+  bool shearing_ = false;
+  long phase_steps_ = 0;
+  double phase_strain_ = 0.0;
+  std::string Where() const {
+    return shearing_ ? fmt::format("at step {}, strain {:.6g}", a_.counters.step, a_.counters.strain)
+                     : fmt::format("at step {} of this phase (strain {:.6g} into it)", phase_steps_,
+                                   phase_strain_);
+  }
   Clock::time_point session_start_ = Clock::now();
   Clock::time_point last_report_{};
   double phase_start_seconds_ = 0.0;
@@ -176,18 +186,18 @@ bool Simulation::Forces(double dt) {
     if (viscous_stiffness < 100.0) {
       blow_up_ = fmt::format(
           "overlap {:.3g} of the pair diameter between disks {} and {} exceeds run.max_overlap = {} "
-          "at step {}, strain {:.6g}: the shear rate is too high for this stiffness "
+          "{}: the shear rate is too high for this stiffness "
           "(k_n/(zeta gammadot d) = {:.3g} < 100): lower control.J or raise contact.kn (now {})",
           last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, cfg_.run.max_overlap,
-          a_.counters.step, a_.counters.strain, viscous_stiffness, cfg_.contact.kn);
+          Where(), viscous_stiffness, cfg_.contact.kn);
       return false;
     }
     blow_up_ = fmt::format(
         "overlap {:.3g} of the pair diameter between disks {} and {} exceeds run.max_overlap = {} "
-        "at step {}, strain {:.6g}: the time step is too large for this stiffness (lower "
+        "{}: the time step is too large for this stiffness (lower "
         "run.dt_factor, now {}) or the disks are too soft for the load (raise contact.kn, now {})",
         last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, cfg_.run.max_overlap,
-        a_.counters.step, a_.counters.strain, cfg_.run.dt_factor, cfg_.contact.kn);
+        Where(), cfg_.run.dt_factor, cfg_.contact.kn);
     return false;
   }
   return true;
@@ -196,31 +206,30 @@ bool Simulation::Forces(double dt) {
 bool Simulation::CheckParticles() {
   const SystemState& s = a_.state;
   if (!std::isfinite(s.y_top) || !std::isfinite(s.v_top)) {
-    blow_up_ = fmt::format("the top wall position became {} at step {}, strain {:.6g}: lower run.dt_factor",
-                           s.y_top, a_.counters.step, a_.counters.strain);
+    blow_up_ = fmt::format("the top wall position became {} {}: lower run.dt_factor",
+                           s.y_top, Where());
     return false;
   }
   for (int k = 0; k < s.n_free; ++k) {
     const double y = s.p.y[k];
     if (!std::isfinite(s.p.x[k]) || !std::isfinite(y)) {
-      blow_up_ = fmt::format("disk {} has a non-finite position at step {}, strain {:.6g}: lower run.dt_factor",
-                             k, a_.counters.step, a_.counters.strain);
+      blow_up_ = fmt::format("disk {} has a non-finite position {}: lower run.dt_factor",
+                             k, Where());
       return false;
     }
     if (y < s.y_bottom - s.wall_radius_bottom || y > s.y_top + s.wall_radius_top) {
       blow_up_ = fmt::format(
-          "disk {} escaped through the {} wall at step {}, strain {:.6g}: the disks are too soft "
+          "disk {} escaped through the {} wall {}: the disks are too soft "
           "for the load (raise contact.kn, now {}) or the time step too large (run.dt_factor {})",
-          k, y < s.y_bottom ? "bottom" : "top", a_.counters.step, a_.counters.strain,
+          k, y < s.y_bottom ? "bottom" : "top", Where(),
           cfg_.contact.kn, cfg_.run.dt_factor);
       return false;
     }
   }
   if (s.gap() > liftoff_gap_) {
     blow_up_ = fmt::format(
-        "the top wall lifted off (gap {:.4g} d, global area fraction {:.3f} < 0.15) at step {}, "
-        "strain {:.6g}: J = {} is too large for a confined dense suspension; lower control.J",
-        s.gap(), s.global_phi(), a_.counters.step, a_.counters.strain, cfg_.control.J);
+        "the top wall lifted off (gap {:.4g} d, global area fraction {:.3f} < 0.15) {}: J = {} is too large for a confined dense suspension; lower control.J",
+        s.gap(), s.global_phi(), Where(), cfg_.control.J);
     return false;
   }
   return true;
@@ -283,8 +292,7 @@ void Simulation::StartFromEarlierRun() {
 }
 
 bool Simulation::Compact() {
-  // Unsheared and drained, with the run's own friction rule, so the packing starts
-  // near the density it will shear at.
+  // Unsheared and drained, so the packing starts near the density it will shear at.
   SystemState& s = a_.state;
   MotionParams mp;
   mp.gammadot = 0.0;
@@ -293,6 +301,12 @@ bool Simulation::Compact() {
   const double zeta_wall = ZetaWall();
   phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
   phase_start_strain_ = 0.0;
+  // Stage 1 below switches friction off; every way out of Compact restores it.
+  struct RestoreFriction {
+    ForceParams& fp;
+    FrictionModel model;
+    ~RestoreFriction() { fp.model = model; }
+  } restore{fp_, cfg_.friction.model};
   if (cfg_.control.mode == ControlMode::kPressure) {
     // Stage 1 falls under ten times the load (the free fall under P alone is slow:
     // the wall drains through its own drag); stage 2 relaxes under P itself.
@@ -300,6 +314,12 @@ bool Simulation::Compact() {
     mp.zeta_wall = zeta_wall;
     for (const double load_factor : {10.0, 1.0}) {
       mp.load = load_factor * units_.pressure * s.lx;
+      // Stage 1 is frictionless: under 10 P a CLM packing would be fully frictional,
+      // store tangential springs at ten times the run's forces and (at high J) blow
+      // up once sheared. Stage 2 relaxes under P with the run's own friction rule.
+      fp_.model = load_factor > 1.0 ? FrictionModel::kFrictionless : cfg_.friction.model;
+      phase_steps_ = 0;
+      phase_strain_ = 0.0;
       const double fall_speed = mp.load / zeta_wall;
       const double max_time = 1e5 / fall_speed;  // generous: ~100x the free fall through the cell
       int calm_checks = 0;
@@ -307,6 +327,7 @@ bool Simulation::Compact() {
         if (!Forces(dt)) return false;
         AdvanceEuler(s, mp, dt);
         ++a_.counters.compaction_steps;
+        ++phase_steps_;
         if (a_.counters.compaction_steps % 1000 == 0) {
           double wall_force = 0.0;
           for (int k = s.first_top(); k < s.total(); ++k) wall_force += s.p.fy[k];
@@ -343,24 +364,26 @@ bool Simulation::Compact() {
 }
 
 bool Simulation::Settle() {
-  if (cfg_.control.mode != ControlMode::kPressure || cfg_.run.settle_strain <= 0) return true;
+  const double settle_strain =
+      std::max(cfg_.run.settle_strain, cfg_.run.settle_time * units_.gammadot);
+  if (cfg_.control.mode != ControlMode::kPressure || settle_strain <= 0) return true;
   SystemState& s = a_.state;
   const MotionParams mp = ShearMotion(/*drained=*/true);
   const double dt = StableTimeStep(cfg_, min_zeta_);
   phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
   phase_start_strain_ = 0.0;
-  long steps = 0;
-  // The gap dilates at the top wall's drag-limited speed ~ P/zeta (about 0.025 d per
-  // eta0/P): a dilation of a few d takes ~100 eta0/P whatever J, i.e. 10 strain at
-  // J = 0.1. Settle for at least that long.
-  constexpr double kWallSettleTime = 100.0;  // in eta0/P
-  const double settle_strain = std::max(cfg_.run.settle_strain, kWallSettleTime * units_.gammadot);
+  // The top wall moves at (F - P Lx)/zeta_w with zeta_w the sum of its disks' drags,
+  // so the gap relaxes to its sheared value in ~1000 eta0/P whatever J (measured at
+  // J = 0.1: the gap dilates from 24 to 33 d, 95 % of it within 1000 eta0/P), i.e.
+  // 100 strain at J = 0.1 but 0.1 strain at J = 1e-4. run.settle_time covers it.
+  phase_steps_ = 0;
   for (double strain = 0.0; strain < settle_strain; strain += units_.gammadot * dt) {
+    phase_strain_ = strain;
     if (!Forces(dt)) return false;
     AdvanceEuler(s, mp, dt);
     ++a_.counters.compaction_steps;
-    if (++steps % 2000 == 0) {
-      Report(Phase::kSettling, strain, settle_strain, steps);
+    if (++phase_steps_ % 2000 == 0) {
+      Report(Phase::kSettling, strain, settle_strain, phase_steps_);
       if (StopRequested()) break;
     }
   }
@@ -573,6 +596,7 @@ RunSummary Simulation::Run() {
       return Summarise(Termination::kInterrupted, "interrupted during settling; nothing was saved");
     a_.counters.dt = 0.0;
   }
+  shearing_ = true;
   RunSummary summary = Shear();
   if (summary.termination == Termination::kCompleted ||
       summary.termination == Termination::kTargetErrorReached) {

@@ -22,8 +22,9 @@ RunConfig ReferenceScene(int n) {
   c.friction.model = FrictionModel::kCriticalLoad;
   c.friction.fcl = 0.1;
   c.contact.kn = 2000.0;
-  c.run.dt_factor = 0.5;
+  c.run.dt_factor = RunConfig{}.run.dt_factor;
   c.run.settle_strain = 0.05;
+  c.run.settle_time = 0.0;  // the step cost does not need a steady gap
   c.run.sample_every = 0.01;
   c.run.checkpoint_every = 0.0;
   c.output.snapshot_every = 0.0;

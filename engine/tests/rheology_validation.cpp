@@ -17,6 +17,7 @@ RunConfig Steady(FrictionModel model, double J) {
   c.friction.mu = 1.0;
   c.run.strain = small ? 6.0 : 15.0;
   c.run.settle_strain = 1.0;
+  c.run.settle_time = RunConfig{}.run.settle_time;  // the default: the gap must be steady
   c.run.transient = -1.0;
   c.system.excluded_layers = small ? 2.0 : 3.0;
   return c;
@@ -46,6 +47,16 @@ TEST(SteadyShear, CentralNormalStressEqualsPressureAndProfileIsLinear) {
   EXPECT_NEAR(s.velocity_slope, 1.0, 0.06);
   EXPECT_GT(s.eta.value, 0.0);
   EXPECT_GT(s.z.value, 2.0);
+}
+
+// At high J the sheared packing is far more dilute than the compacted one and the
+// top wall can only follow at its drag-limited speed: the band measures sigma_yy = P
+// only if settling lasted long enough (run.settle_time; a short settle leaves
+// sigma_yy ~ 2 P here).
+TEST(SteadyShear, HighJFrictionalBandPressureEqualsP) {
+  RunConfig c = Steady(FrictionModel::kConstant, 0.1);
+  const RunSummary s = RunSteady(c, "steady_high_j");
+  EXPECT_NEAR(s.pressure.value, 1.0, std::max(0.1, 3.0 * s.pressure.err));
 }
 
 TEST(SteadyShear, FrictionRaisesMuAndLowersPhiAtSameJ) {

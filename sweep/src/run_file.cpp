@@ -42,6 +42,7 @@ void ForEachField(Config& c, Visitor&& visit) {
   visit("run.strain", c.run.strain);
   visit("run.transient", c.run.transient);
   visit("run.settle_strain", c.run.settle_strain);
+  visit("run.settle_time", c.run.settle_time);
   visit("run.dt_factor", c.run.dt_factor);
   visit("run.integrator", c.run.integrator);
   visit("run.max_displacement", c.run.max_displacement);

@@ -9,7 +9,7 @@ namespace dst {
 
 // Bumped whenever a change alters the numbers a run produces (physics, stepping,
 // measurement). Part of every run id, so the sweep cache re-runs stale results.
-inline constexpr int kPhysicsVersion = 1;
+inline constexpr int kPhysicsVersion = 2;
 
 enum class FrictionModel {
   kFrictionless,  // mu_ij = 0 for every contact
@@ -71,7 +71,11 @@ struct RunSettings {
   // Pressure control: strain sheared, drained, before the measured run starts, so
   // the gap dilates from the compacted to the sheared density unobserved.
   double settle_strain = 1.0;
-  double dt_factor = 0.5;    // dt = dt_factor * min zeta_i / k_n
+  // ... and for at least this long in eta0/P: the top wall moves at its drag-limited
+  // speed, so the gap reaches its sheared value after ~1000 eta0/P whatever J
+  // (docs/physics.md, "Settling"). Settling lasts max(settle_strain, settle_time J).
+  double settle_time = 1500.0;
+  double dt_factor = 0.4;    // dt = dt_factor * min zeta_i / k_n (limit ~0.48: docs/physics.md)
   Integrator integrator = Integrator::kEuler;
   double max_displacement = 2e-3;  // adaptive: max non-affine displacement per step (d)
   double sample_every = 0.01;      // strain between observable samples
