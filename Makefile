@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DST = $(BUILD)/dst
 
-.PHONY: deps build test test-paper test-validation quick paper paper-plan status slurm-test figures report bench clean
+.PHONY: deps build test test-sanitize test-paper test-validation quick paper paper-plan status slurm-test figures report bench clean
 
 deps:
 	@scripts/install-deps.sh
@@ -18,6 +18,18 @@ export DST_VALIDATION_SCALE ?= small
 # data today, see results/README.md; run it with make test-paper.
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE paper $(CTEST_ARGS)
+
+# The same suites built with AddressSanitizer + UndefinedBehaviorSanitizer (CI runs
+# it at reduced size). Slurm and the paper checks are left to `make test`; the
+# regeneration of committed runs is left out for time (ASan is ~3x slower).
+SAN_BUILD ?= build-sanitize
+test-sanitize: deps
+	@cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDST_SANITIZE=ON >/dev/null
+	@cmake --build $(SAN_BUILD) -j $(JOBS)
+	@cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS) -L 'unit|integration|validation' -LE 'paper|slurm' \
+	  -E 'regenerate_committed' $(CTEST_ARGS)
 
 test-paper: build
 	@cd $(BUILD) && ctest --output-on-failure -L paper

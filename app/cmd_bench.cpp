@@ -39,7 +39,11 @@ int BenchCommand(const BenchArgs& a) {
                                : a.work_dir;
   nlohmann::json out;
   out["git_describe"] = kGitDescribe;
-  out["scene"] = "pressure control, CLM f_cl/(P d) = 0.1, J = 1e-3, k_n/P = 2000, dt_factor 0.4 (the default)";
+  const RunConfig reference = ReferenceScene(948);
+  out["scene"] = fmt::format("pressure control, CLM f_cl/(P d) = 0.1, J = 1e-3, k_n/P = 2000, dt_factor {}",
+                             reference.run.dt_factor);
+  out["dt_factor"] = reference.run.dt_factor;
+  out["polydispersity"] = reference.system.polydispersity;
   out["sizes"] = nlohmann::json::array();
   if (!a.json) fmt::print("{:>7} {:>7} {:>12} {:>12} {:>14} {:>10}\n", "N", "threads", "ns/(p step)",
                           "steps/strain", "s/strain", "pairs/p");

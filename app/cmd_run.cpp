@@ -33,31 +33,14 @@ nlohmann::json SummaryJson(const RunSummary& s, const Provenance& p) {
   nlohmann::json j;
   j["schema"] = "dst.run_summary";
   j["schema_version"] = 1;
-  auto put = [&](const char* name, const Estimate& e) {
-    j[name] = e.value;
-    j[std::string(name) + "_err"] = e.err;
-  };
-  put("phi", s.phi);
-  put("eta", s.eta);
-  put("mu", s.mu);
-  put("chi_f", s.chi_f);
-  put("z", s.z);
-  put("pressure", s.pressure);
-  put("sigma_xy", s.sigma_xy);
-  j["J"] = s.J;
-  j["fcl_pd"] = s.fcl_pd;
-  j["rate"] = s.rate;  // null when f_cl = 0 (infinite)
-  j["gammadot"] = s.gammadot;
-  j["velocity_slope"] = s.velocity_slope;
-  j["mean_overlap"] = s.mean_overlap;
-  j["max_overlap"] = s.max_overlap;
-  j["strain"] = s.strain;
-  j["transient_strain"] = s.transient_strain;
+  for (const auto& f : kSummaryEstimates) {
+    j[f.name] = (s.*f.member).value;
+    j[std::string(f.name) + "_err"] = (s.*f.member).err;
+  }
+  for (const auto& f : kSummaryScalars) j[f.name] = s.*f.member;
   j["transient_detected"] = s.transient_detected;
   j["samples"] = s.samples;
   j["steps"] = s.steps;
-  j["dt"] = s.dt;
-  j["wall_seconds"] = s.wall_seconds;
   j["termination"] = ToString(s.termination);
   j["message"] = s.message;
   j["config_hash"] = p.config_hash;

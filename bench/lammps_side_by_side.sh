@@ -24,22 +24,29 @@ for r in $(seq "$repeats"); do
   loop=$(awk '/^Loop time of/{print $4}' bench.log | tail -1)
   natoms=$(awk '/^Loop time of/{print $(NF-1)}' bench.log | tail -1)
   lammps_ns+=("$(python3 -c "print($loop*1e9/($steps*$natoms))")")
-  dst_ns+=("$("$dst" bench --json --sizes 948 --repeats 1 | python3 -c 'import json,sys; print(json.load(sys.stdin)["ns_per_particle_step"])')")
+  "$dst" bench --json --sizes 948 --repeats 1 > dst_bench.json
+  dst_ns+=("$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["ns_per_particle_step"])' dst_bench.json)")
 done
-python3 - "$steps" "${lammps_ns[@]}" -- "${dst_ns[@]}" <<'PY'
-import statistics, sys
-args = sys.argv[2:]
+python3 - "$steps" dst_bench.json "${lammps_ns[@]}" -- "${dst_ns[@]}" <<'PY'
+import json, statistics, sys
+bench = json.load(open(sys.argv[2]))
+args = sys.argv[3:]
 cut = args.index("--")
 lammps = [float(x) for x in args[:cut]]
 dst = [float(x) for x in args[cut + 1:]]
 lm, dm = statistics.median(lammps), statistics.median(dst)
 # Steps per unit strain at the same stiffness ratio S = k_n/(zeta_mean gammadot d):
-# LAMMPS (inertial, kept overdamped with m k_n/zeta^2 = 0.01) needs dt = 0.002 zeta/k_n,
-# i.e. 500 S steps; dst's explicit overdamped Euler takes dt = 0.5 zeta_min/k_n
-# = 0.25 zeta_mean/k_n, i.e. 4 S steps.
-per_strain_steps_ratio = 500.0 / 4.0
+# LAMMPS (inertial, kept overdamped with m k_n/zeta^2 = 0.01, in.bench) takes
+# dt = 0.002 zeta/k_n, i.e. 500 S steps; dst's explicit overdamped Euler takes
+# dt = f zeta_min/k_n with zeta_min = (1 - polydispersity) zeta_mean, i.e.
+# S/(f (1 - polydispersity)) steps.
+f, poly = bench["dt_factor"], bench["polydispersity"]
+lammps_steps, dst_steps = 1.0 / 0.002, 1.0 / (f * (1.0 - poly))
+per_strain_steps_ratio = lammps_steps / dst_steps
 print(f"LAMMPS ns/particle/step: {lm:.1f} (runs {', '.join(f'{x:.1f}' for x in lammps)})")
 print(f"dst    ns/particle/step: {dm:.1f} (runs {', '.join(f'{x:.1f}' for x in dst)})")
 print(f"per step: dst is {lm/dm:.1f}x faster")
+print(f"steps per unit strain at equal stiffness: LAMMPS {lammps_steps:.0f} S, dst {dst_steps:.1f} S "
+      f"(dt_factor {f}): {per_strain_steps_ratio:.0f}x fewer")
 print(f"per unit strain at equal stiffness: dst is {lm/dm*per_strain_steps_ratio:.0f}x faster")
 PY

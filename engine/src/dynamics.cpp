@@ -35,16 +35,30 @@ struct KernelConstants {
 #else
 #define DST_SCALAR_KERNEL __attribute__((noinline, optimize("no-tree-vectorize")))
 #endif
-template <class Rule>
-DST_SCALAR_KERNEL void PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
+// Sums over the pairs that the fused kernel keeps instead of per-pair arrays.
+struct PairSums {
+  double max_rel = 0.0, sum_fn = 0.0;
+  long touching = 0;
+};
+
+// kStore: write every pair's force, normal force, mu, branch and overlap to the
+// pair arrays (the measurement and the threaded path need them; the per-particle
+// sums follow in ScatterPairForces). Otherwise (one thread, no measurement this
+// step) add each pair's force to its two disks at once, in the same pair order and
+// with the same arithmetic as ScatterPairForces, so both modes give bitwise the
+// same particle forces; only the history is stored per pair.
+template <class Rule, bool kStore>
+DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
                 const int* __restrict pj, const double* __restrict px, const double* __restrict py,
                 const double* __restrict pvx, const double* __restrict pvy,
                 const double* __restrict pom, const double* __restrict prad,
                 const double* __restrict pmu, double* __restrict hx, double* __restrict hy,
                 double* __restrict ofx, double* __restrict ofy, double* __restrict ocross,
                 double* __restrict ofn, double* __restrict omu, double* __restrict obx,
-                double* __restrict oby, double* __restrict orel) {
+                double* __restrict oby, double* __restrict orel, double* __restrict sfx,
+                double* __restrict sfy, double* __restrict storque) {
   const double lx = c.lx, inv_lx = c.inv_lx, kn = c.kn, kt = c.kt, inv_kt = c.inv_kt, dt = c.dt;
+  PairSums sums;
   for (long k = 0; k < n_pairs; ++k) {
     const int i = pi[k], j = pj[k];
     double dx = px[j] - px[i];
@@ -56,9 +70,11 @@ DST_SCALAR_KERNEL void PairKernel(long n_pairs, const KernelConstants c, const R
     const bool touching = r2 < reach * reach;
     if (!touching) {  // about a third of the list: no force and no memory
       hx[k] = hy[k] = 0.0;
-      ofx[k] = ofy[k] = ocross[k] = ofn[k] = omu[k] = orel[k] = 0.0;
-      obx[k] = dx;
-      oby[k] = dy;
+      if constexpr (kStore) {
+        ofx[k] = ofy[k] = ocross[k] = ofn[k] = omu[k] = orel[k] = 0.0;
+        obx[k] = dx;
+        oby[k] = dy;
+      }
       continue;
     }
     const double r = std::sqrt(r2);
@@ -97,69 +113,37 @@ DST_SCALAR_KERNEL void PairKernel(long n_pairs, const KernelConstants c, const R
     fty = frictional ? fty : 0.0;
     hx[k] = frictional ? xi_x : 0.0;  // frictionless or apart: no memory
     hy[k] = frictional ? xi_y : 0.0;
-    ofx[k] = -fn * nx + ftx;
-    ofy[k] = -fn * ny + fty;
-    ocross[k] = nx * fty - ny * ftx;
-    ofn[k] = fn;
-    omu[k] = mu_ij;
-    obx[k] = dx;
-    oby[k] = dy;
-    orel[k] = overlap / reach;
-  }
-}
-
-
-template <class Rule>
-void PairPass(const SystemState& s, NeighborList& list, const ForceParams& fp, const Rule& rule) {
-  const Particles& p = s.p;
-  PairForces& o = list.forces;
-  const KernelConstants c{s.lx, 1.0 / s.lx, fp.kn, fp.kt, fp.kt > 0.0 ? 1.0 / fp.kt : 0.0, fp.dt,
-                          fp.threads};
-  const long n = static_cast<long>(list.size());
-  // Each thread runs the same vectorised kernel on its own contiguous pair range
-  // (an omp-for around the loop would outline it and lose the no-alias facts).
-  auto run = [&](long begin, long end) {
-    PairKernel(end - begin, c, rule, list.pi.data() + begin, list.pj.data() + begin, p.x.data(),
-               p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(), p.radius.data(), p.mu.data(),
-               list.xi_x.data() + begin, list.xi_y.data() + begin, o.fx.data() + begin,
-               o.fy.data() + begin, o.cross.data() + begin, o.fn.data() + begin,
-               o.mu.data() + begin, o.bx.data() + begin, o.by.data() + begin,
-               o.rel_overlap.data() + begin);
-  };
-#if defined(DST_HAVE_OPENMP)
-  if (fp.threads > 1) {
-#pragma omp parallel num_threads(fp.threads)
-    {
-      const long t = omp_get_thread_num(), nt = omp_get_num_threads();
-      run(n * t / nt, n * (t + 1) / nt);
+    const double fx = -fn * nx + ftx;
+    const double fy = -fn * ny + fty;
+    const double cross = nx * fty - ny * ftx;
+    const double rel = overlap / reach;
+    if constexpr (kStore) {
+      ofx[k] = fx;
+      ofy[k] = fy;
+      ocross[k] = cross;
+      ofn[k] = fn;
+      omu[k] = mu_ij;
+      obx[k] = dx;
+      oby[k] = dy;
+      orel[k] = rel;
+    } else {
+      sfx[i] += fx;
+      sfy[i] += fy;
+      sfx[j] -= fx;
+      sfy[j] -= fy;
+      storque[i] += ri * cross;
+      storque[j] += rj * cross;
+      sums.max_rel = std::max(sums.max_rel, rel);
+      sums.sum_fn += fn;
+      sums.touching += fn > 0.0 ? 1 : 0;
     }
-    return;
   }
-#endif
-  run(0, n);
+  return sums;
 }
 
-}  // namespace
-
-ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceParams& fp) {
-  switch (fp.model) {
-    case FrictionModel::kFrictionless:
-      PairPass(s, list, fp, contact::FrictionlessRule{});
-      break;
-    case FrictionModel::kConstant:
-      PairPass(s, list, fp, contact::ConstantRule{fp.mu});
-      break;
-    case FrictionModel::kCriticalLoad:
-      PairPass(s, list, fp, contact::CriticalLoadRule{fp.mu, fp.fcl});
-      break;
-    case FrictionModel::kBinary:
-      PairPass(s, list, fp, contact::BinaryRule{});
-      break;
-  }
-  Particles& p = s.p;
-  std::fill(p.fx.begin(), p.fx.end(), 0.0);
-  std::fill(p.fy.begin(), p.fy.end(), 0.0);
-  std::fill(p.torque.begin(), p.torque.end(), 0.0);
+// The per-particle sums of the stored pair forces, serially in pair order (so the
+// result does not depend on how the pair pass was split across threads).
+PairSums ScatterPairForces(Particles& p, const NeighborList& list) {
   const PairForces& f = list.forces;
   const std::size_t n_pairs = list.size();
   for (std::size_t k = 0; k < n_pairs; ++k) {
@@ -171,18 +155,84 @@ ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceP
     p.torque[i] += p.radius[i] * f.cross[k];
     p.torque[j] += p.radius[j] * f.cross[k];
   }
-  ForceStats stats;
-  double max_rel = 0.0, sum_fn = 0.0;
-  long touching = 0;
+  PairSums sums;
   for (std::size_t k = 0; k < n_pairs; ++k) {
-    max_rel = std::max(max_rel, f.rel_overlap[k]);
-    sum_fn += f.fn[k];
-    touching += f.fn[k] > 0.0 ? 1 : 0;
+    sums.max_rel = std::max(sums.max_rel, f.rel_overlap[k]);
+    sums.sum_fn += f.fn[k];
+    sums.touching += f.fn[k] > 0.0 ? 1 : 0;
   }
+  return sums;
+}
+
+template <class Rule>
+PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, const Rule& rule) {
+  Particles& p = s.p;
+  PairForces& o = list.forces;
+  const KernelConstants c{s.lx, 1.0 / s.lx, fp.kn, fp.kt, fp.kt > 0.0 ? 1.0 / fp.kt : 0.0, fp.dt,
+                          fp.threads};
+  const long n = static_cast<long>(list.size());
+  if (!fp.keep_pair_forces && fp.threads <= 1) {
+    return PairKernel<Rule, false>(n, c, rule, list.pi.data(), list.pj.data(), p.x.data(), p.y.data(),
+                                   p.vx.data(), p.vy.data(), p.omega.data(), p.radius.data(),
+                                   p.mu.data(), list.xi_x.data(), list.xi_y.data(), nullptr, nullptr,
+                                   nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, p.fx.data(),
+                                   p.fy.data(), p.torque.data());
+  }
+  // Each thread runs the same kernel on its own contiguous pair range (an omp-for
+  // around the loop would outline it and lose the no-alias facts).
+  auto run = [&](long begin, long end) {
+    PairKernel<Rule, true>(end - begin, c, rule, list.pi.data() + begin, list.pj.data() + begin,
+                           p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(),
+                           p.radius.data(), p.mu.data(), list.xi_x.data() + begin,
+                           list.xi_y.data() + begin, o.fx.data() + begin, o.fy.data() + begin,
+                           o.cross.data() + begin, o.fn.data() + begin, o.mu.data() + begin,
+                           o.bx.data() + begin, o.by.data() + begin, o.rel_overlap.data() + begin,
+                           nullptr, nullptr, nullptr);
+  };
+#if defined(DST_HAVE_OPENMP)
+  if (fp.threads > 1) {
+#pragma omp parallel num_threads(fp.threads)
+    {
+      const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+      run(n * t / nt, n * (t + 1) / nt);
+    }
+  } else {
+    run(0, n);
+  }
+#else
+  run(0, n);
+#endif
+  return ScatterPairForces(p, list);
+}
+
+}  // namespace
+
+ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceParams& fp) {
+  Particles& p = s.p;
+  std::fill(p.fx.begin(), p.fx.end(), 0.0);
+  std::fill(p.fy.begin(), p.fy.end(), 0.0);
+  std::fill(p.torque.begin(), p.torque.end(), 0.0);
+  PairSums sums;
+  switch (fp.model) {
+    case FrictionModel::kFrictionless:
+      sums = PairPass(s, list, fp, contact::FrictionlessRule{});
+      break;
+    case FrictionModel::kConstant:
+      sums = PairPass(s, list, fp, contact::ConstantRule{fp.mu});
+      break;
+    case FrictionModel::kCriticalLoad:
+      sums = PairPass(s, list, fp, contact::CriticalLoadRule{fp.mu, fp.fcl});
+      break;
+    case FrictionModel::kBinary:
+      sums = PairPass(s, list, fp, contact::BinaryRule{});
+      break;
+  }
+  ForceStats stats;
   // NaN anywhere must surface: std::max drops it, so test the sum too.
-  stats.max_rel_overlap = std::isfinite(sum_fn) ? max_rel : std::numeric_limits<double>::quiet_NaN();
-  stats.sum_overlap = sum_fn / fp.kn;
-  stats.touching = touching;
+  stats.max_rel_overlap =
+      std::isfinite(sums.sum_fn) ? sums.max_rel : std::numeric_limits<double>::quiet_NaN();
+  stats.sum_overlap = sums.sum_fn / fp.kn;
+  stats.touching = sums.touching;
   return stats;
 }
 
@@ -200,6 +250,23 @@ void LocateWorstOverlap(const NeighborList& list, int* i, int* j) {
   }
 }
 
+namespace {
+// Overdamped balance: zeta (V - V^a) = F_contact, zeta_rot (omega - Omega^a) = T.
+// A function of its own so that __restrict (ignored by GCC on locals) lets the loop
+// vectorise; divisions are exact in IEEE arithmetic, so the result is the same bits.
+void FreeDiskVelocities(int n, double gammadot, double y_mid, double drain, double y_bottom,
+                        const double* __restrict y, const double* __restrict fx,
+                        const double* __restrict fy, const double* __restrict torque,
+                        const double* __restrict zeta, const double* __restrict zeta_rot,
+                        double* __restrict vx, double* __restrict vy, double* __restrict omega) {
+  for (int k = 0; k < n; ++k) {
+    vx[k] = gammadot * (y[k] - y_mid) + fx[k] / zeta[k];
+    vy[k] = drain * (y[k] - y_bottom) + fy[k] / zeta[k];
+    omega[k] = -0.5 * gammadot + torque[k] / zeta_rot[k];
+  }
+}
+}  // namespace
+
 void ComputeVelocities(SystemState& s, const MotionParams& mp) {
   Particles& p = s.p;
   const double y_mid = s.y_mid();
@@ -214,12 +281,9 @@ void ComputeVelocities(SystemState& s, const MotionParams& mp) {
     case WallMotion::kConstantSpeed: s.v_top = mp.wall_speed; break;
   }
   const double drain = mp.drained ? s.v_top / gap : 0.0;
-  for (int k = 0; k < s.n_free; ++k) {
-    // Overdamped balance: zeta (V - V^a) = F_contact, zeta_rot (omega - Omega^a) = T.
-    p.vx[k] = mp.gammadot * (p.y[k] - y_mid) + p.fx[k] / p.zeta[k];
-    p.vy[k] = drain * (p.y[k] - s.y_bottom) + p.fy[k] / p.zeta[k];
-    p.omega[k] = -0.5 * mp.gammadot + p.torque[k] / p.zeta_rot[k];
-  }
+  FreeDiskVelocities(s.n_free, mp.gammadot, y_mid, drain, s.y_bottom, p.y.data(), p.fx.data(),
+                     p.fy.data(), p.torque.data(), p.zeta.data(), p.zeta_rot.data(), p.vx.data(),
+                     p.vy.data(), p.omega.data());
   // Wall disks are glued to their wall, which moves with the affine flow at its height.
   const double v_bottom_x = mp.gammadot * (s.y_bottom - y_mid);
   const double v_top_x = mp.gammadot * (s.y_top - y_mid);

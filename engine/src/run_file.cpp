@@ -26,42 +26,13 @@ std::vector<long long> ToLL(const std::vector<T>& v) {
   return std::vector<long long>(v.begin(), v.end());
 }
 
-// One table of summary fields so writing and reading can never disagree.
-struct EstimateField {
-  const char* name;
-  Estimate RunSummary::*member;
-};
-constexpr EstimateField kEstimates[] = {
-    {"phi", &RunSummary::phi},           {"eta", &RunSummary::eta},
-    {"mu", &RunSummary::mu},             {"chi_f", &RunSummary::chi_f},
-    {"z", &RunSummary::z},               {"pressure", &RunSummary::pressure},
-    {"sigma_xy", &RunSummary::sigma_xy},
-};
-struct ScalarField {
-  const char* name;
-  double RunSummary::*member;
-};
-constexpr ScalarField kScalars[] = {
-    {"J", &RunSummary::J},
-    {"fcl_pd", &RunSummary::fcl_pd},
-    {"rate", &RunSummary::rate},
-    {"gammadot", &RunSummary::gammadot},
-    {"velocity_slope", &RunSummary::velocity_slope},
-    {"mean_overlap", &RunSummary::mean_overlap},
-    {"max_overlap", &RunSummary::max_overlap},
-    {"strain", &RunSummary::strain},
-    {"transient_strain", &RunSummary::transient_strain},
-    {"wall_seconds", &RunSummary::wall_seconds},
-    {"dt", &RunSummary::dt},
-};
-
 void WriteSummaryGroup(hid_t file, const RunSummary& s) {
   Handle g = h5::CreateGroup(file, "summary");
-  for (const auto& f : kEstimates) {
+  for (const auto& f : kSummaryEstimates) {
     h5::AttrDouble(g, f.name, (s.*f.member).value);
     h5::AttrDouble(g, std::string(f.name) + "_err", (s.*f.member).err);
   }
-  for (const auto& f : kScalars) h5::AttrDouble(g, f.name, s.*f.member);
+  for (const auto& f : kSummaryScalars) h5::AttrDouble(g, f.name, s.*f.member);
   h5::AttrInt(g, "steps", s.steps);
   h5::AttrInt(g, "samples", s.samples);
   h5::AttrInt(g, "transient_detected", s.transient_detected ? 1 : 0);
@@ -79,11 +50,11 @@ Termination TerminationFromString(const std::string& t) {
 RunSummary ReadSummaryGroup(hid_t file) {
   Handle g = h5::OpenGroup(file, "summary");
   RunSummary s;
-  for (const auto& f : kEstimates) {
+  for (const auto& f : kSummaryEstimates) {
     (s.*f.member).value = h5::ReadAttrDouble(g, f.name);
     (s.*f.member).err = h5::ReadAttrDouble(g, std::string(f.name) + "_err");
   }
-  for (const auto& f : kScalars) s.*f.member = h5::ReadAttrDouble(g, f.name);
+  for (const auto& f : kSummaryScalars) s.*f.member = h5::ReadAttrDouble(g, f.name);
   s.steps = h5::ReadAttrInt(g, "steps");
   s.samples = h5::ReadAttrInt(g, "samples");
   s.transient_detected = h5::ReadAttrInt(g, "transient_detected") != 0;

@@ -89,7 +89,11 @@ class Simulation {
   bool Settle();
   RunSummary Shear();
   // One force evaluation; returns false (and fills blow_up_) on a numerical fault.
-  bool Forces(double dt);
+  // keep_pair_forces: this step measures (band sample, snapshot), so list_.forces
+  // must hold every pair's force; otherwise the fused kernel skips storing them.
+  bool Forces(double dt, bool keep_pair_forces = false);
+  // list_.forces for the current positions without advancing the contact history.
+  void RefreshPairForces();
   bool CheckParticles();
   void Sample();
   void TakeSnapshot();
@@ -170,8 +174,9 @@ void Simulation::Report(Phase phase, double strain, double target, long step, bo
   opt_.on_progress(p);
 }
 
-bool Simulation::Forces(double dt) {
+bool Simulation::Forces(double dt, bool keep_pair_forces) {
   fp_.dt = dt;
+  fp_.keep_pair_forces = keep_pair_forces;
   if (list_.NeedsRebuild(a_.state)) {
     list_.Build(a_.state);
     ++a_.counters.list_builds;
@@ -179,6 +184,9 @@ bool Simulation::Forces(double dt) {
   last_stats_ = ComputeContactForces(a_.state, list_, fp_);
   // !(x <= bound) also catches NaN.
   if (!(last_stats_.max_rel_overlap <= cfg_.run.max_overlap)) {
+    // The overlaps depend on the positions only: a second, storing pass finds the
+    // same worst pair (the history it advances is discarded with the failed run).
+    if (!keep_pair_forces) RefreshPairForces();
     LocateWorstOverlap(list_, &last_stats_.worst_i, &last_stats_.worst_j);
     // Viscous collisions press disks with ~ zeta gammadot d: a stiffness small
     // against that is the cause, not the time step.
@@ -201,6 +209,14 @@ bool Simulation::Forces(double dt) {
     return false;
   }
   return true;
+}
+
+void Simulation::RefreshPairForces() {
+  const std::vector<double> xi_x = list_.xi_x, xi_y = list_.xi_y;
+  fp_.keep_pair_forces = true;
+  ComputeContactForces(a_.state, list_, fp_);
+  list_.xi_x = xi_x;
+  list_.xi_y = xi_y;
 }
 
 bool Simulation::CheckParticles() {
@@ -514,7 +530,8 @@ RunSummary Simulation::Shear() {
       list_.Build(s);
       ++c.list_builds;
     }
-    if (!Forces(c.dt) || ((c.step & 255) == 0 && !CheckParticles()))
+    const bool measures = c.strain >= c.next_sample || c.strain >= c.next_snapshot;
+    if (!Forces(c.dt, measures) || ((c.step & 255) == 0 && !CheckParticles()))
       return Summarise(Termination::kBlowUp, blow_up_);
     if (c.strain >= c.next_sample) {
       c.next_sample += cfg_.run.sample_every;
@@ -600,8 +617,11 @@ RunSummary Simulation::Run() {
   RunSummary summary = Shear();
   if (summary.termination == Termination::kCompleted ||
       summary.termination == Termination::kTargetErrorReached) {
-    // The final state (with the last force pass's contact counts) closes the trajectory.
-    if (a_.snapshots.empty() || a_.snapshots.back().step != a_.counters.step) TakeSnapshot();
+    // The final state, with its own contact counts, closes the trajectory.
+    if (a_.snapshots.empty() || a_.snapshots.back().step != a_.counters.step) {
+      RefreshPairForces();
+      TakeSnapshot();
+    }
     a_.history.i = list_.pi;
     a_.history.j = list_.pj;
     a_.history.xi_x = list_.xi_x;

@@ -59,6 +59,9 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   fp.mu = config.friction.mu;
   fp.fcl = u.fcl;
   fp.threads = threads;
+  // As a run's steps between samples (a sample every 0.01 strain is one step in
+  // ~2500 at J = 1e-3): nothing stored per pair.
+  fp.keep_pair_forces = false;
   double min_zeta = std::numeric_limits<double>::infinity();
   for (int k = 0; k < s.n_free; ++k) min_zeta = std::min(min_zeta, s.p.zeta[k]);
   fp.dt = StableTimeStep(config, min_zeta);

@@ -121,6 +121,58 @@ TEST_P(FastVsReference, SameTrajectoryOverManySteps) {
   for (int k = 0; k < fast.total(); ++k) EXPECT_NEAR(fast.p.x[k], ref.p.x[k], 1e-9);
 }
 
+// The fused kernel (forces added to the disks inside the pair loop, nothing stored
+// per pair) and the storing kernel + serial scatter must agree bit for bit, or a
+// run's result would depend on which steps happened to measure.
+class FusedVsStored : public ::testing::TestWithParam<FrictionModel> {};
+
+TEST_P(FusedVsStored, BitwiseSameForcesHistoryAndStats) {
+  SystemState fused = RandomSheared(GetParam(), 5);
+  SystemState stored = fused;
+  ForceParams fp;
+  fp.kn = 2000.0;
+  fp.kt = 1000.0;
+  fp.model = GetParam();
+  fp.mu = 1.0;
+  fp.fcl = 0.5;
+  double zmin = 1e300;
+  for (int k = 0; k < fused.n_free; ++k) zmin = std::min(zmin, fused.p.zeta[k]);
+  fp.dt = 0.4 * zmin / fp.kn;
+  ForceParams light = fp;
+  light.keep_pair_forces = false;
+  MotionParams mp;
+  mp.gammadot = 0.05;
+  mp.wall = WallMotion::kPressureLoad;
+  mp.load = 0.2 * fused.lx;
+  mp.zeta_wall = 100.0;
+  NeighborList list_f(0.3), list_s(0.3);
+  long touching = 0;
+  for (int step = 0; step < 300; ++step) {
+    if (list_f.NeedsRebuild(fused)) list_f.Build(fused);
+    if (list_s.NeedsRebuild(stored)) list_s.Build(stored);
+    const ForceStats a = ComputeContactForces(fused, list_f, light);
+    const ForceStats b = ComputeContactForces(stored, list_s, fp);
+    ASSERT_EQ(a.max_rel_overlap, b.max_rel_overlap) << "step " << step;
+    ASSERT_EQ(a.sum_overlap, b.sum_overlap) << "step " << step;
+    ASSERT_EQ(a.touching, b.touching) << "step " << step;
+    touching = a.touching;
+    ASSERT_EQ(list_f.xi_x, list_s.xi_x) << "step " << step;
+    ASSERT_EQ(list_f.xi_y, list_s.xi_y) << "step " << step;
+    for (int k = 0; k < fused.total(); ++k) {
+      ASSERT_EQ(fused.p.fx[k], stored.p.fx[k]) << "step " << step << " particle " << k;
+      ASSERT_EQ(fused.p.fy[k], stored.p.fy[k]) << "step " << step << " particle " << k;
+      ASSERT_EQ(fused.p.torque[k], stored.p.torque[k]) << "step " << step << " particle " << k;
+    }
+    AdvanceEuler(fused, mp, fp.dt);
+    AdvanceEuler(stored, mp, fp.dt);
+  }
+  EXPECT_GT(touching, fused.n_free / 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllRules, FusedVsStored,
+                         ::testing::Values(FrictionModel::kFrictionless, FrictionModel::kConstant,
+                                           FrictionModel::kCriticalLoad, FrictionModel::kBinary));
+
 INSTANTIATE_TEST_SUITE_P(AllRules, FastVsReference,
                          ::testing::Values(FrictionModel::kFrictionless, FrictionModel::kConstant,
                                            FrictionModel::kCriticalLoad, FrictionModel::kBinary));

@@ -98,20 +98,28 @@ bool FamilyComplete(const std::string& results_dir, const Family& family) {
   return true;
 }
 
+// The workflow and the targets named on the command line (all when none), or
+// false after printing the configuration error (file:line:col: key: message).
+bool LoadSelected(const std::string& workflow_path, const MakeOptions& options, Workflow* workflow,
+                  std::vector<const Target*>* targets) {
+  try {
+    ExpansionLimits limits{options.max_runs, options.force};
+    *workflow = LoadWorkflow(workflow_path, limits);
+    *targets = SelectTargets(*workflow, options.targets);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int Make(const std::string& workflow_path, const MakeOptions& options) {
   // Load and expand everything first: bad input stops here, before results/ is touched.
   Workflow workflow;
   std::vector<const Target*> targets;
-  try {
-    ExpansionLimits limits{options.max_runs, options.force};
-    workflow = LoadWorkflow(workflow_path, limits);
-    targets = SelectTargets(workflow, options.targets);
-  } catch (const ConfigError& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return 2;
-  }
+  if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
   const std::string& results = options.results_dir;
   Plan plan = MakePlan(results, CollectRuns(targets));
 
@@ -213,14 +221,7 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
 int Status(const std::string& workflow_path, const MakeOptions& options) {
   Workflow workflow;
   std::vector<const Target*> targets;
-  try {
-    ExpansionLimits limits{options.max_runs, options.force};
-    workflow = LoadWorkflow(workflow_path, limits);
-    targets = SelectTargets(workflow, options.targets);
-  } catch (const ConfigError& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return 2;
-  }
+  if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
   PrintSlurmStatus(options.results_dir, workflow);
   fmt::print("{:<24} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", "family", "runs", "done", "running", "failed",
              "partial", "missing");

@@ -23,7 +23,22 @@ std::string InResults(const std::string& results_dir, const std::string& relativ
 // Files whose content decides whether the target is stale.
 std::vector<std::string> InputFiles(const std::string& results_dir, const Workflow& workflow, const Target& t) {
   std::vector<std::string> files;
-  if (t.kind == TargetKind::kFigure) files.push_back(t.script);
+  if (t.kind == TargetKind::kFigure) {
+    files.push_back(t.script);
+    // The modules it imports live beside it (scripts/figures/dstfig.py, ...): a
+    // change to any of them redraws the figure too.
+    std::vector<std::string> modules;
+    const fs::path folder = fs::path(t.script).parent_path();
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(folder.empty() ? fs::path(".") : folder, ec)) {
+      if (entry.is_regular_file() && entry.path().extension() == ".py" &&
+          !fs::equivalent(entry.path(), t.script, ec)) {
+        modules.push_back(entry.path().string());
+      }
+    }
+    std::sort(modules.begin(), modules.end());
+    files.insert(files.end(), modules.begin(), modules.end());
+  }
   for (const std::string& dep : t.depends) {
     const Target* d = workflow.Find(dep);
     if (d) files.push_back(InResults(results_dir, TargetOutput(*d)));
@@ -56,6 +71,11 @@ nlohmann::json CurrentStamp(const std::string& results_dir, const Workflow& work
   nlohmann::json inputs = nlohmann::json::object();
   for (const std::string& f : InputFiles(results_dir, workflow, t)) inputs[f] = ContentHash(f);
   stamp["inputs"] = inputs;
+  // Fits and predictions are made by this binary: a changed fitter refits (the argv
+  // names the binary but not its version).
+  if (t.kind == TargetKind::kFit || t.kind == TargetKind::kPredict) {
+    stamp["program"] = Sha256Hex(ReadFileText(SelfExecutable()).value_or(""));
+  }
   return stamp;
 }
 
@@ -98,6 +118,9 @@ TargetStaleness TargetIsStale(const std::string& results_dir, const Workflow& wo
   nlohmann::json old = nlohmann::json::parse(*text, nullptr, false);
   nlohmann::json now = CurrentStamp(results_dir, workflow, t);
   if (old.is_discarded() || old.value("argv", nlohmann::json()) != now["argv"]) return {true, "its command changed"};
+  if (now.contains("program") && old.value("program", std::string()) != now["program"].get<std::string>()) {
+    return {true, "the dst binary that builds it changed"};
+  }
   for (auto& [path, hash] : now["inputs"].items()) {
     if (!old["inputs"].contains(path)) return {true, fmt::format("new input {}", path)};
     if (old["inputs"][path] != hash) return {true, fmt::format("input {} changed", path)};

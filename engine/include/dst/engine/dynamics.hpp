@@ -16,6 +16,11 @@ struct ForceParams {
   double fcl = 0.1;
   double dt = 1e-3;  // the tangential spring integrates v_t dt
   int threads = 1;
+  // Keep every pair's force, normal force, mu, branch and overlap in list.forces
+  // (measurement, snapshots, LocateWorstOverlap need them). false on the steps that
+  // measure nothing: one thread then adds the forces to the disks inside the pair
+  // loop, bitwise the same particle forces, ~25 % less time (docs/performance.md).
+  bool keep_pair_forces = true;
 };
 
 struct ForceStats {
@@ -25,8 +30,8 @@ struct ForceStats {
   long touching = 0;
 };
 
-// Fills p.fx, p.fy, p.torque and list.forces from positions, last-step velocities
-// and the history beside the list (which it advances).
+// Fills p.fx, p.fy, p.torque (and list.forces when fp.keep_pair_forces) from
+// positions, last-step velocities and the history beside the list (which it advances).
 // The worst pair is not searched here (the hot path); LocateWorstOverlap finds it.
 ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceParams& fp);
 void LocateWorstOverlap(const NeighborList& list, int* i, int* j);

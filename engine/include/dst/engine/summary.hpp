@@ -46,4 +46,35 @@ struct RunSummary {
   std::string message;  // human-readable reason, e.g. the blow-up cause and fix
 };
 
+// One table of the summary's fields, so that /summary in run.h5 (written and
+// read) and summary.json can never disagree. The integer, flag and text fields
+// (steps, samples, transient_detected, termination, message) are written by name.
+struct SummaryEstimateField {
+  const char* name;  // the value; name + "_err" its standard error
+  Estimate RunSummary::*member;
+};
+inline constexpr SummaryEstimateField kSummaryEstimates[] = {
+    {"phi", &RunSummary::phi},           {"eta", &RunSummary::eta},
+    {"mu", &RunSummary::mu},             {"chi_f", &RunSummary::chi_f},
+    {"z", &RunSummary::z},               {"pressure", &RunSummary::pressure},
+    {"sigma_xy", &RunSummary::sigma_xy},
+};
+struct SummaryScalarField {
+  const char* name;
+  double RunSummary::*member;
+};
+inline constexpr SummaryScalarField kSummaryScalars[] = {
+    {"J", &RunSummary::J},
+    {"fcl_pd", &RunSummary::fcl_pd},
+    {"rate", &RunSummary::rate},  // infinite when f_cl = 0 (null in JSON)
+    {"gammadot", &RunSummary::gammadot},
+    {"velocity_slope", &RunSummary::velocity_slope},
+    {"mean_overlap", &RunSummary::mean_overlap},
+    {"max_overlap", &RunSummary::max_overlap},
+    {"strain", &RunSummary::strain},
+    {"transient_strain", &RunSummary::transient_strain},
+    {"wall_seconds", &RunSummary::wall_seconds},
+    {"dt", &RunSummary::dt},
+};
+
 }  // namespace dst
