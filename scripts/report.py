@@ -151,6 +151,29 @@ def main():
         w("Not available yet: the CLM families are still being computed (see Families).\n")
 
     w("## Cusps and negative dynamic compressibility\n")
+    w("From the data. Along a constant f_cl/(γ̇η0 d) series γ̇ and f_cl are fixed and P "
+      "grows as J falls. The paper finds, for f_cl/(γ̇η0 d) ≳ 300, φ *falling* while P rises "
+      "(a negative dynamic compressibility, which draws a cusp in η(φ)). For constant "
+      "f_cl/(P d) it finds η and φ both monotonic. A step counts as significant when "
+      "|Δφ| > 2 σ (σ combining both runs' errors).\n")
+    for name, col, label in (("clm_gd", "fcl_gd", "f_cl/(γ̇η0 d)"), ("clm_pd", "fcl", "f_cl/(P d)")):
+        rows = tables[name]
+        if not rows:
+            w(f"- paper_{name}: no data yet.")
+            continue
+        for value, g in dstfig.groups(rows, col).items():
+            g = sorted(g, key=lambda r: -r["J"])  # J falling: P rising at fixed gammadot
+            falls = []
+            for a, b in zip(g, g[1:]):
+                dphi = b["phi"] - a["phi"]
+                sig = math.hypot(a["phi_err"], b["phi_err"])
+                if dphi < -2 * sig:
+                    falls.append(f"J {a['J']:.2g}→{b['J']:.2g}: φ {a['phi']:.4f}→{b['phi']:.4f}")
+            phis = [r["phi"] for r in g]
+            state = (f"φ falls as J falls at {len(falls)} step(s) ({'; '.join(falls)})"
+                     if falls else "φ never falls significantly as J falls")
+            w(f"- paper_{name}, {label} = {value:g} ({len(g)} runs, φ {min(phis):.3f}–{max(phis):.3f}): {state}")
+    w("")
     side = sorted(glob.glob(os.path.join(R, "predictions", "*.csv.json")))
     if side:
         for path in side:

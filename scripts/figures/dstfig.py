@@ -54,10 +54,15 @@ def read_table(path):
 
 
 def groups(rows, key):
-    """Rows grouped by the value of one column, in sorted order."""
+    """Rows grouped by the value of one column, in sorted order. Float values are
+    keyed at 6 significant digits: derived controls (f_cl/(gammadot eta0 d) from f_cl
+    and J) carry rounding, and 30 and 30.000000001 are one series."""
     out = {}
     for r in rows:
-        out.setdefault(r[key], []).append(r)
+        v = r[key]
+        if isinstance(v, float) and math.isfinite(v):
+            v = float(f"{v:.6g}")
+        out.setdefault(v, []).append(r)
     return dict(sorted(out.items()))
 
 

@@ -1,0 +1,10 @@
+# Time step: dt = dt_factor min zeta_i / k_n, up to past the stability limit (~0.48).
+family: accuracy_dt
+protocol: grid
+base:
+  system: {n: 948, lx: 47, seed: 4242}
+  friction: {model: clm, fcl: 0.1}
+  control: {mode: pressure, J: 1.0e-2}
+  run: {strain: 20, target_rel_error: 0, settle_strain: 0.5}
+values:
+  run.dt_factor: [0.1, 0.2, 0.3, 0.4, 0.45, 0.5, 0.6]
