@@ -23,6 +23,13 @@ endforeach()
 # skipped (77) where slurmctld/slurmd/munge are not installed.
 add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
 set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+# A task scancel'ed mid-run (~1 min) and a task killed by its --time 1 limit (~2.5 min):
+# the run is not done, a resubmission completes it. Label `long` too (ctest -LE long skips them).
+foreach(SCENARIO cancel time_limit)
+  add_test(NAME sweep_slurm.${SCENARIO}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR} ${SCENARIO})
+  set_tests_properties(sweep_slurm.${SCENARIO} PROPERTIES LABELS "slurm;long" SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+endforeach()
 
 # dst run killed with SIGKILL >= 10 times and resumed gives the straight run's summary.
 add_test(NAME reliability.kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_resume.sh $<TARGET_FILE:dst>)
@@ -42,7 +49,17 @@ set_tests_properties(paper.fit_sanity PROPERTIES LABELS integration SKIP_RETURN_
 add_test(NAME paper.b_exponents COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/binary_fit_checks.py
          $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results exponents)
 set_tests_properties(paper.b_exponents PROPERTIES LABELS paper SKIP_RETURN_CODE 77)
+# The D-family at alpha = 0 and -1 is the two CLM protocols: exactly as curves
+# (`mapping`, default suite) and against the committed CLM data (`data`, label paper).
+# Both skip (77) while no determined CLM fit is committed.
+add_test(NAME paper.d_family_mapping COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/d_family_checks.py
+         $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results mapping)
+set_tests_properties(paper.d_family_mapping PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+add_test(NAME paper.d_family_data COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/d_family_checks.py
+         $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results data)
+set_tests_properties(paper.d_family_data PROPERTIES LABELS paper SKIP_RETURN_CODE 77)
 
-# Disk full and read-only folders: a clear error, a non-zero exit, earlier results intact.
+# Disk full and read-only folders: a clear error, a non-zero exit, earlier results intact
+# (as root the read-only case runs as the user nobody; skipped (77) only if it cannot).
 add_test(NAME reliability.disk_full COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/disk_full.sh $<TARGET_FILE:dst>)
-set_tests_properties(reliability.disk_full PROPERTIES LABELS integration TIMEOUT 300)
+set_tests_properties(reliability.disk_full PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300)

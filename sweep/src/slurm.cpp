@@ -6,6 +6,10 @@
 // argv, and the job script holds only single-quoted paths.
 #include "dst/sweep/slurm.hpp"
 
+#include <signal.h>
+
+#include <csignal>
+
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -263,7 +267,26 @@ int SubmitToSlurm(const std::string& results_dir, const Workflow& workflow, cons
   return 0;
 }
 
+namespace {
+// scancel and the time limit send SIGTERM to every process of the task. The engine
+// checkpoints and exits 3 on its own; the task only has to outlive it, so that
+// ExecuteOne releases the run's claim (a claim left behind names this host, and a
+// resubmitted task on another node would take the run for still running).
+volatile std::sig_atomic_t g_task_stop = 0;
+extern "C" void OnTaskStopSignal(int) { g_task_stop = 1; }
+
+void InstallTaskStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnTaskStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: waitpid returns EINTR and ExecuteOne waits again
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+}  // namespace
+
 int RunSlurmTask(const std::string& manifest_path, int task_id) {
+  InstallTaskStopHandlers();
   if (task_id < 0) {
     const char* env = std::getenv("SLURM_ARRAY_TASK_ID");
     if (!env) {
@@ -286,6 +309,12 @@ int RunSlurmTask(const std::string& manifest_path, int task_id) {
   const std::string runner = manifest["runner"];
   std::set<std::string> failed;
   for (const json& entry : manifest["tasks"][task_id]) {
+    if (g_task_stop) {
+      fmt::print("run {}: not started, the task was stopped (scancel or time limit)\n",
+                 entry["id"].get<std::string>());
+      failed.insert(entry["id"].get<std::string>());
+      continue;
+    }
     RunTask task;
     task.run.id = entry["id"];
     task.run.family = entry["family"];

@@ -1,0 +1,141 @@
+"""Accuracy against cost (issue 5): error of eta and phi against CPU seconds.
+
+    accuracy.py --results RESULTS --output FOLDER --input TABLE.csv ...
+
+Each input is a family table of workflows/accuracy.yaml. The run of the family
+`accuracy_reference` is the converged reference; every other run differs from the
+reference scene in one setting (dt_factor, strain, k_n/P, N, integrator). For each
+run we read its record (results/runs/<id>/record.json) for the resolved settings
+and the CPU cost (wall seconds of its one core), and chart
+  |eta - eta_ref| / eta_ref  and  |phi - phi_ref|
+with error bars combining both runs' standard errors. Runs that failed (a blow-up
+past the stability limit) have no table row; they are listed from their
+failed.json and marked on the chart. Writes FOLDER/accuracy.{png,pdf} and
+FOLDER/summary.json (every point, and the cheapest settings within 5 % in eta and
+0.002 in phi).
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import sys
+
+import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dstfig  # noqa: E402
+from dstfig import plt  # noqa: E402
+
+ETA_TOL, PHI_TOL = 0.05, 0.002
+SWEEPS = {  # family -> (label, the setting it varies, how to read it from the config)
+    "accuracy_dt": ("dt_factor", lambda c: c["run"]["dt_factor"]),
+    "accuracy_strain": ("strain", lambda c: c["run"]["strain"]),
+    "accuracy_kn": ("k_n/P", lambda c: c["contact"]["kn"]),
+    "accuracy_n256": ("N", lambda c: c["system"]["n"]),
+    "accuracy_n4096": ("N", lambda c: c["system"]["n"]),
+    "accuracy_integrator": ("integrator", lambda c: c["run"]["integrator"]),
+}
+COLORS = {"dt_factor": "C0", "strain": "C1", "k_n/P": "C2", "N": "C3", "integrator": "C4"}
+
+
+def load_point(results, row):
+    record = dstfig.read_json(os.path.join(results, "runs", row["run_id"], "record.json"))
+    config = yaml.safe_load(record["resolved_yaml"])
+    return config, record["summary"]
+
+
+def failed_runs(results, families):
+    """Runs of these families that failed: their run.yaml carries the family's seed
+    and their failed.json the reason."""
+    out = []
+    for path in glob.glob(os.path.join(results, "runs", "*", "failed.json")):
+        folder = os.path.dirname(path)
+        run_yaml = os.path.join(folder, "run.yaml")
+        if not os.path.exists(run_yaml):
+            continue
+        config = yaml.safe_load(open(run_yaml))
+        if config.get("system", {}).get("seed") != 4242:  # the accuracy workflow's seed
+            continue
+        reason = json.load(open(path)).get("reason", "")
+        out.append({"id": os.path.basename(folder), "dt_factor": config["run"].get("dt_factor"),
+                    "kn": config.get("contact", {}).get("kn"), "reason": reason[:300]})
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--output", required=True)
+    ap.add_argument("--input", action="append", default=[])
+    args = ap.parse_args()
+    os.makedirs(args.output, exist_ok=True)
+    tables = {os.path.basename(os.path.dirname(p)): dstfig.read_table(p) for p in args.input}
+    ref_rows = tables.get("accuracy_reference", [])
+    summary = {"schema": "dst.accuracy_summary", "schema_version": 1, "git_describe": dstfig.git_describe(),
+               "tolerances": {"eta_rel": ETA_TOL, "phi_abs": PHI_TOL}, "points": [], "failed": []}
+    if not ref_rows:
+        summary["note"] = "no reference run yet: nothing to chart"
+        json.dump(summary, open(os.path.join(args.output, "summary.json"), "w"), indent=1)
+        print("accuracy: no reference run yet")
+        return 0
+    ref = ref_rows[0]
+    ref_config, ref_summary = load_point(args.results, ref)
+    summary["reference"] = {"run_id": ref["run_id"], "eta": ref["eta"], "eta_err": ref["eta_err"],
+                            "phi": ref["phi"], "phi_err": ref["phi_err"],
+                            "cpu_seconds": ref_summary["wall_seconds"],
+                            "dt_factor": ref_config["run"]["dt_factor"], "strain": ref_config["run"]["strain"]}
+    fig, axes = plt.subplots(1, 2, figsize=(6.8, 2.8))
+    seen = set()
+    for family, (label, read) in SWEEPS.items():
+        for row in tables.get(family, []):
+            config, s = load_point(args.results, row)
+            cost = s["wall_seconds"]
+            d_eta = abs(row["eta"] - ref["eta"]) / ref["eta"]
+            e_eta = math.hypot(row["eta_err"], ref["eta_err"]) / ref["eta"]
+            d_phi = abs(row["phi"] - ref["phi"])
+            e_phi = math.hypot(row["phi_err"], ref["phi_err"])
+            value = read(config)
+            within = d_eta <= ETA_TOL and d_phi <= PHI_TOL
+            summary["points"].append({"family": family, "setting": label, "value": value, "run_id": row["run_id"],
+                                      "cpu_seconds": cost, "eta_rel_error": d_eta, "eta_rel_error_err": e_eta,
+                                      "phi_abs_error": d_phi, "phi_abs_error_err": e_phi,
+                                      "within_tolerance": within})
+            color = COLORS[label]
+            for ax, d, e in ((axes[0], d_eta, e_eta), (axes[1], d_phi, e_phi)):
+                ax.errorbar([cost], [max(d, 1e-5)], yerr=[[min(e, max(d, 1e-5) * 0.9)], [e]], fmt="o", color=color,
+                            label=label if (label not in seen and ax is axes[0]) else None)
+                ax.annotate(f"{value:g}" if isinstance(value, (int, float)) else str(value), (cost, max(d, 1e-5)),
+                            fontsize=5, xytext=(2, 2), textcoords="offset points")
+            seen.add(label)
+    summary["failed"] = failed_runs(args.results, SWEEPS)
+    for ax, tol, name in ((axes[0], ETA_TOL, r"$|\eta-\eta_{ref}|/\eta_{ref}$"),
+                          (axes[1], PHI_TOL, r"$|\phi-\phi_{ref}|$")):
+        ax.axhline(tol, ls="--", lw=0.8, color="0.4")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("CPU seconds (one core)")
+        ax.set_ylabel(name)
+    ref_cost = summary["reference"]["cpu_seconds"]
+    for ax in axes:
+        ax.axvline(ref_cost, ls=":", lw=0.8, color="k")
+    axes[0].set_title(f"J = 1e-2, CLM f_cl/(P d) = 0.1; reference: dt_factor "
+                      f"{summary['reference']['dt_factor']:g}, {summary['reference']['strain']:g} strain (dotted)",
+                      fontsize=6, loc="left")
+    if summary["failed"]:
+        text = "blew up: " + ", ".join(f"dt_factor {f['dt_factor']}" for f in summary["failed"])
+        axes[1].set_title(text, fontsize=6, loc="left", color="C3")
+    axes[0].legend(loc="lower left")
+    within = [p for p in summary["points"] if p["within_tolerance"]]
+    if within:
+        cheapest = min(within, key=lambda p: p["cpu_seconds"])
+        summary["cheapest_within_tolerance"] = cheapest
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(args.output, f"accuracy.{ext}"))
+    json.dump(summary, open(os.path.join(args.output, "summary.json"), "w"), indent=1)
+    print(f"accuracy: {len(summary['points'])} points, {len(summary['failed'])} failed, wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
