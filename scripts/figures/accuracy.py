@@ -11,8 +11,9 @@ and the CPU cost (wall seconds of its one core), and chart
 with error bars combining both runs' standard errors. Runs that failed (a blow-up
 past the stability limit) have no table row; they are listed from their
 failed.json and marked on the chart. Writes FOLDER/accuracy.{png,pdf} and
-FOLDER/summary.json (every point, and the cheapest settings within 5 % in eta and
-0.002 in phi).
+FOLDER/summary.json (every point with its verdict: within 5 % in eta and 0.002 in
+phi at 2 sigma, outside at 2 sigma, or unresolved by these run lengths; and the
+cheapest point within).
 """
 import argparse
 import glob
@@ -96,11 +97,20 @@ def main():
             d_phi = abs(row["phi"] - ref["phi"])
             e_phi = math.hypot(row["phi_err"], ref["phi_err"])
             value = read(config)
-            within = d_eta <= ETA_TOL and d_phi <= PHI_TOL
+            # With error bars of the same size as the tolerances a point estimate
+            # decides nothing: "within" needs the error +2 sigma inside both
+            # tolerances, "outside" needs it -2 sigma outside one; else "unresolved".
+            if d_eta + 2 * e_eta <= ETA_TOL and d_phi + 2 * e_phi <= PHI_TOL:
+                verdict = "within"
+            elif d_eta - 2 * e_eta > ETA_TOL or d_phi - 2 * e_phi > PHI_TOL:
+                verdict = "outside"
+            else:
+                verdict = "unresolved"
+            within = verdict == "within"
             summary["points"].append({"family": family, "setting": label, "value": value, "run_id": row["run_id"],
                                       "cpu_seconds": cost, "eta_rel_error": d_eta, "eta_rel_error_err": e_eta,
                                       "phi_abs_error": d_phi, "phi_abs_error_err": e_phi,
-                                      "within_tolerance": within})
+                                      "verdict": verdict, "within_tolerance": within})
             color = COLORS[label]
             for ax, d, e in ((axes[0], d_eta, e_eta), (axes[1], d_phi, e_phi)):
                 ax.errorbar([cost], [max(d, 1e-5)], yerr=[[min(e, max(d, 1e-5) * 0.9)], [e]], fmt="o", color=color,
