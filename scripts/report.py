@@ -56,10 +56,34 @@ def main():
       "every table, fit and figure from the committed records without simulating: `make figures`.\n")
 
     records = [json.load(open(p)) for p in glob.glob(os.path.join(R, "runs", "*", "record.json"))]
+    # this report is about the paper's families (workflows/accuracy.yaml has its own summary)
+    records = [r for r in records if any(f.startswith("paper_") for f in r.get("families", []))]
     cpu = sum(r.get("wall_seconds", 0) or 0 for r in records)
     w("## Compute\n")
     w(f"{len(records)} runs (N = 948, Lx = 47, k_n/P = 2000), {cpu / 3600:.2f} CPU hours in all "
       "(one core per run, sum of the runs' wall times).\n")
+
+    # What run.target_rel_error and warm starts save (issue 5): the strain each run
+    # measured against its run.strain, and the transient discarded, warm against fresh.
+    import yaml  # python3-yaml (scripts/install-deps.sh)
+    used = allowed = 0.0
+    transients = {"warm": [], "fresh": []}
+    for r in records:
+        s_ = r.get("summary", {})
+        cfg = yaml.safe_load(r["resolved_yaml"])
+        if s_.get("termination") not in ("completed", "target_error_reached"):
+            continue
+        used += s_.get("strain", 0.0)
+        allowed += cfg["run"]["strain"]
+        transients["warm" if r.get("warm_start_from") else "fresh"].append(s_.get("transient_strain", 0.0))
+    if allowed > 0:
+        w(f"`run.target_rel_error` (3 %): the runs sheared {used:.0f} strain of the {allowed:.0f} their "
+          f"`run.strain` allowed ({100 * (1 - used / allowed):.0f} % saved).")
+    for kind in ("warm", "fresh"):
+        t = transients[kind]
+        if t:
+            w(f"- {kind}-started runs: {len(t)}, mean transient discarded {sum(t) / len(t):.2f} strain")
+    w("")
 
     w("## Families\n")
     w("| family | runs in table | state |\n|---|---|---|")
