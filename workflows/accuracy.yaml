@@ -13,7 +13,7 @@ targets:
   accuracy_n256: {family: accuracy_n256.yaml}
   accuracy_n4096: {family: accuracy_n4096.yaml}
   accuracy_integrator: {family: accuracy_integrator.yaml}
-  figures:
+  accuracy_figures:
     figure: ../scripts/figures/accuracy.py
     inputs: [accuracy_reference, accuracy_dt, accuracy_strain, accuracy_kn, accuracy_n256,
              accuracy_n4096, accuracy_integrator]
