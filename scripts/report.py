@@ -122,7 +122,7 @@ def main():
         w("| quantity | dst | paper | literature (2D disks) |\n|---|---|---|---|")
         lit = {"phic_nf": "≈ 0.84 (frictionless)", "phic_f": "≈ 0.77–0.81 (μ ≈ 0.4–1)"}
         for key in ("b_phic", "b_k", "b_m", "phic_f", "phic_nf", "k_f", "k_nf", "m_f", "m_nf"):
-            w(f"| {key} | {fmt(fit.get(key))} | {PAPER_B.get(key, '')} | {lit.get(key, '')} |")
+            w(f"| {key} | {fmt(fit.get(key), 4 if key.startswith('phic') else 3)} | {PAPER_B.get(key, '')} | {lit.get(key, '')} |")
         w("")
         w("Per group (η/η0 = k (φc − φ)^−m, Eq. 2):\n")
         w("| N_f | χ_f | points | φc | k | m |\n|---|---|---|---|---|---|")
@@ -148,11 +148,14 @@ def main():
           "(±2σ or ±25 %) and fails where we differ; it is kept out of `make test` and CI for "
           "that reason, and the tests are not tuned to the data.\n")
 
-    fit_all = dstfig.read_json(os.path.join(R, "fits", "binary_all_J.json"))
-    if fit_all:
-        w("The same fit over every J (1e-4 … 0.1), `fits/binary_all_J.json`: "
-          + ", ".join(f"{k} = {fmt(fit_all.get(k), 2)}" for k in ("b_phic", "b_k", "b_m", "phic_f", "phic_nf"))
-          + f" (method {fit_all.get('method')}).\n")
+    fit_low = dstfig.read_json(os.path.join(R, "fits", "binary_low_J.json"))
+    if fit_low:
+        w("The same fit restricted to J ≤ 0.01, `fits/binary_low_J.json` (Eq. 2 is a law near "
+          "jamming): " + ", ".join(f"{k} = {fmt(fit_low.get(k), 2)}" for k in ("b_phic", "b_k", "b_m", "phic_f", "phic_nf"))
+          + f" (method {fit_low.get('method')}; {fit_low.get('reason') or 'determined'}). Its two-stage fits: "
+          + ", ".join(f"b_{q} = {fmt(fit_low.get('two_stage', {}).get(q, {}).get('b'), 2)}"
+                      if fit_low.get("two_stage", {}).get(q, {}).get("determined") else f"b_{q} not determined"
+                      for q in ("phic", "k", "m")) + ".\n")
     # CLM data against the binary fit's Eq. 4 at the measured phi and chi_f
     w("## CLM runs against the binary-fit prediction\n")
     clm_rows = tables["clm_pd"] + tables["clm_gd"]
@@ -237,14 +240,15 @@ def main():
       "checked from 2 strain on, so many runs are only 2–4 strain long after settling. Short "
       "windows can understate errors; the large reduced χ² of the combination fits says the "
       "errors (or Eq. 2 over this J range) do not describe the scatter.")
-    w("- At J ≥ 0.03 many runs are not at steady pressure (table above): the top wall moves "
-      "at (F − P Lx)/ζ_w with ζ_w the sum of its disks' drags, so a gap change of a few d takes "
-      "~1000 η0/P, but the settling phase lasts only max(1 strain, 100 η0/P). These points are "
-      "the least reliable (and the farthest from jamming); the fix (settle ~1000 η0/P, a new "
-      "physics version) makes every run id new, so it waits for the next full recompute.")
-    w("- The principal binary fit uses J ≤ 0.01 (`fits/binary.json`); the fit of every J "
-      "(`fits/binary_all_J.json`) is kept beside it. Eq. 2 is an asymptotic law near jamming, "
-      "and the far points weigh on m and k.")
+    w("- Physics version 2 settles the top wall for 1500 η0/P before measuring (version 1 "
+      "settled 100 η0/P, and its runs at J ≥ 0.03 were not at steady pressure: band σ_yy up to "
+      "2.4 P). The table above checks the band pressure of every run.")
+    w("- The principal binary fit uses every J (`fits/binary.json`), the variant J ≤ 0.01 is "
+      "kept beside it (`fits/binary_low_J.json`). Eq. 2 is an asymptotic law near jamming, and "
+      "the per-group reduced χ² well above 1 says it does not describe all of 1e-4 ≤ J ≤ 0.1 "
+      "within our error bars.")
+    w("- CPU hours are the sum of the runs' wall seconds; in this session the runs shared 2 "
+      "cores with builds and tests, so they overstate the CPU time.")
     open(os.path.join(R, "README.md"), "w").write("\n".join(out) + "\n")
     print(f"wrote {os.path.join(R, 'README.md')}")
 

@@ -13,11 +13,12 @@ targets:
   clm_pd: {family: paper_clm_pd.yaml}
   clm_gd: {family: paper_clm_gd.yaml}
   d_family: {family: paper_d_family.yaml}
-  # Eq. eta-phi is a law near jamming, and runs at J >= 0.03 are not at steady
-  # pressure (results/README.md): the principal fit uses J <= 0.01; the fit of every
-  # J is kept beside it.
-  binary_fit: {fit: binary, tables: [binary], output: fits/binary.json, args: [--max-J, "0.01", --allow-undetermined]}
-  binary_fit_all_J: {fit: binary, tables: [binary], output: fits/binary_all_J.json, args: [--allow-undetermined]}
+  # The principal fit uses every J (1e-4 ... 0.1), as the paper's Fig. 1 does. Physics
+  # version 1 restricted it to J <= 0.01 because its runs at J >= 0.03 were not at
+  # steady pressure; version 2 settles the wall (docs/physics.md). Eq. eta-phi is a
+  # law near jamming, so the fit of J <= 0.01 only is kept beside it.
+  binary_fit: {fit: binary, tables: [binary], output: fits/binary.json, args: [--allow-undetermined]}
+  binary_fit_low_J: {fit: binary, tables: [binary], output: fits/binary_low_J.json, args: [--max-J, "0.01", --allow-undetermined]}
   # chi_f(f_cl/Pd, J) is fitted per f_cl/Pd group, as the paper fits it (Fig. S3a): on
   # the constant-f_cl/Pd family; the constant-f_cl/(gammadot eta0 d) runs test it.
   clm_fit: {fit: clm, tables: [clm_pd], binary_fit: binary_fit, output: fits/clm.json, args: [--skip-invalid-rows, --allow-undetermined]}

@@ -24,8 +24,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "fit.json")
         # the same arguments as the binary_fit target of workflows/paper.yaml
-        subprocess.run([dst, "fit", "binary", table, "-o", out, "--max-J", "0.01", "--allow-undetermined"],
-                       check=True)
+        subprocess.run([dst, "fit", "binary", table, "-o", out, "--allow-undetermined"], check=True)
         fit = json.load(open(out))
     ok = True
     if mode == "sanity":
