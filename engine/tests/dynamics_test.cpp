@@ -83,25 +83,31 @@ SystemState RandomSheared(FrictionModel model, std::uint64_t seed) {
   return s;
 }
 
+// Stiff contacts at a stable step and a sheared, pressure-loaded cell.
+std::pair<ForceParams, MotionParams> ShearedStepping(FrictionModel model, const SystemState& s) {
+  ForceParams fp;
+  fp.kn = 2000.0;
+  fp.kt = 1000.0;
+  fp.model = model;
+  fp.mu = 1.0;
+  fp.fcl = 0.5;
+  double zmin = 1e300;
+  for (int k = 0; k < s.n_free; ++k) zmin = std::min(zmin, s.p.zeta[k]);
+  fp.dt = 0.4 * zmin / fp.kn;
+  MotionParams mp;
+  mp.gammadot = 0.05;
+  mp.wall = WallMotion::kPressureLoad;
+  mp.load = 0.2 * s.lx;
+  mp.zeta_wall = 100.0;
+  return {fp, mp};
+}
+
 class FastVsReference : public ::testing::TestWithParam<FrictionModel> {};
 
 TEST_P(FastVsReference, SameTrajectoryOverManySteps) {
   SystemState fast = RandomSheared(GetParam(), 3);
   SystemState ref = fast;
-  ForceParams fp;
-  fp.kn = 2000.0;
-  fp.kt = 1000.0;
-  fp.model = GetParam();
-  fp.mu = 1.0;
-  fp.fcl = 0.5;
-  double zmin = 1e300;
-  for (int k = 0; k < fast.n_free; ++k) zmin = std::min(zmin, fast.p.zeta[k]);
-  fp.dt = 0.4 * zmin / fp.kn;
-  MotionParams mp;
-  mp.gammadot = 0.05;
-  mp.wall = WallMotion::kPressureLoad;
-  mp.load = 0.2 * fast.lx;
-  mp.zeta_wall = 100.0;
+  const auto [fp, mp] = ShearedStepping(GetParam(), fast);
   NeighborList list(0.3);
   ReferenceModel reference(fp);
   long touching = 0;
@@ -129,22 +135,9 @@ class FusedVsStored : public ::testing::TestWithParam<FrictionModel> {};
 TEST_P(FusedVsStored, BitwiseSameForcesHistoryAndStats) {
   SystemState fused = RandomSheared(GetParam(), 5);
   SystemState stored = fused;
-  ForceParams fp;
-  fp.kn = 2000.0;
-  fp.kt = 1000.0;
-  fp.model = GetParam();
-  fp.mu = 1.0;
-  fp.fcl = 0.5;
-  double zmin = 1e300;
-  for (int k = 0; k < fused.n_free; ++k) zmin = std::min(zmin, fused.p.zeta[k]);
-  fp.dt = 0.4 * zmin / fp.kn;
+  const auto [fp, mp] = ShearedStepping(GetParam(), fused);
   ForceParams light = fp;
   light.keep_pair_forces = false;
-  MotionParams mp;
-  mp.gammadot = 0.05;
-  mp.wall = WallMotion::kPressureLoad;
-  mp.load = 0.2 * fused.lx;
-  mp.zeta_wall = 100.0;
   NeighborList list_f(0.3), list_s(0.3);
   long touching = 0;
   for (int step = 0; step < 300; ++step) {

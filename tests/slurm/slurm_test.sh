@@ -204,6 +204,23 @@ claim_released() {
   [ -e "res/runs/$1/claim.lock" ] && fail "the killed task left res/runs/$1/claim.lock ($(tr '\n' ' ' < "res/runs/$1/claim.lock"))"
   return 0
 }
+# resubmit_completes FAMILY RUN TOTAL WAIT: `dst make --backend slurm` again sends
+# that one run alone, which resumes from its checkpoint and completes; then the
+# family is done (TOTAL runs) and a further make has nothing to do.
+resubmit_completes() {
+  local family=$1 id=$2 total=$3 wait=$4 out job status
+  out=$("$DST" make "$family.yaml" --backend slurm --results res --time 10 2>&1) || fail "resubmission failed: $out"
+  echo "$out"
+  grep -q "(1 task(s), 1 run(s)" <<<"$out" || fail "expected run $id alone resubmitted: $out"
+  job=$(job_of "$out")
+  wait_gone "$job" "$wait" || fail "the resubmitted job did not end: $(squeue 2>&1)"
+  [ -f "res/runs/$id/record.json" ] || fail "the resubmission did not complete the run: $(tail -5 "res/runs/$id/log.txt")"
+  resumed "$id" || fail "the resubmitted run did not resume from its checkpoint: $(cat "res/runs/$id/log.txt")"
+  status=$("$DST" status "$family.yaml" --results res 2>&1) || fail "status after the resubmission: $status"
+  [ "$(status_row "$family")" = "$total $total 0 0 0 0" ] || fail "expected $total done: $status"
+  out=$("$DST" make "$family.yaml" --backend slurm --results res 2>&1) || fail "final make failed: $out"
+  grep -q "all $total run(s) up to date" <<<"$out" || fail "expected nothing to do: $out"
+}
 # resumed RUN: the last attempt in the run's log started from a checkpoint
 # (its first progress line is a shear strain > 0, not a compaction).
 resumed() {
@@ -306,17 +323,7 @@ grep -q "interrupted by a signal; the checkpoint was written" "res/runs/$cancell
   || fail "the engine did not stop cleanly on scancel's SIGTERM: $(tail -5 "res/runs/$cancelled/log.txt")"
 
 # 4. A resubmission sends only the cancelled run, resumes it from its checkpoint, completes it.
-out=$("$DST" make cx.yaml --backend slurm --results res --time 10 2>&1) || fail "resubmission failed: $out"
-echo "$out"
-grep -q "(1 task(s), 1 run(s)" <<<"$out" || fail "expected the cancelled run alone resubmitted: $out"
-job=$(job_of "$out")
-wait_gone "$job" 180 || fail "the resubmitted job did not end: $(squeue 2>&1)"
-[ -f "res/runs/$cancelled/record.json" ] || fail "the resubmission did not complete the run: $(tail -5 "res/runs/$cancelled/log.txt")"
-resumed "$cancelled" || fail "the resubmitted run did not resume from its checkpoint: $(cat "res/runs/$cancelled/log.txt")"
-status=$("$DST" status cx.yaml --results res 2>&1) || fail "status after the resubmission: $status"
-[ "$(status_row cx)" = "2 2 0 0 0 0" ] || fail "expected 2 done: $status"
-out=$("$DST" make cx.yaml --backend slurm --results res 2>&1) || fail "final make failed: $out"
-grep -q "all 2 run(s) up to date" <<<"$out" || fail "expected nothing to do: $out"
+resubmit_completes cx "$cancelled" 2 180
 grep -q "# partial" res/cx/table.csv && fail "the final table is still partial"
 [ "$(grep -c "^$cancelled,\|^$kept," res/cx/table.csv)" -eq 2 ] || fail "the final table lacks a run: $(cat res/cx/table.csv)"
 echo "ok: a cancelled Slurm task leaves its run not done; a resubmission completes it"
@@ -364,17 +371,7 @@ grep -q "interrupted by a signal; the checkpoint was written" "res/runs/$run/log
   || fail "the engine did not stop cleanly on the limit's SIGTERM: $(tail -5 "res/runs/$run/log.txt")"
 
 # 3. Resubmitted with a longer limit: resumed from its checkpoint, completed.
-out=$("$DST" make tl.yaml --backend slurm --results res --time 10 2>&1) || fail "resubmission failed: $out"
-echo "$out"
-grep -q "(1 task(s), 1 run(s)" <<<"$out" || fail "expected the timed-out run resubmitted: $out"
-job=$(job_of "$out")
-wait_gone "$job" 400 || fail "the resubmitted job did not end: $(squeue 2>&1)"
-[ -f "res/runs/$run/record.json" ] || fail "the resubmission did not complete the run: $(tail -5 "res/runs/$run/log.txt")"
-resumed "$run" || fail "the resubmitted run did not resume from its checkpoint: $(cat "res/runs/$run/log.txt")"
-status=$("$DST" status tl.yaml --results res 2>&1) || fail "status after the resubmission: $status"
-[ "$(status_row tl)" = "1 1 0 0 0 0" ] || fail "expected the run done: $status"
-out=$("$DST" make tl.yaml --backend slurm --results res 2>&1) || fail "final make failed: $out"
-grep -q "all 1 run(s) up to date" <<<"$out" || fail "expected nothing to do: $out"
+resubmit_completes tl "$run" 1 400
 grep -q "^$run," res/tl/table.csv || fail "the final table lacks the run"
 echo "ok: a task killed by its Slurm time limit leaves its run not done; a resubmission completes it"
 ;;
