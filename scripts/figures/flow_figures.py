@@ -46,16 +46,31 @@ def fig_binary(w, tables, fit, fit_path):
     for color, (nf, g) in zip(colors(len(gs)), gs.items()):
         chi = float(np.mean([r["chi_f"] for r in g]))
         errorbar(ax, g, "phi", "eta", color=color, label=f"$N_f$={nf:g}, $\\chi_f$={chi:.2f}")
+        lo = min(r["phi"] for r in g) - 0.02
         if fit and fit.get("determined"):
             phic = dstfig.combination(fit, "phic", chi)
-            lo = min(r["phi"] for r in g) - 0.02
             phis = np.linspace(lo, phic - 1e-3, 200)
             ax.plot(phis, [dstfig.eta_model(fit, p, chi) for p in phis], "--", color=color, lw=0.8)
+        elif fit:
+            # no determined combination law: draw this group's own Eq. 2 fit instead
+            gf = next((x for x in fit.get("groups", []) if x.get("determined") and float(x["group"]) == float(nf)), None)
+            if gf:
+                phic, k, m = gf["phic"]["value"], gf["k"]["value"], gf["m"]["value"]
+                phis = np.linspace(lo, phic - 1e-3, 200)
+                ax.plot(phis, [k * (phic - p) ** (-m) for p in phis], ":", color=color, lw=0.8)
     ax.set_yscale("log")
+    etas = [r["eta"] for r in rows if r["eta"] > 0]
+    ax.set_ylim(min(etas) / 2, max(etas) * 5)  # the fitted curves diverge at phic
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$\eta/\eta_0$")
     ax.legend(frameon=False)
-    ax.set_title("binary mixtures (dashed: Eq. 4 fit)" if fit else "binary mixtures", fontsize=7)
+    if fit and fit.get("determined"):
+        title = "binary mixtures (dashed: Eq. 4 fit)"
+    elif fit:
+        title = "binary (dotted: Eq. 2 per group; combination laws not determined)"
+    else:
+        title = "binary mixtures"
+    ax.set_title(title, fontsize=7)
     w.save(fig, "fig1_eta_phi_binary", [tables["_paths"]["binary"]] + ([fit_path] if fit else []))
 
 
