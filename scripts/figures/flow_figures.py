@@ -67,7 +67,7 @@ def fig_binary(w, tables, fit, fit_path):
     if fit and fit.get("determined"):
         title = "binary mixtures (dashed: Eq. 4 fit)"
     elif fit:
-        title = "binary (dotted: Eq. 2 per group; combination laws not determined)"
+        title = "binary (dotted: Eq. 2 per group; no combination fit)"
     else:
         title = "binary mixtures"
     ax.set_title(title, fontsize=7)
