@@ -179,12 +179,21 @@ void CheckInitialFrom(RunConfig& config, const RunTreeSource& source, const YAML
   namespace fs = std::filesystem;
   fs::path from(config.initial.from);
   if (from.is_relative()) from = fs::path(source.base_dir.empty() ? "." : source.base_dir) / from;
+  // Every filesystem call takes an error_code: a path the OS refuses (too long, a
+  // bad component) is a configuration error, not an exception (found by fuzzing,
+  // tests/fuzz/regressions/initial_from_name_too_long.yaml).
   std::error_code ec;
-  fs::path absolute = fs::weakly_canonical(fs::absolute(from), ec);
-  if (ec) absolute = fs::absolute(from).lexically_normal();
-  if (!fs::is_regular_file(absolute)) {
+  fs::path absolute = fs::weakly_canonical(fs::absolute(from, ec), ec);
+  if (ec) absolute = fs::absolute(from, ec).lexically_normal();
+  std::error_code stat_error;
+  const bool regular = fs::is_regular_file(absolute, stat_error);
+  if (!regular) {
+    const bool missing = !stat_error || stat_error == std::errc::no_such_file_or_directory;
     throw ConfigError(LocationOfKey(source, root, "initial.from"), "initial.from",
-                      fmt::format("'{}' does not exist (looked for {})", config.initial.from, absolute.string()));
+                      missing ? fmt::format("'{}' does not exist (looked for {})", config.initial.from,
+                                            absolute.string())
+                              : fmt::format("{}: '{}' (looked for {})", stat_error.message(),
+                                            config.initial.from, absolute.string()));
   }
   config.initial.from = absolute.string();
 }

@@ -60,6 +60,12 @@ std::string ContentHash(const std::string& path) {
   return Sha256Hex(fmt::format("{}", fmt::join(lines, "\n")));
 }
 
+// The figure script path comes from YAML: a name the OS refuses counts as missing.
+bool ScriptExists(const std::string& path) {
+  std::error_code ec;
+  return fs::exists(path, ec);
+}
+
 std::string StampPath(const std::string& results_dir, const Target& t) {
   return InResults(results_dir, ".stamps/" + t.name + ".json");
 }
@@ -108,7 +114,7 @@ std::vector<std::string> TargetArgv(const std::string& results_dir, const Workfl
 }
 
 TargetStaleness TargetIsStale(const std::string& results_dir, const Workflow& workflow, const Target& t) {
-  if (t.kind == TargetKind::kFigure && !fs::exists(t.script)) {
+  if (t.kind == TargetKind::kFigure && !ScriptExists(t.script)) {
     return {true, fmt::format("figure script {} does not exist", t.script)};
   }
   const std::string output = InResults(results_dir, TargetOutput(t));
@@ -129,7 +135,7 @@ TargetStaleness TargetIsStale(const std::string& results_dir, const Workflow& wo
 }
 
 bool BuildTarget(const std::string& results_dir, const Workflow& workflow, const Target& t, std::string* why) {
-  if (t.kind == TargetKind::kFigure && !fs::exists(t.script)) {
+  if (t.kind == TargetKind::kFigure && !ScriptExists(t.script)) {
     *why = fmt::format("figure script {} does not exist (write it, or leave the target out)", t.script);
     return false;
   }

@@ -94,9 +94,12 @@ Target ReadTarget(const std::string& file, const std::string& name, const YAML::
   if (node["family"]) {
     t.kind = TargetKind::kFamily;
     fs::path family_file = folder / node["family"].Scalar();
-    if (!fs::exists(family_file)) {
+    std::error_code ec;  // a path the OS refuses (too long, ...) is a configuration error too
+    if (!fs::exists(family_file, ec)) {
       throw ConfigError(At(file, node["family"]), "targets." + name + ".family",
-                        fmt::format("'{}' does not exist", node["family"].Scalar()));
+                        ec && ec != std::errc::no_such_file_or_directory
+                            ? fmt::format("{}: '{}'", ec.message(), node["family"].Scalar())
+                            : fmt::format("'{}' does not exist", node["family"].Scalar()));
     }
     t.family = LoadFamilyFile(family_file.lexically_normal().string(), limits);
   } else if (node["predict"]) {
