@@ -85,6 +85,14 @@ def main():
             w(f"- {kind}-started runs: {len(t)}, mean transient discarded {sum(t) / len(t):.2f} strain")
     w("")
 
+    versions = {}
+    for r in records:
+        v = r.get("provenance", {}).get("git_describe", "?")
+        versions[v] = versions.get(v, 0) + 1
+    w("Code versions that made the runs (`git describe` of the binary; `-dirty`: built from a "
+      "tree with uncommitted changes): "
+      + ", ".join(f"{v} ({n})" for v, n in sorted(versions.items())) + ".\n")
+
     w("## Families\n")
     w("| family | runs in table | state |\n|---|---|---|")
     tables = {}
