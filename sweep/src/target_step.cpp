@@ -70,6 +70,13 @@ std::string StampPath(const std::string& results_dir, const Target& t) {
   return InResults(results_dir, ".stamps/" + t.name + ".json");
 }
 
+// The running binary's hash, read once per process: every fit and predict target's
+// stamp needs it, in each staleness check and after each build (~7 MB each time).
+const std::string& ProgramHash() {
+  static const std::string hash = Sha256Hex(ReadFileText(SelfExecutable()).value_or(""));
+  return hash;
+}
+
 nlohmann::json CurrentStamp(const std::string& results_dir, const Workflow& workflow, const Target& t) {
   nlohmann::json stamp;
   stamp["argv"] = TargetArgv(results_dir, workflow, t);
@@ -80,7 +87,7 @@ nlohmann::json CurrentStamp(const std::string& results_dir, const Workflow& work
   // Fits and predictions are made by this binary: a changed fitter refits (the argv
   // names the binary but not its version).
   if (t.kind == TargetKind::kFit || t.kind == TargetKind::kPredict) {
-    stamp["program"] = Sha256Hex(ReadFileText(SelfExecutable()).value_or(""));
+    stamp["program"] = ProgramHash();
   }
   return stamp;
 }
