@@ -126,6 +126,11 @@ int run_fit_binary(const BinaryArgs& a) {
     }
   fmt::print(stderr, "{}: {} groups ({} not determined), method {}\n", a.output, fit.groups.size(),
              undetermined, fit.method);
+  const json& laws = out["laws"];
+  for (const char* name : {"phic", "k", "m"})
+    if (laws[name].is_object() && laws[name]["form"] == "interpolated")
+      fmt::print(stderr, "{}: predictions interpolate {}(chi) between the groups: {}\n", a.output, name,
+                 laws[name]["reason"].get<std::string>());
   if (fit.method == "none") {
     fmt::print(stderr, "{}: combination fit not determined: {}\n", a.output, out.value("reason", ""));
     return a.allow_undetermined ? kExitOk : kExitFailure;
@@ -214,18 +219,23 @@ int run_fit_clm(const ClmArgs& a) {
   phi_options.fit_exponent = a.fit_phi_exponent;
   json binary;
   std::vector<std::string> inputs = a.tables;
+  std::string phic_note;
   if (!a.binary.empty()) {
     binary = read_json_file(a.binary);
-    const auto law = [&](const std::string& name) {
-      for (const std::string& key : {name + "_f", name + "_nf", "b_" + name})
-        if (!binary.contains(key) || !binary[key].contains("value") || !binary[key]["value"].is_number())
-          throw std::invalid_argument(fmt::format("{}: key '{}': missing or not determined", a.binary, key));
-      return fitter::CombinationLaw{binary[name + "_f"]["value"].get<double>(), binary[name + "_nf"]["value"].get<double>(),
-                                    binary["b_" + name]["value"].get<double>()};
-    };
-    phi_options.fixed_phic = law("phic");
-    law("k");
-    law("m");
+    if (!binary.contains("laws") || !binary["laws"].is_object())
+      throw std::invalid_argument(fmt::format("{}: key 'laws': missing (written by an older `dst fit binary`: rerun it)", a.binary));
+    const json& laws = binary["laws"];
+    if (!laws.value("complete", false))
+      throw std::invalid_argument(fmt::format("{}: key 'laws.complete': false: {}", a.binary, laws.value("reason", "")));
+    // Validate all three before fitting anything.
+    const auto phic = fitter::chi_law_from_json(laws["phic"], a.binary, "laws.phic");
+    fitter::chi_law_from_json(laws["k"], a.binary, "laws.k");
+    fitter::chi_law_from_json(laws["m"], a.binary, "laws.m");
+    // Eq. phi takes phic(chi) from the binary series when it has the combination form.
+    if (phic.form == fitter::ChiLawForm::combination)
+      phi_options.fixed_phic = phic.combination;
+    else
+      phic_note = "the binary phic law is interpolated, so Eq. phi fits its own phic(chi)";
   }
   const auto chi = fitter::fit_chi(rows);
   const auto phi = fitter::fit_phi(rows, phi_options);
@@ -247,7 +257,10 @@ int run_fit_clm(const ClmArgs& a) {
       out[key] = binary[key];
       copied[key] = binary[key];
     }
+    copied["laws"] = binary["laws"];
+    out["laws"] = binary["laws"];
     out["binary"] = copied;
+    if (!phic_note.empty()) out["phi_model"]["note"] = phic_note;
   }
   out["determined"] = chi.method != "none" && phi.determined && !a.binary.empty();
   sweep::WriteFileAtomically(a.output, out.dump(2) + "\n");

@@ -96,7 +96,7 @@ def main():
     w("## Families\n")
     w("| family | runs in table | state |\n|---|---|---|")
     tables = {}
-    for name in ("binary", "clm_pd", "clm_gd", "references", "d_family", "const_phi"):
+    for name in ("binary", "clm_pd", "clm_gd", "references", "d_family", "const_phi", "const_phi_stiff"):
         rows, state = table_info(os.path.join(R, f"paper_{name}", "table.csv"))
         tables[name] = rows or []
         w(f"| paper_{name} | {len(rows) if rows else 0} | {state if rows is not None else 'not run yet'} |")
@@ -167,8 +167,8 @@ def main():
     # CLM data against the binary fit's Eq. 4 at the measured phi and chi_f
     w("## CLM runs against the binary-fit prediction\n")
     clm_rows = tables["clm_pd"] + tables["clm_gd"]
-    if fit and clm_rows and not fit.get("determined"):
-        w("Not available: the comparison needs determined binary laws φc(χ), k(χ), m(χ) "
+    if fit and clm_rows and not dstfig.laws_complete(fit):
+        w("Not available: the comparison needs binary laws φc(χ), k(χ), m(χ) "
           "(see above).\n")
     elif fit and clm_rows:
         d = []
@@ -176,10 +176,19 @@ def main():
             pred = dstfig.eta_model(fit, r["phi"], r["chi_f"])
             if pred > 0 and not math.isnan(pred):
                 d.append(abs(math.log(r["eta"]) - math.log(pred)))
+        if not fit.get("determined"):
+            laws = fit.get("laws", {})
+            w("The binary combination fit is not fully determined, so Eq. 4 is evaluated with the "
+              "laws `fits/binary.json` lists under `laws`: "
+              + "; ".join(f"{q}: {laws[q]['form']}" + (f" (b = {laws[q]['b']:.2f}, {laws[q]['source']})"
+                                                         if laws[q]["form"] == "combination" else
+                                                         " between the groups' values")
+                          for q in ("phic", "k", "m") if isinstance(laws.get(q), dict)) + ".\n")
         if d:
+            big = sum(1 for x in d if x > math.log(1.25))
             w(f"{len(d)} CLM runs with φ below the predicted φc(χ_f): median |Δ ln η| = "
-              f"{statistics.median(d):.3f}, worst {max(d):.3f} (the paper calls its agreement "
-              "'astonishing').\n")
+              f"{statistics.median(d):.3f}, worst {max(d):.3f}; {big} of {len(d)} differ by more "
+              "than 25 % (the paper calls its agreement 'astonishing').\n")
         else:
             w("No CLM run falls below the fitted φc(χ_f).\n")
     else:
@@ -211,20 +220,34 @@ def main():
     w("")
     side = sorted(glob.glob(os.path.join(R, "predictions", "*.csv.json")))
     if side:
+        w("The same statements from the predictions of the CLM fit (`dst predict`; the fixed-γ̇ "
+          "dynamic compressibility dφ/d log P < 0, and cusps where φ(J) turns back):\n")
+        w("| prediction | curve | cusps (J) | negative compressibility (J range) |\n|---|---|---|---|")
         for path in side:
             s = json.load(open(path))
-            w(f"- `{os.path.relpath(path, R)}`: {json.dumps(s)[:400]}")
+            for c in s.get("curves", []):
+                param = next((f"{k} = {c[k]}" for k in ("fcl_pd", "fcl_gd", "alpha") if k in c), "")
+                if "D" in c:
+                    param += f", D = {c['D']}"
+                cusps = ", ".join(f"{k['J']:.2g}" for k in c.get("cusps", []) if k.get("kind") == "phi_turning") or "none"
+                neg = ", ".join(f"{r['J'][0]:.2g}–{r['J'][1]:.2g}" for r in c.get("negative_compressibility", [])) or "none"
+                w(f"| `{os.path.relpath(path, R)}` | {param} | {cusps} | {neg} |")
         w("")
     else:
         w("Not available yet: the predictions need the CLM fit (`fits/clm.json`).\n")
 
     w("## DST at constant φ\n")
     if tables["const_phi"]:
-        for phi, g in sorted(dstfig.groups(tables["const_phi"], "phi_target").items()):
-            g = sorted(g, key=lambda r: r["rate"])
-            jumps = [g[i + 1]["eta"] / g[i]["eta"] for i in range(len(g) - 1)]
-            w(f"- φ = {phi:g}: η/η0 from {g[0]['eta']:.3g} to {g[-1]['eta']:.3g}; largest jump "
-              f"between neighbouring rates ×{max(jumps):.2f}" if jumps else f"- φ = {phi:g}: one rate")
+        w("η/η0 against rate = γ̇η0 d/f_cl (volume control, CLM). Runs that failed (listed "
+          "under Families) are missing from these series.\n")
+        for name, kn in (("const_phi", "k_n = 2000 f_cl/d"), ("const_phi_stiff", "k_n = 20000 f_cl/d")):
+            for phi, g in sorted(dstfig.groups(tables[name], "phi_target").items()):
+                g = sorted(g, key=lambda r: r["rate"])
+                jumps = [g[i + 1]["eta"] / g[i]["eta"] for i in range(len(g) - 1)]
+                rates = f"rate {g[0]['rate']:.3g}–{g[-1]['rate']:.3g}"
+                w(f"- φ = {phi:g} ({kn}, {len(g)} runs, {rates}): η/η0 from {g[0]['eta']:.3g} to "
+                  f"{g[-1]['eta']:.3g}; largest jump between neighbouring rates ×{max(jumps):.2f}"
+                  if jumps else f"- φ = {phi:g} ({kn}): one rate, η/η0 = {g[0]['eta']:.3g}")
         w("")
     else:
         w("Not run yet (lowest priority of this session's compute).\n")

@@ -8,6 +8,7 @@ slurm:
   max_parallel: 64
 targets:
   const_phi: {family: paper_const_phi.yaml}
+  const_phi_stiff: {family: paper_const_phi_stiff.yaml}
   binary: {family: paper_binary.yaml}
   references: {family: paper_references.yaml}
   clm_pd: {family: paper_clm_pd.yaml}
@@ -27,8 +28,11 @@ targets:
   flow_curves_d_frictional: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictional.csv, args: [--alpha, "0", --D, "0"]}
   flow_curves_d_frictionless: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictionless.csv, args: [--alpha, "0", --D, "inf"]}
   # The figures draw what exists (a missing fit or prediction skips its figure, listed
-  # in manifest.json), so they depend only on the tables and the binary fit.
+  # in manifest.json). They list the CLM fit and the predictions as inputs so that a
+  # refit redraws them; where the binary combination laws are undetermined the fits
+  # use the per-quantity fallbacks of docs/fitting.md, so these targets always build.
   figures:
     figure: ../scripts/figures/paper.py
-    inputs: [const_phi, binary, references, clm_pd, clm_gd, d_family, binary_fit]
+    inputs: [const_phi, const_phi_stiff, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit,
+             flow_curves_gd, flow_curves_d, flow_curves_d_frictional, flow_curves_d_frictionless]
     output: figures/paper

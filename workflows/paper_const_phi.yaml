@@ -9,5 +9,6 @@ base:
   friction: {model: clm}
 values:
   phi: [0.43, 0.54, 0.63, 0.76]
-  # Beyond rate ~ 0.1 the pressure at phi = 0.76 overloads k_n = 2000 f_cl/d (blow-up).
+  # At phi = 0.76 and rate >= 0.03 the pressure (~20 f_cl/d) overloads k_n = 2000 f_cl/d
+  # (blow-up): paper_const_phi_stiff repeats those rates with k_n = 20000 f_cl/d.
   rate: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <numeric>
+#include <optional>
+#include <stdexcept>
 
 namespace dst::fitter {
 namespace {
@@ -77,6 +79,49 @@ BinaryFit fit_binary(const std::vector<GroupData>& groups, const BinaryFitOption
   return fit;
 }
 
+PredictionLaws prediction_laws(const BinaryFit& fit) {
+  PredictionLaws out;
+  const CombinationSet* chosen = fit.chosen();
+  struct Quantity {
+    const char* name;
+    std::optional<ChiLaw> PredictionLaws::*slot;
+    const CombinationFit CombinationSet::*law;
+    const Estimate GroupFit::*value;
+  };
+  const Quantity quantities[] = {{"phic", &PredictionLaws::phic, &CombinationSet::phic, &GroupFit::phic},
+                                 {"k", &PredictionLaws::k, &CombinationSet::k, &GroupFit::k},
+                                 {"m", &PredictionLaws::m, &CombinationSet::m, &GroupFit::m}};
+  for (const auto& q : quantities) {
+    const CombinationFit& two_stage = fit.two_stage.*q.law;
+    if (chosen != nullptr && (chosen->*q.law).determined) {
+      out.*q.slot = ChiLaw((chosen->*q.law).law(), fit.method);
+    } else if (two_stage.determined) {
+      out.*q.slot = ChiLaw(two_stage.law(), "two_stage");
+    } else {
+      std::vector<ChiLawKnot> knots;
+      for (const auto& g : fit.groups)
+        if (g.determined) knots.push_back({g.chi, (g.*q.value).value, (g.*q.value).err});
+      try {
+        out.*q.slot = interpolated_law(std::move(knots), fmt::format("combination law not determined: {}", two_stage.reason));
+      } catch (const std::invalid_argument& e) {
+        out.reason += fmt::format("{}{}: {}", out.reason.empty() ? "" : "; ", q.name, e.what());
+      }
+    }
+  }
+  return out;
+}
+
+nlohmann::json to_json(const PredictionLaws& laws) {
+  nlohmann::json j{{"complete", laws.complete()},
+                   {"note", "the law of each quantity that `dst fit clm` and `dst predict` use: the chosen combination "
+                            "law, else the two-stage one, else interpolation between the determined groups"}};
+  if (!laws.reason.empty()) j["reason"] = laws.reason;
+  const std::pair<const char*, const std::optional<ChiLaw>*> named[] = {
+      {"phic", &laws.phic}, {"k", &laws.k}, {"m", &laws.m}};
+  for (const auto& [name, law] : named) j[name] = *law ? to_json(**law) : nlohmann::json();
+  return j;
+}
+
 nlohmann::json to_json(const CombinationSet& laws) {
   return {{"phic", to_json(laws.phic)}, {"k", to_json(laws.k)}, {"m", to_json(laws.m)}};
 }
@@ -124,6 +169,7 @@ nlohmann::json to_json(const BinaryFit& fit) {
   j["groups"] = nlohmann::json::array();
   for (const auto& g : fit.groups) j["groups"].push_back(to_json(g));
   j["group_column"] = fit.group_column;
+  j["laws"] = to_json(prediction_laws(fit));
   return j;
 }
 

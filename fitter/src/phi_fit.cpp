@@ -1,9 +1,14 @@
 // phi(chi_f, J) = phic(chi_f) + k'(chi_f) J^e, paper Eq. (phi) with e = 0.45,
-// phic and k' both of the combination form (Eq. phic).
+// phic and k' both of the combination form (Eq. phic). Fallback when that k'
+// form degenerates (our CLM data want k' about -0.8 for most chi_f and -0.45
+// only as chi_f -> 0, so b_k' runs to 0 and k'_nf to infinity): k' piecewise
+// linear in chi_f, which at fixed phic and e is a linear least-squares problem.
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "dst/fitter/clm_fit.hpp"
 #include "dst/fitter/least_squares.hpp"
@@ -68,6 +73,54 @@ std::array<double, kParams> seed_phi(const std::vector<ChiJ>& s, const std::vect
   return best;
 }
 
+// Weighted linear least squares for the knot values of k'(chi):
+//   phi_i - phic(chi_i) = sum_j hat_j(chi_i) k'_j J_i^e,
+// hat_j the piecewise-linear hat functions on kKprimeKnots. Errors scaled by
+// sqrt(reduced chi2), as the other fits do, so a poor model widens them.
+ChiLaw fit_kprime_piecewise(const std::vector<ChiJ>& s, const std::vector<double>& phi,
+                            const std::vector<double>& err, const CombinationLaw& phic, double e,
+                            SolverReport& report, std::string& problem) {
+  constexpr int kKnots = static_cast<int>(std::size(kKprimeKnots));
+  const int n = static_cast<int>(s.size());
+  bool weighted = true;
+  for (double x : err) weighted = weighted && x > 0 && std::isfinite(x);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, kKnots);
+  Eigen::VectorXd y(n);
+  for (int i = 0; i < n; ++i) {
+    const double w = weighted ? 1.0 / err[i] : 1.0, je = std::pow(s[i].J, e);
+    const double chi = std::clamp(s[i].chi, 0.0, 1.0);
+    int j = 0;
+    while (j + 2 < kKnots && chi > kKprimeKnots[j + 1]) ++j;
+    const double t = (chi - kKprimeKnots[j]) / (kKprimeKnots[j + 1] - kKprimeKnots[j]);
+    A(i, j) = (1 - t) * je * w;
+    A(i, j + 1) = t * je * w;
+    y(i) = (phi[i] - phic(s[i].chi)) * w;
+  }
+  report = {};
+  report.points = n;
+  report.parameters = kKnots;
+  report.weighted = weighted;
+  report.termination = "CONVERGENCE";
+  report.message = "linear least squares (piecewise-linear k')";
+  report.iterations = 1;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+  if (n <= kKnots || qr.rank() < kKnots) {
+    problem = fmt::format("piecewise k': {} rows do not constrain {} knots (rank {})", n, kKnots, qr.rank());
+    return {};
+  }
+  const Eigen::VectorXd c = qr.solve(y);
+  const double rss = (A * c - y).squaredNorm();
+  report.final_cost = 0.5 * rss;
+  report.reduced_chi2 = rss / (n - kKnots);
+  const double scale = weighted ? std::max(1.0, report.reduced_chi2) : report.reduced_chi2;
+  const Eigen::MatrixXd cov = (A.transpose() * A).inverse() * scale;
+  std::vector<ChiLawKnot> knots;
+  for (int j = 0; j < kKnots; ++j) knots.push_back({kKprimeKnots[j], c(j), std::sqrt(cov(j, j))});
+  ChiLaw law = interpolated_law(std::move(knots), "");
+  law.source = "clm_piecewise_linear";
+  return law;
+}
+
 }  // namespace
 
 PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options) {
@@ -101,6 +154,25 @@ PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options) {
   if (out.reason.empty() && !options.fixed_phic && !(out.b_phic.err < 10 * b_pc))
     out.reason = fmt::format("exponent b_phic = {:.3g} +- {:.3g} not determined; pass --binary", b_pc, out.b_phic.err);
   out.determined = out.reason.empty();
+  if (out.determined) {
+    out.kprime_law = ChiLaw(out.kprime(), "clm");
+  } else if (options.fixed_phic) {
+    SolverReport linear;
+    std::string problem;
+    ChiLaw law = fit_kprime_piecewise(samples, phi, err, *options.fixed_phic, options.exponent, linear, problem);
+    if (problem.empty()) {
+      law.reason = fmt::format("combination k' not determined: {}", out.reason);
+      out.combination_reason = out.reason;
+      out.kprime_law = std::move(law);
+      out.solver = linear;
+      out.exponent = {options.exponent, kNaN};
+      out.exponent_fitted = false;
+      out.reason.clear();
+      out.determined = true;
+    } else {
+      out.reason += "; " + problem;
+    }
+  }
   return out;
 }
 
@@ -110,7 +182,15 @@ nlohmann::json to_json(const PhiFit& f) {
   j["determined"] = f.determined;
   j["phic_source"] = f.phic_source;
   j["exponent_fitted"] = f.exponent_fitted;
-  if (f.determined) {
+  if (f.determined && f.kprime_law.form == ChiLawForm::interpolated) {
+    j["kprime_law"] = to_json(f.kprime_law);
+    j["combination_reason"] = f.combination_reason;
+    j["exponent"] = to_json(f.exponent);
+    j["phic_f"] = to_json(f.phic_f);
+    j["phic_nf"] = to_json(f.phic_nf);
+    j["b_phic"] = to_json(f.b_phic);
+  } else if (f.determined) {
+    j["kprime_law"] = to_json(f.kprime_law);
     j["kprime_f"] = to_json(f.kprime_f);
     j["kprime_nf"] = to_json(f.kprime_nf);
     j["b_kprime"] = to_json(f.b_kprime);

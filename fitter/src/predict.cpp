@@ -39,10 +39,19 @@ PredictionModel load_prediction_model(const nlohmann::json& fit, const std::stri
   if (fit.value("schema", "") != "dst.fit")
     throw std::invalid_argument(fmt::format("{}: key 'schema': expected \"dst.fit\"", path));
   PredictionModel m;
-  m.phic = law_at(fit, "", "phic", path);
-  m.k = law_at(fit, "", "k", path);
-  m.m = law_at(fit, "", "m", path);
-  m.kprime = law_at(fit, "phi_model.", "kprime", path);
+  if (fit.contains("laws")) {
+    m.phic = chi_law_from_json(fit["laws"]["phic"], path, "laws.phic");
+    m.k = chi_law_from_json(fit["laws"]["k"], path, "laws.k");
+    m.m = chi_law_from_json(fit["laws"]["m"], path, "laws.m");
+  } else {
+    m.phic = law_at(fit, "", "phic", path);
+    m.k = law_at(fit, "", "k", path);
+    m.m = law_at(fit, "", "m", path);
+  }
+  if (fit.contains("phi_model") && fit["phi_model"].contains("kprime_law"))
+    m.kprime = chi_law_from_json(fit["phi_model"]["kprime_law"], path, "phi_model.kprime_law");
+  else
+    m.kprime = law_at(fit, "phi_model.", "kprime", path);
   m.phi_phic = law_at(fit, "phi_model.", "phic", path);
   m.phi_exponent = number_at(fit, "phi_model.exponent", path);
   m.chi = {number_at(fit, "chi_f_model.model.ln_x1", path), number_at(fit, "chi_f_model.model.p1", path),

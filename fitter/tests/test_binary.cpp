@@ -87,3 +87,41 @@ TEST(BinaryFit, JsonHasTopLevelKeys) {
   for (const char* key : {"method", "two_stage", "joint", "groups", "solver", "reduced_chi2"}) EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["solver"]["termination"], "CONVERGENCE");
 }
+
+TEST(BinaryFit, PredictionLawsFallBackPerQuantity) {
+  std::mt19937_64 rng(1);
+  auto fit = fit_binary(synthesize_binary({}, {}, rng), {});
+  ASSERT_EQ(fit.method, "joint");
+  {
+    const auto laws = prediction_laws(fit);
+    ASSERT_TRUE(laws.complete());
+    for (const auto* law : {&laws.phic, &laws.k, &laws.m}) {
+      EXPECT_EQ((*law)->form, ChiLawForm::combination);
+      EXPECT_EQ((*law)->source, "joint");
+    }
+    EXPECT_EQ(laws.m->combination.b, fit.joint.laws.m.b.value);
+  }
+  // As with our binary series: the m law rank-deficient, so no method is chosen.
+  fit.two_stage.m.determined = false;
+  fit.two_stage.m.reason = "covariance rank-deficient";
+  fit.joint.determined = false;
+  fit.method = "none";
+  const auto laws = prediction_laws(fit);
+  ASSERT_TRUE(laws.complete());
+  EXPECT_EQ(laws.phic->source, "two_stage");
+  EXPECT_EQ(laws.phic->combination.b, fit.two_stage.phic.b.value);
+  EXPECT_EQ(laws.k->source, "two_stage");
+  ASSERT_EQ(laws.m->form, ChiLawForm::interpolated);
+  EXPECT_NE(laws.m->reason.find("rank-deficient"), std::string::npos);
+  ASSERT_EQ(laws.m->knots.size(), fit.groups.size());
+  for (const auto& g : fit.groups) EXPECT_DOUBLE_EQ((*laws.m)(g.chi), g.m.value);
+  const auto j = to_json(fit)["laws"];
+  EXPECT_TRUE(j["complete"].get<bool>());
+  EXPECT_EQ(j["m"]["form"], "interpolated");
+  EXPECT_EQ(j["phic"]["form"], "combination");
+  // Fewer than two determined groups: no law to interpolate.
+  for (std::size_t i = 1; i < fit.groups.size(); ++i) fit.groups[i].determined = false;
+  const auto sparse = prediction_laws(fit);
+  EXPECT_FALSE(sparse.complete());
+  EXPECT_NE(sparse.reason.find("m:"), std::string::npos);
+}

@@ -83,6 +83,41 @@ TEST(PhiFit, FitsExponentOnRequest) {
   EXPECT_LT(std::abs(fit.exponent.value - 0.55), 3 * fit.exponent.err);
 }
 
+TEST(PhiFit, NonMonotonicKprimeFallsBackToPiecewiseLinear) {
+  // As in our CLM data: k' about -0.85 over most of chi_f, -0.4 at chi_f -> 0,
+  // which no k'_f chi^b + k'_nf (1 - chi^b) follows.
+  const ClmTruth truth;
+  const auto kprime = interpolated_law({{0.0, -0.40, kNaN}, {0.25, -0.75, kNaN}, {0.5, -0.90, kNaN},
+                                        {0.75, -0.87, kNaN}, {1.0, -0.83, kNaN}}, "truth");
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 5e-4);
+  std::vector<ClmRow> rows;
+  for (int i = 0; i < 120; ++i) {
+    ClmRow r;
+    r.chi_f = (i % 40 + 0.5) / 40.0;
+    r.J = std::pow(10.0, -4.0 + 3.0 * (i / 40) / 2.0);
+    r.phi = truth.binary.phic(r.chi_f) + kprime(r.chi_f) * std::pow(r.J, 0.45) + noise(rng);
+    r.phi_err = 5e-4;
+    r.fcl = 1.0;
+    rows.push_back(r);
+  }
+  PhiFitOptions o;
+  o.fixed_phic = truth.binary.phic;
+  const auto fit = fit_phi(rows, o);
+  ASSERT_TRUE(fit.determined) << fit.reason;
+  ASSERT_EQ(fit.kprime_law.form, ChiLawForm::interpolated);
+  EXPECT_FALSE(fit.combination_reason.empty());
+  ASSERT_EQ(fit.kprime_law.knots.size(), kprime.knots.size());
+  for (std::size_t j = 0; j < kprime.knots.size(); ++j) {
+    const auto& k = fit.kprime_law.knots[j];
+    EXPECT_EQ(k.chi, kprime.knots[j].chi);
+    EXPECT_LT(std::abs(k.y - kprime.knots[j].y), 4 * k.err) << "knot " << j;
+  }
+  const auto j = to_json(fit);
+  EXPECT_EQ(j["kprime_law"]["form"], "interpolated");
+  EXPECT_FALSE(j.contains("kprime_f"));
+}
+
 TEST(ClmTable, MissingFclColumn) {
   const auto t = Table::parse("J,chi_f,phi,eta\n1e-3,0.5,0.8,100\n", "clm.csv");
   try {

@@ -62,10 +62,11 @@ TEST(Predict, DZeroAndInfinityAreFrictionalAndFrictionless) {
   for (std::size_t i = 0; i < J.size(); ++i) {
     EXPECT_EQ(frictional.points[i].chi_f, 1.0);
     EXPECT_EQ(frictionless.points[i].chi_f, 0.0);
-    const double phi_f = model.phic.frictional + model.kprime.frictional * std::pow(J[i], model.phi_exponent);
+    const double phic_f = model.phic.combination.frictional;
+    const double phi_f = phic_f + model.kprime.combination.frictional * std::pow(J[i], model.phi_exponent);
     EXPECT_DOUBLE_EQ(frictional.points[i].phi, phi_f);
-    EXPECT_DOUBLE_EQ(frictional.points[i].eta,
-                     model.k.frictional * std::pow(model.phic.frictional - phi_f, -model.m.frictional));
+    EXPECT_DOUBLE_EQ(frictional.points[i].eta, model.k.combination.frictional *
+                                                   std::pow(phic_f - phi_f, -model.m.combination.frictional));
   }
   EXPECT_FALSE(frictional.along_curve_applicable);
   EXPECT_TRUE(frictional.cusps.empty());
@@ -116,4 +117,63 @@ TEST(Predict, LoadRejectsMissingKeys) {
 TEST(Predict, BadGridRejected) {
   EXPECT_THROW(log_spaced(0.0, 1.0, 10), std::invalid_argument);
   EXPECT_THROW(log_spaced(1e-3, 1e-4, 10), std::invalid_argument);
+}
+
+TEST(ChiLaw, InterpolationHitsKnotsAndIsLinearBetween) {
+  const auto law = interpolated_law({{1.0, 1.8, 0.02}, {0.0, 1.9, 0.02}, {0.5, 1.6, 0.02}}, "test");
+  EXPECT_EQ(law.form, ChiLawForm::interpolated);
+  EXPECT_EQ(law(0.0), 1.9);
+  EXPECT_EQ(law(0.5), 1.6);
+  EXPECT_EQ(law(1.0), 1.8);
+  EXPECT_DOUBLE_EQ(law(0.25), 1.75);
+  EXPECT_DOUBLE_EQ(law(0.75), 1.7);
+  EXPECT_EQ(law(-0.1), 1.9);  // constant beyond the end knots
+  EXPECT_EQ(law(1.2), 1.8);
+  EXPECT_THROW(interpolated_law({{0.5, 1.0, kNaN}}, ""), std::invalid_argument);
+  EXPECT_THROW(interpolated_law({{0.5, 1.0, kNaN}, {0.5, 2.0, kNaN}}, ""), std::invalid_argument);
+}
+
+TEST(ChiLaw, JsonRoundTripAndErrorsNameTheKey) {
+  const ChiLaw combination(CombinationLaw{0.78, 0.84, 2.0}, "two_stage");
+  const auto interpolated = interpolated_law({{0.0, 1.9, 0.02}, {1.0, 1.8, kNaN}}, "why");
+  for (const ChiLaw& law : {combination, interpolated}) {
+    const ChiLaw back = chi_law_from_json(to_json(law), "FIT.json", "laws.m");
+    EXPECT_EQ(back.form, law.form);
+    for (double chi : {0.0, 0.3, 0.7, 1.0}) EXPECT_EQ(back(chi), law(chi));
+  }
+  auto j = to_json(interpolated);
+  j["knots"][1].erase("chi");
+  try {
+    chi_law_from_json(j, "FIT.json", "laws.m");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "FIT.json: key 'laws.m.knots[1].chi': missing");
+  }
+  j = to_json(combination);
+  j["form"] = "spline";
+  EXPECT_THROW(chi_law_from_json(j, "FIT.json", "laws.m"), std::invalid_argument);
+}
+
+TEST(Predict, LoadPrefersTheLawsSection) {
+  // Top-level m undetermined (null), laws.m interpolated: the model uses laws.
+  const ClmTruth t;
+  nlohmann::json fit{{"schema", "dst.fit"}, {"m_f", {{"value", nullptr}}}};
+  fit["laws"] = {{"complete", true},
+                 {"phic", to_json(ChiLaw(t.binary.phic, "two_stage"))},
+                 {"k", to_json(ChiLaw(t.binary.k, "two_stage"))},
+                 {"m", to_json(interpolated_law({{0.0, 1.9, kNaN}, {0.5, 1.6, kNaN}, {1.0, 1.8, kNaN}}, "U-shaped"))}};
+  fit["phi_model"] = {{"kprime_f", t.kprime.frictional}, {"kprime_nf", t.kprime.frictionless},
+                      {"b_kprime", t.kprime.b}, {"phic_f", t.binary.phic.frictional},
+                      {"phic_nf", t.binary.phic.frictionless}, {"b_phic", t.binary.phic.b},
+                      {"exponent", t.phi_exponent}};
+  fit["chi_f_model"]["model"] = {{"ln_x1", t.chi.ln_x1}, {"p1", t.chi.p1}, {"a2", t.chi.a2},
+                                 {"c2", t.chi.c2},       {"a3", t.chi.a3}, {"c3", t.chi.c3}};
+  const auto model = load_prediction_model(fit, "FIT.json");
+  EXPECT_EQ(model.m.form, ChiLawForm::interpolated);
+  EXPECT_EQ(model.m(0.5), 1.6);
+  EXPECT_EQ(model.phic(0.3), t.binary.phic(0.3));
+  // The model predicts with the interpolated m: finite eta below phic.
+  const auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.1}, log_spaced(1e-4, 1e-1, 20));
+  for (const auto& p : curve.points)
+    if (p.valid) EXPECT_NEAR(std::log(p.eta), std::log(model.k(p.chi_f)) - model.m(p.chi_f) * std::log(model.phic(p.chi_f) - p.phi), 1e-12);
 }

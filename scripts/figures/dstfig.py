@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 STYLE = {
     "figure.figsize": (3.4, 2.7),
@@ -91,12 +92,53 @@ def combination(fit, name, chi):
     return yf * g + ynf * (1.0 - g)
 
 
+def law_from_entry(entry):
+    """A callable y(chi) from a FIT.json law entry (`laws.m`, `phi_model.kprime_law`):
+    the combination form, or piecewise-linear interpolation between knots (constant
+    beyond the end knots), as fitter/include/dst/fitter/chi_law.hpp defines it."""
+    if not isinstance(entry, dict):
+        return None
+    if entry.get("form") == "combination":
+        yf, ynf, b = entry["frictional"], entry["frictionless"], entry["b"]
+        return lambda chi: yf * chi ** b + ynf * (1.0 - chi ** b)
+    if entry.get("form") == "interpolated":
+        xs = [k["chi"] for k in entry["knots"]]
+        ys = [k["value"] for k in entry["knots"]]
+        return lambda chi: float(np.interp(chi, xs, ys))
+    return None
+
+
+def law(fit, name):
+    """phic(chi), k(chi) or m(chi) as predictions use them: the fit's `laws` section
+    (combination law, or interpolation where the combination law is undetermined),
+    else the top-level combination keys. None when not available."""
+    laws = (fit or {}).get("laws")
+    if isinstance(laws, dict):
+        return law_from_entry(laws.get(name))
+    if combination(fit, name, 0.5) is None:
+        return None
+    return lambda chi: combination(fit, name, chi)
+
+
+def laws_complete(fit):
+    """True when phic, k and m are all available for Eq. 4 (some may be interpolated)."""
+    return bool(fit) and all(law(fit, n) is not None for n in ("phic", "k", "m"))
+
+
+def law_forms(fit):
+    """Short description of how Eq. 4 is evaluated, e.g. 'm interpolated between groups'."""
+    laws = (fit or {}).get("laws") or {}
+    interp = [n for n in ("phic", "k", "m") if (laws.get(n) or {}).get("form") == "interpolated"]
+    names = {"phic": "φc", "k": "k", "m": "m"}
+    return (", ".join(names[n] for n in interp) + " interpolated") if interp else "combination laws"
+
+
 def eta_model(fit, phi, chi):
     """eta/eta0 = k(chi) (phic(chi) - phi)^-m(chi) (paper Eq. eta-chi); NaN at or past phic."""
-    phic, k, m = combination(fit, "phic", chi), combination(fit, "k", chi), combination(fit, "m", chi)
-    if None in (phic, k, m) or phi >= phic:
+    phic, k, m = law(fit, "phic"), law(fit, "k"), law(fit, "m")
+    if None in (phic, k, m) or phi >= phic(chi):
         return float("nan")
-    return k * (phic - phi) ** (-m)
+    return k(chi) * (phic(chi) - phi) ** (-m(chi))
 
 
 def chi_model(clm_fit, fcl, J):

@@ -29,7 +29,9 @@ def errorbar(ax, rows, x, y, **kw):
     ys = [r[y] for r in rows]
     xe = [r.get(x + "_err", 0) or 0 for r in rows]
     ye = [r.get(y + "_err", 0) or 0 for r in rows]
-    return ax.errorbar(xs, ys, xerr=xe, yerr=ye, fmt="o", mfc="none", **kw)
+    kw.setdefault("fmt", "o")
+    kw.setdefault("mfc", "none")
+    return ax.errorbar(xs, ys, xerr=xe, yerr=ye, **kw)
 
 
 def colors(n):
@@ -47,8 +49,8 @@ def fig_binary(w, tables, fit, fit_path):
         chi = float(np.mean([r["chi_f"] for r in g]))
         errorbar(ax, g, "phi", "eta", color=color, label=f"$N_f$={nf:g}, $\\chi_f$={chi:.2f}")
         lo = min(r["phi"] for r in g) - 0.02
-        if fit and fit.get("determined"):
-            phic = dstfig.combination(fit, "phic", chi)
+        if dstfig.laws_complete(fit):
+            phic = dstfig.law(fit, "phic")(chi)
             phis = np.linspace(lo, phic - 1e-3, 200)
             ax.plot(phis, [dstfig.eta_model(fit, p, chi) for p in phis], "--", color=color, lw=0.8)
         elif fit:
@@ -66,6 +68,8 @@ def fig_binary(w, tables, fit, fit_path):
     ax.legend(frameon=False)
     if fit and fit.get("determined"):
         title = "binary mixtures (dashed: Eq. 4 fit)"
+    elif dstfig.laws_complete(fit):
+        title = f"binary (dashed: Eq. 4; {dstfig.law_forms(fit)})"
     elif fit:
         title = "binary (dotted: Eq. 2 per group; no combination fit)"
     else:
@@ -82,7 +86,7 @@ def fig_clm(w, tables, fit, fit_path, name, key, label):
     gs = groups(rows, key)
     for color, (v, g) in zip(colors(len(gs)), gs.items()):
         errorbar(ax, g, "phi", "eta", color=color, label=f"{label}={v:g}")
-        if fit and fit.get("determined"):
+        if dstfig.laws_complete(fit):
             # the binary fit's Eq. 4 evaluated at each run's measured phi and chi_f
             g = sorted(g, key=lambda r: r["J"])
             ax.plot([r["phi"] for r in g], [dstfig.eta_model(fit, r["phi"], r["chi_f"]) for r in g],
@@ -91,7 +95,8 @@ def fig_clm(w, tables, fit, fit_path, name, key, label):
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$\eta/\eta_0$")
     ax.legend(frameon=False)
-    ax.set_title(f"CLM, constant {label} (dashed: binary-fit Eq. 4)", fontsize=7)
+    forms = "" if not fit or fit.get("determined") else f"; {dstfig.law_forms(fit)}"
+    ax.set_title(f"CLM, constant {label} (dashed: binary-fit Eq. 4{forms})", fontsize=7)
     w.save(fig, f"fig2_eta_phi_{name}", [tables["_paths"][name]] + ([fit_path] if fit else []))
 
 
@@ -133,13 +138,18 @@ def fig_const_phi(w, tables):
         errorbar(ax, g, "rate", "eta", color=color, label=f"$\\phi$={phi:g}")
         g = sorted(g, key=lambda r: r["rate"])
         ax.plot([r["rate"] for r in g], [r["eta"] for r in g], "-", color=color, lw=0.6)
+    stiff = tables.get("const_phi_stiff", [])
+    for phi, g in groups(stiff, "phi_target").items():
+        color = "k"
+        errorbar(ax, g, "rate", "eta", color=color, label=f"$\\phi$={phi:g}, $k_n$=20000 $f_{{cl}}/d$", fmt="s")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$\dot\gamma\eta_0/(f_{cl} d)$")
     ax.set_ylabel(r"$\eta/\eta_0$")
     ax.legend(frameon=False)
     ax.set_title("constant volume: DST check", fontsize=7)
-    w.save(fig, "s1_eta_rate_const_phi", [tables["_paths"]["const_phi"]])
+    w.save(fig, "s1_eta_rate_const_phi", [tables["_paths"]["const_phi"]]
+           + ([tables["_paths"]["const_phi_stiff"]] if stiff else []))
 
 
 def fig_coefficients(w, fit, fit_path):
@@ -151,10 +161,15 @@ def fig_coefficients(w, fit, fit_path):
     for ax, name, label in zip(axes, ("k", "phic", "m"), ("$k$", r"$\phi_c$", "$m$")):
         ax.errorbar([g["chi"]["value"] for g in det], [g[name]["value"] for g in det],
                     yerr=[g[name]["err"] for g in det], fmt="o", mfc="none", color="C0")
-        curve = [dstfig.combination(fit, name, c) for c in chis]
-        if None not in curve:
-            b = dstfig.value(fit, "b_" + name)
-            ax.plot(chis, curve, "--", color="C1", label=f"b = {b:.2f}")
+        entry = (fit.get("laws") or {}).get(name) or {}
+        y = dstfig.law(fit, name)
+        if y is not None and entry.get("form") == "interpolated":
+            ax.plot(chis, [y(c) for c in chis], "-", color="C2", lw=0.8, label="interpolated (no $\\chi^b$ law)")
+            ax.legend(frameon=False)
+        elif y is not None:
+            b = entry.get("b", dstfig.value(fit, "b_" + name))
+            src = entry.get("source", fit.get("method", ""))
+            ax.plot(chis, [y(c) for c in chis], "--", color="C1", label=f"b = {b:.2f} ({src.replace('_', '-')})")
             ax.legend(frameon=False)
         ax.set_xlabel(r"$\chi_f$")
         ax.set_ylabel(label)
@@ -239,7 +254,7 @@ def main():
     args = ap.parse_args()
     w = dstfig.FigureWriter(args.output)
     tables = {"_paths": {}}
-    for name in ("binary", "clm_pd", "clm_gd", "const_phi", "references", "d_family"):
+    for name in ("binary", "clm_pd", "clm_gd", "const_phi", "const_phi_stiff", "references", "d_family"):
         path = os.path.join(args.results, args.prefix + name, "table.csv")
         tables[name] = dstfig.read_table(path)
         tables["_paths"][name] = path

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dst/fitter/chi_law.hpp"
 #include "dst/fitter/combination.hpp"
 #include "dst/fitter/divergence_fit.hpp"
 #include "dst/fitter/table.hpp"
@@ -51,6 +52,20 @@ struct BinaryFit {
   std::string method;  // "joint", "two_stage" or "none"
   const CombinationSet* chosen() const;
 };
+
+// The law of each quantity that predictions use, chosen per quantity:
+//  1. the combination law of the chosen method (joint, else two-stage);
+//  2. else the two-stage combination law of that quantity if it is determined;
+//  3. else the piecewise-linear interpolation of the determined groups' values
+//     (ChiLaw::reason says why the combination law was not used).
+// A law is absent only when fewer than two groups are determined.
+struct PredictionLaws {
+  std::optional<ChiLaw> phic, k, m;
+  std::string reason;  // why a law is absent
+  bool complete() const { return phic && k && m; }
+};
+PredictionLaws prediction_laws(const BinaryFit& fit);
+nlohmann::json to_json(const PredictionLaws& laws);
 
 // Reads and validates the binary table: required columns group, chi_f, phi,
 // eta; optional eta_err. Throws TableError naming file:line:col.

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dst/fitter/chi_law.hpp"
 #include "dst/fitter/chi_model.hpp"
 #include "dst/fitter/combination.hpp"
 #include "dst/fitter/table.hpp"
@@ -71,9 +72,16 @@ struct PhiFit {
   bool determined = false;
   std::string reason;
   SolverReport solver;
+  // The k'(chi) that predictions use: the combination law above, or, when that
+  // form is not determined and phic is fixed, k' piecewise linear in chi_f with
+  // knots kKprimeKnots (a linear least-squares fit at the fixed exponent).
+  ChiLaw kprime_law;
+  std::string combination_reason;  // why the combination k' was not used (piecewise only)
   CombinationLaw kprime() const { return {kprime_f.value, kprime_nf.value, b_kprime.value}; }
   CombinationLaw phic() const { return {phic_f.value, phic_nf.value, b_phic.value}; }
 };
+
+inline constexpr double kKprimeKnots[] = {0.0, 0.25, 0.5, 0.75, 1.0};
 
 PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options);
 

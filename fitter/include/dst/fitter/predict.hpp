@@ -26,20 +26,22 @@
 #include <string>
 #include <vector>
 
+#include "dst/fitter/chi_law.hpp"
 #include "dst/fitter/chi_model.hpp"
 #include "dst/fitter/combination.hpp"
 
 namespace dst::fitter {
 
 struct PredictionModel {
-  CombinationLaw phic, k, m;   // binary fit (Eq. phic, eta-chi)
+  ChiLaw phic, k, m;           // binary fit (Eq. phic, eta-chi), or interpolation where undetermined
   CombinationLaw phi_phic;     // phic(chi) used in Eq. phi (the same as phic when copied from the binary fit)
-  CombinationLaw kprime;       // k'(chi) of Eq. phi
+  ChiLaw kprime;               // k'(chi) of Eq. phi (combination or piecewise linear)
   double phi_exponent = 0.45;
   ChiModel chi;
 };
 
-// Reads a FIT.json produced by `dst fit clm --binary`. Throws
+// Reads a FIT.json produced by `dst fit clm --binary`: phic, k, m from its
+// `laws` section (or, without one, its top-level combination keys). Throws
 // std::invalid_argument "FIT.json: key 'phi_model.kprime_f': missing" etc.
 PredictionModel load_prediction_model(const nlohmann::json& fit, const std::string& path);
 

@@ -1,0 +1,50 @@
+// A coefficient as a function of the frictional-contact fraction, y(chi), in
+// the form a prediction uses: either the paper's combination law (Eq. phic,
+// y_f chi^b + y_nf (1 - chi^b)) or, where the data do not determine that law,
+// the piecewise-linear interpolation of the per-group values of a binary fit.
+//
+// Why the fallback exists: with our binary series the per-group m is U-shaped
+// in chi_f, which no chi^b law can follow, so the m law is rank-deficient.
+// Interpolating the measured m still lets `dst predict` draw every protocol;
+// FIT.json names the form and the reason, so no figure passes it off as Eq. phic.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dst/fitter/combination.hpp"
+
+namespace dst::fitter {
+
+enum class ChiLawForm { combination, interpolated };
+std::string chi_law_form_name(ChiLawForm form);
+
+struct ChiLawKnot {
+  double chi = kNaN, y = kNaN, err = kNaN;
+};
+
+struct ChiLaw {
+  ChiLawForm form = ChiLawForm::combination;
+  CombinationLaw combination;    // form == combination
+  std::vector<ChiLawKnot> knots; // form == interpolated: increasing chi, at least 2
+  std::string source;            // "joint", "two_stage" or "groups"
+  std::string reason;            // why the combination law was not used (interpolated only)
+
+  ChiLaw() = default;
+  // A combination law as a ChiLaw (tests and synthetic models).
+  ChiLaw(const CombinationLaw& law, std::string from = "") : combination(law), source(std::move(from)) {}  // NOLINT
+  // Piecewise linear in chi between knots, constant beyond the end knots.
+  double operator()(double chi) const;
+};
+
+// Knots sorted by chi; throws std::invalid_argument if fewer than two distinct chi.
+ChiLaw interpolated_law(std::vector<ChiLawKnot> knots, std::string reason);
+
+nlohmann::json to_json(const ChiLaw& law);
+// Reads what to_json wrote. Throws std::invalid_argument naming the file and
+// the key, e.g. "results/fits/clm.json: key 'laws.m.knots[2].chi': missing".
+ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const std::string& key);
+
+}  // namespace dst::fitter

@@ -1,0 +1,95 @@
+#include "dst/fitter/chi_law.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dst::fitter {
+
+std::string chi_law_form_name(ChiLawForm form) {
+  return form == ChiLawForm::combination ? "combination" : "interpolated";
+}
+
+double ChiLaw::operator()(double chi) const {
+  if (form == ChiLawForm::combination) return combination(chi);
+  if (chi <= knots.front().chi) return knots.front().y;
+  if (chi >= knots.back().chi) return knots.back().y;
+  const auto upper = std::upper_bound(knots.begin(), knots.end(), chi,
+                                      [](double c, const ChiLawKnot& k) { return c < k.chi; });
+  const auto& hi = *upper;
+  const auto& lo = *(upper - 1);
+  const double t = (chi - lo.chi) / (hi.chi - lo.chi);
+  return lo.y + t * (hi.y - lo.y);
+}
+
+ChiLaw interpolated_law(std::vector<ChiLawKnot> knots, std::string reason) {
+  std::sort(knots.begin(), knots.end(), [](const ChiLawKnot& a, const ChiLawKnot& b) { return a.chi < b.chi; });
+  for (std::size_t i = 1; i < knots.size(); ++i)
+    if (!(knots[i].chi > knots[i - 1].chi))
+      throw std::invalid_argument(fmt::format("interpolated law: two groups at chi = {}", knots[i].chi));
+  if (knots.size() < 2 || !std::isfinite(knots.front().chi) || !std::isfinite(knots.back().chi))
+    throw std::invalid_argument("interpolated law: needs at least two determined groups");
+  ChiLaw law;
+  law.form = ChiLawForm::interpolated;
+  law.knots = std::move(knots);
+  law.source = "groups";
+  law.reason = std::move(reason);
+  return law;
+}
+
+nlohmann::json to_json(const ChiLaw& law) {
+  nlohmann::json j{{"form", chi_law_form_name(law.form)}, {"source", law.source}};
+  if (law.form == ChiLawForm::combination) {
+    j["frictional"] = law.combination.frictional;
+    j["frictionless"] = law.combination.frictionless;
+    j["b"] = law.combination.b;
+  } else {
+    j["reason"] = law.reason;
+    j["knots"] = nlohmann::json::array();
+    for (const auto& k : law.knots)
+      j["knots"].push_back({{"chi", k.chi}, {"value", k.y}, {"err", std::isfinite(k.err) ? nlohmann::json(k.err) : nlohmann::json()}});
+  }
+  return j;
+}
+
+namespace {
+// `where` is "FILE: key 'PREFIX" and every message closes the quote.
+double number(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) throw std::invalid_argument(fmt::format("{}.{}': missing", where, key));
+  if (!j[key].is_number()) throw std::invalid_argument(fmt::format("{}.{}': not a number", where, key));
+  return j[key].get<double>();
+}
+}  // namespace
+
+ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const std::string& key) {
+  const std::string where = fmt::format("{}: key '{}", path, key);
+  if (!j.is_object() || !j.contains("form") || !j["form"].is_string())
+    throw std::invalid_argument(fmt::format("{}.form': missing (expected \"combination\" or \"interpolated\")", where));
+  const std::string form = j["form"].get<std::string>();
+  if (form == "combination") {
+    ChiLaw law({number(j, "frictional", where), number(j, "frictionless", where), number(j, "b", where)},
+               j.value("source", ""));
+    if (!(law.combination.b > 0)) throw std::invalid_argument(fmt::format("{}.b': {} must be > 0", where, law.combination.b));
+    return law;
+  }
+  if (form != "interpolated")
+    throw std::invalid_argument(fmt::format("{}.form': '{}' is not \"combination\" or \"interpolated\"", where, form));
+  if (!j.contains("knots") || !j["knots"].is_array())
+    throw std::invalid_argument(fmt::format("{}.knots': missing or not a list", where));
+  std::vector<ChiLawKnot> knots;
+  for (std::size_t i = 0; i < j["knots"].size(); ++i) {
+    const auto& k = j["knots"][i];
+    const std::string at = fmt::format("{}.knots[{}]", where, i);
+    knots.push_back({number(k, "chi", at), number(k, "value", at),
+                     k.contains("err") && k["err"].is_number() ? k["err"].get<double>() : kNaN});
+  }
+  try {
+    return interpolated_law(std::move(knots), j.value("reason", ""));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}': {}", where, e.what()));
+  }
+}
+
+}  // namespace dst::fitter
