@@ -58,10 +58,15 @@ def main():
     records = [json.load(open(p)) for p in glob.glob(os.path.join(R, "runs", "*", "record.json"))]
     # this report is about the paper's families (workflows/accuracy.yaml has its own summary)
     records = [r for r in records if any(f.startswith("paper_") for f in r.get("families", []))]
-    cpu = sum(r.get("wall_seconds", 0) or 0 for r in records)
+    # CPU time where the summary has it (cpu_seconds, since 2026-12-15), else the
+    # run's wall time (one core per run, so an upper bound on a shared machine).
+    with_cpu = [r for r in records if isinstance(r.get("summary", {}).get("cpu_seconds"), (int, float))]
+    cpu = sum(r["summary"]["cpu_seconds"] for r in with_cpu)
+    wall_only = sum(r.get("wall_seconds", 0) or 0 for r in records if r not in with_cpu)
     w("## Compute\n")
-    w(f"{len(records)} runs (N = 948, Lx = 47, k_n/P = 2000), {cpu / 3600:.2f} CPU hours in all "
-      "(one core per run, sum of the runs' wall times).\n")
+    w(f"{len(records)} runs (N = 948, Lx = 47, k_n/P = 2000), {(cpu + wall_only) / 3600:.2f} CPU hours in all: "
+      f"{len(with_cpu)} runs measured their CPU time ({cpu / 3600:.2f} h), the {len(records) - len(with_cpu)} "
+      f"older ones count their wall time ({wall_only / 3600:.2f} h; one core per run, so an upper bound).\n")
 
     # What run.target_rel_error and warm starts save (issue 5): the strain each run
     # measured against its run.strain, and the transient discarded, warm against fresh.

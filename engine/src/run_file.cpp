@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -54,7 +55,9 @@ RunSummary ReadSummaryGroup(hid_t file) {
     (s.*f.member).value = h5::ReadAttrDouble(g, f.name);
     (s.*f.member).err = h5::ReadAttrDouble(g, std::string(f.name) + "_err");
   }
-  for (const auto& f : kSummaryScalars) s.*f.member = h5::ReadAttrDouble(g, f.name);
+  // A field added after the file was written reads as NaN (unknown), not as an error.
+  for (const auto& f : kSummaryScalars)
+    s.*f.member = h5::HasAttr(g, f.name) ? h5::ReadAttrDouble(g, f.name) : std::numeric_limits<double>::quiet_NaN();
   s.steps = h5::ReadAttrInt(g, "steps");
   s.samples = h5::ReadAttrInt(g, "samples");
   s.transient_detected = h5::ReadAttrInt(g, "transient_detected") != 0;
@@ -198,6 +201,7 @@ void WriteCheckpoint(hid_t file, const RunArchive& a) {
   h5::AttrDouble(g, "next_target_check", c.next_target_check);
   h5::AttrDouble(g, "dt", c.dt);
   h5::AttrDouble(g, "wall_seconds", c.wall_seconds);
+  h5::AttrDouble(g, "cpu_seconds", c.cpu_seconds);
   h5::AttrInt(g, "list_builds", c.list_builds);
 }
 
@@ -361,6 +365,7 @@ RunArchive ReadRunArchive(const std::string& path) {
     c.next_target_check = h5::HasAttr(g, "next_target_check") ? h5::ReadAttrDouble(g, "next_target_check") : -1.0;
     c.dt = h5::ReadAttrDouble(g, "dt");
     c.wall_seconds = h5::ReadAttrDouble(g, "wall_seconds");
+    c.cpu_seconds = h5::HasAttr(g, "cpu_seconds") ? h5::ReadAttrDouble(g, "cpu_seconds") : 0.0;
     c.list_builds = h5::ReadAttrInt(g, "list_builds");
 
     // Observables

@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <sys/resource.h>
+
 #include <fmt/format.h>
 
 #include "dst/engine/dynamics.hpp"
@@ -53,6 +55,15 @@ double StableTimeStep(const RunConfig& config, double min_zeta) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// CPU time of this process (user + system, every thread): the cost of a run on
+// a shared machine, where wall time also counts the other processes.
+double ProcessCpuSeconds() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return std::numeric_limits<double>::quiet_NaN();
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
 
 // Observable names in /observables, in the order they are sampled.
 constexpr const char* kObservables[] = {
@@ -128,6 +139,7 @@ class Simulation {
                                    phase_strain_);
   }
   Clock::time_point session_start_ = Clock::now();
+  double session_cpu_start_ = ProcessCpuSeconds();
   Clock::time_point last_report_{};
   double phase_start_seconds_ = 0.0;
   double phase_start_strain_ = 0.0;
@@ -446,6 +458,9 @@ void Simulation::WriteCheckpoint() {
   a_.history.xi_y = list_.xi_y;
   a_.counters.wall_seconds += std::chrono::duration<double>(Clock::now() - session_start_).count();
   session_start_ = Clock::now();
+  const double cpu_now = ProcessCpuSeconds();
+  a_.counters.cpu_seconds += cpu_now - session_cpu_start_;
+  session_cpu_start_ = cpu_now;
   WriteRunArchive(Path("checkpoint.h5"), a_, /*with_checkpoint=*/true);
 }
 
@@ -506,6 +521,7 @@ RunSummary Simulation::Summarise(Termination t, const std::string& message) {
   s.dt = a_.counters.dt;
   s.wall_seconds =
       a_.counters.wall_seconds + std::chrono::duration<double>(Clock::now() - session_start_).count();
+  s.cpu_seconds = a_.counters.cpu_seconds + (ProcessCpuSeconds() - session_cpu_start_);
   return s;
 }
 

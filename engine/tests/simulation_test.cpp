@@ -140,6 +140,10 @@ TEST(Simulation, RunFileIsSelfDescribingH5md) {
   Provenance p;
   const RunSummary back = ReadRunSummary(path, &p);
   EXPECT_EQ(back.eta.value, s.eta.value);
+  // The cost is recorded as CPU time too: positive, and read back as written.
+  EXPECT_GT(s.cpu_seconds, 0.0);
+  EXPECT_EQ(back.cpu_seconds, s.cpu_seconds);
+  EXPECT_EQ(back.wall_seconds, s.wall_seconds);
   EXPECT_EQ(p.config_hash, "h5md");
   EXPECT_EQ(p.resolved_yaml, "test: h5md\n");
   EXPECT_EQ(p.seed, c.system.seed);

@@ -40,6 +40,13 @@ SWEEPS = {  # family -> (label, the setting it varies, how to read it from the c
 COLORS = {"dt_factor": "C0", "strain": "C1", "k_n/P": "C2", "N": "C3", "integrator": "C4"}
 
 
+
+def cost_seconds(summary):
+    """A run's cost: its CPU time when the summary records it (cpu_seconds), else its
+    wall time (records made before cpu_seconds existed; an upper bound when shared)."""
+    cpu = summary.get("cpu_seconds")
+    return cpu if isinstance(cpu, (int, float)) and cpu == cpu else summary["wall_seconds"]
+
 def load_point(results, row):
     record = dstfig.read_json(os.path.join(results, "runs", row["run_id"], "record.json"))
     config = yaml.safe_load(record["resolved_yaml"])
@@ -84,14 +91,14 @@ def main():
     ref_config, ref_summary = load_point(args.results, ref)
     summary["reference"] = {"run_id": ref["run_id"], "eta": ref["eta"], "eta_err": ref["eta_err"],
                             "phi": ref["phi"], "phi_err": ref["phi_err"],
-                            "cpu_seconds": ref_summary["wall_seconds"],
+                            "cpu_seconds": cost_seconds(ref_summary),
                             "dt_factor": ref_config["run"]["dt_factor"], "strain": ref_config["run"]["strain"]}
     fig, axes = plt.subplots(1, 2, figsize=(6.8, 2.8))
     seen = set()
     for family, (label, read) in SWEEPS.items():
         for row in tables.get(family, []):
             config, s = load_point(args.results, row)
-            cost = s["wall_seconds"]
+            cost = cost_seconds(s)
             d_eta = abs(row["eta"] - ref["eta"]) / ref["eta"]
             e_eta = math.hypot(row["eta_err"], ref["eta_err"]) / ref["eta"]
             d_phi = abs(row["phi"] - ref["phi"])

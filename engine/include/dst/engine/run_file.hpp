@@ -58,6 +58,7 @@ struct LoopCounters {
   double next_target_check = -1.0;  // strain of the next target_rel_error test (< 0: unset)
   double dt = 0.0;
   double wall_seconds = 0.0;  // accumulated over all sessions of the run
+  double cpu_seconds = 0.0;   // process CPU time, accumulated likewise
   long list_builds = 0;
 };
 

@@ -41,6 +41,7 @@ struct RunSummary {
   long samples = 0;               // samples averaged
   long steps = 0;
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;  // process CPU time (user + system, all threads), over all sessions
   double dt = 0.0;
   Termination termination = Termination::kCompleted;
   std::string message;  // human-readable reason, e.g. the blow-up cause and fix
@@ -74,6 +75,7 @@ inline constexpr SummaryScalarField kSummaryScalars[] = {
     {"strain", &RunSummary::strain},
     {"transient_strain", &RunSummary::transient_strain},
     {"wall_seconds", &RunSummary::wall_seconds},
+    {"cpu_seconds", &RunSummary::cpu_seconds},  // NaN when read from a file older than the field
     {"dt", &RunSummary::dt},
 };
 
