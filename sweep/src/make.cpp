@@ -127,7 +127,8 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
     fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,
                targets.size(), plan.up_to_date, plan.to_run.size());
     for (const RunTask& task : plan.to_run) {
-      fmt::print("{} {} ({} {}){}\n", options.dry_run ? "would run" : "run", task.run.id, fmt::join(task.families, ","),
+      const char* verb = options.no_runs ? "not done (--no-runs: left out)" : options.dry_run ? "would run" : "run";
+      fmt::print("{} {} ({} {}){}\n", verb, task.run.id, fmt::join(task.families, ","),
                  task.run.label, options.explain ? ": " + task.reason : "");
     }
     if (options.explain && plan.to_run.empty()) fmt::print("every run has a valid record.json\n");
