@@ -245,11 +245,14 @@ def main():
     if tables["const_phi"]:
         w("η/η0 against rate = γ̇η0 d/f_cl (volume control, CLM). Runs that failed (listed "
           "under Families) are missing from these series.\n")
-        for name, kn in (("const_phi", "k_n = 2000 f_cl/d"), ("const_phi_stiff", "k_n = 20000 f_cl/d")):
+        for name, kn_value in (("const_phi", 2000.0), ("const_phi_stiff", 20000.0)):
+            kn = f"k_n = {kn_value:g} f_cl/d"
             for phi, g in sorted(dstfig.groups(tables[name], "phi_target").items()):
                 g = sorted(g, key=lambda r: r["rate"])
                 jumps = [g[i + 1]["eta"] / g[i]["eta"] for i in range(len(g) - 1)]
-                rates = f"rate {g[0]['rate']:.3g}–{g[-1]['rate']:.3g}"
+                # the stiffness relative to the stress it carries (the paper keeps k_n/P ~ 2000)
+                soft = min(kn_value / r["pressure"] for r in g if r["pressure"] > 0)
+                rates = f"rate {g[0]['rate']:.3g}–{g[-1]['rate']:.3g}, smallest k_n/P {soft:.0f}"
                 w(f"- φ = {phi:g} ({kn}, {len(g)} runs, {rates}): η/η0 from {g[0]['eta']:.3g} to "
                   f"{g[-1]['eta']:.3g}; largest jump between neighbouring rates ×{max(jumps):.2f}"
                   if jumps else f"- φ = {phi:g} ({kn}): one rate, η/η0 = {g[0]['eta']:.3g}")
