@@ -157,10 +157,19 @@ def chi_model(clm_fit, fcl, J):
 
 
 def git_describe():
+    """The code version that draws the figures: `git describe`, with -dirty only when
+    files outside results/ differ. A figure target runs after its fits rewrote files
+    under results/, so plain --dirty would mark every regeneration dirty."""
     here = os.path.dirname(os.path.abspath(__file__))
     try:
-        return subprocess.run(["git", "describe", "--always", "--dirty"], cwd=here,
-                              capture_output=True, text=True, check=True).stdout.strip()
+        run = lambda *a: subprocess.run(["git", *a], cwd=here, capture_output=True, text=True,  # noqa: E731
+                                        check=True).stdout
+        top = run("rev-parse", "--show-toplevel").strip()
+        describe = run("describe", "--always").strip()
+        code_changes = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
+                                       ":(exclude)results"], cwd=top, capture_output=True, text=True,
+                                      check=True).stdout.strip()
+        return describe + ("-dirty" if code_changes else "")
     except Exception:  # noqa: BLE001 - not a checkout
         return "unknown"
 
