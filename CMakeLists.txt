@@ -41,13 +41,14 @@ if(DST_OPENMP)
   find_package(OpenMP)
 endif()
 
-# The version string recorded in every output file: `git describe --dirty`,
-# regenerated at build time (not configure time) so it never goes stale.
+# The version string recorded in every output file: `git describe`, -dirty when
+# code (anything outside results/) differs from the commit; regenerated at build
+# time (not configure time) so it never goes stale.
 add_custom_target(dst_version_header ALL
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/dst/version.hpp
           -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/dst/version.hpp
-  COMMENT "Recording git describe --dirty")
+  COMMENT "Recording git describe")
 
 enable_testing()
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "dst/version.hpp"
 #include "dst/sweep/files.hpp"
 #include "dst/fitter/binary_fit.hpp"
 #include "dst/fitter/clm_fit.hpp"
@@ -55,6 +56,7 @@ json provenance(const std::vector<std::string>& inputs) {
   std::string joined;
   for (const auto& i : in) joined += i["fnv1a64"].get<std::string>();
   return {{"schema", "dst.fit"}, {"schema_version", 1}, {"command_line", current_command_line()},
+          {"git_describe", kGitDescribe},
           {"inputs", in}, {"input_hash_algorithm", "fnv1a64"},
           {"input_hash", in.size() == 1 ? in[0]["fnv1a64"].get<std::string>() : fitter::fnv1a64_hex(joined)}};
 }
@@ -327,6 +329,7 @@ int run_predict(const PredictArgs& a) {
   json side = fitter::curves_json(curves);
   side["fit"] = {{"path", a.fit}, {"fnv1a64", fitter::file_fnv1a64_hex(a.fit)}};
   side["command_line"] = current_command_line();
+  side["git_describe"] = kGitDescribe;
   sweep::WriteFileAtomically(a.output + ".json", side.dump(2) + "\n");
   int invalid = 0;
   for (const auto& c : curves) invalid += c.invalid_points;
