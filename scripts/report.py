@@ -101,7 +101,8 @@ def main():
     w("## Families\n")
     w("| family | runs in table | state |\n|---|---|---|")
     tables = {}
-    for name in ("binary", "clm_pd", "clm_gd", "references", "d_family", "const_phi", "const_phi_stiff"):
+    for name in ("binary", "clm_pd", "clm_gd", "references", "d_family", "const_phi", "const_phi_dense",
+                 "const_phi_stiff"):
         rows, state = table_info(os.path.join(R, f"paper_{name}", "table.csv"))
         tables[name] = rows or []
         w(f"| paper_{name} | {len(rows) if rows else 0} | {state if rows is not None else 'not run yet'} |")
@@ -245,9 +246,11 @@ def main():
     if tables["const_phi"]:
         w("η/η0 against rate = γ̇η0 d/f_cl (volume control, CLM). Runs that failed (listed "
           "under Families) are missing from these series.\n")
-        for name, kn_value in (("const_phi", 2000.0), ("const_phi_stiff", 20000.0)):
+        series = (("const_phi", "const_phi_dense"), 2000.0), (("const_phi_stiff",), 20000.0)
+        for names, kn_value in series:
             kn = f"k_n = {kn_value:g} f_cl/d"
-            for phi, g in sorted(dstfig.groups(tables[name], "phi_target").items()):
+            rows = [r for n in names for r in tables[n]]
+            for phi, g in sorted(dstfig.groups(rows, "phi_target").items()):
                 g = sorted(g, key=lambda r: r["rate"])
                 jumps = [g[i + 1]["eta"] / g[i]["eta"] for i in range(len(g) - 1)]
                 # the stiffness relative to the stress it carries (the paper keeps k_n/P ~ 2000)
@@ -256,6 +259,17 @@ def main():
                 w(f"- φ = {phi:g} ({kn}, {len(g)} runs, {rates}): η/η0 from {g[0]['eta']:.3g} to "
                   f"{g[-1]['eta']:.3g}; largest jump between neighbouring rates ×{max(jumps):.2f}"
                   if jumps else f"- φ = {phi:g} ({kn}): one rate, η/η0 = {g[0]['eta']:.3g}")
+        # The same (phi, rate) at both stiffnesses: how far k_n/P moves eta.
+        soft = {(round(r["phi_target"], 6), round(r["rate"], 9)): r for r in tables["const_phi"] + tables["const_phi_dense"]}
+        for r in tables["const_phi_stiff"]:
+            s_ = soft.get((round(r["phi_target"], 6), round(r["rate"], 9)))
+            if s_:
+                w(f"\nAt φ = {r['phi_target']:g}, rate {r['rate']:.3g} both stiffnesses ran: η/η0 = {s_['eta']:.3g} ± "
+                  f"{s_['eta_err']:.2g} at k_n/P = {2000 / s_['pressure']:.0f} and {r['eta']:.3g} ± {r['eta_err']:.2g} at "
+                  f"k_n/P = {20000 / r['pressure']:.0f} (φ measured {s_['phi']:.4f} and {r['phi']:.4f}). Near jamming η "
+                  "depends on the stiffness relative to the stress, so volume-controlled series at high rate need k_n "
+                  "scaled to the stress they reach (the paper keeps k_n/P ≈ 2000); the jump read off the k_n = 2000 "
+                  "series at φ = 0.76 mixes DST with softening.")
         w("")
     else:
         w("Not run yet (lowest priority of this session's compute).\n")

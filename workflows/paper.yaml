@@ -8,6 +8,7 @@ slurm:
   max_parallel: 64
 targets:
   const_phi: {family: paper_const_phi.yaml}
+  const_phi_dense: {family: paper_const_phi_dense.yaml}
   const_phi_stiff: {family: paper_const_phi_stiff.yaml}
   binary: {family: paper_binary.yaml}
   references: {family: paper_references.yaml}
@@ -33,6 +34,6 @@ targets:
   # use the per-quantity fallbacks of docs/fitting.md, so these targets always build.
   figures:
     figure: ../scripts/figures/paper.py
-    inputs: [const_phi, const_phi_stiff, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit,
+    inputs: [const_phi, const_phi_dense, const_phi_stiff, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit,
              flow_curves_gd, flow_curves_d, flow_curves_d_frictional, flow_curves_d_frictionless]
     output: figures/paper

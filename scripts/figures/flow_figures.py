@@ -129,7 +129,8 @@ def fig_d_family(w, results):
 
 
 def fig_const_phi(w, tables):
-    rows = tables.get("const_phi", [])
+    # phi = 0.76 at k_n = 2000 f_cl/d is its own family (paper_const_phi_dense)
+    rows = tables.get("const_phi", []) + tables.get("const_phi_dense", [])
     if not rows:
         return w.skip("s1_eta_rate_const_phi", "no const_phi table")
     fig, ax = plt.subplots()
@@ -148,8 +149,8 @@ def fig_const_phi(w, tables):
     ax.set_ylabel(r"$\eta/\eta_0$")
     ax.legend(frameon=False)
     ax.set_title("constant volume: DST check", fontsize=7)
-    w.save(fig, "s1_eta_rate_const_phi", [tables["_paths"]["const_phi"]]
-           + ([tables["_paths"]["const_phi_stiff"]] if stiff else []))
+    w.save(fig, "s1_eta_rate_const_phi", [tables["_paths"][n] for n in ("const_phi", "const_phi_dense", "const_phi_stiff")
+                                          if tables.get(n)])
 
 
 def fig_coefficients(w, fit, fit_path):
@@ -254,7 +255,8 @@ def main():
     args = ap.parse_args()
     w = dstfig.FigureWriter(args.output)
     tables = {"_paths": {}}
-    for name in ("binary", "clm_pd", "clm_gd", "const_phi", "const_phi_stiff", "references", "d_family"):
+    for name in ("binary", "clm_pd", "clm_gd", "const_phi", "const_phi_dense", "const_phi_stiff", "references",
+                 "d_family"):
         path = os.path.join(args.results, args.prefix + name, "table.csv")
         tables[name] = dstfig.read_table(path)
         tables["_paths"][name] = path
