@@ -186,7 +186,8 @@ class FigureWriter:
 
     def save(self, fig, name, inputs):
         meta_png = {"Software": "dst " + git_describe(), "Description": self.command}
-        meta_pdf = {"Creator": "dst " + git_describe(), "Subject": self.command}
+        # no CreationDate: the same inputs and code give the same bytes
+        meta_pdf = {"Creator": "dst " + git_describe(), "Subject": self.command, "CreationDate": None}
         for ext, meta in (("png", meta_png), ("pdf", meta_pdf)):
             path = os.path.join(self.output_dir, f"{name}.{ext}")
             fig.savefig(path + ".part", format=ext, metadata=meta)
