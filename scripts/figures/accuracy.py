@@ -1,9 +1,10 @@
 """Accuracy against cost (issue 5): error of eta and phi against CPU seconds.
 
-    accuracy.py --results RESULTS --output FOLDER --input TABLE.csv ...
+    accuracy.py --results RESULTS --output FOLDER [--prefix accuracy_] --input TABLE.csv ...
 
-Each input is a family table of workflows/accuracy.yaml. The run of the family
-`accuracy_reference` is the converged reference; every other run differs from the
+Each input is a family table of workflows/accuracy.yaml (prefix accuracy_, J = 1e-2) or
+workflows/accuracy_low_J.yaml (prefix accuracy_low_J_, J = 1e-3). The run of the family
+`<prefix>reference` is the converged reference; every other run differs from the
 reference scene in one setting (dt_factor, strain, k_n/P, N, integrator). For each
 run we read its record (results/runs/<id>/record.json) for the resolved settings
 and the CPU cost (wall seconds of its one core), and chart
@@ -29,13 +30,13 @@ import dstfig  # noqa: E402
 from dstfig import plt  # noqa: E402
 
 ETA_TOL, PHI_TOL = 0.05, 0.002
-SWEEPS = {  # family -> (label, the setting it varies, how to read it from the config)
-    "accuracy_dt": ("dt_factor", lambda c: c["run"]["dt_factor"]),
-    "accuracy_strain": ("strain", lambda c: c["run"]["strain"]),
-    "accuracy_kn": ("k_n/P", lambda c: c["contact"]["kn"]),
-    "accuracy_n256": ("N", lambda c: c["system"]["n"]),
-    "accuracy_n4096": ("N", lambda c: c["system"]["n"]),
-    "accuracy_integrator": ("integrator", lambda c: c["run"]["integrator"]),
+SWEEPS = {  # family after the prefix -> (label, the setting it varies, how to read it from the config)
+    "dt": ("dt_factor", lambda c: c["run"]["dt_factor"]),
+    "strain": ("strain", lambda c: c["run"]["strain"]),
+    "kn": ("k_n/P", lambda c: c["contact"]["kn"]),
+    "n256": ("N", lambda c: c["system"]["n"]),
+    "n4096": ("N", lambda c: c["system"]["n"]),
+    "integrator": ("integrator", lambda c: c["run"]["integrator"]),
 }
 COLORS = {"dt_factor": "C0", "strain": "C1", "k_n/P": "C2", "N": "C3", "integrator": "C4"}
 
@@ -53,9 +54,9 @@ def load_point(results, row):
     return config, record["summary"]
 
 
-def failed_runs(results, families):
-    """Runs of these families that failed: their run.yaml carries the family's seed
-    and their failed.json the reason."""
+def failed_runs(results, seed, J):
+    """Runs of this regime that failed: their run.yaml carries the regime's seed and J
+    (each accuracy workflow has its own seed) and their failed.json the reason."""
     out = []
     for path in glob.glob(os.path.join(results, "runs", "*", "failed.json")):
         folder = os.path.dirname(path)
@@ -63,7 +64,7 @@ def failed_runs(results, families):
         if not os.path.exists(run_yaml):
             continue
         config = yaml.safe_load(open(run_yaml))
-        if config.get("system", {}).get("seed") != 4242:  # the accuracy workflow's seed
+        if config.get("system", {}).get("seed") != seed or config.get("control", {}).get("J") != J:
             continue
         reason = json.load(open(path)).get("reason", "")
         out.append({"id": os.path.basename(folder), "dt_factor": config["run"].get("dt_factor"),
@@ -76,10 +77,11 @@ def main():
     ap.add_argument("--results", required=True)
     ap.add_argument("--output", required=True)
     ap.add_argument("--input", action="append", default=[])
+    ap.add_argument("--prefix", default="accuracy_", help="family name prefix of this regime's workflow")
     args = ap.parse_args()
     os.makedirs(args.output, exist_ok=True)
     tables = {os.path.basename(os.path.dirname(p)): dstfig.read_table(p) for p in args.input}
-    ref_rows = tables.get("accuracy_reference", [])
+    ref_rows = tables.get(args.prefix + "reference", [])
     summary = {"schema": "dst.accuracy_summary", "schema_version": 1, "git_describe": dstfig.git_describe(),
                "tolerances": {"eta_rel": ETA_TOL, "phi_abs": PHI_TOL}, "points": [], "failed": []}
     if not ref_rows:
@@ -95,7 +97,8 @@ def main():
                             "dt_factor": ref_config["run"]["dt_factor"], "strain": ref_config["run"]["strain"]}
     fig, axes = plt.subplots(1, 2, figsize=(6.8, 2.8))
     seen = set()
-    for family, (label, read) in SWEEPS.items():
+    for suffix, (label, read) in SWEEPS.items():
+        family = args.prefix + suffix
         for row in tables.get(family, []):
             config, s = load_point(args.results, row)
             cost = cost_seconds(s)
@@ -125,7 +128,7 @@ def main():
                 ax.annotate(f"{value:g}" if isinstance(value, (int, float)) else str(value), (cost, max(d, 1e-5)),
                             fontsize=5, xytext=(2, 2), textcoords="offset points")
             seen.add(label)
-    summary["failed"] = failed_runs(args.results, SWEEPS)
+    summary["failed"] = failed_runs(args.results, ref_config["system"]["seed"], ref_config["control"]["J"])
     for ax, tol, name in ((axes[0], ETA_TOL, r"$|\eta-\eta_{ref}|/\eta_{ref}$"),
                           (axes[1], PHI_TOL, r"$|\phi-\phi_{ref}|$")):
         ax.axhline(tol, ls="--", lw=0.8, color="0.4")
@@ -136,7 +139,9 @@ def main():
     ref_cost = summary["reference"]["cpu_seconds"]
     for ax in axes:
         ax.axvline(ref_cost, ls=":", lw=0.8, color="k")
-    axes[0].set_title(f"J = 1e-2, CLM f_cl/(P d) = 0.1; reference: dt_factor "
+    summary["regime"] = {"J": ref_config["control"]["J"], "fcl": ref_config["friction"]["fcl"],
+                         "phi_reference": ref["phi"]}
+    axes[0].set_title(f"J = {ref_config['control']['J']:g}, CLM f_cl/(P d) = {ref_config['friction']['fcl']:g}; reference: dt_factor "
                       f"{summary['reference']['dt_factor']:g}, {summary['reference']['strain']:g} strain (dotted)",
                       fontsize=6, loc="left")
     if summary["failed"]:
