@@ -82,6 +82,7 @@ struct BinaryArgs {
   std::string table, output, group_column, loss = "none";
   double loss_scale = 1.0;
   bool no_joint = false;
+  bool ignore_phi_err = false;
   bool allow_undetermined = false;
   double max_J = 0.0;  // > 0: fit only rows with J <= max_J
   bool skip_invalid_rows = false;
@@ -110,6 +111,7 @@ int run_fit_binary(const BinaryArgs& a) {
   if (!(a.loss_scale > 0)) throw std::invalid_argument(fmt::format("--loss-scale: {} must be > 0", a.loss_scale));
   options.loss_scale = a.loss_scale;
   options.joint = !a.no_joint;
+  options.divergence.use_phi_errors = !a.ignore_phi_err;
   std::vector<std::string> skipped;
   const auto groups = fitter::read_binary_groups(table, options.group_column, {a.skip_invalid_rows, &skipped});
   const auto fit = fitter::fit_binary(groups, options);
@@ -118,6 +120,8 @@ int run_fit_binary(const BinaryArgs& a) {
   out["kind"] = "binary";
   out["loss"] = {{"name", a.loss}, {"scale", a.loss_scale}};
   if (a.max_J > 0) out["row_filter"] = {{"max_J", a.max_J}, {"rows_dropped", dropped_by_J}};
+  out["phi_errors"] = a.ignore_phi_err ? "ignored (--ignore-phi-err)"
+                                       : "propagated where the table has phi_err (effective variance, docs/fitting.md)";
   out.update(fitter::to_json(fit));
   sweep::WriteFileAtomically(a.output, out.dump(2) + "\n");
   int undetermined = 0;
@@ -151,6 +155,8 @@ void register_fit_binary(CLI::App& fit) {
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
   cmd->add_option("--loss-scale", args->loss_scale, "robust-loss scale in units of one residual error (default 1)");
   cmd->add_flag("--no-joint", args->no_joint, "skip the joint fit (two-stage only)");
+  cmd->add_flag("--ignore-phi-err", args->ignore_phi_err,
+                "weight points by eta_err only (by default a phi_err column is propagated: effective variance)");
   cmd->add_option("--max-J", args->max_J, "fit only rows with J <= this (Eq. eta-phi is a law near jamming)");
   cmd->add_flag("--allow-undetermined", args->allow_undetermined,
                 "exit 0 when the laws are not determined (FIT.json says so), e.g. for exploratory sweeps");

@@ -35,6 +35,8 @@ std::vector<GroupData> read_binary_groups(const Table& table, const std::string&
   const auto eta = table.numeric_column_allow_missing("eta");
   std::vector<double> eta_err(table.rows(), kNaN);
   if (table.has_column("eta_err")) eta_err = table.numeric_column_allow_missing("eta_err");
+  std::vector<double> phi_err(table.rows(), kNaN);
+  if (table.has_column("phi_err")) phi_err = table.numeric_column_allow_missing("phi_err");
   if (table.rows() == 0) throw TableError(fmt::format("{}:1:1: table: no data rows", table.path()));
   // Error columns may be empty or nan (no error known); they only weight the fit.
 
@@ -47,6 +49,8 @@ std::vector<GroupData> read_binary_groups(const Table& table, const std::string&
     if (!problem) problem = table.check_cell(r, "eta", eta[r], eta[r] > 0, "must be > 0 (log eta is fitted)");
     if (!problem && !std::isnan(eta_err[r]))
       problem = table.check_cell(r, "eta_err", eta_err[r], eta_err[r] > 0, "must be > 0 or empty");
+    if (!problem && !std::isnan(phi_err[r]))
+      problem = table.check_cell(r, "phi_err", phi_err[r], phi_err[r] >= 0, "must be >= 0 or empty");
     if (problem) {
       if (!policy.skip_invalid_rows) throw TableError(*problem);
       if (policy.skipped) policy.skipped->push_back(*problem);
@@ -55,7 +59,7 @@ std::vector<GroupData> read_binary_groups(const Table& table, const std::string&
     auto& g = by_label[labels[r]];
     g.label = labels[r];
     g.chi_f.push_back(chi[r]);
-    g.points.push_back({phi[r], eta[r], eta_err[r]});
+    g.points.push_back({phi[r], eta[r], eta_err[r], phi_err[r]});
   }
   if (by_label.empty()) throw TableError(fmt::format("{}:1:1: table: no valid data rows", table.path()));
   std::vector<GroupData> groups;

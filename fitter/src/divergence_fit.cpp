@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <memory>
 
 namespace dst::fitter {
 namespace {
@@ -56,6 +57,12 @@ Seed scan_seed(const std::vector<double>& phi, const std::vector<double>& log_et
 
 }  // namespace
 
+double effective_sigma_log_eta(double sigma_log_eta, double phi_err, double m, double gap) {
+  if (!(phi_err > 0) || !std::isfinite(phi_err) || !(gap > 0)) return sigma_log_eta;
+  const double slope = m / gap;  // |d log eta / d phi| of Eq. eta-phi
+  return std::sqrt(sigma_log_eta * sigma_log_eta + slope * slope * phi_err * phi_err);
+}
+
 double divergence_log_eta(double phi, double phic, double log_k, double m) {
   return log_k - m * std::log(phic - phi);
 }
@@ -99,15 +106,35 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
     std::fill(sigma.begin(), sigma.end(), rms > 1e-12 ? rms : 1e-12);
   }
 
+  bool with_phi_errors = weighted && options.use_phi_errors;
+  bool any_phi_err = false;
+  for (const auto& pt : points) any_phi_err = any_phi_err || (pt.phi_err > 0 && std::isfinite(pt.phi_err));
+  with_phi_errors = with_phi_errors && any_phi_err;
+
   double p[kParams] = {seed.log_k, seed.m, seed.u};
-  ceres::Problem problem;
-  for (std::size_t j = 0; j < phi.size(); ++j) {
-    auto* cost = new ceres::AutoDiffCostFunction<DivergenceResidual, 1, kParams>(
-        new DivergenceResidual{phi[j], log_eta[j], sigma[j], fit.max_phi});
-    problem.AddResidualBlock(cost, make_loss(options.loss, options.loss_scale), p);
-  }
+  // One problem per solve: its residuals hold the weights, and the last one gives
+  // the covariance.
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<double> sigma_used = sigma;
   ceres::Solver::Summary summary;
-  ceres::Solve(small_problem_options(), &problem, &summary);
+  for (int solve = 0; solve < (with_phi_errors ? kEffectiveVarianceIterations : 1); ++solve) {
+    if (solve > 0) {
+      const double gap_now = std::exp(p[2]);
+      for (std::size_t j = 0; j < phi.size(); ++j)
+        sigma_used[j] = effective_sigma_log_eta(sigma[j], points[j].phi_err, p[1], fit.max_phi + gap_now - phi[j]);
+    }
+    const double m_before = p[1];
+    problem = std::make_unique<ceres::Problem>();
+    for (std::size_t j = 0; j < phi.size(); ++j) {
+      auto* cost = new ceres::AutoDiffCostFunction<DivergenceResidual, 1, kParams>(
+          new DivergenceResidual{phi[j], log_eta[j], sigma_used[j], fit.max_phi});
+      problem->AddResidualBlock(cost, make_loss(options.loss, options.loss_scale), p);
+    }
+    ceres::Solve(small_problem_options(), problem.get(), &summary);
+    fit.solves = solve + 1;
+    if (solve > 0 && std::abs(p[1] - m_before) <= 1e-6 * std::max(1.0, std::abs(p[1]))) break;
+  }
+  fit.phi_errors_used = with_phi_errors;
   fit.solver = make_report(summary, fit.points, kParams, weighted);
 
   const double gap = std::exp(p[2]);
@@ -140,7 +167,7 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
                                     phic, options.max_phic));
 
   std::vector<double> cov;
-  if (!block_covariance(problem, p, kParams, cov))
+  if (!block_covariance(*problem, p, kParams, cov))
     return undetermined("covariance rank-deficient: phic, k and m are not separately determined");
   // Ceres assumes unit-variance residuals; without data errors, scale by the
   // residual variance 2 F / (N - p).
@@ -186,6 +213,9 @@ nlohmann::json to_json(const GroupFit& g) {
   }
   j["residual_rms_log_eta"] = std::isfinite(g.residual_rms_log_eta) ? nlohmann::json(g.residual_rms_log_eta) : nlohmann::json(nullptr);
   j["solver"] = to_json(g.solver);
+  j["phi_errors"] = g.phi_errors_used ? "effective variance: sigma_eff^2 = sigma_log_eta^2 + (m/(phic-phi))^2 phi_err^2"
+                                      : "not used";
+  j["solves"] = g.solves;
   return j;
 }
 

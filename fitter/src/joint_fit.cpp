@@ -99,7 +99,12 @@ JointFit fit_joint(const std::vector<GroupData>& groups, const std::vector<Group
   int n = 0;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     for (const auto& pt : groups[g].points) {
-      const double sigma = weighted ? pt.eta_err / pt.eta : pooled_sigma;
+      // With phi errors, the effective variance of the group's own fit (its m and
+      // phic), held fixed during the joint solve.
+      const auto& gf = group_fits[g];
+      double sigma = weighted ? pt.eta_err / pt.eta : pooled_sigma;
+      if (weighted && options.divergence.use_phi_errors && gf.determined)
+        sigma = effective_sigma_log_eta(sigma, pt.phi_err, gf.m.value, gf.phic.value - pt.phi);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JointResidual, 1, kParams>(
                                    new JointResidual{group_fits[g].chi, pt.phi, std::log(pt.eta), sigma}),
                                make_loss(options.loss, options.loss_scale), p);

@@ -21,8 +21,11 @@ std::vector<GroupData> synthesize_binary(const BinaryTruth& truth, const Synthet
       const double t = options.points_per_group > 1 ? double(i) / (options.points_per_group - 1) : 0.0;
       const double gap = options.closest_gap * std::pow(widest / options.closest_gap, t);
       const double eta = k * std::pow(gap, -m) * std::exp(options.noise * gauss(rng));
+      // eta belongs to the true phi; the table records phi as measured, with its error.
+      const double phi = phic - gap + (options.phi_noise > 0 ? options.phi_noise * gauss(rng) : 0.0);
       g.chi_f.push_back(chi);
-      g.points.push_back({phic - gap, eta, options.with_errors ? options.noise * eta : kNaN});
+      g.points.push_back({phi, eta, options.with_errors ? options.noise * eta : kNaN,
+                          options.with_errors && options.phi_noise > 0 ? options.phi_noise : kNaN});
     }
     groups.push_back(std::move(g));
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <tuple>
 #include <random>
@@ -62,6 +63,42 @@ TEST(Calibration, GroupFitErrorsWeightedAndUnweighted) {
     expect_calibrated(phic, "phic" + tag);
     expect_calibrated(m, "m" + tag);
     expect_calibrated(log_k, "log_k" + tag);
+  }
+}
+
+// Errors in phi (as in our runs: a phi error of 0.0005-0.002 where phic - phi is
+// 0.01-0.03; here 0.001 with the closest point 0.02 below phic): with effective variance the group fit's errors stay calibrated; with
+// phi treated as exact they are too small (the pulls' spread is printed).
+TEST(Calibration, GroupFitWithPhiErrorsIsCalibratedByEffectiveVariance) {
+  SyntheticBinaryOptions o;
+  o.chi = {0.5};
+  o.closest_gap = 0.02;
+  o.phi_noise = 1e-3;
+  o.points_per_group = 12;
+  const BinaryTruth truth;
+  for (bool use_phi_errors : {true, false}) {
+    PullStats phic, m, log_k;
+    std::mt19937_64 rng(4321);
+    DivergenceOptions d;
+    d.use_phi_errors = use_phi_errors;
+    for (int r = 0; r < kReplicas; ++r) {
+      const auto g = synthesize_binary(truth, o, rng).front();
+      const auto fit = fit_divergence("g", 0.5, 0, g.points, d);
+      if (!fit.determined) continue;
+      EXPECT_EQ(fit.phi_errors_used, use_phi_errors);
+      phic.add(fit.phic.value, truth.phic(0.5), fit.phic.err);
+      m.add(fit.m.value, truth.m(0.5), fit.m.err);
+      log_k.add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
+    }
+    std::printf("phi errors %s: pull std phic %.2f m %.2f log_k %.2f\n", use_phi_errors ? "used" : "ignored",
+                phic.std(), m.std(), log_k.std());
+    if (use_phi_errors) {
+      expect_calibrated(phic, "phic (effective variance)");
+      expect_calibrated(m, "m (effective variance)");
+      expect_calibrated(log_k, "log_k (effective variance)");
+    } else {
+      EXPECT_GT(m.std(), 1.4) << "ignoring phi errors should understate the error of m";
+    }
   }
 }
 

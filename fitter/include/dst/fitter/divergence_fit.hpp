@@ -18,6 +18,7 @@ struct DivergencePoint {
   double phi = kNaN;
   double eta = kNaN;
   double eta_err = kNaN;  // absolute error of eta; NaN when the table has none
+  double phi_err = kNaN;  // standard error of phi; NaN when the table has none
 };
 
 struct DivergenceOptions {
@@ -33,7 +34,14 @@ struct DivergenceOptions {
   // 0.25: with 0.5, data whose closest point sits 0.1-0.24 below phic were
   // occasionally "determined" with errors several times too small.
   double max_relative_gap_error = 0.25;
+  // Propagate phi_err into each point's weight (effective variance): near phic an
+  // error in phi moves log eta by m/(phic - phi) times as much, so
+  //   sigma_eff^2 = sigma_log_eta^2 + (m / (phic - phi))^2 sigma_phi^2,
+  // evaluated at the previous solution and refitted until m settles (at most
+  // kEffectiveVarianceIterations solves). Only with eta_err (weighted fits).
+  bool use_phi_errors = true;
 };
+inline constexpr int kEffectiveVarianceIterations = 8;
 
 struct GroupFit {
   std::string label;       // value of the group column
@@ -48,7 +56,12 @@ struct GroupFit {
   std::string reason;      // why not determined; empty when determined
   double residual_rms_log_eta = kNaN;  // RMS of log eta residuals at the optimum
   SolverReport solver;
+  bool phi_errors_used = false;  // effective variance (DivergenceOptions::use_phi_errors)
+  int solves = 0;                // nonlinear solves (more than 1 with phi errors)
 };
+
+// sigma of log eta of one point with its phi error propagated through Eq. eta-phi.
+double effective_sigma_log_eta(double sigma_log_eta, double phi_err, double m, double gap);
 
 GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
                         const std::vector<DivergencePoint>& points,

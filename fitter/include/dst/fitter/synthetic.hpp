@@ -26,7 +26,8 @@ struct SyntheticBinaryOptions {
   double phi_min = 0.6;        // loosest packing of each group
   double closest_gap = 0.005;  // phic - phi of the densest point
   double noise = 0.03;         // relative (log-normal) noise on eta
-  bool with_errors = true;     // write eta_err = noise * eta
+  bool with_errors = true;     // write eta_err = noise * eta (and phi_err = phi_noise when > 0)
+  double phi_noise = 0.0;      // absolute error of the measured phi (errors in variables)
 };
 
 // Each group's gaps phic - phi are log-spaced, as they are when J is
