@@ -138,7 +138,11 @@ def main():
         for key in ("b_phic", "b_k", "b_m", "phic_f", "phic_nf", "k_f", "k_nf", "m_f", "m_nf"):
             w(f"| {key} | {fmt(fit.get(key), 4 if key.startswith('phic') else 3)} | {PAPER_B.get(key, '')} | {lit.get(key, '')} |")
         w("")
-        w("Per group (η/η0 = k (φc − φ)^−m, Eq. 2):\n")
+        w("Per group (η/η0 = k (φc − φ)^−m, Eq. 2). " + (
+            "Each point is weighted by its η error and its φ error propagated through Eq. 2 "
+            "(effective variance, docs/fitting.md): near φc the φ errors of 0.0005–0.002 weigh as "
+            "much as η's 3 %." if "propagated" in str(fit.get("phi_errors", "")) else
+            "φ is treated as exact.") + "\n")
         w("| N_f | χ_f | points | φc | k | m |\n|---|---|---|---|---|---|")
         for g in fit.get("groups", []):
             if g.get("determined"):
@@ -169,7 +173,12 @@ def main():
           + f" (method {fit_low.get('method')}; {fit_low.get('reason') or 'determined'}). Its two-stage fits: "
           + ", ".join(f"b_{q} = {fmt(fit_low.get('two_stage', {}).get(q, {}).get('b'), 2)}"
                       if fit_low.get("two_stage", {}).get(q, {}).get("determined") else f"b_{q} not determined"
-                      for q in ("phic", "k", "m")) + ".\n")
+                      for q in ("phic", "k", "m")) + ".")
+        bad = [g for g in fit_low.get("groups", []) if not g.get("determined")]
+        if bad:
+            w(f" {len(bad)} of {len(fit_low['groups'])} groups are not determined there: "
+              + "; ".join(f"N_f = {g['group']}: {g.get('reason')}" for g in bad) + ".")
+        w("")
     # CLM data against the binary fit's Eq. 4 at the measured phi and chi_f
     w("## CLM runs against the binary-fit prediction\n")
     clm_rows = tables["clm_pd"] + tables["clm_gd"]
@@ -178,10 +187,17 @@ def main():
           "(see above).\n")
     elif fit and clm_rows:
         d = []
+        within = 0
+        m_law, phic_law = dstfig.law(fit, "m"), dstfig.law(fit, "phic")
         for r in clm_rows:
             pred = dstfig.eta_model(fit, r["phi"], r["chi_f"])
             if pred > 0 and not math.isnan(pred):
                 d.append(abs(math.log(r["eta"]) - math.log(pred)))
+                # the run's own error, with its phi error propagated through Eq. 4
+                # (the laws' errors are not propagated: a lower bound on sigma)
+                slope = m_law(r["chi_f"]) / (phic_law(r["chi_f"]) - r["phi"])
+                sigma = math.hypot(r["eta_err"] / r["eta"], slope * r["phi_err"])
+                within += d[-1] <= 2 * sigma
         if not fit.get("determined"):
             laws = fit.get("laws", {})
             w("The binary combination fit is not fully determined, so Eq. 4 is evaluated with the "
@@ -194,7 +210,9 @@ def main():
             big = sum(1 for x in d if x > math.log(1.25))
             w(f"{len(d)} CLM runs with φ below the predicted φc(χ_f): median |Δ ln η| = "
               f"{statistics.median(d):.3f}, worst {max(d):.3f}; {big} of {len(d)} differ by more "
-              "than 25 % (the paper calls its agreement 'astonishing').\n")
+              f"than 25 %; {within} of {len(d)} agree within 2σ of the run's own error (η error "
+              "and φ error propagated through Eq. 4; the fitted laws' errors are not included). "
+              "The paper calls its agreement 'astonishing'.\n")
         else:
             w("No CLM run falls below the fitted φc(χ_f).\n")
     else:
