@@ -26,6 +26,7 @@ struct BenchArgs {
   double seconds = 1.0;  // target time of one measurement
   bool json = false;
   std::string work_dir;
+  int tile_from = 4096;  // sizes above this (multiples of it) are tiled in x
 };
 
 double Median(std::vector<double> v) {
@@ -48,10 +49,21 @@ int BenchCommand(const BenchArgs& a) {
   if (!a.json) fmt::print("{:>7} {:>7} {:>12} {:>12} {:>14} {:>10}\n", "N", "threads", "ns/(p step)",
                           "steps/strain", "s/strain", "pairs/p");
   for (int n : a.sizes) {
-    const RunConfig scene_config = ReferenceScene(n);
-    const std::string dir = fmt::format("{}/n{}", work, n);
-    std::filesystem::remove_all(dir);
-    const RunArchive scene = PrepareScene(scene_config, dir);
+    RunConfig scene_config = ReferenceScene(n);
+    RunArchive scene;
+    std::string prepared = "compacted and sheared";
+    if (a.tile_from > 0 && n > a.tile_from && n % a.tile_from == 0) {
+      // Large N: copies of the prepared tile_from scene side by side in x (see TileSceneInX).
+      const std::string dir = fmt::format("{}/n{}", work, a.tile_from);
+      std::filesystem::remove_all(dir);
+      const int copies = n / a.tile_from;
+      scene = TileSceneInX(PrepareScene(ReferenceScene(a.tile_from), dir), copies, &scene_config);
+      prepared = fmt::format("{} copies of the {}-disk scene side by side in x", copies, a.tile_from);
+    } else {
+      const std::string dir = fmt::format("{}/n{}", work, n);
+      std::filesystem::remove_all(dir);
+      scene = PrepareScene(scene_config, dir);
+    }
     for (int threads : a.threads) {
       // calibrate the step count to about a.seconds per measurement
       StepTiming probe = TimeSteps(scene_config, scene, 200, threads);
@@ -68,6 +80,7 @@ int BenchCommand(const BenchArgs& a) {
                             {"particles", t.particles},
                             {"threads", threads},
                             {"steps", steps},
+                            {"prepared", prepared},
                             {"repeats", a.repeats},
                             {"ns_per_particle_step", med},
                             {"ns_per_particle_step_all", ns},
@@ -101,6 +114,9 @@ void register_bench_commands(CLI::App& app) {
       ->check(CLI::Range(1, 100));
   cmd->add_option("--seconds", a->seconds, "target duration of one measurement");
   cmd->add_option("--work-dir", a->work_dir, "where the prepared scenes go");
+  cmd->add_option("--tile-from", a->tile_from,
+                  "prepare a size N > this that is a multiple of it as N/this copies of this size's scene "
+                  "side by side in x (default 4096; 0: compact every size itself)");
   cmd->add_flag("--json", a->json, "one JSON object");
   cmd->callback([a] { exit_code() = BenchCommand(*a); });
 }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <utility>
 #include <limits>
 
 #include "dst/engine/dynamics.hpp"
@@ -43,6 +44,58 @@ RunArchive PrepareScene(const RunConfig& config, const std::string& work_dir, do
   o.resume = false;
   RunSimulation(c, p, o);
   return ReadRunArchive(work_dir + "/run.h5");
+}
+
+RunArchive TileSceneInX(const RunArchive& scene, int copies, RunConfig* config) {
+  const SystemState& in = scene.state;
+  const int nf = in.n_free, nb = in.n_bottom, nt = in.n_top;
+  RunArchive out;
+  SystemState& s = out.state;
+  s = in;
+  s.n_free = copies * nf;
+  s.n_bottom = copies * nb;
+  s.n_top = copies * nt;
+  s.lx = copies * in.lx;
+  s.free_area = copies * in.free_area;
+  s.max_build_displacement2 = 0.0;
+  s.p.resize(static_cast<std::size_t>(s.total()));
+  // old index k, copy c -> new index: each group (free, bottom, top) laid out copy by copy
+  const auto map = [&](int k, int c) {
+    if (k < nf) return c * nf + k;
+    if (k < nf + nb) return s.first_bottom() + c * nb + (k - nf);
+    return s.first_top() + c * nt + (k - nf - nb);
+  };
+  for (int c = 0; c < copies; ++c)
+    for (int k = 0; k < in.total(); ++k) {
+      const auto to = static_cast<std::size_t>(map(k, c));
+      const auto from = static_cast<std::size_t>(k);
+      s.p.x[to] = in.p.x[from] + c * in.lx;
+      for (auto member : {&Particles::y, &Particles::theta, &Particles::vx, &Particles::vy, &Particles::omega,
+                          &Particles::radius, &Particles::zeta, &Particles::zeta_rot, &Particles::mu})
+        (s.p.*member)[to] = (in.p.*member)[from];
+      s.p.kind[to] = in.p.kind[from];
+    }
+  const ContactHistory& h = scene.history;
+  for (int c = 0; c < copies; ++c)
+    for (std::size_t q = 0; q < h.i.size(); ++q) {
+      const int i = h.i[q], j = h.j[q];
+      // A pair across the periodic seam of the original cell joins neighbouring copies.
+      const double dx = in.p.x[static_cast<std::size_t>(j)] - in.p.x[static_cast<std::size_t>(i)];
+      const int cj = dx > 0.5 * in.lx ? (c + copies - 1) % copies : dx < -0.5 * in.lx ? (c + 1) % copies : c;
+      int a = map(i, c), b = map(j, cj);
+      double sign = 1.0;
+      if (a > b) {  // the list keeps i < j; the spring of (j, i) is minus that of (i, j)
+        std::swap(a, b);
+        sign = -1.0;
+      }
+      out.history.i.push_back(a);
+      out.history.j.push_back(b);
+      out.history.xi_x.push_back(sign * h.xi_x[q]);
+      out.history.xi_y.push_back(sign * h.xi_y[q]);
+    }
+  config->system.n = s.n_free;
+  config->system.lx = s.lx;
+  return out;
 }
 
 StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long steps, int threads) {

@@ -6,6 +6,9 @@
 
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
+#include "dst/engine/dynamics.hpp"
+#include "dst/engine/neighbor_list.hpp"
+#include "dst/engine/step_benchmark.hpp"
 #include "test_util.hpp"
 
 namespace dst {
@@ -260,6 +263,57 @@ TEST(Config, IsValidNamesKeyValueAndConstraint) {
   c.friction.fcl = std::nan("");
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_NE(why.find("finite"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dst
+
+namespace dst {
+namespace {
+
+// The x-tiled benchmark scene (large N without compacting a tall cell) is the
+// same physics: every copy of a disk feels the force of the original, springs
+// across the seam included.
+TEST(StepBenchmark, TiledSceneGivesEachCopyTheOriginalForces) {
+  RunConfig c = ReferenceScene(128);
+  const RunArchive scene = PrepareScene(c, testing::TempDir("tile"), 0.05);
+  RunConfig tiled_config = c;
+  const RunArchive tiled = TileSceneInX(scene, 3, &tiled_config);
+  EXPECT_EQ(tiled_config.system.n, 3 * c.system.n);
+  EXPECT_DOUBLE_EQ(tiled_config.system.lx, 3 * scene.state.lx);
+  EXPECT_EQ(tiled.history.i.size(), 3 * scene.history.i.size());
+
+  ForceParams fp;
+  fp.kn = 2000.0;
+  fp.kt = 1000.0;
+  fp.model = FrictionModel::kConstant;  // friction everywhere: the springs matter
+  fp.mu = 1.0;
+  fp.dt = 1e-4;
+  const auto forces = [&](const RunArchive& a) {
+    SystemState s = a.state;
+    NeighborList list(0.3);
+    list.Build(s);
+    list.SetHistory(a.history.i, a.history.j, a.history.xi_x, a.history.xi_y);
+    ComputeContactForces(s, list, fp);
+    return s;
+  };
+  const SystemState one = forces(scene), three = forces(tiled);
+  const auto copy_index = [&](int k, int copy) {
+    const SystemState& o = scene.state;
+    if (k < o.n_free) return copy * o.n_free + k;
+    if (k < o.first_top()) return three.first_bottom() + copy * o.n_bottom + (k - o.n_free);
+    return three.first_top() + copy * o.n_top + (k - o.first_top());
+  };
+  double largest = 0.0;
+  for (int copy = 0; copy < 3; ++copy)
+    for (int k = 0; k < one.total(); ++k) {
+      const auto a = static_cast<std::size_t>(k), b = static_cast<std::size_t>(copy_index(k, copy));
+      ASSERT_NEAR(three.p.fx[b], one.p.fx[a], 1e-9) << "copy " << copy << " disk " << k;
+      ASSERT_NEAR(three.p.fy[b], one.p.fy[a], 1e-9) << "copy " << copy << " disk " << k;
+      ASSERT_NEAR(three.p.torque[b], one.p.torque[a], 1e-9) << "copy " << copy << " disk " << k;
+      largest = std::max(largest, std::abs(one.p.torque[a]));
+    }
+  EXPECT_GT(largest, 1e-3);  // tangential springs were carried, not zero
 }
 
 }  // namespace

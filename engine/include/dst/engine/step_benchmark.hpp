@@ -18,6 +18,14 @@ RunConfig ReferenceScene(int n = 948);
 // shear) in work_dir and returns it.
 RunArchive PrepareScene(const RunConfig& config, const std::string& work_dir, double strain = 0.05);
 
+// `copies` copies of a prepared scene side by side in x (Lx times copies, the
+// same height), with the contact history carried over, including pairs across
+// the periodic seam (they join neighbouring copies). For large N: compacting a
+// cell of 16 384 disks at the reference aspect ratio (4x taller than 948's)
+// costs ~70x the 948-disk compaction, while the per-particle step cost is set by
+// the local structure, which the copies keep. The config's n and lx follow.
+RunArchive TileSceneInX(const RunArchive& scene, int copies, RunConfig* config);
+
 struct StepTiming {
   long steps = 0;
   int particles = 0;         // free + wall disks
