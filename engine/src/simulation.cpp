@@ -349,15 +349,23 @@ bool Simulation::Compact() {
       phase_steps_ = 0;
       phase_strain_ = 0.0;
       const double fall_speed = mp.load / zeta_wall;
-      const double max_time = 1e5 / fall_speed;  // generous: ~100x the free fall through the cell
+      // Generous: at 948 disks a stage settles within seconds (< 1e6 steps), the
+      // gap relaxing over ~1000 eta0/P. One that has not settled after 5e4 eta0/P
+      // of its load (~1.3e7 steps at the default dt, minutes) never will: the disks
+      // jitter without a blow-up, as a dt_factor past the stability limit makes
+      // them (dt_factor 0.8 at J = 1e-2 ran 1.8e7 steps at a fixed gap before this
+      // bound, which was 1e5/fall_speed, i.e. ~4e6 eta0/P).
+      const double stage_pressure = mp.load / s.lx;
+      const double max_time = 5e4 / stage_pressure;  // eta0 = 1
       int calm_checks = 0;
+      double wall_force = 0.0;
       for (double t = 0.0; t < max_time; t += dt) {
         if (!Forces(dt)) return false;
         AdvanceEuler(s, mp, dt);
         ++a_.counters.compaction_steps;
         ++phase_steps_;
         if (a_.counters.compaction_steps % 1000 == 0) {
-          double wall_force = 0.0;
+          wall_force = 0.0;
           for (int k = s.first_top(); k < s.total(); ++k) wall_force += s.p.fy[k];
           const bool balanced = std::abs(wall_force - mp.load) < 0.05 * mp.load;
           const bool calm = std::abs(s.v_top) < 1e-2 * fall_speed;  // the settling phase does the rest
@@ -366,6 +374,15 @@ bool Simulation::Compact() {
           Report(Phase::kCompaction, s.gap(), 0.0, a_.counters.compaction_steps);
           if (StopRequested()) return true;
         }
+      }
+      if (calm_checks < 3) {
+        blow_up_ = fmt::format(
+            "compaction under {:g} P did not settle {}: after {:.3g} eta0/P (of that load) the wall force is {:.3g} of the "
+            "load and the wall moves at {:.2g} of its free-fall speed; the disks jitter without a blow-up, "
+            "as they do past the stability limit: lower run.dt_factor (now {})",
+            load_factor, Where(), max_time * stage_pressure, wall_force / mp.load,
+            s.v_top / fall_speed, cfg_.run.dt_factor);
+        return false;
       }
     }
   } else {
