@@ -1,0 +1,106 @@
+"""Are the committed error bars honest? Re-run committed runs with a perturbed trajectory
+and compare: the pull (new - committed) / sqrt(err_new^2 + err_committed^2) of each
+quantity should scatter with a standard deviation of about 1 if the stated standard
+errors describe run-to-run variation.
+
+    error_bar_check.py --dst DST_PERTURBED --results results --output results/error_bars
+                       [--family paper_binary] [--min-J 1e-3]
+
+DST_PERTURBED is a dst whose arithmetic differs from the committed runs' in the last
+bits only (e.g. a build of the branch perf-bit-changing: the tangential spring rotated
+without a division); the same physics and seed then give a different trajectory from
+the same start, i.e. an independent-ish realisation of the same steady state. Runs of
+the family that are pressure controlled, not warm started and at J >= --min-J are
+re-run from the resolved configuration in their record.json, in a scratch folder.
+
+Writes OUTPUT/summary.json: per run the committed and new phi, eta (with errors) and
+pulls, per J the RMS pull of phi and eta, and the provenance (both dst versions, the
+command line).
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+QUANTITIES = ("phi", "eta", "mu", "chi_f")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dst", required=True, help="the perturbed dst binary")
+    ap.add_argument("--results", default="results")
+    ap.add_argument("--output", default="results/error_bars")
+    ap.add_argument("--family", default="paper_binary")
+    ap.add_argument("--min-J", type=float, default=1e-3)
+    args = ap.parse_args()
+
+    version = subprocess.run([args.dst, "--version"], capture_output=True, text=True, check=True).stdout.strip()
+    picks = []
+    for path in sorted(glob.glob(os.path.join(args.results, "runs", "*", "record.json"))):
+        r = json.load(open(path))
+        s = r.get("summary", {})
+        if args.family not in r.get("families", []) or r.get("warm_start_from"):
+            continue
+        if s.get("termination") not in ("completed", "target_error_reached"):
+            continue
+        if "mode: pressure" not in r["resolved_yaml"] or s.get("J", 0) < args.min_J:
+            continue
+        picks.append((s["J"], path, r))
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for J, path, r in sorted(picks, key=lambda p: -p[0]):
+            run_id = os.path.basename(os.path.dirname(path))
+            yaml_path = os.path.join(tmp, run_id + ".yaml")
+            with open(yaml_path, "w") as f:
+                f.write(r["resolved_yaml"])
+            out = os.path.join(tmp, run_id)
+            subprocess.run([args.dst, "run", yaml_path, "-o", out], check=True,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            new = json.load(open(os.path.join(out, "summary.json")))
+            old = r["summary"]
+            row = {"run_id": run_id, "J": J, "committed_git_describe": r.get("provenance", {}).get("git_describe"),
+                   "measured_strain_committed": old["strain"] - old["transient_strain"],
+                   "measured_strain_new": new["strain"] - new["transient_strain"]}
+            for q in QUANTITIES:
+                sigma = math.hypot(old[q + "_err"], new[q + "_err"])
+                row[q] = {"committed": old[q], "committed_err": old[q + "_err"], "new": new[q],
+                          "new_err": new[q + "_err"], "pull": (new[q] - old[q]) / sigma if sigma > 0 else None}
+            runs.append(row)
+            print(f"J = {J:.3g} {run_id}: " + ", ".join(
+                f"{q} pull {row[q]['pull']:+.1f}" for q in QUANTITIES if row[q]["pull"] is not None), flush=True)
+    by_J = {}
+    for row in runs:
+        by_J.setdefault(f"{row['J']:.6g}", []).append(row)
+    per_J = []
+    for J, rows in sorted(by_J.items(), key=lambda kv: float(kv[0])):
+        entry = {"J": float(J), "runs": len(rows),
+                 "median_measured_strain": statistics.median(r["measured_strain_committed"] for r in rows),
+                 # the wall relaxes over ~1000 eta0/P (docs/physics.md), i.e. 1000 J strain
+                 "wall_relaxation_strain": 1000 * float(J)}
+        for q in QUANTITIES:
+            pulls = [r[q]["pull"] for r in rows if r[q]["pull"] is not None]
+            entry[q + "_rms_pull"] = math.sqrt(sum(p * p for p in pulls) / len(pulls)) if pulls else None
+        per_J.append(entry)
+    os.makedirs(args.output, exist_ok=True)
+    summary = {"schema": "dst.error_bar_check", "schema_version": 1,
+               "command_line": " ".join([os.path.basename(sys.argv[0])] + sys.argv[1:]),
+               "perturbed_dst": version, "family": args.family, "min_J": args.min_J,
+               "note": "RMS pull ~1 means the stated standard errors describe run-to-run variation; "
+                       ">> 1 means they are too small",
+               "per_J": per_J, "runs": runs}
+    with open(os.path.join(args.output, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+    for e in per_J:
+        print(f"J = {e['J']:.3g}: {e['runs']} runs, measured ~{e['median_measured_strain']:.1f} strain "
+              f"(wall relaxation ~{e['wall_relaxation_strain']:.3g} strain): RMS pull " +
+              ", ".join(f"{q} {e[q + '_rms_pull']:.1f}" for q in QUANTITIES if e[q + "_rms_pull"] is not None))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
