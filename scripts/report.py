@@ -292,6 +292,27 @@ def main():
     else:
         w("Not run yet (lowest priority of this session's compute).\n")
 
+    w("## Are the error bars honest?\n")
+    eb = dstfig.read_json(os.path.join(R, "error_bars", "summary.json"))
+    if eb:
+        w(f"`{eb['command_line']}` re-ran the {eb['family']} runs at J ≥ {eb['min_J']:g} with a dst whose "
+          f"arithmetic differs in the last bits ({eb['perturbed_dst']}, branch perf-bit-changing): the same "
+          "start, a different trajectory. If the standard errors describe run-to-run variation, the pulls "
+          "(new − committed)/σ scatter with RMS ≈ 1.\n")
+        w("| J | runs | measured strain (median) | wall relaxation (~1000 J strain) | RMS pull φ | η | μ | χ_f |\n"
+          "|---|---|---|---|---|---|---|---|")
+        for e in eb["per_J"]:
+            f = lambda q: f"{e[q + '_rms_pull']:.1f}" if e.get(q + "_rms_pull") is not None else ""  # noqa: E731
+            w(f"| {e['J']:g} | {e['runs']} | {e['median_measured_strain']:.1f} | {e['wall_relaxation_strain']:g} | "
+              f"{f('phi')} | {f('eta')} | {f('mu')} | {f('chi_f')} |")
+        w("\nWhere the run measures fewer strain units than the wall needs to relax, the φ errors are "
+          "too small: φ follows the gap, which wanders on the wall's time scale (~1000 η0/P), far longer "
+          "than such a run. The errors of η, μ and χ_f are closer to honest. Fixing this needs runs that "
+          "measure several wall relaxation times (a change of the run configuration, so every run id "
+          "changes); it is the next step, not done here.\n")
+    else:
+        w("Not checked yet (`scripts/error_bar_check.py`).\n")
+
     w("## Steady state: is the band pressure the imposed P?\n")
     w("Force balance requires the central band's σ_yy to equal P on average in steady "
       "state. Runs where it differs by more than max(5 %, 3σ):\n")
