@@ -305,11 +305,15 @@ def main():
             f = lambda q: f"{e[q + '_rms_pull']:.1f}" if e.get(q + "_rms_pull") is not None else ""  # noqa: E731
             w(f"| {e['J']:g} | {e['runs']} | {e['median_measured_strain']:.1f} | {e['wall_relaxation_strain']:g} | "
               f"{f('phi')} | {f('eta')} | {f('mu')} | {f('chi_f')} |")
-        w("\nWhere the run measures fewer strain units than the wall needs to relax, the φ errors are "
-          "too small: φ follows the gap, which wanders on the wall's time scale (~1000 η0/P), far longer "
-          "than such a run. The errors of η, μ and χ_f are closer to honest. Fixing this needs runs that "
-          "measure several wall relaxation times (a change of the run configuration, so every run id "
-          "changes); it is the next step, not done here.\n")
+        w("\nThe errors of η and μ are roughly honest (RMS pull 0.8–2.5). Those of φ are not, and the "
+          "more so the higher J: φ follows the gap, which wanders on the wall's time scale (~1000 η0/P), "
+          "and at J ≥ 0.01 the runs measure far fewer strain units than that. Those of χ_f are not either: "
+          "the perturbed build also orders the disks differently, so a binary mix gets another random set "
+          "of frictional disks, and the time-average errors do not include that sample-to-sample "
+          "variation (it also adds to φ's pulls at low J). Fixing this needs runs that measure several "
+          "wall relaxation times and ensemble errors over seeds (a change of the run configuration, so "
+          "every run id changes); it is the next step, not done here. Until then the φ and χ_f errors "
+          "of these tables are lower bounds.\n")
     else:
         w("Not checked yet (`scripts/error_bar_check.py`).\n")
 
