@@ -265,24 +265,26 @@ void FreeDiskVelocities(int n, double gammadot, double y_mid, double drain, doub
     omega[k] = -0.5 * gammadot + torque[k] / zeta_rot[k];
   }
 }
+}  // namespace
 
-// Top wall: pressure control balances the wall's contact force against the load
-// through the wall's own drag (sum of its disks' Stokes drags). Sets s.v_top and
-// returns the drain rate of the free disks (their affine vertical flow).
-double UpdateTopWallSpeed(SystemState& s, const MotionParams& mp) {
+void ComputeVelocities(SystemState& s, const MotionParams& mp) {
+  Particles& p = s.p;
+  const double y_mid = s.y_mid();
+  const double gap = s.gap();
+  // Top wall: pressure control balances the wall's contact force against the load
+  // through the wall's own drag (sum of its disks' Stokes drags).
   double top_force_y = 0.0;
-  for (int k = s.first_top(); k < s.total(); ++k) top_force_y += s.p.fy[k];
+  for (int k = s.first_top(); k < s.total(); ++k) top_force_y += p.fy[k];
   switch (mp.wall) {
     case WallMotion::kFixedGap: s.v_top = 0.0; break;
     case WallMotion::kPressureLoad: s.v_top = (top_force_y - mp.load) / mp.zeta_wall; break;
     case WallMotion::kConstantSpeed: s.v_top = mp.wall_speed; break;
   }
-  return mp.drained ? s.v_top / s.gap() : 0.0;
-}
-
-// Wall disks are glued to their wall, which moves with the affine flow at its height.
-void SetWallDiskVelocities(SystemState& s, const MotionParams& mp, double y_mid) {
-  Particles& p = s.p;
+  const double drain = mp.drained ? s.v_top / gap : 0.0;
+  FreeDiskVelocities(s.n_free, mp.gammadot, y_mid, drain, s.y_bottom, p.y.data(), p.fx.data(),
+                     p.fy.data(), p.torque.data(), p.zeta.data(), p.zeta_rot.data(), p.vx.data(),
+                     p.vy.data(), p.omega.data());
+  // Wall disks are glued to their wall, which moves with the affine flow at its height.
   const double v_bottom_x = mp.gammadot * (s.y_bottom - y_mid);
   const double v_top_x = mp.gammadot * (s.y_top - y_mid);
   for (int k = s.first_bottom(); k < s.first_top(); ++k) {
@@ -297,79 +299,39 @@ void SetWallDiskVelocities(SystemState& s, const MotionParams& mp, double y_mid)
   }
 }
 
-struct MoveParams {
-  double gammadot, y_mid, drain, y_bottom, dt, lx, inv_lx;
-};
-struct MoveMaxima {
-  double nonaffine2, displacement2;
-};
-
-// Euler step of disks [0, n): velocities (FreeDiskVelocities' arithmetic) when
-// kFree, else the stored ones (wall disks); move, wrap in x, track the displacement
-// since the last list build and the largest non-affine speed of free disks. One pass
-// over the arrays instead of two; the same operations in the same order as the
-// velocity pass followed by the move pass, so the same bits.
-template <bool kFree>
-MoveMaxima MoveDisks(int n, const MoveParams m, MoveMaxima acc, const double* __restrict fx,
-                     const double* __restrict fy, const double* __restrict torque,
-                     const double* __restrict zeta, const double* __restrict zeta_rot, double* __restrict x,
-                     double* __restrict y, double* __restrict th, double* __restrict ddx,
-                     double* __restrict ddy, double* __restrict vx, double* __restrict vy,
-                     double* __restrict om) {
-  for (int k = 0; k < n; ++k) {
-    const double yk = y[k];
-    if constexpr (kFree) {
-      vx[k] = m.gammadot * (yk - m.y_mid) + fx[k] / zeta[k];
-      vy[k] = m.drain * (yk - m.y_bottom) + fy[k] / zeta[k];
-      om[k] = -0.5 * m.gammadot + torque[k] / zeta_rot[k];
-      const double ux = vx[k] - m.gammadot * (yk - m.y_mid);
-      acc.nonaffine2 = std::max(acc.nonaffine2, ux * ux + vy[k] * vy[k]);
-    } else {
-      acc.nonaffine2 = std::max(acc.nonaffine2, 0.0);
-    }
-    double xn = x[k] + vx[k] * m.dt;
-    xn -= m.lx * std::floor(xn * m.inv_lx);
-    x[k] = xn;
-    y[k] = yk + vy[k] * m.dt;
-    th[k] += om[k] * m.dt;
-    ddx[k] += vx[k] * m.dt;
-    ddy[k] += vy[k] * m.dt;
-    acc.displacement2 = std::max(acc.displacement2, ddx[k] * ddx[k] + ddy[k] * ddy[k]);
-  }
-  return acc;
-}
-}  // namespace
-
-void ComputeVelocities(SystemState& s, const MotionParams& mp) {
-  Particles& p = s.p;
-  const double y_mid = s.y_mid();
-  const double drain = UpdateTopWallSpeed(s, mp);
-  FreeDiskVelocities(s.n_free, mp.gammadot, y_mid, drain, s.y_bottom, p.y.data(), p.fx.data(),
-                     p.fy.data(), p.torque.data(), p.zeta.data(), p.zeta_rot.data(), p.vx.data(),
-                     p.vy.data(), p.omega.data());
-  SetWallDiskVelocities(s, mp, y_mid);
-}
-
 double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
-  // The velocities of ComputeVelocities and the move in one pass over the free
-  // disks, then the wall disks (free disks come first in the arrays).
+  ComputeVelocities(s, mp);
+  // One fused pass over the free disks: move, wrap, track the displacement since
+  // the last list build and the largest non-affine speed.
   Particles& p = s.p;
-  const double y_mid = s.y_mid();
-  const double drain = UpdateTopWallSpeed(s, mp);
-  SetWallDiskVelocities(s, mp, y_mid);
-  const MoveParams m{mp.gammadot, y_mid, drain, s.y_bottom, dt, s.lx, 1.0 / s.lx};
-  MoveMaxima acc{0.0, s.max_build_displacement2};
-  acc = MoveDisks<true>(s.n_free, m, acc, p.fx.data(), p.fy.data(), p.torque.data(), p.zeta.data(),
-                        p.zeta_rot.data(), p.x.data(), p.y.data(), p.theta.data(), p.dx_build.data(),
-                        p.dy_build.data(), p.vx.data(), p.vy.data(), p.omega.data());
-  const int walls = s.total() - s.n_free;
-  const std::size_t w = static_cast<std::size_t>(s.n_free);
-  acc = MoveDisks<false>(walls, m, acc, nullptr, nullptr, nullptr, nullptr, nullptr, p.x.data() + w,
-                         p.y.data() + w, p.theta.data() + w, p.dx_build.data() + w, p.dy_build.data() + w,
-                         p.vx.data() + w, p.vy.data() + w, p.omega.data() + w);
-  s.max_build_displacement2 = acc.displacement2;
+  const double y_mid_before = s.y_mid();
+  const double lx = s.lx, inv_lx = 1.0 / lx, gd = mp.gammadot;
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict th = p.theta.data();
+  double* __restrict ddx = p.dx_build.data();
+  double* __restrict ddy = p.dy_build.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict om = p.omega.data();
+  const int n = s.total();
+  double max_nonaffine2 = 0.0, max_disp2 = s.max_build_displacement2;
+  for (int k = 0; k < n; ++k) {
+    const double ux = vx[k] - gd * (y[k] - y_mid_before);
+    const double nonaffine2 = k < s.n_free ? ux * ux + vy[k] * vy[k] : 0.0;
+    max_nonaffine2 = std::max(max_nonaffine2, nonaffine2);
+    double xn = x[k] + vx[k] * dt;
+    xn -= lx * std::floor(xn * inv_lx);
+    x[k] = xn;
+    y[k] += vy[k] * dt;
+    th[k] += om[k] * dt;
+    ddx[k] += vx[k] * dt;
+    ddy[k] += vy[k] * dt;
+    max_disp2 = std::max(max_disp2, ddx[k] * ddx[k] + ddy[k] * ddy[k]);
+  }
+  s.max_build_displacement2 = max_disp2;
   s.y_top += s.v_top * dt;
-  return std::sqrt(acc.nonaffine2) * dt;
+  return std::sqrt(max_nonaffine2) * dt;
 }
 
 }  // namespace dst
