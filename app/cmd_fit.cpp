@@ -232,16 +232,11 @@ int run_fit_clm(const ClmArgs& a) {
     binary = read_json_file(a.binary);
     if (!binary.contains("laws") || !binary["laws"].is_object())
       throw std::invalid_argument(fmt::format("{}: key 'laws': missing (written by an older `dst fit binary`: rerun it)", a.binary));
-    const json& laws = binary["laws"];
-    if (!laws.value("complete", false))
-      throw std::invalid_argument(fmt::format("{}: key 'laws.complete': false: {}", a.binary, laws.value("reason", "")));
     // Validate all three before fitting anything.
-    const auto phic = fitter::chi_law_from_json(laws["phic"], a.binary, "laws.phic");
-    fitter::chi_law_from_json(laws["k"], a.binary, "laws.k");
-    fitter::chi_law_from_json(laws["m"], a.binary, "laws.m");
+    const auto laws = fitter::eta_laws_from_json(binary["laws"], a.binary);
     // Eq. phi takes phic(chi) from the binary series when it has the combination form.
-    if (phic.form == fitter::ChiLawForm::combination)
-      phi_options.fixed_phic = phic.combination;
+    if (laws.phic.form == fitter::ChiLawForm::combination)
+      phi_options.fixed_phic = laws.phic.combination;
     else
       phic_note = "the binary phic law is interpolated, so Eq. phi fits its own phic(chi)";
   }

@@ -92,4 +92,12 @@ ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const
   }
 }
 
+EtaLaws eta_laws_from_json(const nlohmann::json& laws, const std::string& path) {
+  if (!laws.is_object()) throw std::invalid_argument(fmt::format("{}: key 'laws': not an object", path));
+  if (!laws.value("complete", false))
+    throw std::invalid_argument(fmt::format("{}: key 'laws.complete': false: {}", path, laws.value("reason", "")));
+  return {chi_law_from_json(laws["phic"], path, "laws.phic"), chi_law_from_json(laws["k"], path, "laws.k"),
+          chi_law_from_json(laws["m"], path, "laws.m")};
+}
+
 }  // namespace dst::fitter

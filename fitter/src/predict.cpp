@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace dst::fitter {
 namespace {
@@ -40,9 +41,10 @@ PredictionModel load_prediction_model(const nlohmann::json& fit, const std::stri
     throw std::invalid_argument(fmt::format("{}: key 'schema': expected \"dst.fit\"", path));
   PredictionModel m;
   if (fit.contains("laws")) {
-    m.phic = chi_law_from_json(fit["laws"]["phic"], path, "laws.phic");
-    m.k = chi_law_from_json(fit["laws"]["k"], path, "laws.k");
-    m.m = chi_law_from_json(fit["laws"]["m"], path, "laws.m");
+    auto laws = eta_laws_from_json(fit["laws"], path);
+    m.phic = std::move(laws.phic);
+    m.k = std::move(laws.k);
+    m.m = std::move(laws.m);
   } else {
     m.phic = law_at(fit, "", "phic", path);
     m.k = law_at(fit, "", "k", path);

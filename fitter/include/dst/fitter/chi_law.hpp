@@ -47,4 +47,12 @@ nlohmann::json to_json(const ChiLaw& law);
 // the key, e.g. "results/fits/clm.json: key 'laws.m.knots[2].chi': missing".
 ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const std::string& key);
 
+// phic(chi), k(chi) and m(chi) of Eq. eta-chi from the `laws` section that
+// `dst fit binary` writes and `dst fit clm` copies. Throws std::invalid_argument
+// naming the file and key, e.g. "FIT.json: key 'laws.complete': false: m: ...".
+struct EtaLaws {
+  ChiLaw phic, k, m;
+};
+EtaLaws eta_laws_from_json(const nlohmann::json& laws, const std::string& path);
+
 }  // namespace dst::fitter
