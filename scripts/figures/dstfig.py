@@ -6,6 +6,7 @@ Every figure is drawn from files the workflow produced: family tables
 beyond evaluating the fitted laws of the paper (Eqs. phic, eta-chi, chi_f, phi).
 """
 import csv
+import functools
 import json
 import math
 import os
@@ -156,10 +157,12 @@ def chi_model(clm_fit, fcl, J):
     return k1 + (1 - k1) * J ** k2 / (k3 + J ** k2)
 
 
+@functools.lru_cache(maxsize=None)
 def git_describe():
     """The code version that draws the figures: `git describe`, with -dirty only when
     files outside results/ differ. A figure target runs after its fits rewrote files
-    under results/, so plain --dirty would mark every regeneration dirty."""
+    under results/, so plain --dirty would mark every regeneration dirty. Asked once
+    per process: every saved figure (PNG and PDF) stamps it."""
     here = os.path.dirname(os.path.abspath(__file__))
     try:
         run = lambda *a: subprocess.run(["git", *a], cwd=here, capture_output=True, text=True,  # noqa: E731
