@@ -67,6 +67,35 @@ void AssignFriction(SystemState& s, const RunConfig& config) {
   }
 }
 
+// Memory order of the free disks: rows of one mean diameter in y, by x within a
+// row. The pair kernel reads both disks of every pair, so disks that touch should
+// sit close in memory; random sequential addition leaves them scattered, which
+// made 4096 disks cost ~1.7x per disk what 948 do (docs/performance.md). Shear
+// keeps this order useful: a row moves together with the affine flow and only
+// wraps in x, and disks leave their row only by slow non-affine motion.
+void SortFreeDisksByPosition(SystemState& s) {
+  const int n = s.n_free;
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  const auto row = [&](int k) { return static_cast<long>(std::floor((s.p.y[k] - s.y_bottom) / 1.0)); };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const long ra = row(a), rb = row(b);
+    return ra != rb ? ra < rb : s.p.x[a] < s.p.x[b];
+  });
+  Particles sorted = s.p;
+  for (int to = 0; to < n; ++to) {
+    const auto from = static_cast<std::size_t>(order[static_cast<std::size_t>(to)]);
+    const auto t = static_cast<std::size_t>(to);
+    for (auto member : {&Particles::x, &Particles::y, &Particles::theta, &Particles::vx, &Particles::vy,
+                        &Particles::omega, &Particles::radius, &Particles::zeta, &Particles::zeta_rot,
+                        &Particles::mu, &Particles::fx, &Particles::fy, &Particles::torque,
+                        &Particles::dx_build, &Particles::dy_build})
+      (sorted.*member)[t] = (s.p.*member)[from];
+    sorted.kind[t] = s.p.kind[from];
+  }
+  s.p = std::move(sorted);
+}
+
 SystemState CreateRandomPacking(const RunConfig& config, double place_phi) {
   std::mt19937_64 rng(config.system.seed);
   const double lx = config.system.lx;
@@ -172,6 +201,7 @@ SystemState CreateRandomPacking(const RunConfig& config, double place_phi) {
           "random placement failed for disk {} at area fraction {}: lower the placement density",
           idx, place_phi));
   }
+  SortFreeDisksByPosition(s);
   AssignDrag(s);
   AssignFriction(s, config);
   return s;

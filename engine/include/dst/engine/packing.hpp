@@ -16,8 +16,13 @@ inline double Uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
-// Builds walls and free disks at a loose area fraction (place_phi) from the seed.
-// Per-disk friction (binary rule) and drag coefficients are set here too.
+// Reorders the free disks in memory: rows of height 1 (mean diameter) in y, by x
+// within a row, so that touching disks sit close in memory (packing.cpp).
+void SortFreeDisksByPosition(SystemState& s);
+
+// Builds walls and free disks at a loose area fraction (place_phi) from the seed,
+// in SortFreeDisksByPosition order. Per-disk friction (binary rule) and drag
+// coefficients are set here too.
 SystemState CreateRandomPacking(const RunConfig& config, double place_phi = 0.45);
 
 // Sets mu_i of every particle for the configured friction rule. Binary: exactly
