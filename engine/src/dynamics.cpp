@@ -88,16 +88,19 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
     const double vry = (pvy[i] + pom[i] * ri * nx) - (pvy[j] - pom[j] * rj * nx);
     const double vn = vrx * nx + vry * ny;
     const double vtx = vrx - vn * nx, vty = vry - vn * ny;
-    // contact::TangentialSpring: (a) rotate the spring into the tangent keeping |xi|,
+    // contact::TangentialSpring: (a) rotate the spring into the tangent keeping |xi|.
+    // In 2D the tangent is t = (-ny, nx), so the projection of xi onto it, rescaled
+    // to |xi|, is sign(xi . t) |xi| t: one square root and no division, where the
+    // readable form (project, then scale by sqrt(|xi|^2 / |xi_t|^2)) needs both on
+    // the critical path (the divider was ~25 % of this loop, perf annotate). Equal
+    // up to rounding; FastVsReference holds the two together.
     const double ox = hx[k], oy = hy[k];
-    const double old_len2 = ox * ox + oy * oy;
-    const double xn = ox * nx + oy * ny;
-    const double tx = ox - xn * nx, ty = oy - xn * ny;
-    const double new_len2 = tx * tx + ty * ty;
-    const double keep = new_len2 > 0.0 ? std::sqrt(old_len2 / new_len2) : 1.0;
+    const double along_t = oy * nx - ox * ny;
+    const double len = std::sqrt(ox * ox + oy * oy);
+    const double signed_len = along_t > 0.0 ? len : along_t < 0.0 ? -len : 0.0;
     // (b) integrate the tangential velocity,
-    double xi_x = tx * keep + vtx * dt;
-    double xi_y = ty * keep + vty * dt;
+    double xi_x = -signed_len * ny + vtx * dt;
+    double xi_y = signed_len * nx + vty * dt;
     // (c) cap at mu f_n (slip rescales the spring); frictional only while mu_ij > 0.
     const bool frictional = (mu_ij > 0.0) & (kt > 0.0);  // no short-circuit: no branch
     double ftx = -kt * xi_x, fty = -kt * xi_y;
