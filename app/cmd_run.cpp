@@ -36,6 +36,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const Provenance& p) {
   for (const auto& f : kSummaryEstimates) {
     j[f.name] = (s.*f.member).value;
     j[std::string(f.name) + "_err"] = (s.*f.member).err;
+    j[std::string(f.name) + "_err_converged"] = (s.*f.member).converged;
   }
   for (const auto& f : kSummaryScalars) j[f.name] = s.*f.member;
   j["transient_detected"] = s.transient_detected;

@@ -69,13 +69,14 @@ bool RunConfig::IsValid(std::string* why) const {
                            friction.frictional_fraction, control.J, control.phi, control.rate,
                            run.strain, run.transient, run.settle_strain, run.settle_time, run.dt_factor, run.max_displacement,
                            run.sample_every, run.checkpoint_every, run.target_rel_error,
-                           run.max_overlap, output.snapshot_every};
+                           run.target_phi_error, run.min_measure_time, run.max_time, run.max_overlap, output.snapshot_every};
   const char* names[] = {"system.lx", "system.polydispersity", "system.excluded_layers",
                          "contact.kn", "contact.kt_over_kn", "friction.mu", "friction.fcl",
                          "friction.frictional_fraction", "control.J", "control.phi",
                          "control.rate", "run.strain", "run.transient", "run.settle_strain", "run.settle_time", "run.dt_factor",
                          "run.max_displacement", "run.sample_every", "run.checkpoint_every",
-                         "run.target_rel_error", "run.max_overlap", "output.snapshot_every"};
+                         "run.target_rel_error", "run.target_phi_error", "run.min_measure_time", "run.max_time",
+                         "run.max_overlap", "output.snapshot_every"};
   for (std::size_t i = 0; i < std::size(values); ++i) c.finite(names[i], values[i]);
   c.require(system.n >= 2, "system.n", system.n, "must be at least 2");
   c.require(system.n <= 10'000'000, "system.n", system.n, "must be at most 1e7");
@@ -113,6 +114,12 @@ bool RunConfig::IsValid(std::string* why) const {
             run.sample_every, "must be in (0, run.strain]");
   c.require(run.target_rel_error >= 0, "run.target_rel_error", run.target_rel_error,
             "must be >= 0");
+  c.require(run.target_phi_error > 0, "run.target_phi_error", run.target_phi_error, "must be > 0");
+  c.require(run.min_measure_time >= 0, "run.min_measure_time", run.min_measure_time, "must be >= 0");
+  c.require(run.max_time >= 0, "run.max_time", run.max_time, "must be >= 0 (0: no limit)");
+  c.require(run.target_rel_error == 0 || run.max_time == 0 || run.max_time > run.min_measure_time,
+            "run.max_time", run.max_time,
+            "must exceed run.min_measure_time when run.target_rel_error is set (or be 0: no limit)");
   c.require(run.max_overlap > 0 && run.max_overlap < 1, "run.max_overlap", run.max_overlap,
             "must be in (0, 1)");
   c.require(run.integrator != Integrator::kHeun, "run.integrator", 1,

@@ -201,9 +201,11 @@ SystemState CreateRandomPacking(const RunConfig& config, double place_phi) {
           "random placement failed for disk {} at area fraction {}: lower the placement density",
           idx, place_phi));
   }
-  SortFreeDisksByPosition(s);
   AssignDrag(s);
+  // Friction before the sort: the frictional set is drawn over the placement order,
+  // so memory order never changes who is frictional (physics version 2's sets).
   AssignFriction(s, config);
+  SortFreeDisksByPosition(s);
   return s;
 }
 

@@ -32,6 +32,7 @@ void WriteSummaryGroup(hid_t file, const RunSummary& s) {
   for (const auto& f : kSummaryEstimates) {
     h5::AttrDouble(g, f.name, (s.*f.member).value);
     h5::AttrDouble(g, std::string(f.name) + "_err", (s.*f.member).err);
+    h5::AttrInt(g, std::string(f.name) + "_err_converged", (s.*f.member).converged ? 1 : 0);
   }
   for (const auto& f : kSummaryScalars) h5::AttrDouble(g, f.name, s.*f.member);
   h5::AttrInt(g, "steps", s.steps);
@@ -54,6 +55,9 @@ RunSummary ReadSummaryGroup(hid_t file) {
   for (const auto& f : kSummaryEstimates) {
     (s.*f.member).value = h5::ReadAttrDouble(g, f.name);
     (s.*f.member).err = h5::ReadAttrDouble(g, std::string(f.name) + "_err");
+    // Files older than the flag: not known to be converged.
+    const std::string flag = std::string(f.name) + "_err_converged";
+    (s.*f.member).converged = h5::HasAttr(g, flag) && h5::ReadAttrInt(g, flag) != 0;
   }
   // A field added after the file was written reads as NaN (unknown), not as an error.
   for (const auto& f : kSummaryScalars)

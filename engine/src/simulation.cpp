@@ -508,6 +508,7 @@ RunSummary Simulation::Summarise(Termination t, const std::string& message) {
     s.transient_detected = cfg_.run.transient < 0;
     s.transient_strain = first < se.size() ? se.strain[first] : se.strain.back();
     s.samples = static_cast<long>(se.size() - std::min(first, se.size()));
+    s.measured_time = (a_.counters.strain - s.transient_strain) / units_.gammadot;
     s.phi = SteadyEstimate("phi", first);
     s.eta = SteadyEstimate("eta", first);
     s.mu = SteadyEstimate("mu", first);
@@ -555,7 +556,11 @@ RunSummary Simulation::Shear() {
   // Kept in the counters (and so in checkpoints): a resumed run tests at the same strains.
   if (c.next_target_check < 0.0) c.next_target_check = std::max(cfg_.run.transient, 0.0) + 2.0;
 
-  while (c.strain < cfg_.run.strain) {
+  // run.strain, or run.max_time sheared if that comes first.
+  const double strain_cap = cfg_.run.max_time > 0
+                                ? std::min(cfg_.run.strain, cfg_.run.max_time * units_.gammadot)
+                                : cfg_.run.strain;
+  while (c.strain < strain_cap) {
     if (cfg_.run.checkpoint_every > 0 && c.strain >= c.next_checkpoint) {
       c.next_checkpoint += cfg_.run.checkpoint_every;
       WriteCheckpoint();
@@ -591,24 +596,30 @@ RunSummary Simulation::Shear() {
       c.next_target_check += target_check_every;
       const std::size_t first = TransientSamples();
       const Estimate eta = SteadyEstimate("eta", first), phi = SteadyEstimate("phi", first);
-      if (eta.err < cfg_.run.target_rel_error * std::abs(eta.value) &&
-          phi.err < cfg_.run.target_rel_error * phi.value) {
-        Report(Phase::kShear, c.strain, cfg_.run.strain, c.step, true);
+      const double first_strain = first < a_.series.size() ? a_.series.strain[first] : c.strain;
+      const double measured_time = (c.strain - first_strain) / units_.gammadot;
+      // An error estimate that has not converged is a lower bound: stopping on it
+      // is how short runs came to claim phi errors 20x too small (results/error_bars/).
+      if (measured_time >= cfg_.run.min_measure_time && eta.converged && phi.converged &&
+          eta.err < cfg_.run.target_rel_error * std::abs(eta.value) &&
+          phi.err < cfg_.run.target_phi_error) {
+        Report(Phase::kShear, c.strain, strain_cap, c.step, true);
         return Summarise(Termination::kTargetErrorReached,
-                         fmt::format("eta and phi standard errors below {} of their means",
-                                     cfg_.run.target_rel_error));
+                         fmt::format("eta error below {} of eta and phi error below {} (both converged), "
+                                     "after {:.0f} of averaging",
+                                     cfg_.run.target_rel_error, cfg_.run.target_phi_error, measured_time));
       }
     }
     if ((c.step & 1023) == 0) {
-      Report(Phase::kShear, c.strain, cfg_.run.strain, c.step);
+      Report(Phase::kShear, c.strain, strain_cap, c.step);
       if (StopRequested()) {
         WriteCheckpoint();
         return Summarise(Termination::kInterrupted, "interrupted by a signal; the checkpoint was written");
       }
     }
   }
-  Report(Phase::kShear, c.strain, cfg_.run.strain, c.step, true);
-  return Summarise(Termination::kCompleted, "");
+  Report(Phase::kShear, c.strain, strain_cap, c.step, true);
+  return Summarise(Termination::kCompleted, strain_cap < cfg_.run.strain ? "run.max_time reached" : "");
 }
 
 RunSummary Simulation::Run() {

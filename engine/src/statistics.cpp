@@ -8,7 +8,9 @@
 namespace dst {
 
 Estimate BlockAverage(const std::vector<double>& x) {
+  constexpr std::size_t kMinBlocks = 16;
   Estimate e;
+  e.converged = false;
   const std::size_t n = x.size();
   if (n == 0) {
     e.value = std::numeric_limits<double>::quiet_NaN();
@@ -36,16 +38,21 @@ Estimate BlockAverage(const std::vector<double>& x) {
     blocks.swap(next);
   }
   std::size_t plateau = se.size() - 1;
+  bool found = false;
   for (std::size_t l = 0; l + 1 < se.size(); ++l) {
     if (se[l + 1] - se[l] <= se_err[l]) {
       plateau = l;
+      found = true;
       break;
     }
   }
+  // A plateau counts only where the next level still has >= kMinBlocks blocks: with
+  // fewer, se_err is so large that any rise passes the test by chance.
+  e.converged = found && (n >> (plateau + 1)) >= kMinBlocks;
   double err = se[plateau];
   for (std::size_t l = 0; l < se.size(); ++l) {
     const std::size_t blocks_at_level = n >> l;
-    if (blocks_at_level >= 16) err = std::max(err, se[l]);
+    if (blocks_at_level >= kMinBlocks) err = std::max(err, se[l]);
   }
   e.err = err;
   return e;

@@ -41,7 +41,29 @@ TEST(BlockAverage, ErrorMatchesCorrelatedTheory) {
   EXPECT_GT(BlockAverage(Ar1(n, rho, 7)).err, 3.0 / std::sqrt(double(n)));
 }
 
+// The flag that stops run.target_rel_error from trusting a short series: a series
+// a few correlation times long (tau ~ 1/(1 - rho) = 1000 samples here) cannot
+// reach a plateau, a series thousands of correlation times long does, almost always.
+TEST(BlockAverage, ConvergedOnlyWhenTheSeriesIsLongAgainstItsCorrelationTime) {
+  const double rho = 0.999;
+  int short_converged = 0, long_converged = 0;
+  const int replicas = 20;
+  for (int r = 0; r < replicas; ++r) {
+    if (BlockAverage(Ar1(4000, rho, 500 + r)).converged) ++short_converged;
+    if (BlockAverage(Ar1(1 << 22, rho, 700 + r)).converged) ++long_converged;
+  }
+  EXPECT_LE(short_converged, 2);
+  EXPECT_GE(long_converged, replicas - 2);
+  // Uncorrelated samples converge at the first level.
+  EXPECT_TRUE(BlockAverage(Ar1(4096, 0.0, 9)).converged);
+  // A constant series (phi at constant volume) has error 0 and is converged.
+  const Estimate c = BlockAverage(std::vector<double>(1000, 0.7));
+  EXPECT_LT(c.err, 1e-12);
+  EXPECT_TRUE(c.converged);
+}
+
 TEST(BlockAverage, TooFewSamplesHaveInfiniteError) {
+  EXPECT_FALSE(BlockAverage({1.0, 2.0, 3.0}).converged);
   EXPECT_TRUE(std::isinf(BlockAverage({1.0, 2.0}).err));
 }
 

@@ -49,6 +49,9 @@ void ForEachField(Config& c, Visitor&& visit) {
   visit("run.sample_every", c.run.sample_every);
   visit("run.checkpoint_every", c.run.checkpoint_every);
   visit("run.target_rel_error", c.run.target_rel_error);
+  visit("run.target_phi_error", c.run.target_phi_error);
+  visit("run.min_measure_time", c.run.min_measure_time);
+  visit("run.max_time", c.run.max_time);
   visit("run.max_overlap", c.run.max_overlap);
   visit("run.threads", c.run.threads);
   visit("output.snapshot_every", c.output.snapshot_every);

@@ -42,7 +42,8 @@ const std::vector<std::string>& TableColumns() {
   static const std::vector<std::string> columns = {
       "run_id", "family", "protocol", "model", "J", "fcl", "fcl_gd", "frictional_fraction", "phi_target", "rate",
       "D", "alpha", "J0", "phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "z", "z_err",
-      "pressure", "pressure_err", "strain", "transient_strain", "termination"};
+      "pressure", "pressure_err", "strain", "transient_strain", "measured_time", "phi_err_converged",
+      "eta_err_converged", "termination"};
   return columns;
 }
 
@@ -79,9 +80,12 @@ std::string BuildFamilyTable(const std::string& results_dir, const Family& famil
                                     Number(fcl_gd), Number(c.frictional_fraction), Number(c.phi_target),
                                     Number(c.rate), Number(c.D), Number(c.alpha), Number(c.J0)};
     for (const char* key : {"phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "z", "z_err",
-                            "pressure", "pressure_err", "strain", "transient_strain"}) {
+                            "pressure", "pressure_err", "strain", "transient_strain", "measured_time"}) {
       row.push_back(Number(SummaryNumber(s, key)));
     }
+    // 1: the blocking error reached a plateau; 0: a lower bound (docs/physics.md).
+    for (const char* key : {"phi_err_converged", "eta_err_converged"})
+      row.push_back(s.contains(key) && s[key].is_boolean() ? (s[key].get<bool>() ? "1" : "0") : "nan");
     row.push_back(s.value("termination", "unknown"));
     text += fmt::format("{}\n", fmt::join(row, ","));
   }

@@ -9,7 +9,7 @@ namespace dst {
 
 // Bumped whenever a change alters the numbers a run produces (physics, stepping,
 // measurement). Part of every run id, so the sweep cache re-runs stale results.
-inline constexpr int kPhysicsVersion = 2;
+inline constexpr int kPhysicsVersion = 3;
 
 enum class FrictionModel {
   kFrictionless,  // mu_ij = 0 for every contact
@@ -66,7 +66,7 @@ struct ControlConfig {
 
 struct RunSettings {
   double strain = 20.0;      // total sheared strain after compaction (the maximum when
-                             // target_rel_error is set)
+                             // target_rel_error is set; see also max_time)
   double transient = -1.0;   // strain discarded before averaging; < 0: detect it
   // Pressure control: strain sheared, drained, before the measured run starts, so
   // the gap dilates from the compacted to the sheared density unobserved.
@@ -80,7 +80,15 @@ struct RunSettings {
   double max_displacement = 2e-3;  // adaptive: max non-affine displacement per step (d)
   double sample_every = 0.01;      // strain between observable samples
   double checkpoint_every = 1.0;   // strain between checkpoints (<= 0: none)
-  double target_rel_error = 0.0;   // > 0: stop once eta and phi errors are below it
+  // > 0: stop once the standard error of eta is below this fraction of eta, that of
+  // phi below target_phi_error, both blocking estimates have converged and at least
+  // min_measure_time has been averaged (docs/physics.md, "Measurement").
+  double target_rel_error = 0.0;
+  double target_phi_error = 1e-3;  // absolute standard error of phi for the target stop
+  // phi follows the gap, whose fluctuations are correlated over 100-400 eta0/P at
+  // J = 0.01-0.1 (results/error_bars/): a shorter average cannot know its own error.
+  double min_measure_time = 2000.0;
+  double max_time = 0.0;  // > 0: also stop after this long sheared (eta0/P), whatever the strain
   double max_overlap = 0.1;        // blow-up bound on overlap / mean pair diameter
   int threads = 1;                 // OpenMP threads inside the run
 };

@@ -15,6 +15,9 @@ namespace dst {
 // whose successor does not rise by more than its own uncertainty, and never less
 // than the largest estimate among levels with at least 16 blocks (conservative,
 // since a short series underestimates the error). Fewer than 4 samples: err = inf.
+// converged: that plateau exists and the level after it still has >= 16 blocks;
+// otherwise the series is too short for its correlation time and err is a lower
+// bound (the rise of the blocking curve is not over).
 Estimate BlockAverage(const std::vector<double>& x);
 
 // MSER-5 (White, Simulation 69, 323 (1997)): batch the series in means of 5 and

@@ -18,6 +18,10 @@ const char* ToString(Termination t);
 struct Estimate {
   double value = 0.0;
   double err = 0.0;  // standard error of the mean (block averaging)
+  // The blocking estimate reached a plateau with enough blocks behind it. When
+  // false, the series is short against its correlation time and err is a lower
+  // bound (docs/physics.md, "Measurement").
+  bool converged = true;
 };
 
 struct RunSummary {
@@ -37,6 +41,7 @@ struct RunSummary {
   double max_overlap = 0.0;     // largest seen during averaging, in d
   double strain = 0.0;            // strain sheared (after compaction)
   double transient_strain = 0.0;  // strain discarded before averaging
+  double measured_time = 0.0;     // time averaged over, in eta0/P (pressure) or the volume unit
   bool transient_detected = false;
   long samples = 0;               // samples averaged
   long steps = 0;
@@ -50,6 +55,7 @@ struct RunSummary {
 // One table of the summary's fields, so that /summary in run.h5 (written and
 // read) and summary.json can never disagree. The integer, flag and text fields
 // (steps, samples, transient_detected, termination, message) are written by name.
+// Each estimate writes name, name + "_err" and name + "_err_converged".
 struct SummaryEstimateField {
   const char* name;  // the value; name + "_err" its standard error
   Estimate RunSummary::*member;
@@ -74,6 +80,7 @@ inline constexpr SummaryScalarField kSummaryScalars[] = {
     {"max_overlap", &RunSummary::max_overlap},
     {"strain", &RunSummary::strain},
     {"transient_strain", &RunSummary::transient_strain},
+    {"measured_time", &RunSummary::measured_time},
     {"wall_seconds", &RunSummary::wall_seconds},
     {"cpu_seconds", &RunSummary::cpu_seconds},  // NaN when read from a file older than the field
     {"dt", &RunSummary::dt},
