@@ -79,7 +79,7 @@ struct RunSettings {
   Integrator integrator = Integrator::kEuler;
   double max_displacement = 2e-3;  // adaptive: max non-affine displacement per step (d)
   double sample_every = 0.01;      // strain between observable samples
-  double checkpoint_every = 1.0;   // strain between checkpoints (<= 0: none)
+  double checkpoint_every = 1.0;   // strain between checkpoints (<= 0: none), at least 1 % of the run
   // > 0: stop once the standard error of eta is below this fraction of eta, that of
   // phi below target_phi_error, both blocking estimates have converged and at least
   // min_measure_time has been averaged (docs/physics.md, "Measurement").
