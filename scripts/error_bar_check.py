@@ -4,12 +4,15 @@ quantity should scatter with a standard deviation of about 1 if the stated stand
 errors describe run-to-run variation.
 
     error_bar_check.py --dst DST_PERTURBED --results results --output results/error_bars
-                       [--family paper_binary] [--min-J 1e-3]
+                       [--family paper_binary] [--min-J 1e-3] [--max-J 1] [--jobs 2]
 
 DST_PERTURBED is a dst whose arithmetic differs from the committed runs' in the last
-bits only (e.g. a build of the branch perf-bit-changing: the tangential spring rotated
-without a division); the same physics and seed then give a different trajectory from
-the same start, i.e. an independent-ish realisation of the same steady state. Runs of
+bits only (physics version 3: the same commit built with -DDST_NATIVE=OFF, i.e. without
+FMA contraction); the same physics and seed then give the same packing and frictional
+set but a different trajectory, i.e. an independent-ish realisation of the same
+sample's steady state. (Physics version 2 was checked with a build that also reordered
+the disks, which changed the frictional set, so its chi_f pulls include
+sample-to-sample variation.) Runs of
 the family that are pressure controlled, not warm started and at J >= --min-J are
 re-run from the resolved configuration in their record.json, in a scratch folder.
 
@@ -24,6 +27,7 @@ import math
 import os
 import statistics
 import subprocess
+from concurrent.futures import ThreadPoolExecutor
 import sys
 import tempfile
 
@@ -37,6 +41,8 @@ def main():
     ap.add_argument("--output", default="results/error_bars")
     ap.add_argument("--family", default="paper_binary")
     ap.add_argument("--min-J", type=float, default=1e-3)
+    ap.add_argument("--max-J", type=float, default=float("inf"))
+    ap.add_argument("--jobs", type=int, default=1, help="runs at once (one core each)")
     args = ap.parse_args()
 
     version = subprocess.run([args.dst, "--version"], capture_output=True, text=True, check=True).stdout.strip()
@@ -48,31 +54,36 @@ def main():
             continue
         if s.get("termination") not in ("completed", "target_error_reached"):
             continue
-        if "mode: pressure" not in r["resolved_yaml"] or s.get("J", 0) < args.min_J:
+        if "mode: pressure" not in r["resolved_yaml"] or not args.min_J <= s.get("J", 0) <= args.max_J:
             continue
         picks.append((s["J"], path, r))
-    runs = []
+    def rerun(pick, tmp):
+        J, path, r = pick
+        run_id = os.path.basename(os.path.dirname(path))
+        yaml_path = os.path.join(tmp, run_id + ".yaml")
+        with open(yaml_path, "w") as f:
+            f.write(r["resolved_yaml"])
+        out = os.path.join(tmp, run_id)
+        subprocess.run([args.dst, "run", yaml_path, "-o", out], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        new = json.load(open(os.path.join(out, "summary.json")))
+        old = r["summary"]
+        row = {"run_id": run_id, "J": J, "committed_git_describe": r.get("provenance", {}).get("git_describe"),
+               "measured_strain_committed": old["strain"] - old["transient_strain"],
+               "measured_strain_new": new["strain"] - new["transient_strain"],
+               "measured_time_committed": old.get("measured_time"), "measured_time_new": new.get("measured_time")}
+        for q in QUANTITIES:
+            sigma = math.hypot(old[q + "_err"], new[q + "_err"])
+            row[q] = {"committed": old[q], "committed_err": old[q + "_err"], "new": new[q],
+                      "new_err": new[q + "_err"], "pull": (new[q] - old[q]) / sigma if sigma > 0 else None,
+                      "converged": [old.get(q + "_err_converged"), new.get(q + "_err_converged")]}
+        print(f"J = {J:.3g} {run_id}: " + ", ".join(
+            f"{q} pull {row[q]['pull']:+.1f}" for q in QUANTITIES if row[q]["pull"] is not None), flush=True)
+        return row
+
     with tempfile.TemporaryDirectory() as tmp:
-        for J, path, r in sorted(picks, key=lambda p: -p[0]):
-            run_id = os.path.basename(os.path.dirname(path))
-            yaml_path = os.path.join(tmp, run_id + ".yaml")
-            with open(yaml_path, "w") as f:
-                f.write(r["resolved_yaml"])
-            out = os.path.join(tmp, run_id)
-            subprocess.run([args.dst, "run", yaml_path, "-o", out], check=True,
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            new = json.load(open(os.path.join(out, "summary.json")))
-            old = r["summary"]
-            row = {"run_id": run_id, "J": J, "committed_git_describe": r.get("provenance", {}).get("git_describe"),
-                   "measured_strain_committed": old["strain"] - old["transient_strain"],
-                   "measured_strain_new": new["strain"] - new["transient_strain"]}
-            for q in QUANTITIES:
-                sigma = math.hypot(old[q + "_err"], new[q + "_err"])
-                row[q] = {"committed": old[q], "committed_err": old[q + "_err"], "new": new[q],
-                          "new_err": new[q + "_err"], "pull": (new[q] - old[q]) / sigma if sigma > 0 else None}
-            runs.append(row)
-            print(f"J = {J:.3g} {run_id}: " + ", ".join(
-                f"{q} pull {row[q]['pull']:+.1f}" for q in QUANTITIES if row[q]["pull"] is not None), flush=True)
+        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            runs = list(pool.map(lambda p: rerun(p, tmp), sorted(picks, key=lambda p: -p[0])))
     by_J = {}
     for row in runs:
         by_J.setdefault(f"{row['J']:.6g}", []).append(row)
@@ -80,6 +91,8 @@ def main():
     for J, rows in sorted(by_J.items(), key=lambda kv: float(kv[0])):
         entry = {"J": float(J), "runs": len(rows),
                  "median_measured_strain": statistics.median(r["measured_strain_committed"] for r in rows),
+                 "median_measured_time": (statistics.median(r["measured_time_committed"] for r in rows)
+                                          if all(r["measured_time_committed"] is not None for r in rows) else None),
                  # the wall relaxes over ~1000 eta0/P (docs/physics.md), i.e. 1000 J strain
                  "wall_relaxation_strain": 1000 * float(J)}
         for q in QUANTITIES:
@@ -90,6 +103,7 @@ def main():
     summary = {"schema": "dst.error_bar_check", "schema_version": 1,
                "command_line": " ".join([os.path.basename(sys.argv[0])] + sys.argv[1:]),
                "perturbed_dst": version, "family": args.family, "min_J": args.min_J,
+               "max_J": args.max_J if math.isfinite(args.max_J) else None,
                "note": "RMS pull ~1 means the stated standard errors describe run-to-run variation; "
                        ">> 1 means they are too small",
                "per_J": per_J, "runs": runs}
