@@ -1,0 +1,10 @@
+# Time step near jamming: dt_factor 0.2, 0.4 (the default), 0.5.
+family: accuracy_near_jamming_dt
+protocol: grid
+base:
+  system: {n: 948, lx: 47, seed: 4444}
+  friction: {model: clm, fcl: 0.1}
+  control: {mode: pressure, J: 1.0e-4}
+  run: {strain: 2, target_rel_error: 0, settle_strain: 0.5}
+values:
+  run.dt_factor: [0.2, 0.4, 0.5]
