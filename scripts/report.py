@@ -79,11 +79,24 @@ def main():
         if s_.get("termination") not in ("completed", "target_error_reached"):
             continue
         used += s_.get("strain", 0.0)
-        allowed += cfg["run"]["strain"]
+        # run.max_time (eta0/P, physics version 3) caps the strain at max_time * gammadot
+        cap = cfg["run"]["strain"]
+        if cfg["run"].get("max_time", 0) > 0 and isinstance(s_.get("gammadot"), (int, float)):
+            cap = min(cap, cfg["run"]["max_time"] * s_["gammadot"])
+        allowed += cap
         transients["warm" if r.get("warm_start_from") else "fresh"].append(s_.get("transient_strain", 0.0))
     if allowed > 0:
         w(f"`run.target_rel_error` (3 %): the runs sheared {used:.0f} strain of the {allowed:.0f} their "
-          f"`run.strain` allowed ({100 * (1 - used / allowed):.0f} % saved).")
+          f"`run.strain` and `run.max_time` allowed ({100 * (1 - used / allowed):.0f} % saved).")
+    # Physics version 3: each error says whether its blocking estimate converged.
+    flagged = [r for r in records if "phi_err_converged" in r.get("summary", {})]
+    if flagged:
+        for q in ("phi", "eta", "chi_f"):
+            bad = [r for r in flagged if not r["summary"].get(q + "_err_converged")]
+            w(f"- {q} errors not converged (a lower bound: the run ended at `run.max_time` before the "
+              f"blocking curve levelled off): {len(bad)} of {len(flagged)} runs"
+              + (", at J = " + ", ".join(sorted({f"{r['summary']['J']:.2g}" for r in bad}, key=float))
+                 if bad else ""))
     for kind in ("warm", "fresh"):
         t = transients[kind]
         if t:
@@ -296,24 +309,26 @@ def main():
     eb = dstfig.read_json(os.path.join(R, "error_bars", "summary.json"))
     if eb:
         w(f"`{eb['command_line']}` re-ran the {eb['family']} runs at J ≥ {eb['min_J']:g} with a dst whose "
-          f"arithmetic differs in the last bits ({eb['perturbed_dst']}, branch perf-bit-changing): the same "
-          "start, a different trajectory. If the standard errors describe run-to-run variation, the pulls "
+          f"arithmetic differs in the last bits ({eb['perturbed_dst']}): the same start, a different "
+          "trajectory. If the standard errors describe run-to-run variation, the pulls "
           "(new − committed)/σ scatter with RMS ≈ 1.\n")
-        w("| J | runs | measured strain (median) | wall relaxation (~1000 J strain) | RMS pull φ | η | μ | χ_f |\n"
-          "|---|---|---|---|---|---|---|---|")
+        w("| J | runs | measured time η0/P (median) | RMS pull φ | η | μ | χ_f |\n|---|---|---|---|---|---|---|")
         for e in eb["per_J"]:
             f = lambda q: f"{e[q + '_rms_pull']:.1f}" if e.get(q + "_rms_pull") is not None else ""  # noqa: E731
-            w(f"| {e['J']:g} | {e['runs']} | {e['median_measured_strain']:.1f} | {e['wall_relaxation_strain']:g} | "
-              f"{f('phi')} | {f('eta')} | {f('mu')} | {f('chi_f')} |")
-        w("\nThe errors of η and μ are roughly honest (RMS pull 0.8–2.5). Those of φ are not, and the "
-          "more so the higher J: φ follows the gap, which wanders on the wall's time scale (~1000 η0/P), "
-          "and at J ≥ 0.01 the runs measure far fewer strain units than that. Those of χ_f are not either: "
-          "the perturbed build also orders the disks differently, so a binary mix gets another random set "
-          "of frictional disks, and the time-average errors do not include that sample-to-sample "
-          "variation (it also adds to φ's pulls at low J). Fixing this needs runs that measure several "
-          "wall relaxation times and ensemble errors over seeds (a change of the run configuration, so "
-          "every run id changes); it is the next step, not done here. Until then the φ and χ_f errors "
-          "of these tables are lower bounds.\n")
+            t = e.get("median_measured_time")
+            t = f"{t:.0f}" if t is not None else f"{e['median_measured_strain'] / e['J']:.0f}"
+            w(f"| {e['J']:g} | {e['runs']} | {t} | {f('phi')} | {f('eta')} | {f('mu')} | {f('chi_f')} |")
+        # With ~6 runs per J an RMS pull has a relative spread of ~30 %: up to ~1.7 is consistent with 1.
+        worst = {q: max((e.get(q + "_rms_pull") or 0) for e in eb["per_J"]) for q in ("phi", "eta", "mu", "chi_f")}
+        ok = [q for q, v in worst.items() if v <= 1.7]
+        off = [q for q, v in worst.items() if v > 1.7]
+        w("")
+        if ok:
+            w(f"Consistent with honest errors (worst RMS pull ≤ 1.7 with ~6 runs per J): {', '.join(ok)}.")
+        if off:
+            w(f"Too small somewhere (worst RMS pull): " + ", ".join(f"{q} {worst[q]:.1f}" for q in off)
+              + ". docs/physics.md (Measurement) says what these errors leave out.")
+        w("")
     else:
         w("Not checked yet (`scripts/error_bar_check.py`).\n")
 

@@ -58,6 +58,50 @@ TEST(Simulation, SameSeedSameResultOtherSeedOther) {
   EXPECT_NE(a.eta.value, d.eta.value);
 }
 
+// run.target_rel_error stops only on converged errors below both targets after
+// run.min_measure_time; run.max_time caps the run in time (eta0/P) whatever the strain.
+TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
+
+  RunConfig c = testing::SmallPressureRun();
+  c.control.mode = ControlMode::kVolume;
+  c.control.phi = 0.6;
+  c.control.rate = 0.1;
+  c.run.strain = 1000.0;
+  c.run.target_rel_error = 0.1;
+  c.run.target_phi_error = 0.01;
+  c.run.min_measure_time = 100.0;  // 10 strain at rate 0.1
+  c.run.max_time = 2000.0;
+  c.run.checkpoint_every = 1.0;
+  RunOptions o;
+  o.output_dir = testing::TempDir("target_stop");
+  const RunSummary s = RunSimulation(c, Prov("target"), o);
+  ASSERT_EQ(s.termination, Termination::kTargetErrorReached)
+      << s.message << " eta " << s.eta.value << " +- " << s.eta.err << (s.eta.converged ? " c" : " nc") << " phi "
+      << s.phi.value << " +- " << s.phi.err << (s.phi.converged ? " c" : " nc") << " t " << s.measured_time;
+  EXPECT_GE(s.measured_time, c.run.min_measure_time);
+  EXPECT_NEAR(s.measured_time, (s.strain - s.transient_strain) / s.gammadot, 1e-9);
+  EXPECT_TRUE(s.eta.converged);
+  EXPECT_TRUE(s.phi.converged);
+  EXPECT_LT(s.eta.err, 0.1 * s.eta.value);
+  EXPECT_LT(s.phi.err, 0.01);
+
+  // A pressure-controlled run with phi's error still rising is not stopped by the
+  // target; run.max_time ends it.
+  RunConfig capped = testing::SmallPressureRun(0.1);
+  capped.run.strain = 1000.0;
+  capped.run.target_rel_error = 0.5;
+  capped.run.target_phi_error = 0.05;
+  capped.run.min_measure_time = 0.0;
+  capped.run.max_time = 40.0;  // 4 strain at J = 0.1, far below run.strain
+  RunOptions o2;
+  o2.output_dir = testing::TempDir("max_time");
+  const RunSummary t = RunSimulation(capped, Prov("max_time"), o2);
+  EXPECT_EQ(t.termination, Termination::kCompleted);
+  EXPECT_EQ(t.message, "run.max_time reached");
+  EXPECT_NEAR(t.strain, 4.0, 0.01);
+  EXPECT_FALSE(t.phi.converged);
+}
+
 TEST(Simulation, BitwiseSameResultForEveryThreadCount) {
   // The pair pass splits across threads without races and the scatter runs in list
   // order, so the thread count cannot change a single bit.
