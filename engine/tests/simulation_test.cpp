@@ -61,7 +61,7 @@ TEST(Simulation, SameSeedSameResultOtherSeedOther) {
 // run.target_rel_error stops only on converged errors below both targets after
 // run.min_measure_time; run.max_time caps the run in time (eta0/P) whatever the strain.
 TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
-
+  // Constant volume, loose: the band's phi and eta decorrelate within a few strain.
   RunConfig c = testing::SmallPressureRun();
   c.control.mode = ControlMode::kVolume;
   c.control.phi = 0.6;
