@@ -5,12 +5,13 @@ errors describe run-to-run variation.
 
     error_bar_check.py --dst DST_PERTURBED --results results --output results/error_bars
                        [--family paper_binary] [--min-J 1e-3] [--max-J 1] [--jobs 2]
+                       [--set run.dt_factor=0.40000004]
 
 DST_PERTURBED is a dst whose arithmetic differs from the committed runs' in the last
-bits only (physics version 3: the same commit built with -DDST_NATIVE=OFF, i.e. without
-FMA contraction); the same physics and seed then give the same packing and frictional
-set but a different trajectory, i.e. an independent-ish realisation of the same
-sample's steady state. (Physics version 2 was checked with a build that also reordered
+bits only, or the same dst with --set changing a key by a relative 1e-7 (physics
+version 3: run.dt_factor 0.4 -> 0.40000004). The same seed then gives the same random
+placement and frictional set but a different trajectory, i.e. an independent-ish
+realisation of the same sample's steady state. (Physics version 2 was checked with a build that also reordered
 the disks, which changed the frictional set, so its chi_f pulls include
 sample-to-sample variation.) Runs of
 the family that are pressure controlled, not warm started and at J >= --min-J are
@@ -43,6 +44,8 @@ def main():
     ap.add_argument("--min-J", type=float, default=1e-3)
     ap.add_argument("--max-J", type=float, default=float("inf"))
     ap.add_argument("--jobs", type=int, default=1, help="runs at once (one core each)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override passed to dst run (a last-bits perturbation, e.g. run.dt_factor=0.40000004)")
     args = ap.parse_args()
 
     version = subprocess.run([args.dst, "--version"], capture_output=True, text=True, check=True).stdout.strip()
@@ -64,7 +67,8 @@ def main():
         with open(yaml_path, "w") as f:
             f.write(r["resolved_yaml"])
         out = os.path.join(tmp, run_id)
-        subprocess.run([args.dst, "run", yaml_path, "-o", out], check=True,
+        overrides = [a for kv in args.set for a in ("--set", kv)]
+        subprocess.run([args.dst, "run", yaml_path, "-o", out] + overrides, check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         new = json.load(open(os.path.join(out, "summary.json")))
         old = r["summary"]
@@ -102,7 +106,7 @@ def main():
     os.makedirs(args.output, exist_ok=True)
     summary = {"schema": "dst.error_bar_check", "schema_version": 1,
                "command_line": " ".join([os.path.basename(sys.argv[0])] + sys.argv[1:]),
-               "perturbed_dst": version, "family": args.family, "min_J": args.min_J,
+               "perturbed_dst": version, "overrides": args.set, "family": args.family, "min_J": args.min_J,
                "max_J": args.max_J if math.isfinite(args.max_J) else None,
                "note": "RMS pull ~1 means the stated standard errors describe run-to-run variation; "
                        ">> 1 means they are too small",

@@ -309,7 +309,7 @@ def main():
     eb = dstfig.read_json(os.path.join(R, "error_bars", "summary.json"))
     if eb:
         w(f"`{eb['command_line']}` re-ran the {eb['family']} runs at J ≥ {eb['min_J']:g} with a dst whose "
-          f"arithmetic differs in the last bits ({eb['perturbed_dst']}): the same start, a different "
+          f"arithmetic or time step differs in the last bits ({eb['perturbed_dst']}" + (", " + ", ".join("`--set " + o + "`" for o in eb.get("overrides", [])) if eb.get("overrides") else "") + "): the same start, a different "
           "trajectory. If the standard errors describe run-to-run variation, the pulls "
           "(new − committed)/σ scatter with RMS ≈ 1.\n")
         w("| J | runs | measured time η0/P (median) | RMS pull φ | η | μ | χ_f |\n|---|---|---|---|---|---|---|")
