@@ -301,8 +301,8 @@ void ComputeVelocities(SystemState& s, const MotionParams& mp) {
 
 double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
   ComputeVelocities(s, mp);
-  // One fused pass over the free disks: move, wrap, track the displacement since
-  // the last list build and the largest non-affine speed.
+  // One fused pass over the free disks: move, wrap, track the non-affine
+  // displacement since the last list build and the largest non-affine speed.
   Particles& p = s.p;
   const double y_mid_before = s.y_mid();
   const double lx = s.lx, inv_lx = 1.0 / lx, gd = mp.gammadot;
@@ -325,11 +325,12 @@ double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
     x[k] = xn;
     y[k] += vy[k] * dt;
     th[k] += om[k] * dt;
-    ddx[k] += vx[k] * dt;
+    ddx[k] += ux * dt;
     ddy[k] += vy[k] * dt;
     max_disp2 = std::max(max_disp2, ddx[k] * ddx[k] + ddy[k] * ddy[k]);
   }
   s.max_build_displacement2 = max_disp2;
+  s.build_strain += gd * dt;
   s.y_top += s.v_top * dt;
   return std::sqrt(max_nonaffine2) * dt;
 }

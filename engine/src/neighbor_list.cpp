@@ -22,7 +22,9 @@ bool WithinReach(const SystemState& s, int i, int j, double skin) {
 }  // namespace
 
 bool NeighborList::NeedsRebuild(const SystemState& s) const {
-  return built_for_ != s.p.size() || s.max_build_displacement2 > 0.25 * skin_ * skin_;
+  if (built_for_ != s.p.size()) return true;
+  const double d = std::sqrt(s.max_build_displacement2);
+  return 2.0 * d + s.build_strain * (2.0 * r_max_ + 2.0 * d) > skin_;
 }
 
 std::vector<std::pair<int, int>> NeighborList::BruteForcePairs(const SystemState& s, double skin) {
@@ -37,6 +39,7 @@ std::vector<std::pair<int, int>> NeighborList::BruteForcePairs(const SystemState
 void NeighborList::Build(SystemState& s) {
   const int n = s.total();
   const double r_max = *std::max_element(s.p.radius.begin(), s.p.radius.end());
+  r_max_ = r_max;
   const double cell_min = 2.0 * r_max + skin_;
   // At least 3 cells along the periodic x so the 3x3 stencil never visits a cell twice.
   const int ncx = std::max(3, static_cast<int>(std::floor(s.lx / cell_min)));
@@ -115,6 +118,7 @@ void NeighborList::Build(SystemState& s) {
   std::fill(s.p.dx_build.begin(), s.p.dx_build.end(), 0.0);
   std::fill(s.p.dy_build.begin(), s.p.dy_build.end(), 0.0);
   s.max_build_displacement2 = 0.0;
+  s.build_strain = 0.0;
   built_for_ = s.p.size();
   forces.resize(pi.size());
   ++builds_;

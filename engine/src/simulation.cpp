@@ -142,6 +142,10 @@ class Simulation {
   double session_cpu_start_ = ProcessCpuSeconds();
   Clock::time_point last_report_{};
   double phase_start_seconds_ = 0.0;
+  // Wall seconds of this run over all sessions (a checkpoint restarts session_start_).
+  double ElapsedSeconds() const {
+    return a_.counters.wall_seconds + std::chrono::duration<double>(Clock::now() - session_start_).count();
+  }
   double phase_start_strain_ = 0.0;
 };
 
@@ -176,7 +180,7 @@ void Simulation::Report(Phase phase, double strain, double target, long step, bo
   p.strain = strain;
   p.strain_target = target;
   p.step = step;
-  p.elapsed_seconds = std::chrono::duration<double>(now - session_start_).count();
+  p.elapsed_seconds = ElapsedSeconds();
   const double phase_seconds = p.elapsed_seconds - phase_start_seconds_;
   const double done = strain - phase_start_strain_;
   if (done > 0 && target > strain) p.eta_seconds = phase_seconds * (target - strain) / done;
@@ -327,7 +331,7 @@ bool Simulation::Compact() {
   mp.drained = true;
   const double dt = StableTimeStep(cfg_, min_zeta_);
   const double zeta_wall = ZetaWall();
-  phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
+  phase_start_seconds_ = ElapsedSeconds();
   phase_start_strain_ = 0.0;
   // Stage 1 below switches friction off; every way out of Compact restores it.
   struct RestoreFriction {
@@ -415,7 +419,7 @@ bool Simulation::Settle() {
   SystemState& s = a_.state;
   const MotionParams mp = ShearMotion(/*drained=*/true);
   const double dt = StableTimeStep(cfg_, min_zeta_);
-  phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
+  phase_start_seconds_ = ElapsedSeconds();
   phase_start_strain_ = 0.0;
   // The top wall moves at (F - P Lx)/zeta_w with zeta_w the sum of its disks' drags,
   // so the gap relaxes to its sheared value in ~1000 eta0/P whatever J (measured at
@@ -549,15 +553,19 @@ RunSummary Simulation::Shear() {
   const double dt_stable = StableTimeStep(cfg_, min_zeta_);
   const bool adaptive = cfg_.run.integrator == Integrator::kAdaptive;
   if (c.dt <= 0.0) c.dt = dt_stable;
-  phase_start_seconds_ = std::chrono::duration<double>(Clock::now() - session_start_).count();
+  phase_start_seconds_ = ElapsedSeconds();
   phase_start_strain_ = c.strain;
-  const double target_check_every = cfg_.run.checkpoint_every > 0 ? cfg_.run.checkpoint_every : 1.0;
+  // At most ~100 checkpoints a run: each rewrites the whole (compressed) series, so a
+  // checkpoint every strain made a 2000-strain run at J = 0.1 cost O(n^2) in zlib.
+  // (The list rebuild at a checkpoint leaves the trajectory bitwise unchanged.)
+  const double checkpoint_interval = std::max(cfg_.run.checkpoint_every, cfg_.run.strain / 100.0);
+  const double target_check_every = cfg_.run.checkpoint_every > 0 ? checkpoint_interval : 1.0;
   // Kept in the counters (and so in checkpoints): a resumed run tests at the same strains.
   if (c.next_target_check < 0.0) c.next_target_check = std::max(cfg_.run.transient, 0.0) + 2.0;
 
   while (c.strain < cfg_.run.strain) {
     if (cfg_.run.checkpoint_every > 0 && c.strain >= c.next_checkpoint) {
-      c.next_checkpoint += cfg_.run.checkpoint_every;
+      c.next_checkpoint += checkpoint_interval;
       WriteCheckpoint();
       // Rebuild here in every run so a resumed run, which must rebuild, is identical.
       list_.Build(s);

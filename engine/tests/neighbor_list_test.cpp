@@ -100,5 +100,76 @@ TEST(NeighborList, TrackedDisplacementTriggersRebuildBeforeAnyContactIsMissed) {
   EXPECT_TRUE(list.NeedsRebuild(s));
 }
 
+// Without forces the disks follow the affine flow exactly (no non-affine
+// displacement at all), so only the strain term of the criterion can trigger a
+// rebuild, and pairs pass through each other: every pair that comes within reach
+// must already be listed.
+TEST(NeighborList, AffineShearAloneTriggersRebuildBeforeAnyContactIsMissed) {
+  RunConfig c = testing::SmallPressureRun();
+  SystemState s = CreateRandomPacking(c, 0.5);
+  NeighborList list(0.3);
+  list.Build(s);
+  MotionParams mp;
+  mp.gammadot = 0.5;
+  ForceParams no_forces;
+  no_forces.kn = 0.0;
+  no_forces.kt = 0.0;
+  const double dt = 0.01;
+  int rebuilds = 0;
+  for (int step = 0; step < 400; ++step) {
+    if (list.NeedsRebuild(s)) {
+      list.Build(s);
+      ++rebuilds;
+    }
+    const auto close = NeighborList::BruteForcePairs(s, 0.0);
+    const auto listed = ListPairs(list);
+    for (auto pr : close)
+      ASSERT_TRUE(std::binary_search(listed.begin(), listed.end(), pr))
+          << "step " << step << " pair " << pr.first << "," << pr.second;
+    ComputeContactForces(s, list, no_forces);
+    AdvanceEuler(s, mp, dt);
+  }
+  // 2 strain, one rebuild per skin / (2 r_max) = 0.2 strain: ~10, not one per ~25 steps.
+  EXPECT_GE(rebuilds, 5);
+  EXPECT_LE(rebuilds, 15);
+}
+
+// The rebuild criterion decides only when the list is rebuilt, never which touching
+// pairs it holds or in what order, so a run rebuilt by the criterion and one rebuilt
+// at every step are bitwise the same (dense, sheared, frictional: radii grown 25 %
+// so that most disks touch).
+TEST(NeighborList, RebuildCriterionLeavesTrajectoriesBitwiseUnchanged) {
+  RunConfig c = testing::SmallPressureRun();
+  SystemState a = CreateRandomPacking(c, 0.5);
+  for (int k = 0; k < a.n_free; ++k) a.p.radius[k] *= 1.25;
+  SystemState b = a;
+  NeighborList list_a(0.3), list_b(0.3);
+  list_a.Build(a);
+  list_b.Build(b);
+  MotionParams mp;
+  mp.gammadot = 0.5;
+  const double dt = 0.3 * *std::min_element(a.p.zeta.begin(), a.p.zeta.begin() + a.n_free) / 2000.0;
+  ForceParams fp;
+  fp.mu = 1.0;
+  fp.dt = dt;
+  mp.gammadot = 0.05 / (1500 * dt);  // 0.05 strain over the test (~25 affine rebuilds)
+  long builds_before = list_a.builds();
+  for (int step = 0; step < 1500; ++step) {
+    if (list_a.NeedsRebuild(a)) list_a.Build(a);
+    list_b.Build(b);
+    ComputeContactForces(a, list_a, fp);
+    ComputeContactForces(b, list_b, fp);
+    AdvanceEuler(a, mp, dt);
+    AdvanceEuler(b, mp, dt);
+  }
+  EXPECT_GT(list_a.builds() - builds_before, 2);
+  EXPECT_LT(list_a.builds() - builds_before, 1500 / 4);
+  for (int k = 0; k < a.total(); ++k) {
+    ASSERT_EQ(a.p.x[k], b.p.x[k]) << k;
+    ASSERT_EQ(a.p.y[k], b.p.y[k]) << k;
+    ASSERT_EQ(a.p.theta[k], b.p.theta[k]) << k;
+  }
+}
+
 }  // namespace
 }  // namespace dst

@@ -79,7 +79,7 @@ struct RunSettings {
   Integrator integrator = Integrator::kEuler;
   double max_displacement = 2e-3;  // adaptive: max non-affine displacement per step (d)
   double sample_every = 0.01;      // strain between observable samples
-  double checkpoint_every = 1.0;   // strain between checkpoints (<= 0: none)
+  double checkpoint_every = 1.0;   // strain between checkpoints (<= 0: none), at least 1 % of the run
   double target_rel_error = 0.0;   // > 0: stop once eta and phi errors are below it
   double max_overlap = 0.1;        // blow-up bound on overlap / mean pair diameter
   int threads = 1;                 // OpenMP threads inside the run

@@ -26,8 +26,12 @@ class NeighborList {
  public:
   explicit NeighborList(double skin = 0.3) : skin_(skin) {}
 
-  // True when some particle moved more than half the skin since the last build
-  // (the position update tracks the displacements, so this is O(1)).
+  // True when a pair outside the list may have come into contact since the last
+  // build (O(1): the position update tracks the displacements). Pair separations
+  // change by the two disks' non-affine displacements (each <= D) plus the affine
+  // shear of their y-distance, which is < 2 r_max + 2 D for any pair that can touch:
+  // rebuild once 2 D + strain (2 r_max + 2 D) > skin. With the absolute displacement
+  // instead, a disk near a wall at J = 0.1 forced a rebuild every ~25 steps.
   bool NeedsRebuild(const SystemState& s) const;
   // Rebuilds the pair list from a cell list, carries the tangential history of
   // pairs present in both lists and resets the displacement tracking.
@@ -54,6 +58,7 @@ class NeighborList {
   double skin_;
   long builds_ = 0;
   std::size_t built_for_ = 0;  // particle count of the last build
+  double r_max_ = 0.0;         // largest radius at the last build
   // scratch reused across builds
   std::vector<int> cell_head_, cell_next_, candidates_;
   std::vector<int> old_pi_, old_pj_;

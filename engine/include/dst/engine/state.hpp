@@ -56,7 +56,11 @@ struct SystemState {
   double wall_radius_bottom = 0.5;  // mean radius of the wall disks: the wall surface
   double wall_radius_top = 0.5;
   double free_area = 0.0;  // sum of free disk areas
-  double max_build_displacement2 = 0.0;  // largest squared displacement since the last build
+  // Largest squared non-affine displacement since the last list build (displacement
+  // minus the affine flow gammadot (y - y_mid) x at the disk) ...
+  double max_build_displacement2 = 0.0;
+  // ... and the affine strain sheared since then (NeighborList::NeedsRebuild).
+  double build_strain = 0.0;
 
   int first_bottom() const { return n_free; }
   int first_top() const { return n_free + n_bottom; }
