@@ -44,14 +44,22 @@ def main():
     ap.add_argument("--min-J", type=float, default=1e-3)
     ap.add_argument("--max-J", type=float, default=float("inf"))
     ap.add_argument("--jobs", type=int, default=1, help="runs at once (one core each)")
+    ap.add_argument("--physics-version", type=int, default=None,
+                    help="records of this physics version only (default: the newest present)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override passed to dst run (a last-bits perturbation, e.g. run.dt_factor=0.40000004)")
     args = ap.parse_args()
 
     version = subprocess.run([args.dst, "--version"], capture_output=True, text=True, check=True).stdout.strip()
+    records = [(path, json.load(open(path)))
+               for path in sorted(glob.glob(os.path.join(args.results, "runs", "*", "record.json")))]
+    version_wanted = args.physics_version
+    if version_wanted is None:
+        version_wanted = max((r.get("physics_version", 0) for _, r in records), default=0)
     picks = []
-    for path in sorted(glob.glob(os.path.join(args.results, "runs", "*", "record.json"))):
-        r = json.load(open(path))
+    for path, r in records:
+        if r.get("physics_version") != version_wanted:
+            continue
         s = r.get("summary", {})
         if args.family not in r.get("families", []) or r.get("warm_start_from"):
             continue
@@ -106,7 +114,8 @@ def main():
     os.makedirs(args.output, exist_ok=True)
     summary = {"schema": "dst.error_bar_check", "schema_version": 1,
                "command_line": " ".join([os.path.basename(sys.argv[0])] + sys.argv[1:]),
-               "perturbed_dst": version, "overrides": args.set, "family": args.family, "min_J": args.min_J,
+               "perturbed_dst": version, "overrides": args.set, "physics_version": version_wanted,
+               "family": args.family, "min_J": args.min_J,
                "max_J": args.max_J if math.isfinite(args.max_J) else None,
                "note": "RMS pull ~1 means the stated standard errors describe run-to-run variation; "
                        ">> 1 means they are too small",

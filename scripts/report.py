@@ -347,19 +347,24 @@ def main():
               + " |")
     w("")
     w("## Caveats we know of\n")
-    w("- Runs stop once η and φ have standard errors below 3 % (`run.target_rel_error: 0.03`), "
-      "checked from 2 strain on, so many runs are only 2–4 strain long after settling. Short "
-      "windows can understate errors; the large reduced χ² of the combination fits says the "
-      "errors (or Eq. 2 over this J range) do not describe the scatter.")
-    w("- Physics version 2 settles the top wall for 1500 η0/P before measuring (version 1 "
-      "settled 100 η0/P, and its runs at J ≥ 0.03 were not at steady pressure: band σ_yy up to "
-      "2.4 P). The table above checks the band pressure of every run.")
+    w("- Physics version 3 stops a run (`run.target_rel_error: 0.03`) only when η's error is "
+      "below 3 % of η and φ's below 0.001, both blocking estimates have converged and at least "
+      "2000 η0/P have been averaged; `run.max_time` (20000 η0/P) ends the others, whose errors "
+      "are then lower bounds (counted under Compute). Version 2 stopped high-J runs after 1–2 "
+      "strain, and their φ was both biased (the gap still compacting) and given errors up to "
+      "20× too small (`scripts/error_bar_check.py`, docs/physics.md).")
+    w("- The errors are those of one sample's time average: another seed (another packing and, "
+      "in a binary mix, another set of frictional disks) differs by more in χ_f. There are no "
+      "ensemble errors over seeds yet.")
+    w("- The top wall settles for 1500 η0/P before measuring (physics version 2 on); "
+      "MSER then discards what is left of the transient. The table above checks the band "
+      "pressure of every run.")
     w("- The principal binary fit uses every J (`fits/binary.json`), the variant J ≤ 0.01 is "
       "kept beside it (`fits/binary_low_J.json`). Eq. 2 is an asymptotic law near jamming, and "
       "the per-group reduced χ² well above 1 says it does not describe all of 1e-4 ≤ J ≤ 0.1 "
       "within our error bars.")
-    w("- CPU hours are the sum of the runs' wall seconds; in this session the runs shared 2 "
-      "cores with builds and tests, so they overstate the CPU time.")
+    w("- CPU hours are the runs' own CPU time (getrusage) where recorded, else their wall "
+      "seconds (an upper bound: the runs shared 2 cores with builds and tests).")
     open(os.path.join(R, "README.md"), "w").write("\n".join(out) + "\n")
     print(f"wrote {os.path.join(R, 'README.md')}")
 
