@@ -111,6 +111,7 @@ class Simulation {
   void WriteCheckpoint();
   RunSummary Summarise(Termination t, const std::string& message);
   Estimate SteadyEstimate(const std::string& name, std::size_t first) const;
+  double SteadyDriftZ(const std::string& name, std::size_t first) const;
   std::size_t TransientSamples() const;
   void Report(Phase phase, double strain, double target, long step, bool force = false);
   bool StopRequested() const { return opt_.stop_requested && opt_.stop_requested->load(); }
@@ -497,6 +498,11 @@ std::size_t Simulation::TransientSamples() const {
   return cut;
 }
 
+double Simulation::SteadyDriftZ(const std::string& name, std::size_t first) const {
+  const auto& v = a_.series.values.at(name);
+  return HalvesDriftZ(std::vector<double>(v.begin() + std::min(first, v.size()), v.end()));
+}
+
 Estimate Simulation::SteadyEstimate(const std::string& name, std::size_t first) const {
   const auto& v = a_.series.values.at(name);
   return BlockAverage(std::vector<double>(v.begin() + std::min(first, v.size()), v.end()));
@@ -513,6 +519,8 @@ RunSummary Simulation::Summarise(Termination t, const std::string& message) {
     s.transient_strain = first < se.size() ? se.strain[first] : se.strain.back();
     s.samples = static_cast<long>(se.size() - std::min(first, se.size()));
     s.measured_time = (a_.counters.strain - s.transient_strain) / units_.gammadot;
+    s.phi_drift_z = SteadyDriftZ("phi", first);
+    s.eta_drift_z = SteadyDriftZ("eta", first);
     s.phi = SteadyEstimate("phi", first);
     s.eta = SteadyEstimate("eta", first);
     s.mu = SteadyEstimate("mu", first);
@@ -607,13 +615,18 @@ RunSummary Simulation::Shear() {
       const double measured_time = (c.strain - first_strain) / units_.gammadot;
       // An error estimate that has not converged is a lower bound: stopping on it
       // is how short runs came to claim phi errors 20x too small (results/error_bars/).
+      // A converged error still says nothing of a drift, so the halves must agree too
+      // (kMaxDriftZ standard errors): at J = 0.03 runs stopped while phi still fell by
+      // 0.006 and re-ran 3-4 errors away.
+      constexpr double kMaxDriftZ = 2.0;
       if (measured_time >= cfg_.run.min_measure_time && eta.converged && phi.converged &&
+          SteadyDriftZ("eta", first) < kMaxDriftZ && SteadyDriftZ("phi", first) < kMaxDriftZ &&
           eta.err < cfg_.run.target_rel_error * std::abs(eta.value) &&
           phi.err < cfg_.run.target_phi_error) {
         Report(Phase::kShear, c.strain, strain_cap, c.step, true);
         return Summarise(Termination::kTargetErrorReached,
-                         fmt::format("eta error below {} of eta and phi error below {} (both converged), "
-                                     "after {:.0f} of averaging",
+                         fmt::format("eta error below {} of eta and phi error below {} (both converged, "
+                                     "halves agree), after {:.0f} of averaging",
                                      cfg_.run.target_rel_error, cfg_.run.target_phi_error, measured_time));
       }
     }

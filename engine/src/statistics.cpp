@@ -58,6 +58,17 @@ Estimate BlockAverage(const std::vector<double>& x) {
   return e;
 }
 
+double HalvesDriftZ(const std::vector<double>& x) {
+  if (x.size() < 8) return std::numeric_limits<double>::infinity();
+  const std::size_t half = x.size() / 2;
+  const Estimate a = BlockAverage(std::vector<double>(x.begin(), x.begin() + half));
+  const Estimate b = BlockAverage(std::vector<double>(x.begin() + half, x.end()));
+  const double sigma = std::hypot(a.err, b.err);
+  const double diff = std::abs(a.value - b.value);
+  if (sigma > 0) return diff / sigma;
+  return diff > 0 ? std::numeric_limits<double>::infinity() : 0.0;
+}
+
 std::size_t DetectTransientMser(const std::vector<double>& x) {
   constexpr std::size_t kBatch = 5;
   const std::size_t nb = x.size() / kBatch;

@@ -62,6 +62,30 @@ TEST(BlockAverage, ConvergedOnlyWhenTheSeriesIsLongAgainstItsCorrelationTime) {
   EXPECT_TRUE(c.converged);
 }
 
+// The split test the target stop adds to convergence: a stationary correlated
+// series passes (|z| < 2 in ~95 % of replicas), the same series with a drift of a
+// few of its standard errors does not, although blocking calls both converged.
+TEST(HalvesDriftZ, PassesStationarySeriesAndCatchesADrift) {
+  const double rho = 0.9;
+  const std::size_t n = 1 << 15;
+  int stationary_pass = 0, drift_caught = 0, drift_converged = 0;
+  const int replicas = 40;
+  for (int r = 0; r < replicas; ++r) {
+    auto x = Ar1(n, rho, 900 + r);
+    if (HalvesDriftZ(x) < 2.0) ++stationary_pass;
+    // A linear drift of 0.5 over the series: the halves differ by 0.25, ~5 of their
+    // combined standard errors (each half: sqrt((1 + rho)/(1 - rho)/(n/2)) = 0.034).
+    for (std::size_t k = 0; k < n; ++k) x[k] += 0.5 * static_cast<double>(k) / n;
+    if (HalvesDriftZ(x) >= 2.0) ++drift_caught;
+    if (BlockAverage(x).converged) ++drift_converged;
+  }
+  EXPECT_GE(stationary_pass, 34);
+  EXPECT_GE(drift_caught, replicas * 9 / 10);
+  EXPECT_GE(drift_converged, replicas / 4);  // why convergence alone is not enough
+  EXPECT_TRUE(std::isinf(HalvesDriftZ({1, 2, 3})));
+  EXPECT_EQ(HalvesDriftZ(std::vector<double>(64, 0.5)), 0.0);
+}
+
 TEST(BlockAverage, TooFewSamplesHaveInfiniteError) {
   EXPECT_FALSE(BlockAverage({1.0, 2.0, 3.0}).converged);
   EXPECT_TRUE(std::isinf(BlockAverage({1.0, 2.0}).err));

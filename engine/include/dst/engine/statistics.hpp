@@ -20,6 +20,13 @@ namespace dst {
 // bound (the rise of the blocking curve is not over).
 Estimate BlockAverage(const std::vector<double>& x);
 
+// Stationarity of a steady-state series (a Geweke-style split test): the means of
+// its first and second halves, each with its BlockAverage error, differ by
+// |m1 - m2| / sqrt(e1^2 + e2^2) standard errors. A drift (a transient MSER did not
+// remove, a slow compaction) shows as a large value while blocking can still report
+// a converged error. Fewer than 8 samples: infinity.
+double HalvesDriftZ(const std::vector<double>& x);
+
 // MSER-5 (White, Simulation 69, 323 (1997)): batch the series in means of 5 and
 // choose the truncation d (at most half the batches) minimising
 // var(tail) / (n - d)^2; returns the number of samples to discard.

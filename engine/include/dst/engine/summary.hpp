@@ -42,6 +42,8 @@ struct RunSummary {
   double strain = 0.0;            // strain sheared (after compaction)
   double transient_strain = 0.0;  // strain discarded before averaging
   double measured_time = 0.0;     // time averaged over, in eta0/P (pressure) or the volume unit
+  double phi_drift_z = 0.0;       // HalvesDriftZ of the averaged phi and eta series
+  double eta_drift_z = 0.0;
   bool transient_detected = false;
   long samples = 0;               // samples averaged
   long steps = 0;
@@ -81,6 +83,8 @@ inline constexpr SummaryScalarField kSummaryScalars[] = {
     {"strain", &RunSummary::strain},
     {"transient_strain", &RunSummary::transient_strain},
     {"measured_time", &RunSummary::measured_time},
+    {"phi_drift_z", &RunSummary::phi_drift_z},  // NaN when read from a file older than the field
+    {"eta_drift_z", &RunSummary::eta_drift_z},
     {"wall_seconds", &RunSummary::wall_seconds},
     {"cpu_seconds", &RunSummary::cpu_seconds},  // NaN when read from a file older than the field
     {"dt", &RunSummary::dt},
