@@ -88,6 +88,15 @@ def main():
     if allowed > 0:
         w(f"`run.target_rel_error` (3 %): the runs sheared {used:.0f} strain of the {allowed:.0f} their "
           f"`run.strain` and `run.max_time` allowed ({100 * (1 - used / allowed):.0f} % saved).")
+    # MSER discards at most half of a series; a cut at that limit means the transient
+    # may not be over (the frictionless run at J = 0.1 compacts from 0.700 to 0.708
+    # half-way through its measurement, docs/physics.md).
+    at_limit = [r for r in records if r.get("summary", {}).get("strain", 0) > 0
+                and r["summary"].get("transient_strain", 0) >= 0.49 * r["summary"]["strain"]]
+    w(f"- runs whose detected transient is half the run (MSER's limit: the transient may not be "
+      f"over): {len(at_limit)}"
+      + (" (" + ", ".join(f"{r['families'][0]} J = {r['summary']['J']:.2g}" for r in at_limit) + ")"
+         if at_limit else ""))
     # Physics version 3: each error says whether its blocking estimate converged.
     flagged = [r for r in records if "phi_err_converged" in r.get("summary", {})]
     if flagged:
