@@ -186,7 +186,9 @@ interrupted)
   write_family fam "[0.01, 0.02]"
   FAKE_RUNNER_SLEEP=5 "$DST" make fam.yaml --results res -j 2 > a.log 2>&1 &
   pid=$!
-  sleep 1.5
+  # Interrupt once both runs have started (a fixed sleep raced a loaded machine).
+  for _ in $(seq 100); do [ "$(calls)" -ge 2 ] && break; sleep 0.05; done
+  sleep 0.3
   kill -INT $pid
   wait $pid && fail "an interrupted make must exit non-zero"
   grep -q "interrupted" a.log || fail "no interruption message: $(cat a.log)"
