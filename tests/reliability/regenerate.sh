@@ -2,7 +2,8 @@
 # Committed results can never drift from the code: re-run a few committed cheap
 # (high-J, no warm start) runs from the resolved configuration stored in their
 # records and check the new summaries agree with the committed ones within their
-# errors (3 sigma of the combined standard errors).
+# errors (3 sigma of the combined standard errors). Records of the newest physics
+# version present only.
 #   regenerate.sh DST RESULTS_DIR [COUNT]
 set -euo pipefail
 dst=$1
@@ -14,8 +15,14 @@ mapfile -t picks < <(python3 - "$results" "$count" <<'PY'
 import glob, json, os, sys
 results, count = sys.argv[1], int(sys.argv[2])
 cands = []
-for path in sorted(glob.glob(os.path.join(results, "runs", "*", "record.json"))):
-    r = json.load(open(path))
+records = [(p, json.load(open(p))) for p in sorted(glob.glob(os.path.join(results, "runs", "*", "record.json")))]
+# Only the newest physics version present: while a version change is being computed,
+# the old version's records are kept beside the new ones but this code cannot
+# reproduce them (docs/workflows.md, "Changing the physics version").
+newest = max((r.get("physics_version", 0) for _, r in records), default=0)
+for path, r in records:
+    if r.get("physics_version") != newest:
+        continue
     s = r.get("summary", {})
     if r.get("warm_start_from") or s.get("termination") not in ("completed", "target_error_reached"):
         continue
