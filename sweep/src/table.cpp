@@ -1,8 +1,10 @@
 #include "dst/sweep/table.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -10,6 +12,7 @@
 
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/record.hpp"
+#include "dst/sweep/run_file.hpp"
 
 namespace dst::sweep {
 
@@ -43,13 +46,89 @@ const std::vector<std::string>& TableColumns() {
       "run_id", "family", "protocol", "model", "J", "fcl", "fcl_gd", "frictional_fraction", "phi_target", "rate",
       "D", "alpha", "J0", "phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "z", "z_err",
       "pressure", "pressure_err", "strain", "transient_strain", "measured_time", "phi_err_converged",
-      "eta_err_converged", "termination"};
+      "eta_err_converged", "replicas", "termination"};
   return columns;
 }
 
 std::string FamilyTablePath(const std::string& results_dir, const Family& family) {
   return (std::filesystem::path(results_dir) / family.name / "table.csv").string();
 }
+
+namespace {
+
+// Runs that differ only in system.seed are replicas of one state point: their row is
+// one row. Key: the canonical YAML with the seed zeroed (warm-start sources differ
+// between replica chains and do not count).
+std::string ReplicaKey(const PlannedRun& run) {
+  dst::RunConfig c = run.resolved.config;
+  c.system.seed = 0;
+  return CanonicalYaml(c);
+}
+
+// One row of the table per replica group (docs/workflows.md, "Tables"). With n >= 2
+// replicas the value is their mean and the error the larger of the time-average
+// errors' mean (sqrt(mean err^2 / n)) and the replicas' spread (s / sqrt(n)): single
+// runs miss fluctuations slower than a part of their length and sample-to-sample
+// variation (results/error_bars/), the spread sees both.
+std::vector<std::string> ReplicaRow(const std::vector<const PlannedRun*>& runs,
+                                    const std::vector<nlohmann::json>& summaries, const Family& family) {
+  const PlannedRun& run = *runs.front();
+  const std::size_t n = runs.size();
+  const auto mean_of = [&](const char* key) {
+    double sum = 0;
+    for (const auto& s : summaries) sum += SummaryNumber(s, key);
+    return sum / static_cast<double>(n);
+  };
+  const ControlValues& c = run.controls;
+  const bool volume = run.resolved.config.control.mode == ControlMode::kVolume;
+  // Volume control imposes phi and rate; J and f_cl/(Pd) follow from the measured pressure.
+  const double J = volume ? mean_of("J") : c.J;
+  const double fcl = volume ? mean_of("fcl_pd") : c.fcl;
+  const double fcl_gd = volume ? (J > 0 ? fcl / J : std::nan("")) : c.fcl_gd;
+  std::vector<std::string> row = {run.id, family.name, ToString(family.protocol),
+                                  ToString(run.resolved.config.friction.model), Number(J), Number(fcl),
+                                  Number(fcl_gd), Number(c.frictional_fraction), Number(c.phi_target),
+                                  Number(c.rate), Number(c.D), Number(c.alpha), Number(c.J0)};
+  for (const char* key : {"phi", "eta", "mu", "chi_f", "z", "pressure"}) {
+    const std::string err_key = std::string(key) + "_err";
+    const double m = mean_of(key);
+    double err = SummaryNumber(summaries.front(), err_key.c_str());
+    if (n >= 2) {
+      double mean_err2 = 0, spread2 = 0;
+      for (const auto& s : summaries) {
+        const double e = SummaryNumber(s, err_key.c_str());
+        const double d = SummaryNumber(s, key) - m;
+        mean_err2 += e * e / static_cast<double>(n);
+        spread2 += d * d / static_cast<double>(n - 1);
+      }
+      err = std::sqrt(std::max(mean_err2, spread2) / static_cast<double>(n));
+    }
+    row.push_back(Number(m));
+    row.push_back(Number(err));
+  }
+  for (const char* key : {"strain", "transient_strain", "measured_time"}) row.push_back(Number(mean_of(key)));
+  // 1: every replica's blocking error reached a plateau; 0: some is a lower bound.
+  for (const char* key : {"phi_err_converged", "eta_err_converged"}) {
+    bool known = true, all = true;
+    for (const auto& s : summaries) {
+      known = known && s.contains(key) && s[key].is_boolean();
+      all = all && known && s[key].get<bool>();
+    }
+    row.push_back(known ? (all ? "1" : "0") : "nan");
+  }
+  row.push_back(std::to_string(n));
+  // The group is as good as its worst replica.
+  std::string termination = "target_error_reached";
+  for (const auto& s : summaries) {
+    const std::string t = s.value("termination", "unknown");
+    if (t != "target_error_reached" && (termination == "target_error_reached" || t != "completed"))
+      termination = t;
+  }
+  row.push_back(termination);
+  return row;
+}
+
+}  // namespace
 
 std::string BuildFamilyTable(const std::string& results_dir, const Family& family, bool only_done) {
   std::string text = std::string(kUnitsLine) + "\n";
@@ -60,6 +139,9 @@ std::string BuildFamilyTable(const std::string& results_dir, const Family& famil
       text += fmt::format("# partial: {} of {} runs done (dst make --no-runs)\n", done, family.runs.size());
   }
   text += fmt::format("{}\n", fmt::join(TableColumns(), ","));
+  // Replica groups in the order of their first run (expansion order).
+  std::vector<std::string> order;
+  std::map<std::string, std::pair<std::vector<const PlannedRun*>, std::vector<nlohmann::json>>> groups;
   for (const PlannedRun& run : family.runs) {
     if (only_done && InspectRun(results_dir, run.id).state != RunState::kDone) continue;
     const RunPaths paths = PathsFor(results_dir, run.id);
@@ -68,26 +150,15 @@ std::string BuildFamilyTable(const std::string& results_dir, const Family& famil
     if (!record.is_object() || !record.contains("summary")) {
       throw std::runtime_error(fmt::format("run {} has no readable record ({})", run.id, paths.record));
     }
-    const nlohmann::json& s = record["summary"];
-    const ControlValues& c = run.controls;
-    const bool volume = run.resolved.config.control.mode == ControlMode::kVolume;
-    // Volume control imposes phi and rate; J and f_cl/(Pd) follow from the measured pressure.
-    const double J = volume ? SummaryNumber(s, "J") : c.J;
-    const double fcl = volume ? SummaryNumber(s, "fcl_pd") : c.fcl;
-    const double fcl_gd = volume ? (J > 0 ? fcl / J : std::nan("")) : c.fcl_gd;
-    std::vector<std::string> row = {run.id, family.name, ToString(family.protocol),
-                                    ToString(run.resolved.config.friction.model), Number(J), Number(fcl),
-                                    Number(fcl_gd), Number(c.frictional_fraction), Number(c.phi_target),
-                                    Number(c.rate), Number(c.D), Number(c.alpha), Number(c.J0)};
-    for (const char* key : {"phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "z", "z_err",
-                            "pressure", "pressure_err", "strain", "transient_strain", "measured_time"}) {
-      row.push_back(Number(SummaryNumber(s, key)));
-    }
-    // 1: the blocking error reached a plateau; 0: a lower bound (docs/physics.md).
-    for (const char* key : {"phi_err_converged", "eta_err_converged"})
-      row.push_back(s.contains(key) && s[key].is_boolean() ? (s[key].get<bool>() ? "1" : "0") : "nan");
-    row.push_back(s.value("termination", "unknown"));
-    text += fmt::format("{}\n", fmt::join(row, ","));
+    const std::string key = ReplicaKey(run);
+    auto [it, inserted] = groups.try_emplace(key);
+    if (inserted) order.push_back(key);
+    it->second.first.push_back(&run);
+    it->second.second.push_back(record["summary"]);
+  }
+  for (const std::string& key : order) {
+    const auto& [runs, summaries] = groups.at(key);
+    text += fmt::format("{}\n", fmt::join(ReplicaRow(runs, summaries, family), ","));
   }
   return text;
 }

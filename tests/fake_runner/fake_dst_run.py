@@ -61,7 +61,8 @@ def main(argv):
     J = float(control["J"]) if control["mode"] == "pressure" else 0.01
     fail = os.environ.get("FAKE_RUNNER_FAIL_IF")
     blow_up = bool(fail and fail in text)
-    phi = 0.8 - 0.2 * math.sqrt(J)
+    # Seed replicas differ a little (make_scenarios.sh replicas); seed 1 is the default.
+    phi = 0.8 - 0.2 * math.sqrt(J) + 0.002 * (int(config.get("system", {}).get("seed", 1)) - 1)
     summary = {
         "schema": "dst.run_summary", "schema_version": 1,
         "phi": phi, "phi_err": 0.001, "eta": 0.3 / J, "eta_err": 0.01 / J,

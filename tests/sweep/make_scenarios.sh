@@ -199,6 +199,35 @@ interrupted)
   expect_calls 2
   [ "$(ls res/runs/*/record.json | wc -l)" -eq 2 ] || fail "records missing after resume"
   ;;
+replicas)
+  # Runs differing only in system.seed are one row: mean, and the larger of the
+  # time-average error and the replicas' spread (fake phi: +0.002 per seed).
+  cat > rep.yaml <<YAML
+family: rep
+protocol: const_fcl_pd
+base:
+  system: {n: 200, lx: 16}
+  run: {strain: 3}
+values:
+  fcl: 0.1
+  J: [0.01, 0.04]
+  system.seed: [1, 2, 3]
+YAML
+  "$DST" make rep.yaml --results res -j 2 >/dev/null 2>&1 || fail "make failed"
+  expect_calls 6
+  python3 - res/rep/table.csv <<'PY' || fail "replica rows wrong: $(cat res/rep/table.csv)"
+import csv, math, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")))
+assert len(rows) == 2, rows
+for r, J in zip(rows, (0.01, 0.04)):
+    assert r["replicas"] == "3", r
+    assert abs(float(r["phi"]) - (0.8 - 0.2 * math.sqrt(J) + 0.002)) < 1e-12, r
+    # spread s = 0.002 beats the time-average 0.001: 0.002 / sqrt(3)
+    assert abs(float(r["phi_err"]) - 0.002 / math.sqrt(3)) < 1e-12, r
+    # no spread in eta: the time-average error, 0.01/J / sqrt(3)
+    assert abs(float(r["eta_err"]) - 0.01 / J / math.sqrt(3)) < 1e-9, r
+PY
+  ;;
 *) fail "unknown scenario" ;;
 esac
 echo "ok [$SCENARIO]"
