@@ -24,7 +24,7 @@ bool WithinReach(const SystemState& s, int i, int j, double skin) {
 bool NeighborList::NeedsRebuild(const SystemState& s) const {
   if (built_for_ != s.p.size()) return true;
   const double d = std::sqrt(s.max_build_displacement2);
-  return 2.0 * d + s.build_strain * (2.0 * r_max_ + 2.0 * d) > skin_;
+  return 2.0 * d + s.build_strain * (2.0 * r_max_ + 4.0 * d) > skin_;
 }
 
 std::vector<std::pair<int, int>> NeighborList::BruteForcePairs(const SystemState& s, double skin) {

@@ -28,9 +28,11 @@ class NeighborList {
 
   // True when a pair outside the list may have come into contact since the last
   // build (O(1): the position update tracks the displacements). Pair separations
-  // change by the two disks' non-affine displacements (each <= D) plus the affine
-  // shear of their y-distance, which is < 2 r_max + 2 D for any pair that can touch:
-  // rebuild once 2 D + strain (2 r_max + 2 D) > skin. With the absolute displacement
+  // change by the two disks' non-affine displacements (each <= D, the largest since
+  // the build) plus the affine shear of their y-distance. For a pair touching now
+  // that distance is < 2 r_max now and < 2 r_max + 4 D at any time since the build
+  // (each disk's y moved by <= 2 D in between): rebuild once
+  // 2 D + strain (2 r_max + 4 D) > skin. With the absolute displacement
   // instead, a disk near a wall at J = 0.1 forced a rebuild every ~25 steps.
   bool NeedsRebuild(const SystemState& s) const;
   // Rebuilds the pair list from a cell list, carries the tangential history of
