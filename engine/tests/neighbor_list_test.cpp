@@ -17,6 +17,29 @@ std::vector<std::pair<int, int>> ListPairs(const NeighborList& list) {
   return v;
 }
 
+// Steps the state, rebuilding the list when it asks, and fails the test at the
+// first step where a pair within reach (no skin) is missing from the list.
+// Returns the number of rebuilds.
+int ShearCheckingNoContactIsMissed(SystemState& s, NeighborList& list, const MotionParams& mp,
+                                   const ForceParams& fp, double dt, int steps) {
+  int rebuilds = 0;
+  for (int step = 0; step < steps; ++step) {
+    if (list.NeedsRebuild(s)) {
+      list.Build(s);
+      ++rebuilds;
+    }
+    const auto listed = ListPairs(list);
+    for (auto pr : NeighborList::BruteForcePairs(s, 0.0)) {
+      EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), pr))
+          << "step " << step << " pair " << pr.first << "," << pr.second;
+      if (::testing::Test::HasFailure()) return rebuilds;
+    }
+    ComputeContactForces(s, list, fp);
+    AdvanceEuler(s, mp, dt);
+  }
+  return rebuilds;
+}
+
 TEST(NeighborList, CellListEqualsBruteForce) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     for (double lx : {6.0, 16.0, 31.5}) {
@@ -75,22 +98,7 @@ TEST(NeighborList, TrackedDisplacementTriggersRebuildBeforeAnyContactIsMissed) {
   MotionParams mp;
   mp.gammadot = 0.5;  // affine drift only: the walls slide past the disks
   const double dt = 0.01;
-  int rebuilds = 0;
-  for (int step = 0; step < 400; ++step) {
-    if (list.NeedsRebuild(s)) {
-      list.Build(s);
-      ++rebuilds;
-    }
-    // every pair within reach (no skin) must already be in the list
-    const auto close = NeighborList::BruteForcePairs(s, 0.0);
-    for (auto pr : close) {
-      bool found = false;
-      for (std::size_t k = 0; k < list.size() && !found; ++k) found = list.pi[k] == pr.first && list.pj[k] == pr.second;
-      ASSERT_TRUE(found) << "step " << step << " pair " << pr.first << "," << pr.second;
-    }
-    ComputeContactForces(s, list, ForceParams{});
-    AdvanceEuler(s, mp, dt);
-  }
+  const int rebuilds = ShearCheckingNoContactIsMissed(s, list, mp, ForceParams{}, dt, 400);
   EXPECT_GT(rebuilds, 3);
   s.max_build_displacement2 = 0.0;
   list.Build(s);
@@ -115,20 +123,7 @@ TEST(NeighborList, AffineShearAloneTriggersRebuildBeforeAnyContactIsMissed) {
   no_forces.kn = 0.0;
   no_forces.kt = 0.0;
   const double dt = 0.01;
-  int rebuilds = 0;
-  for (int step = 0; step < 400; ++step) {
-    if (list.NeedsRebuild(s)) {
-      list.Build(s);
-      ++rebuilds;
-    }
-    const auto close = NeighborList::BruteForcePairs(s, 0.0);
-    const auto listed = ListPairs(list);
-    for (auto pr : close)
-      ASSERT_TRUE(std::binary_search(listed.begin(), listed.end(), pr))
-          << "step " << step << " pair " << pr.first << "," << pr.second;
-    ComputeContactForces(s, list, no_forces);
-    AdvanceEuler(s, mp, dt);
-  }
+  const int rebuilds = ShearCheckingNoContactIsMissed(s, list, mp, no_forces, dt, 400);
   // 2 strain, one rebuild per skin / (2 r_max) = 0.2 strain: ~10, not one per ~25 steps.
   EXPECT_GE(rebuilds, 5);
   EXPECT_LE(rebuilds, 15);
