@@ -119,7 +119,9 @@ def main():
               "is a law near jamming, and those runs are not at steady pressure, see below).\n")
         w(f"Method: **{fit.get('method')}** (the joint fit: "
           f"{fit.get('joint', {}).get('reason') or 'determined'}); reduced χ² of the two-stage "
-          f"combination fits: {json.dumps(fit.get('reduced_chi2'))}.\n")
+          f"combination fits: {json.dumps(fit.get('reduced_chi2'))}. Every error below is scaled by the "
+          "Birge ratio √max(1, χ²_red) of its fit (`error_scale` in FIT.json, docs/fitting.md): where the "
+          "points scatter more than their errors allow, the parameters are known no better than that.\n")
         if not fit.get("determined"):
             w("**The combination laws are not all determined** (the fitter refuses to report "
               "numbers it cannot support). Two-stage fits of each quantity against χ_f, where "
@@ -129,7 +131,8 @@ def main():
                 t = fit.get("two_stage", {}).get(q, {})
                 if t.get("determined"):
                     w(f"| {q} | {fmt(t['frictional'])} | {fmt(t['frictionless'])} | {fmt(t['b'], 2)} | "
-                      f"{PAPER_B['b_' + q]} | determined (reduced χ² {t['solver']['reduced_chi2']:.1f}) |")
+                      f"{PAPER_B['b_' + q]} | determined (reduced χ² {t['solver']['reduced_chi2']:.1f}, "
+                      f"errors ×{t['solver'].get('error_scale', 1):.1f}) |")
                 else:
                     w(f"| {q} | | | | {PAPER_B['b_' + q]} | not determined: {t.get('reason', '?')} |")
             w("")
@@ -143,11 +146,12 @@ def main():
             "(effective variance, docs/fitting.md): near φc the φ errors of 0.0005–0.002 weigh as "
             "much as η's 3 %." if "propagated" in str(fit.get("phi_errors", "")) else
             "φ is treated as exact.") + "\n")
-        w("| N_f | χ_f | points | φc | k | m |\n|---|---|---|---|---|---|")
+        w("| N_f | χ_f | points | φc | k | m | reduced χ² |\n|---|---|---|---|---|---|---|")
         for g in fit.get("groups", []):
             if g.get("determined"):
+                chi2 = g.get("solver", {}).get("reduced_chi2")
                 w(f"| {g['group']} | {g['chi']['value']:.3f} | {g['points']} | {fmt(g['phic'], 4)} | "
-                  f"{fmt(g['k'])} | {fmt(g['m'])} |")
+                  f"{fmt(g['k'])} | {fmt(g['m'])} | {'' if chi2 is None else f'{chi2:.1f}'} |")
             else:
                 w(f"| {g['group']} | | {g.get('points')} | not determined: {g.get('reason')} | | |")
         w("")

@@ -106,7 +106,7 @@ CombinationFit fit_combination(const std::string& quantity,
   std::vector<double> cov;
   if (!block_covariance(problem, p, kParams, cov))
     return undetermined("covariance rank-deficient: chi values do not separate y_f, y_nf and b");
-  const double scale = weighted ? 1.0 : fit.solver.reduced_chi2;
+  const double scale = covariance_scale(fit.solver);
   // (y_f, y_nf, beta) -> (y_f, y_nf, b): db/dbeta = b.
   const double jac[3] = {1, 1, b};
   fit.covariance.assign(9, 0.0);

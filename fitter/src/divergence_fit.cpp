@@ -169,9 +169,9 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   std::vector<double> cov;
   if (!block_covariance(*problem, p, kParams, cov))
     return undetermined("covariance rank-deficient: phic, k and m are not separately determined");
-  // Ceres assumes unit-variance residuals; without data errors, scale by the
-  // residual variance 2 F / (N - p).
-  const double scale = weighted ? 1.0 : fit.solver.reduced_chi2;
+  // Ceres assumes unit-variance residuals: scale by the residual variance
+  // without data errors, by the Birge ratio with them (covariance_scale).
+  const double scale = covariance_scale(fit.solver);
   for (double& c : cov) c *= scale;
   // Map (log k, m, u) -> (phic, log k, m): d phic / d u = exp(u) = gap.
   const double jac[3][3] = {{0, 0, gap}, {1, 0, 0}, {0, 1, 0}};

@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -61,6 +62,13 @@ SolverReport make_report(const ceres::Solver::Summary& summary, int points, int 
 
 bool converged(const SolverReport& report) { return report.termination == "CONVERGENCE"; }
 
+double covariance_scale(SolverReport& report) {
+  double scale = report.reduced_chi2;
+  if (report.weighted) scale = std::isfinite(report.reduced_chi2) ? std::max(1.0, report.reduced_chi2) : 1.0;
+  report.error_scale = std::sqrt(scale);
+  return scale;
+}
+
 bool block_covariance(ceres::Problem& problem, double* block, int n, std::vector<double>& cov) {
   // A rank-deficient covariance is an expected outcome here, reported as
   // "not determined"; silence glog's ERROR line about it.
@@ -96,7 +104,8 @@ nlohmann::json to_json(const SolverReport& r) {
   return {{"termination", r.termination}, {"message", r.message},
           {"iterations", r.iterations},   {"final_cost", number_or_null(r.final_cost)},
           {"points", r.points},           {"parameters", r.parameters},
-          {"weighted", r.weighted},       {"reduced_chi2", number_or_null(r.reduced_chi2)}};
+          {"weighted", r.weighted},       {"reduced_chi2", number_or_null(r.reduced_chi2)},
+          {"error_scale", number_or_null(r.error_scale)}};
 }
 
 }  // namespace dst::fitter

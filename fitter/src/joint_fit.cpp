@@ -131,7 +131,7 @@ JointFit fit_joint(const std::vector<GroupData>& groups, const std::vector<Group
   std::vector<double> cov;
   if (!block_covariance(problem, p, kParams, cov))
     return fail("covariance rank-deficient: the groups do not separate the nine parameters");
-  const double scale = weighted ? 1.0 : fit.solver.reduced_chi2;
+  const double scale = covariance_scale(fit.solver);
   fit.laws.phic = unpack("phic", p, kPhic, cov, scale);
   fit.laws.k = unpack("k", p, kK, cov, scale);
   fit.laws.m = unpack("m", p, kM, cov, scale);

@@ -112,7 +112,7 @@ ChiLaw fit_kprime_piecewise(const std::vector<ChiJ>& s, const std::vector<double
   const double rss = (A * c - y).squaredNorm();
   report.final_cost = 0.5 * rss;
   report.reduced_chi2 = rss / (n - kKnots);
-  const double scale = weighted ? std::max(1.0, report.reduced_chi2) : report.reduced_chi2;
+  const double scale = covariance_scale(report);
   const Eigen::MatrixXd cov = (A.transpose() * A).inverse() * scale;
   std::vector<ChiLawKnot> knots;
   for (int j = 0; j < kKnots; ++j) knots.push_back({kKprimeKnots[j], c(j), std::sqrt(cov(j, j))});

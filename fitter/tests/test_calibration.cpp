@@ -67,8 +67,9 @@ TEST(Calibration, GroupFitErrorsWeightedAndUnweighted) {
 }
 
 // Errors in phi (as in our runs: a phi error of 0.0005-0.002 where phic - phi is
-// 0.01-0.03; here 0.001 with the closest point 0.02 below phic): with effective variance the group fit's errors stay calibrated; with
-// phi treated as exact they are too small (the pulls' spread is printed).
+// 0.01-0.03; here 0.001 with the closest point 0.02 below phic): with effective
+// variance the group fit's errors stay calibrated; with phi treated as exact the
+// errors before the Birge ratio are too small (the pulls' spread is printed).
 TEST(Calibration, GroupFitWithPhiErrorsIsCalibratedByEffectiveVariance) {
   SyntheticBinaryOptions o;
   o.chi = {0.5};
@@ -77,7 +78,7 @@ TEST(Calibration, GroupFitWithPhiErrorsIsCalibratedByEffectiveVariance) {
   o.points_per_group = 12;
   const BinaryTruth truth;
   for (bool use_phi_errors : {true, false}) {
-    PullStats phic, m, log_k;
+    PullStats phic, m, log_k, m_unscaled;
     std::mt19937_64 rng(4321);
     DivergenceOptions d;
     d.use_phi_errors = use_phi_errors;
@@ -88,16 +89,20 @@ TEST(Calibration, GroupFitWithPhiErrorsIsCalibratedByEffectiveVariance) {
       EXPECT_EQ(fit.phi_errors_used, use_phi_errors);
       phic.add(fit.phic.value, truth.phic(0.5), fit.phic.err);
       m.add(fit.m.value, truth.m(0.5), fit.m.err);
+      m_unscaled.add(fit.m.value, truth.m(0.5), fit.m.err / fit.solver.error_scale);
       log_k.add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
     }
-    std::printf("phi errors %s: pull std phic %.2f m %.2f log_k %.2f\n", use_phi_errors ? "used" : "ignored",
-                phic.std(), m.std(), log_k.std());
+    std::printf("phi errors %s: pull std phic %.2f m %.2f (before the Birge ratio %.2f) log_k %.2f\n",
+                use_phi_errors ? "used" : "ignored", phic.std(), m.std(), m_unscaled.std(), log_k.std());
     if (use_phi_errors) {
       expect_calibrated(phic, "phic (effective variance)");
       expect_calibrated(m, "m (effective variance)");
       expect_calibrated(log_k, "log_k (effective variance)");
     } else {
-      EXPECT_GT(m.std(), 1.4) << "ignoring phi errors should understate the error of m";
+      // The eta errors alone understate m's error; the Birge ratio sees the
+      // excess scatter and recovers part of it, not all (chi^2 of 12 points is noisy).
+      EXPECT_GT(m_unscaled.std(), 1.4) << "ignoring phi errors should understate the error of m";
+      EXPECT_LT(m.std(), m_unscaled.std());
     }
   }
 }
@@ -170,4 +175,50 @@ TEST(Calibration, ClmChiAndPhiErrors) {
     RecordProperty(name + "_pull_mean", std::to_string(stats.mean()));
     expect_calibrated(stats, name);
   }
+}
+
+// Stated errors three times smaller than the scatter (as when a run's blocking
+// error misses fluctuations slower than the run): the unscaled pulls would
+// have std ~3; the Birge ratio (covariance_scale) restores calibration and
+// error_scale reports the factor. With honest errors error_scale stays near 1
+// (the calibrations above hold with the same scaling).
+TEST(Calibration, UnderstatedErrorsAreScaledByTheBirgeRatio) {
+  constexpr double kUnderstatement = 3.0;
+  const BinaryTruth truth;
+  std::mt19937_64 rng(2468);
+  SyntheticBinaryOptions o;
+  o.chi = {0.5};
+  PullStats phic, m, log_k, combination_b;
+  double error_scale_sum = 0;
+  int fits = 0;
+  for (int r = 0; r < kReplicas; ++r) {
+    auto g = synthesize_binary(truth, o, rng).front();
+    for (auto& p : g.points) p.eta_err /= kUnderstatement;
+    const auto fit = fit_divergence("g", 0.5, 0, g.points, {});
+    if (!fit.determined) continue;
+    ++fits;
+    error_scale_sum += fit.solver.error_scale;
+    phic.add(fit.phic.value, truth.phic(0.5), fit.phic.err);
+    m.add(fit.m.value, truth.m(0.5), fit.m.err);
+    log_k.add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
+  }
+  expect_calibrated(phic, "phic (understated eta_err)");
+  expect_calibrated(m, "m (understated eta_err)");
+  expect_calibrated(log_k, "log_k (understated eta_err)");
+  ASSERT_GT(fits, 0);
+  EXPECT_NEAR(error_scale_sum / fits, kUnderstatement, 0.5);
+
+  // A combination law over 12 groups whose values scatter 3x their errors.
+  const CombinationLaw law{0.78, 0.84, 2.0};
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (int r = 0; r < kReplicas; ++r) {
+    std::vector<CombinationPoint> points;
+    for (int i = 0; i < 12; ++i) {
+      const double chi = i / 11.0, sigma = 0.002;
+      points.push_back({chi, law(chi) + kUnderstatement * sigma * unit(rng), sigma});
+    }
+    const auto fit = fit_combination("phic", points, Loss::none, 1.0);
+    if (fit.determined) combination_b.add(fit.b.value, law.b, fit.b.err);
+  }
+  expect_calibrated(combination_b, "combination b (understated errors)");
 }

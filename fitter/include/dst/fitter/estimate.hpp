@@ -30,6 +30,7 @@ struct SolverReport {
   int parameters = 0;
   bool weighted = false;      // residuals divided by data errors
   double reduced_chi2 = kNaN; // 2 * final_cost / (points - parameters)
+  double error_scale = 1.0;   // the standard errors were multiplied by this (see covariance_scale)
 };
 
 enum class Loss { none, huber, cauchy };
@@ -44,6 +45,16 @@ ceres::Solver::Options small_problem_options();
 SolverReport make_report(const ceres::Solver::Summary& summary, int points, int parameters,
                          bool weighted);
 bool converged(const SolverReport& report);
+
+// The factor by which a fit multiplies Ceres' covariance (which assumes
+// unit-variance residuals), stored as report.error_scale = sqrt(factor):
+// - without data errors, the residual variance 2F/(N - p);
+// - with data errors, max(1, reduced chi^2) (the Birge ratio, as the PDG scales
+//   inconsistent measurements): when the points scatter about the model more
+//   than their errors allow, the errors are understated or the model misses,
+//   and either way the parameters are known no better than that scatter says.
+//   A chi^2 below 1 never shrinks the errors. Unscaled error = err / error_scale.
+double covariance_scale(SolverReport& report);
 
 // Covariance of one parameter block of size n, or false if Ceres reports it
 // rank-deficient. Ceres assumes unit-variance residuals; the caller scales.

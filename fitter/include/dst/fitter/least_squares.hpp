@@ -3,8 +3,8 @@
 // whose models are functors `template <T> T operator()(const T* p, const Sample&)`.
 //
 // Residuals are (y - model) / err. Without data errors (err NaN) every residual
-// is divided by 1 and the covariance is scaled by the residual variance
-// 2 F / (N - p), because ceres::Covariance assumes unit-variance residuals.
+// is divided by 1. The covariance is scaled by covariance_scale (estimate.hpp),
+// because ceres::Covariance assumes unit-variance residuals.
 #pragma once
 
 #include <fmt/format.h>
@@ -77,7 +77,7 @@ SmallFit<N> least_squares(const Model& model, const std::vector<Sample>& samples
   if (!converged(fit.solver)) return fit;
   std::vector<double> cov;
   if (!block_covariance(problem, fit.p.data(), N, cov)) return fit;
-  const double scale = weighted ? 1.0 : fit.solver.reduced_chi2;
+  const double scale = covariance_scale(fit.solver);
   for (double& c : cov) c *= scale;
   fit.covariance = cov;
   fit.covariance_ok = true;
