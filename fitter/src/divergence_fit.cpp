@@ -186,10 +186,16 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   fit.k.err = fit.k.value * fit.log_k.err;
   if (!std::isfinite(fit.phic.err) || !std::isfinite(fit.m.err) || !std::isfinite(fit.k.err))
     return undetermined("non-finite standard errors");
-  if (fit.phic.err > options.max_relative_gap_error * gap)
+  // Whether the data locate phic at all is a property of where the points sit
+  // (how far the closest is from phic) and of their stated errors: the rule was
+  // calibrated so (DivergenceOptions), so it takes the error before the Birge
+  // ratio. A poor fit is not a badly placed design; its larger scatter shows in
+  // the reported (scaled) errors instead.
+  const double stated_gap_err = fit.phic.err / fit.solver.error_scale;
+  if (stated_gap_err > options.max_relative_gap_error * gap)
     return undetermined(fmt::format(
         "distance to divergence phic - max(phi) = {:.3g} +- {:.3g} not determined to {:.0f}%",
-        gap, fit.phic.err, 100 * options.max_relative_gap_error));
+        gap, stated_gap_err, 100 * options.max_relative_gap_error));
   fit.determined = true;
   fit.reason.clear();
   return fit;

@@ -182,8 +182,10 @@ void Table::retain_rows(const std::vector<bool>& keep) {
   std::size_t out = 0;
   for (std::size_t r = 0; r < cells_.size(); ++r) {
     if (!keep[r]) continue;
-    cells_[out] = std::move(cells_[r]);
-    places_[out] = std::move(places_[r]);
+    if (out != r) {  // a self-move would empty the row
+      cells_[out] = std::move(cells_[r]);
+      places_[out] = std::move(places_[r]);
+    }
     ++out;
   }
   cells_.resize(out);

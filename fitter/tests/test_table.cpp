@@ -106,3 +106,16 @@ TEST(Table, RetainRowsKeepsFileLinesInMessages) {
       },
       TableError);
 }
+
+// Rows kept before the first dropped one stay in place; moving a row onto
+// itself emptied it (`dst fit binary --max-J` crashed when the first rows were kept).
+TEST(Table, RetainRowsKeepsLeadingAndAllRows) {
+  const std::string csv = "group,J,phi,eta\n0,0.001,0.72,12\n0,0.01,0.71,11\n0,0.1,0.7,10\n";
+  auto prefix = Table::parse(csv, "T.csv");
+  prefix.retain_rows({true, true, false});
+  EXPECT_EQ(prefix.numeric_column("J"), (std::vector<double>{0.001, 0.01}));
+  EXPECT_EQ(prefix.text_column("group"), (std::vector<std::string>{"0", "0"}));
+  auto all = Table::parse(csv, "T.csv");
+  all.retain_rows({true, true, true});
+  EXPECT_EQ(all.numeric_column("eta"), (std::vector<double>{12, 11, 10}));
+}

@@ -32,7 +32,8 @@ struct DivergenceOptions {
   // The distance to divergence, phic - max(phi), must be known to this relative
   // precision; otherwise phic, k and m are degenerate and reported undetermined.
   // 0.25: with 0.5, data whose closest point sits 0.1-0.24 below phic were
-  // occasionally "determined" with errors several times too small.
+  // occasionally "determined" with errors several times too small. Compared
+  // with the error before the Birge ratio (SolverReport::error_scale).
   double max_relative_gap_error = 0.25;
   // Propagate phi_err into each point's weight (effective variance): near phic an
   // error in phi moves log eta by m/(phic - phi) times as much, so
