@@ -5,6 +5,10 @@
 sanity:    phic_f < phic_nf and every fitted m > 0 (holds for our data)
 exponents: b_phic, b_k, b_m within value +- 2 err (or +- 25 %) of the paper's 2, 0.4, 2.2
 The tolerance is fixed here, before looking at any fit, and is never tuned to data.
+An interval that cannot exclude 0 or twice the paper's value (2 err > the paper's
+value) does not test the claim and fails as "not informative": a test that cannot
+fail is no test. (Added when the fitter's errors began to include the Birge ratio
+and b_m's interval became +- 14 wide; it makes the test stricter, never looser.)
 """
 import json
 import os
@@ -52,9 +56,10 @@ def main():
             v, e = fit[key]["value"], fit[key]["err"]
             half = max(2 * e, 0.25 * paper)
             inside = abs(v - paper) <= half
-            ok &= inside
-            print(f"{key}: {v:.3f} +- {e:.3f} (method {fit['method']}); paper {paper}: "
-                  f"{'inside' if inside else 'OUTSIDE'} +-{half:.3f}")
+            informative = 2 * e <= paper
+            ok &= inside and informative
+            verdict = ("inside" if inside else "OUTSIDE") + ("" if informative else ", NOT INFORMATIVE (2 err > paper)")
+            print(f"{key}: {v:.3f} +- {e:.3f} (method {fit['method']}); paper {paper}: {verdict} +-{half:.3f}")
     print("ok" if ok else "FAIL")
     return 0 if ok else 1
 
