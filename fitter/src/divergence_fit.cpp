@@ -169,9 +169,9 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   std::vector<double> cov;
   if (!block_covariance(*problem, p, kParams, cov))
     return undetermined("covariance rank-deficient: phic, k and m are not separately determined");
-  // Ceres assumes unit-variance residuals; without data errors, scale by the
-  // residual variance 2 F / (N - p).
-  const double scale = weighted ? 1.0 : fit.solver.reduced_chi2;
+  // Ceres assumes unit-variance residuals: scale by the residual variance
+  // without data errors, by the Birge ratio with them (covariance_scale).
+  const double scale = covariance_scale(fit.solver);
   for (double& c : cov) c *= scale;
   // Map (log k, m, u) -> (phic, log k, m): d phic / d u = exp(u) = gap.
   const double jac[3][3] = {{0, 0, gap}, {1, 0, 0}, {0, 1, 0}};
@@ -186,10 +186,16 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   fit.k.err = fit.k.value * fit.log_k.err;
   if (!std::isfinite(fit.phic.err) || !std::isfinite(fit.m.err) || !std::isfinite(fit.k.err))
     return undetermined("non-finite standard errors");
-  if (fit.phic.err > options.max_relative_gap_error * gap)
+  // Whether the data locate phic at all is a property of where the points sit
+  // (how far the closest is from phic) and of their stated errors: the rule was
+  // calibrated so (DivergenceOptions), so it takes the error before the Birge
+  // ratio. A poor fit is not a badly placed design; its larger scatter shows in
+  // the reported (scaled) errors instead.
+  const double stated_gap_err = fit.phic.err / fit.solver.error_scale;
+  if (stated_gap_err > options.max_relative_gap_error * gap)
     return undetermined(fmt::format(
         "distance to divergence phic - max(phi) = {:.3g} +- {:.3g} not determined to {:.0f}%",
-        gap, fit.phic.err, 100 * options.max_relative_gap_error));
+        gap, stated_gap_err, 100 * options.max_relative_gap_error));
   fit.determined = true;
   fit.reason.clear();
   return fit;
