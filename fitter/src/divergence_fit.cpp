@@ -190,8 +190,9 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   // (how far the closest is from phic) and of their stated errors: the rule was
   // calibrated so (DivergenceOptions), so it takes the error before the Birge
   // ratio. A poor fit is not a badly placed design; its larger scatter shows in
-  // the reported (scaled) errors instead.
-  const double stated_gap_err = fit.phic.err / fit.solver.error_scale;
+  // the reported (scaled) errors instead. (Without data errors there is no stated
+  // error: the residual variance is all there is, as before.)
+  const double stated_gap_err = fit.solver.weighted ? fit.phic.err / fit.solver.error_scale : fit.phic.err;
   if (stated_gap_err > options.max_relative_gap_error * gap)
     return undetermined(fmt::format(
         "distance to divergence phic - max(phi) = {:.3g} +- {:.3g} not determined to {:.0f}%",
