@@ -181,15 +181,19 @@ def main():
         for key, paper in PAPER_B.items():
             e = fit.get(key)
             if isinstance(e, dict) and e.get("value") is not None:
+                # the rule of tests/paper/binary_fit_checks.py: within max(2 err, 25 %), and an
+                # interval no wider than the paper's value (else it cannot tell b from 0 or 2b)
                 inside = abs(e["value"] - paper) <= max(2 * e["err"], 0.25 * paper)
-                verdict.append(f"{key} = {e['value']:.2f} ({'agrees with' if inside else 'differs from'} {paper})")
+                state = (f"does not test {paper}: 2σ exceeds the value itself" if 2 * e["err"] > paper
+                         else f"agrees with {paper}" if inside else f"differs from {paper}")
+                verdict.append(f"{key} = {e['value']:.2f} ± {e['err']:.2g} ({state})")
         if not verdict:
             verdict.append("the combination laws are not determined, so b_φc, b_k and b_m cannot be "
                            "compared as the paper states them; the two-stage values above, where "
                            "determined, differ from the paper's")
         w("**Agreement with the paper:** " + "; ".join(verdict) + ". The test `paper.b_exponents` "
           "(label `paper`, `make test-paper`) checks this with a tolerance fixed beforehand "
-          "(±2σ or ±25 %) and fails where we differ; it is kept out of `make test` and CI for "
+          "(±2σ or ±25 %, and an interval no wider than the paper's value) and fails where we differ or cannot tell; it is kept out of `make test` and CI for "
           "that reason, and the tests are not tuned to the data.\n")
 
     fit_low = dstfig.read_json(os.path.join(R, "fits", "binary_low_J.json"))
@@ -361,14 +365,16 @@ def main():
     w("")
     w("## Caveats we know of\n")
     w("- Physics version 3 stops a run (`run.target_rel_error: 0.03`) only when η's error is "
-      "below 3 % of η and φ's below 0.001, both blocking estimates have converged and at least "
-      "2000 η0/P have been averaged; `run.max_time` (20000 η0/P) ends the others, whose errors "
+      "below 3 % of η and φ's below 0.001, both blocking estimates have converged, at least "
+      "2000 η0/P have been averaged and the two halves of the average agree within 2σ; `run.max_time` (20000 η0/P) ends the others, whose errors "
       "are then lower bounds (counted under Compute). Version 2 stopped high-J runs after 1–2 "
       "strain, and their φ was both biased (the gap still compacting) and given errors up to "
       "20× too small (`scripts/error_bar_check.py`, docs/physics.md).")
     w("- The errors are those of one sample's time average: another seed (another packing and, "
-      "in a binary mix, another set of frictional disks) differs by more in χ_f. There are no "
-      "ensemble errors over seeds yet.")
+      "in a binary mix, another set of frictional disks) differs by more in χ_f. The tables "
+      "combine seed replicas (their spread enters the error), but the paper's families run one "
+      "seed each; the fits widen their errors by the Birge ratio where the points scatter more "
+      "than their errors allow.")
     w("- The top wall settles for 1500 η0/P before measuring (physics version 2 on); "
       "MSER then discards what is left of the transient. The table above checks the band "
       "pressure of every run.")
