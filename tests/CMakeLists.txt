@@ -23,12 +23,12 @@ endforeach()
 # skipped (77) where slurmctld/slurmd/munge are not installed.
 add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
 set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
-# A task scancel'ed mid-run (~1 min) and a task killed by its --time 1 limit (~2.5 min):
+# A task scancel'ed mid-run (~1 min) and a task killed by its --time 1 limit (~4 min):
 # the run is not done, a resubmission completes it. Label `long` too (ctest -LE long skips them).
 foreach(SCENARIO cancel time_limit)
   add_test(NAME sweep_slurm.${SCENARIO}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR} ${SCENARIO})
-  set_tests_properties(sweep_slurm.${SCENARIO} PROPERTIES LABELS "slurm;long" SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+  set_tests_properties(sweep_slurm.${SCENARIO} PROPERTIES LABELS "slurm;long" SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 endforeach()
 
 # dst run killed with SIGKILL >= 10 times and resumed gives the straight run's summary.

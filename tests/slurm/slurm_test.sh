@@ -325,7 +325,13 @@ grep -q "interrupted by a signal; the checkpoint was written" "res/runs/$cancell
 # 4. A resubmission sends only the cancelled run, resumes it from its checkpoint, completes it.
 resubmit_completes cx "$cancelled" 2 180
 grep -q "# partial" res/cx/table.csv && fail "the final table is still partial"
-[ "$(grep -c "^$cancelled,\|^$kept," res/cx/table.csv)" -eq 2 ] || fail "the final table lacks a run: $(cat res/cx/table.csv)"
+# the two runs differ only in system.seed: replicas, one row with replicas = 2 (docs/workflows.md, Tables)
+python3 - "$cancelled" "$kept" res/cx/table.csv <<'PY' || fail "the final table lacks a run: $(cat res/cx/table.csv)"
+import csv, sys
+ids = set(sys.argv[1:3])
+rows = [r for r in csv.DictReader(l for l in open(sys.argv[3]) if not l.startswith("#")) if r["run_id"] in ids]
+sys.exit(0 if len(rows) == 1 and rows[0]["replicas"] == "2" else 1)
+PY
 echo "ok: a cancelled Slurm task leaves its run not done; a resubmission completes it"
 ;;
 
@@ -335,8 +341,10 @@ unset DST_RUNNER
 RATE=$(seconds_per_strain) || fail "the calibration run failed"
 # Slurm kills a task 60-90 s after it starts for --time 1 (its limit is checked
 # every 30 s); the run must last clearly longer, and its remainder is resumed.
-STRAIN=$(strain_for 140)
-echo "calibration: $RATE s per strain; a run of strain $STRAIN (~140 s)"
+# 240 s: runs longer than the 30-strain calibration cost up to ~1.7x less per strain on
+# a loaded machine (the packing's fixed cost, other jobs), and 140 s then ended inside the limit.
+STRAIN=$(strain_for 240)
+echo "calibration: $RATE s per strain; a run of strain $STRAIN (~240 s)"
 FAMILY=tl
 write_family tl "$STRAIN" 1
 
