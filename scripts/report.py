@@ -329,6 +329,17 @@ def main():
           f"arithmetic or time step differs in the last bits ({eb['perturbed_dst']}" + (", " + ", ".join("`--set " + o + "`" for o in eb.get("overrides", [])) if eb.get("overrides") else "") + "): the same start, a different "
           "trajectory. If the standard errors describe run-to-run variation, the pulls "
           "(new − committed)/σ scatter with RMS ≈ 1.\n")
+        # The check compares with the records committed when it ran; say if some were recomputed since.
+        stale = []
+        for r in eb.get("runs", []):
+            rec = dstfig.read_json(os.path.join(R, "runs", r["run_id"], "record.json"))
+            now = (rec or {}).get("summary", {}).get("phi")
+            if now is None or abs(now - r["phi"]["committed"]) > 1e-12:
+                stale.append(r["run_id"])
+        if stale:
+            w(f"**{len(stale)} of its {len(eb.get('runs', []))} baselines are no longer the committed records** "
+              "(recomputed or removed since the check ran); re-run the check for numbers that describe "
+              "the records here.\n")
         w("| J | runs | measured time η0/P (median) | RMS pull φ | η | μ | χ_f |\n|---|---|---|---|---|---|---|")
         for e in eb["per_J"]:
             f = lambda q: f"{e[q + '_rms_pull']:.1f}" if e.get(q + "_rms_pull") is not None else ""  # noqa: E731
