@@ -15,7 +15,12 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
 import dstfig  # noqa: E402
 
-PAPER_B = {"b_phic": 2.0, "b_k": 0.4, "b_m": 2.2}
+# The paper's b values and the rule comparing ours with them live in the test that holds
+# the fitter to them; the report states that test's verdicts.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "paper"))
+import binary_fit_checks  # noqa: E402
+
+PAPER_B = binary_fit_checks.PAPER
 
 
 def fmt(entry, digits=3):
@@ -181,10 +186,10 @@ def main():
         for key, paper in PAPER_B.items():
             e = fit.get(key)
             if isinstance(e, dict) and e.get("value") is not None:
-                # the rule of tests/paper/binary_fit_checks.py: within max(2 err, 25 %), and an
-                # interval no wider than the paper's value (else it cannot tell b from 0 or 2b)
-                inside = abs(e["value"] - paper) <= max(2 * e["err"], 0.25 * paper)
-                state = (f"does not test {paper}: 2σ exceeds the value itself" if 2 * e["err"] > paper
+                # the rule of the test paper.b_exponents: within max(2 err, 25 %), and an interval
+                # no wider than the paper's value (else it cannot tell b from 0 or 2b)
+                inside, informative, _ = binary_fit_checks.b_verdict(e["value"], e["err"], paper)
+                state = (f"does not test {paper}: 2σ exceeds the value itself" if not informative
                          else f"agrees with {paper}" if inside else f"differs from {paper}")
                 verdict.append(f"{key} = {e['value']:.2f} ± {e['err']:.2g} ({state})")
         if not verdict:

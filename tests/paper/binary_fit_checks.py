@@ -19,6 +19,13 @@ import tempfile
 PAPER = {"b_phic": 2.0, "b_k": 0.4, "b_m": 2.2}
 
 
+def b_verdict(value, err, paper):
+    """The rule of this test (scripts/report.py states the same verdicts with it):
+    (inside, informative, half-width) for a fitted b = value +- err against the paper's."""
+    half = max(2 * err, 0.25 * paper)
+    return abs(value - paper) <= half, 2 * err <= paper, half
+
+
 def main():
     dst, results, mode = sys.argv[1:4]
     table = os.path.join(results, "paper_binary", "table.csv")
@@ -54,9 +61,7 @@ def main():
             return 1
         for key, paper in PAPER.items():
             v, e = fit[key]["value"], fit[key]["err"]
-            half = max(2 * e, 0.25 * paper)
-            inside = abs(v - paper) <= half
-            informative = 2 * e <= paper
+            inside, informative, half = b_verdict(v, e, paper)
             ok &= inside and informative
             verdict = ("inside" if inside else "OUTSIDE") + ("" if informative else ", NOT INFORMATIVE (2 err > paper)")
             print(f"{key}: {v:.3f} +- {e:.3f} (method {fit['method']}); paper {paper}: {verdict} +-{half:.3f}")

@@ -16,7 +16,7 @@ expect_calls() { [ "$(calls)" -eq "$1" ] || fail "expected $1 runner calls, got 
 expect_in() { grep -qF -- "$1" <<<"$2" || fail "expected '$1' in output:
 $2"; }
 
-write_family() {  # name J-list
+write_family() {  # name J-list [seed-list]
   cat > "$1.yaml" <<YAML
 family: $1
 protocol: const_fcl_pd
@@ -26,6 +26,7 @@ base:
 values:
   fcl: 0.1
   J: $2
+${3:+  system.seed: $3}
 YAML
 }
 
@@ -202,17 +203,7 @@ interrupted)
 replicas)
   # Runs differing only in system.seed are one row: mean, and the larger of the
   # time-average error and the replicas' spread (fake phi: +0.002 per seed).
-  cat > rep.yaml <<YAML
-family: rep
-protocol: const_fcl_pd
-base:
-  system: {n: 200, lx: 16}
-  run: {strain: 3}
-values:
-  fcl: 0.1
-  J: [0.01, 0.04]
-  system.seed: [1, 2, 3]
-YAML
+  write_family rep "[0.01, 0.04]" "[1, 2, 3]"
   "$DST" make rep.yaml --results res -j 2 >/dev/null 2>&1 || fail "make failed"
   expect_calls 6
   python3 - res/rep/table.csv <<'PY' || fail "replica rows wrong: $(cat res/rep/table.csv)"
