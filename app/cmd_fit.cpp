@@ -296,6 +296,8 @@ struct PredictArgs {
   std::vector<double> fcl, fcl_gd, alpha;
   double J0 = 1e-3, J_min = 1e-5, J_max = 1e-1;
   int points = 200;
+  int samples = 200;        // drawn models for the bands (0: none)
+  std::uint64_t seed = 1;   // of the draws
 };
 
 double parse_D(const std::string& text) {
@@ -321,13 +323,20 @@ int run_predict(const PredictArgs& a) {
     if (protocol != fitter::Protocol::d_family && !(p >= 0))
       throw std::invalid_argument(fmt::format("{}: {} must be >= 0", option, p));
   if (!(a.J0 > 0)) throw std::invalid_argument(fmt::format("--J0: {} must be > 0", a.J0));
+  if (a.samples < 0 || a.samples == 1)
+    throw std::invalid_argument(fmt::format("--samples: {} must be 0 (no bands) or at least 2", a.samples));
   const double D = parse_D(a.D);
   // Options first, then the file: a usage error should not wait on a bad fit.
   const auto model = fitter::load_prediction_model(read_json_file(a.fit), a.fit);
+  fitter::PredictionUncertainty uncertainty;
+  const auto draws = fitter::draw_models(model, a.samples, a.seed, &uncertainty);
   std::vector<fitter::Curve> curves;
-  for (double p : params) curves.push_back(fitter::predict_curve(model, {protocol, p, D, a.J0}, J));
+  for (double p : params) {
+    curves.push_back(fitter::predict_curve(model, {protocol, p, D, a.J0}, J));
+    fitter::add_bands(curves.back(), draws);
+  }
   sweep::WriteFileAtomically(a.output, fitter::curves_csv(curves));
-  json side = fitter::curves_json(curves);
+  json side = fitter::curves_json(curves, uncertainty);
   side["fit"] = {{"path", a.fit}, {"fnv1a64", fitter::file_fnv1a64_hex(a.fit)}};
   side["command_line"] = current_command_line();
   side["git_describe"] = kGitDescribe;
@@ -336,6 +345,8 @@ int run_predict(const PredictArgs& a) {
   for (const auto& c : curves) invalid += c.invalid_points;
   if (invalid > 0)
     fmt::print(stderr, "{}: {} points with phi >= phic(chi_f) (valid=0, eta NaN)\n", a.output, invalid);
+  if (a.samples > 0)
+    for (const auto& f : uncertainty.fixed) fmt::print(stderr, "{}: bands hold {}\n", a.output, f);
   return kExitOk;
 }
 
@@ -354,6 +365,9 @@ void register_predict(CLI::App& app) {
   cmd->add_option("--J-min", args->J_min, "smallest J (default 1e-5)");
   cmd->add_option("--J-max", args->J_max, "largest J (default 1e-1)");
   cmd->add_option("--points", args->points, "points per curve, log-spaced in J (default 200)");
+  cmd->add_option("--samples", args->samples,
+                  "models drawn from the fit covariances for the one-sigma bands (default 200; 0: no bands)");
+  cmd->add_option("--seed", args->seed, "seed of those draws (default 1)");
   cmd->callback([args] { run_guarded([&] { return run_predict(*args); }); });
 }
 

@@ -3,6 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -79,6 +82,105 @@ BinaryFit fit_binary(const std::vector<GroupData>& groups, const BinaryFitOption
   return fit;
 }
 
+namespace {
+
+// Sensitivity d(law numbers)/d(group values) of one quantity's law over the
+// determined groups (in fit.groups order), and the Birge factor of that law.
+struct Sensitivity {
+  Eigen::MatrixXd S;  // parameters x groups
+  double scale = 1.0;
+};
+
+// A weighted combination fit y_g ~ y_f chi^b + y_nf (1 - chi^b) at its optimum:
+// S = (J^T W J)^-1 J^T W, J_g = (chi^b, 1 - chi^b, (y_f - y_nf) chi^b ln chi),
+// W = diag(1/err_g^2), the linearised map from the group values to (y_f, y_nf, b).
+Sensitivity combination_sensitivity(const CombinationFit& law, const std::vector<double>& chi,
+                                    const std::vector<double>& err) {
+  const int n = static_cast<int>(chi.size());
+  Eigen::MatrixXd J(n, 3);
+  Eigen::VectorXd w(n);
+  for (int g = 0; g < n; ++g) {
+    const double c = std::clamp(chi[g], 0.0, 1.0), h = c > 0 ? std::pow(c, law.b.value) : 0.0;
+    J(g, 0) = h;
+    J(g, 1) = 1 - h;
+    J(g, 2) = c > 0 ? (law.frictional.value - law.frictionless.value) * h * std::log(c) : 0.0;
+    w(g) = 1.0 / (err[g] * err[g]);
+  }
+  const Eigen::MatrixXd JtW = J.transpose() * w.asDiagonal();
+  return {(JtW * J).inverse() * JtW, law.solver.error_scale};
+}
+
+// Interpolated knots are the groups' values sorted by chi.
+Sensitivity knot_sensitivity(const std::vector<double>& chi) {
+  const int n = static_cast<int>(chi.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return chi[a] < chi[b]; });
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) S(i, order[i]) = 1.0;
+  return {S, 1.0};
+}
+
+// The groups' (phic, k, m) covariance, from their (phic, log k, m): d k = k d log k.
+double group_covariance(const GroupFit& g, int q, int r) {
+  const double unit[3] = {1.0, g.k.value, 1.0};
+  return unit[q] * unit[r] * g.covariance[q * 3 + r];
+}
+
+std::vector<double> law_covariance(const BinaryFit& fit, const PredictionLaws& laws) {
+  const ChiLaw* law[3] = {&*laws.phic, &*laws.k, &*laws.m};
+  int size[3], offset[3], total = 0;
+  for (int q = 0; q < 3; ++q) {
+    size[q] = static_cast<int>(law_parameters(*law[q]).size());
+    offset[q] = total;
+    total += size[q];
+  }
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(total, total);
+  const bool all_joint = fit.method == "joint" && !fit.joint.covariance.empty() &&
+                         law[0]->source == "joint" && law[1]->source == "joint" && law[2]->source == "joint";
+  if (all_joint) {
+    for (int i = 0; i < 9; ++i)
+      for (int j = 0; j < 9; ++j) cov(i, j) = fit.joint.covariance[i * 9 + j];
+  } else {
+    std::vector<const GroupFit*> groups;
+    std::vector<double> chi;
+    for (const auto& g : fit.groups)
+      if (g.determined && g.covariance.size() == 9) {
+        groups.push_back(&g);
+        chi.push_back(g.chi);
+      }
+    const CombinationFit* two_stage[3] = {&fit.two_stage.phic, &fit.two_stage.k, &fit.two_stage.m};
+    const Estimate GroupFit::*value[3] = {&GroupFit::phic, &GroupFit::k, &GroupFit::m};
+    Sensitivity sens[3];
+    for (int q = 0; q < 3; ++q) {
+      if (law[q]->form == ChiLawForm::interpolated) {
+        sens[q] = knot_sensitivity(chi);
+      } else if (law[q]->source == "two_stage") {
+        std::vector<double> err;
+        for (const auto* g : groups) err.push_back(((*g).*value[q]).err);
+        sens[q] = combination_sensitivity(*two_stage[q], chi, err);
+      } else {
+        return {};  // a joint law beside a two-stage one: no common linearisation
+      }
+      if (sens[q].S.rows() != size[q]) return {};
+    }
+    const int n = static_cast<int>(groups.size());
+    for (int q = 0; q < 3; ++q)
+      for (int r = 0; r < 3; ++r) {
+        Eigen::VectorXd c(n);
+        for (int g = 0; g < n; ++g) c(g) = group_covariance(*groups[g], q, r);
+        const double scale = sens[q].scale * sens[r].scale;
+        cov.block(offset[q], offset[r], size[q], size[r]) = scale * sens[q].S * c.asDiagonal() * sens[r].S.transpose();
+      }
+  }
+  std::vector<double> out(static_cast<std::size_t>(total * total));
+  for (int i = 0; i < total; ++i)
+    for (int j = 0; j < total; ++j) out[i * total + j] = 0.5 * (cov(i, j) + cov(j, i));
+  return out;
+}
+
+}  // namespace
+
 PredictionLaws prediction_laws(const BinaryFit& fit) {
   PredictionLaws out;
   const CombinationSet* chosen = fit.chosen();
@@ -95,19 +197,27 @@ PredictionLaws prediction_laws(const BinaryFit& fit) {
     const CombinationFit& two_stage = fit.two_stage.*q.law;
     if (chosen != nullptr && (chosen->*q.law).determined) {
       out.*q.slot = ChiLaw((chosen->*q.law).law(), fit.method);
+      (*(out.*q.slot)).covariance = (chosen->*q.law).covariance;
     } else if (two_stage.determined) {
       out.*q.slot = ChiLaw(two_stage.law(), "two_stage");
+      (*(out.*q.slot)).covariance = two_stage.covariance;
     } else {
       std::vector<ChiLawKnot> knots;
       for (const auto& g : fit.groups)
         if (g.determined) knots.push_back({g.chi, (g.*q.value).value, (g.*q.value).err});
       try {
-        out.*q.slot = interpolated_law(std::move(knots), fmt::format("combination law not determined: {}", two_stage.reason));
+        auto law = interpolated_law(std::move(knots), fmt::format("combination law not determined: {}", two_stage.reason));
+        // The groups are fitted separately, so their values are independent.
+        const std::size_t n = law.knots.size();
+        law.covariance.assign(n * n, 0.0);
+        for (std::size_t i = 0; i < n; ++i) law.covariance[i * n + i] = law.knots[i].err * law.knots[i].err;
+        out.*q.slot = std::move(law);
       } catch (const std::invalid_argument& e) {
         out.reason += fmt::format("{}{}: {}", out.reason.empty() ? "" : "; ", q.name, e.what());
       }
     }
   }
+  if (out.complete()) out.covariance = law_covariance(fit, out);
   return out;
 }
 
@@ -119,6 +229,11 @@ nlohmann::json to_json(const PredictionLaws& laws) {
   const std::pair<const char*, const std::optional<ChiLaw>*> named[] = {
       {"phic", &laws.phic}, {"k", &laws.k}, {"m", &laws.m}};
   for (const auto& [name, law] : named) j[name] = *law ? to_json(**law) : nlohmann::json();
+  if (!laws.covariance.empty()) {
+    j["covariance"] = laws.covariance;
+    j["covariance_order"] = "the numbers of laws phic, k, m in turn: (frictional, frictionless, b) of a combination "
+                            "law, the knot values of an interpolated one";
+  }
   return j;
 }
 

@@ -77,6 +77,7 @@ NamedFit named(const SmallFit<N>& fit, std::string form, std::vector<std::string
   out.names = std::move(names);
   out.solver = fit.solver;
   for (int i = 0; i < N; ++i) out.params.push_back({fit.p[i], fit.err(i)});
+  if (fit.covariance_ok) out.covariance = fit.covariance;
   out.reason = fit.problem();
   out.determined = out.reason.empty();
   return out;
@@ -167,9 +168,18 @@ ChiFit fit_chi(const std::vector<ClmRow>& rows) {
     const auto& p = out.joint.params;
     out.model = {p[0].value, p[1].value, p[2].value, p[3].value, p[4].value, p[5].value};
     out.method = "joint";
+    out.model_covariance = out.joint.covariance;
   } else if (two_stage) {
     out.model = two_stage_model;
     out.method = "two_stage";
+    // The three laws are fitted separately: a block-diagonal covariance.
+    out.model_covariance.assign(36, 0.0);
+    int offset = 0;
+    for (const NamedFit* law : {&out.k1_law, &out.k2_law, &out.k3_law}) {
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) out.model_covariance[(offset + a) * 6 + offset + b] = law->covariance[a * 2 + b];
+      offset += 2;
+    }
   } else {
     out.method = "none";
   }
@@ -192,9 +202,10 @@ nlohmann::json to_json(const ChiGroupFit& g) {
 
 nlohmann::json to_json(const NamedFit& f) {
   nlohmann::json j{{"form", f.form}, {"determined", f.determined}};
-  if (f.determined)
+  if (f.determined) {
     for (std::size_t i = 0; i < f.names.size(); ++i) j[f.names[i]] = to_json(f.params[i]);
-  else
+    if (!f.covariance.empty()) j["covariance"] = f.covariance;
+  } else
     j["reason"] = f.reason;
   j["solver"] = to_json(f.solver);
   return j;
@@ -205,9 +216,14 @@ nlohmann::json to_json(const ChiFit& f) {
   j["form"] = "chi_f = k1 + (1 - k1) J^k2 / (k3 + J^k2), x = f_cl/(P d)";
   j["method"] = f.method;
   j["determined"] = f.method != "none";
-  if (f.method != "none")
+  if (f.method != "none") {
     j["model"] = {{"ln_x1", f.model.ln_x1}, {"p1", f.model.p1}, {"a2", f.model.a2},
                   {"c2", f.model.c2},       {"a3", f.model.a3}, {"c3", f.model.c3}};
+    if (!f.model_covariance.empty()) {
+      j["model_covariance"] = f.model_covariance;
+      j["model_covariance_order"] = {"ln_x1", "p1", "a2", "c2", "a3", "c3"};
+    }
+  }
   j["two_stage"] = {{"k1", to_json(f.k1_law)}, {"k2", to_json(f.k2_law)}, {"k3", to_json(f.k3_law)}};
   j["joint"] = to_json(f.joint);
   j["groups"] = nlohmann::json::array();

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -39,6 +40,23 @@ ChiLaw interpolated_law(std::vector<ChiLawKnot> knots, std::string reason) {
   return law;
 }
 
+std::vector<double> law_parameters(const ChiLaw& law) {
+  if (law.form == ChiLawForm::combination)
+    return {law.combination.frictional, law.combination.frictionless, law.combination.b};
+  std::vector<double> values;
+  for (const auto& k : law.knots) values.push_back(k.y);
+  return values;
+}
+
+void set_law_parameters(ChiLaw& law, const std::vector<double>& values) {
+  assert(values.size() == law_parameters(law).size());
+  if (law.form == ChiLawForm::combination) {
+    law.combination = {values[0], values[1], values[2]};
+    return;
+  }
+  for (std::size_t i = 0; i < law.knots.size(); ++i) law.knots[i].y = values[i];
+}
+
 nlohmann::json to_json(const ChiLaw& law) {
   nlohmann::json j{{"form", chi_law_form_name(law.form)}, {"source", law.source}};
   if (law.form == ChiLawForm::combination) {
@@ -51,6 +69,7 @@ nlohmann::json to_json(const ChiLaw& law) {
     for (const auto& k : law.knots)
       j["knots"].push_back({{"chi", k.chi}, {"value", k.y}, {"err", std::isfinite(k.err) ? nlohmann::json(k.err) : nlohmann::json()}});
   }
+  if (!law.covariance.empty()) j["covariance"] = law.covariance;
   return j;
 }
 
@@ -63,6 +82,26 @@ double number(const nlohmann::json& j, const char* key, const std::string& where
 }
 }  // namespace
 
+std::vector<double> read_covariance(const nlohmann::json& j, std::size_t n, const std::string& where) {
+  if (!j.is_object() || !j.contains("covariance") || j["covariance"].is_null()) return {};
+  const auto& c = j["covariance"];
+  if (!c.is_array() || c.size() != n * n)
+    throw std::invalid_argument(fmt::format("{}.covariance': expected a list of {} x {} = {} numbers", where, n, n, n * n));
+  std::vector<double> cov;
+  for (const auto& x : c) {
+    if (!x.is_number()) throw std::invalid_argument(fmt::format("{}.covariance': not a list of numbers", where));
+    cov.push_back(x.get<double>());
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!(cov[a * n + a] >= 0) || !std::isfinite(cov[a * n + a]))
+      throw std::invalid_argument(fmt::format("{}.covariance': diagonal entry {} = {} must be finite and >= 0", where, a, cov[a * n + a]));
+    for (std::size_t b = 0; b < a; ++b)
+      if (std::abs(cov[a * n + b] - cov[b * n + a]) > 1e-9 * (std::abs(cov[a * n + b]) + std::abs(cov[b * n + a])) + 1e-300)
+        throw std::invalid_argument(fmt::format("{}.covariance': not symmetric at ({}, {})", where, a, b));
+  }
+  return cov;
+}
+
 ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const std::string& key) {
   const std::string where = fmt::format("{}: key '{}", path, key);
   if (!j.is_object() || !j.contains("form") || !j["form"].is_string())
@@ -72,6 +111,7 @@ ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const
     ChiLaw law({number(j, "frictional", where), number(j, "frictionless", where), number(j, "b", where)},
                j.value("source", ""));
     if (!(law.combination.b > 0)) throw std::invalid_argument(fmt::format("{}.b': {} must be > 0", where, law.combination.b));
+    law.covariance = read_covariance(j, 3, where);
     return law;
   }
   if (form != "interpolated")
@@ -85,11 +125,16 @@ ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const
     knots.push_back({number(k, "chi", at), number(k, "value", at),
                      k.contains("err") && k["err"].is_number() ? k["err"].get<double>() : kNaN});
   }
+  const std::size_t n = knots.size();
+  ChiLaw law;
   try {
-    return interpolated_law(std::move(knots), j.value("reason", ""));
+    law = interpolated_law(std::move(knots), j.value("reason", ""));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(fmt::format("{}': {}", where, e.what()));
   }
+  law.source = j.value("source", law.source);
+  law.covariance = read_covariance(j, n, where);
+  return law;
 }
 
 EtaLaws eta_laws_from_json(const nlohmann::json& laws, const std::string& path) {

@@ -135,6 +135,12 @@ JointFit fit_joint(const std::vector<GroupData>& groups, const std::vector<Group
   fit.laws.phic = unpack("phic", p, kPhic, cov, scale);
   fit.laws.k = unpack("k", p, kK, cov, scale);
   fit.laws.m = unpack("m", p, kM, cov, scale);
+  // All nine in (y_f, y_nf, b): b = exp(beta) at offsets 2, 5, 8.
+  fit.covariance.assign(kParams * kParams, 0.0);
+  double jac[kParams];
+  for (int i = 0; i < kParams; ++i) jac[i] = i % 3 == 2 ? std::exp(p[i]) : 1.0;
+  for (int i = 0; i < kParams; ++i)
+    for (int j = 0; j < kParams; ++j) fit.covariance[i * kParams + j] = jac[i] * jac[j] * scale * cov[i * kParams + j];
   for (auto* law_fit : {&fit.laws.phic, &fit.laws.k, &fit.laws.m}) law_fit->solver = fit.solver;
   if (!fit.laws.determined()) return fail("an exponent b is not determined");
   fit.determined = true;

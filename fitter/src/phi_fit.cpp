@@ -118,6 +118,9 @@ ChiLaw fit_kprime_piecewise(const std::vector<ChiJ>& s, const std::vector<double
   for (int j = 0; j < kKnots; ++j) knots.push_back({kKprimeKnots[j], c(j), std::sqrt(cov(j, j))});
   ChiLaw law = interpolated_law(std::move(knots), "");
   law.source = "clm_piecewise_linear";
+  law.covariance.assign(kKnots * kKnots, 0.0);
+  for (int a = 0; a < kKnots; ++a)
+    for (int b = 0; b < kKnots; ++b) law.covariance[a * kKnots + b] = cov(a, b);
   return law;
 }
 
@@ -156,6 +159,11 @@ PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options) {
   out.determined = out.reason.empty();
   if (out.determined) {
     out.kprime_law = ChiLaw(out.kprime(), "clm");
+    // (k'_f, k'_nf, b) from (k'_f, k'_nf, ln b): d b / d ln b = b.
+    const double jac[3] = {1.0, 1.0, b_kp};
+    out.kprime_law.covariance.assign(9, 0.0);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) out.kprime_law.covariance[a * 3 + b] = jac[a] * fit.covariance[a * kParams + b] * jac[b];
   } else if (options.fixed_phic) {
     SolverReport linear;
     std::string problem;

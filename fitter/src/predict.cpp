@@ -2,7 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <random>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -59,7 +64,164 @@ PredictionModel load_prediction_model(const nlohmann::json& fit, const std::stri
   m.chi = {number_at(fit, "chi_f_model.model.ln_x1", path), number_at(fit, "chi_f_model.model.p1", path),
            number_at(fit, "chi_f_model.model.a2", path),    number_at(fit, "chi_f_model.model.c2", path),
            number_at(fit, "chi_f_model.model.a3", path),    number_at(fit, "chi_f_model.model.c3", path)};
+  if (fit.contains("laws") && fit["laws"].contains("covariance") && !fit["laws"]["covariance"].is_null()) {
+    const std::size_t n = law_parameters(m.phic).size() + law_parameters(m.k).size() + law_parameters(m.m).size();
+    m.eta_laws_covariance = read_covariance(fit["laws"], n, fmt::format("{}: key 'laws", path));
+  }
+  if (fit["chi_f_model"].contains("model_covariance")) {
+    nlohmann::json holder{{"covariance", fit["chi_f_model"]["model_covariance"]}};
+    m.chi_covariance = read_covariance(holder, 6, fmt::format("{}: key 'chi_f_model.model_", path));
+  }
+  // `dst fit clm --binary` copies the binary phic law into phi_model: the same
+  // numbers mean the same law, so a draw moves both.
+  m.phi_phic_is_phic = fit["phi_model"].value("phic_source", "") == "binary" &&
+                       m.phic.form == ChiLawForm::combination && m.phic.combination.frictional == m.phi_phic.frictional &&
+                       m.phic.combination.frictionless == m.phi_phic.frictionless && m.phic.combination.b == m.phi_phic.b;
   return m;
+}
+
+namespace {
+
+// x = mean + L z with L L^T = covariance (eigen-decomposition; negative
+// eigenvalues from rounding are clipped to zero).
+class NormalDraw {
+ public:
+  NormalDraw(const std::vector<double>& mean, const std::vector<double>& covariance) : mean_(mean) {
+    const int n = static_cast<int>(mean.size());
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> c(covariance.data(), n, n);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(c);
+    root_ = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  }
+  std::vector<double> operator()(std::mt19937_64& rng) const {
+    std::normal_distribution<double> normal;
+    Eigen::VectorXd z(static_cast<Eigen::Index>(mean_.size()));
+    for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = normal(rng);
+    const Eigen::VectorXd x = root_ * z;
+    std::vector<double> out(mean_);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] += x(static_cast<Eigen::Index>(i));
+    return out;
+  }
+
+ private:
+  std::vector<double> mean_;
+  Eigen::MatrixXd root_;
+};
+
+// Laws drawn together from one covariance of their numbers in turn:
+// combination laws in (y_f, y_nf, ln b), interpolated ones in their knot values.
+class LawsDraw {
+ public:
+  LawsDraw(std::vector<ChiLaw PredictionModel::*> slots, const PredictionModel& model,
+           const std::vector<double>& covariance)
+      : slots_(std::move(slots)), model_(model), draw_(mean(), log_b_covariance(covariance)) {}
+  void operator()(PredictionModel& into, std::mt19937_64& rng) const {
+    const auto values = draw_(rng);
+    std::size_t at = 0;
+    for (const auto slot : slots_) {
+      ChiLaw law = model_.*slot;
+      std::vector<double> v(values.begin() + at, values.begin() + at + law_parameters(law).size());
+      at += v.size();
+      if (law.form == ChiLawForm::combination) v[2] = std::exp(v[2]);
+      set_law_parameters(law, v);
+      into.*slot = std::move(law);
+    }
+  }
+
+ private:
+  std::vector<double> mean() const {
+    std::vector<double> out;
+    for (const auto slot : slots_) {
+      auto v = law_parameters(model_.*slot);
+      if ((model_.*slot).form == ChiLawForm::combination) v[2] = std::log(v[2]);
+      out.insert(out.end(), v.begin(), v.end());
+    }
+    return out;
+  }
+  // From b to ln b: d ln b / d b = 1/b on the b entries.
+  std::vector<double> log_b_covariance(std::vector<double> c) const {
+    std::vector<double> jac;
+    for (const auto slot : slots_) {
+      const ChiLaw& law = model_.*slot;
+      const auto n = law_parameters(law).size();
+      for (std::size_t i = 0; i < n; ++i)
+        jac.push_back(law.form == ChiLawForm::combination && i == 2 ? 1.0 / law.combination.b : 1.0);
+    }
+    const std::size_t n = jac.size();
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b) c[a * n + b] *= jac[a] * jac[b];
+    return c;
+  }
+  std::vector<ChiLaw PredictionModel::*> slots_;
+  const PredictionModel& model_;
+  NormalDraw draw_;
+};
+
+}  // namespace
+
+std::vector<PredictionModel> draw_models(const PredictionModel& model, int samples, std::uint64_t seed,
+                                         PredictionUncertainty* report) {
+  PredictionUncertainty local;
+  PredictionUncertainty& r = report != nullptr ? *report : local;
+  r = {};
+  r.samples = samples;
+  r.seed = seed;
+  struct Slot {
+    const char* name;
+    ChiLaw PredictionModel::*law;
+  };
+  const Slot slots[] = {{"laws.phic", &PredictionModel::phic},
+                        {"laws.k", &PredictionModel::k},
+                        {"laws.m", &PredictionModel::m},
+                        {"phi_model.kprime", &PredictionModel::kprime}};
+  std::vector<LawsDraw> laws;
+  bool phic_drawn = false;
+  std::size_t first = 0;
+  if (!model.eta_laws_covariance.empty()) {
+    laws.emplace_back(std::vector{&PredictionModel::phic, &PredictionModel::k, &PredictionModel::m}, model,
+                      model.eta_laws_covariance);
+    r.drawn.push_back("laws.phic, laws.k, laws.m (together, laws.covariance)");
+    phic_drawn = true;
+    first = 3;
+  }
+  for (std::size_t i = first; i < std::size(slots); ++i) {
+    const auto& s = slots[i];
+    const ChiLaw& law = model.*s.law;
+    const auto n = law_parameters(law).size();
+    if (!law.covariance.empty() && law.covariance.size() == n * n) {
+      laws.emplace_back(std::vector{s.law}, model, law.covariance);
+      r.drawn.push_back(s.name);
+      phic_drawn = phic_drawn || s.law == &PredictionModel::phic;
+    } else {
+      r.fixed.push_back(fmt::format("{}: no covariance in FIT.json (made by an older dst? refit)", s.name));
+    }
+  }
+  std::optional<NormalDraw> chi;
+  const auto& c = model.chi;
+  if (model.chi_covariance.size() == 36) {
+    chi.emplace(std::vector<double>{c.ln_x1, c.p1, c.a2, c.c2, c.a3, c.c3}, model.chi_covariance);
+    r.drawn.push_back("chi_f_model");
+  } else {
+    r.fixed.push_back("chi_f_model: no model_covariance in FIT.json (made by an older dst? refit)");
+  }
+  if (model.phi_phic_is_phic && phic_drawn)
+    r.drawn.push_back("phi_model.phic (the binary phic law, drawn with it)");
+  else
+    r.fixed.push_back("phi_model.phic: not the binary phic law with a covariance; held at its value");
+
+  std::mt19937_64 rng(seed);
+  std::vector<PredictionModel> out;
+  out.reserve(static_cast<std::size_t>(std::max(samples, 0)));
+  for (int i = 0; i < samples; ++i) {
+    PredictionModel d = model;
+    for (const auto& draw : laws) draw(d, rng);
+    if (chi) {
+      const auto p = (*chi)(rng);
+      d.chi = {p[0], p[1], p[2], p[3], p[4], p[5]};
+    }
+    if (model.phi_phic_is_phic && phic_drawn) d.phi_phic = d.phic.combination;
+    out.push_back(std::move(d));
+  }
+  return out;
 }
 
 Protocol parse_protocol(const std::string& name) {
@@ -204,16 +366,59 @@ Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const s
   return curve;
 }
 
+namespace {
+// The q-quantile (0 < q < 1) of values, linear between order statistics.
+double quantile(std::vector<double>& values, double q) {
+  std::sort(values.begin(), values.end());
+  const double pos = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  if (std::isinf(values[hi]) || std::isinf(values[lo])) return values[hi];
+  return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+constexpr double kLowQuantile = 0.15865525393145707;  // Phi(-1)
+}  // namespace
+
+void add_bands(Curve& curve, const std::vector<PredictionModel>& draws) {
+  if (draws.empty()) return;
+  std::vector<double> chi(draws.size()), phi(draws.size()), ln_eta(draws.size());
+  for (auto& p : curve.points) {
+    for (std::size_t i = 0; i < draws.size(); ++i) {
+      const auto& d = draws[i];
+      const auto state = model_state(d, p.fcl, p.J);
+      chi[i] = state.chi_f;
+      phi[i] = state.phi;
+      const double gap = d.phic(state.chi_f) - state.phi;
+      // A draw jammed here (phi >= phic) has an infinite viscosity, not none.
+      ln_eta[i] = gap > 0 ? std::log(d.k(state.chi_f)) - d.m(state.chi_f) * std::log(gap)
+                          : std::numeric_limits<double>::infinity();
+      if (!std::isfinite(state.phi)) ln_eta[i] = std::numeric_limits<double>::infinity();
+    }
+    p.chi_f_lo = quantile(chi, kLowQuantile);
+    p.chi_f_hi = quantile(chi, 1 - kLowQuantile);
+    p.phi_lo = quantile(phi, kLowQuantile);
+    p.phi_hi = quantile(phi, 1 - kLowQuantile);
+    const double lo = quantile(ln_eta, kLowQuantile), hi = quantile(ln_eta, 1 - kLowQuantile);
+    p.eta_lo = std::exp(lo);
+    p.eta_hi = std::exp(hi);
+    p.ln_eta_err = (hi - lo) / 2;
+  }
+}
+
 std::string curves_csv(const std::vector<Curve>& curves) {
   if (curves.empty()) return {};
   std::string out = fmt::format(
-      "{},J,fcl,chi_f,phi,eta,pressure,branch,dphi_dlogP,negative_compressibility,phi_falls_as_P_rises,valid\n",
-                                protocol_parameter_name(curves.front().spec.protocol));
+      "{},J,fcl,chi_f,phi,eta,pressure,branch,dphi_dlogP,negative_compressibility,phi_falls_as_P_rises,valid,"
+      "chi_f_lo,chi_f_hi,phi_lo,phi_hi,eta_lo,eta_hi,ln_eta_err\n",
+      protocol_parameter_name(curves.front().spec.protocol));
   for (const auto& c : curves)
     for (const auto& p : c.points)
-      out += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{},{}\n",
-                         c.spec.parameter, p.J, p.fcl, p.chi_f, p.phi, p.eta, p.pressure, p.branch, p.dphi_dlogP,
-                         p.negative_compressibility, p.phi_falls_as_P_rises, p.valid ? 1 : 0);
+      out += fmt::format(
+          "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{},{},"
+          "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
+          c.spec.parameter, p.J, p.fcl, p.chi_f, p.phi, p.eta, p.pressure, p.branch, p.dphi_dlogP,
+          p.negative_compressibility, p.phi_falls_as_P_rises, p.valid ? 1 : 0, p.chi_f_lo, p.chi_f_hi, p.phi_lo,
+          p.phi_hi, p.eta_lo, p.eta_hi, p.ln_eta_err);
   return out;
 }
 
@@ -223,7 +428,7 @@ static nlohmann::json finite_or_string(double x) {
   return nullptr;
 }
 
-nlohmann::json curves_json(const std::vector<Curve>& curves) {
+nlohmann::json curves_json(const std::vector<Curve>& curves, const PredictionUncertainty& uncertainty) {
   nlohmann::json list = nlohmann::json::array();
   for (const auto& c : curves) {
     nlohmann::json j;
@@ -271,7 +476,20 @@ nlohmann::json curves_json(const std::vector<Curve>& curves) {
             {"dphi_dlogP", "d phi/d log P at fixed gamma-dot and f_cl (the paper's dynamic compressibility times phi)"},
             {"negative_compressibility", "1 where dphi_dlogP < 0"},
             {"phi_falls_as_P_rises", "1 where phi falls while P = f_cl/(d fcl) rises along the curve (segment ending here), 0 otherwise, -1 not applicable"},
-            {"valid", "1 if phi < phic(chi_f)"}}},
+            {"valid", "1 if phi < phic(chi_f)"},
+            {"chi_f_lo", "15.87 percentile of chi_f over the drawn models (see uncertainty); chi_f_hi the 84.13"},
+            {"phi_lo", "15.87 percentile of phi over the drawn models; phi_hi the 84.13"},
+            {"eta_lo", "15.87 percentile of eta over the drawn models, a jammed draw counting as inf; eta_hi the 84.13"},
+            {"ln_eta_err", "(ln eta_hi - ln eta_lo) / 2: one sigma of ln eta (inf when eta_hi is)"}}},
+          {"uncertainty",
+           {{"method", "parametric bootstrap: models drawn from the FIT.json covariances (Birge-scaled), each law "
+                       "independently; combination exponents drawn in ln b"},
+            {"samples", uncertainty.samples},
+            {"seed", uncertainty.seed},
+            {"drawn", uncertainty.drawn},
+            {"fixed", uncertainty.fixed},
+            {"ignored", "correlations between laws (phic, k and m of one binary group are correlated; FIT.json "
+                        "keeps no covariance between laws)"}}},
           {"curves", list}};
 }
 

@@ -42,4 +42,5 @@ tr -d ' \n' < ONE.json | grep -q '"phic_f":{"determined":false,"err":null,"value
 "$dst" fit binary T.csv -o B.json 2>/dev/null || fail "fit"
 expect 2 "B.json: key 'phi_model.kprime_f': missing" -- "$dst" predict B.json --alpha 1 -o C.csv
 expect 2 "--alpha: required by --protocol d_family" -- "$dst" predict B.json -o C.csv
+expect 2 "--samples: 1 must be 0 (no bands) or at least 2" -- "$dst" predict B.json --alpha 1 --samples 1 -o C.csv
 echo "ok"

@@ -46,17 +46,25 @@ grep -q '"exponent_fitted": true' FIT_E.json || fail "exponent not fitted"
 head -1 CURVES.csv | grep -q '^alpha,J,fcl,chi_f,phi,eta,' || fail "CURVES.csv header: $(head -1 CURVES.csv)"
 [ "$(wc -l < CURVES.csv)" -eq 1001 ] || fail "expected 5 x 200 rows"
 grep -q '"schema": "dst.curves"' CURVES.csv.json || fail "sidecar"
+# Prediction bands (default 200 drawn models): the columns exist, bracket the
+# curve, and the sidecar says what was drawn (phic, k, m together).
+head -1 CURVES.csv | grep -q ',chi_f_lo,chi_f_hi,phi_lo,phi_hi,eta_lo,eta_hi,ln_eta_err$' || fail "band columns: $(head -1 CURVES.csv)"
+awk -F, 'NR > 1 && $12 == 1 && ($17 > $6 * (1 + 1e-12) || $18 < $6 * (1 - 1e-12) || !($19 > 0)) {bad=1} END {exit bad}' CURVES.csv \
+  || fail "eta_lo <= eta <= eta_hi and ln_eta_err > 0 on valid points"
+grep -q '"laws.phic, laws.k, laws.m (together, laws.covariance)"' CURVES.csv.json || fail "sidecar: laws not drawn together"
+grep -q '"covariance"' FIT_CLM.json || fail "FIT_CLM.json: no covariance"
+"$dst" predict FIT_CLM.json --protocol d_family --alpha 1 --points 5 --samples 0 -o NOBAND.csv || fail "--samples 0"
+awk -F, 'NR > 1 && $19 != "nan" {bad=1} END {exit bad}' NOBAND.csv || fail "--samples 0 must leave the bands NaN"
+"$dst" predict FIT_CLM.json --protocol d_family --alpha 1 --points 5 --seed 7 -o S1.csv && \
+  "$dst" predict FIT_CLM.json --protocol d_family --alpha 1 --points 5 --seed 7 -o S2.csv && cmp -s S1.csv S2.csv \
+  || fail "one seed must give the same bands"
 "$dst" predict FIT_CLM.json --protocol const_fcl_gd --fcl-gd 100,300,1000 -o GD.csv || fail "predict gd"
 head -1 GD.csv | grep -q '^fcl_gd,J,fcl,chi_f,phi,eta,' || fail "GD.csv header"
 grep -q '"phi_turning"' GD.csv.json || fail "no cusp at high fcl_gd"
 "$dst" predict FIT_CLM.json --protocol const_fcl_pd --fcl 0.1,1 --points 20 -o PD.csv || fail "predict pd"
-"$dst" fit clm C.csv --binary FIT.json --fit-phi-exponent -o FIT_E.json 2>err.txt || fail "--fit-phi-exponent: $(cat err.txt)"
-grep -q '"exponent_fitted": true' FIT_E.json || fail "exponent not fitted"
 
 "$dst" predict FIT_CLM.json --protocol d_family --D inf --alpha 1 --points 20 -o INF.csv || fail "predict D=inf"
 awk -F, 'NR > 1 && $4 != 0 {bad=1} END {exit bad}' INF.csv || fail "D=inf must give chi_f = 0"
-"$dst" fit clm C.csv --binary FIT.json --fit-phi-exponent -o FIT_E.json 2>err.txt || fail "--fit-phi-exponent: $(cat err.txt)"
-grep -q '"exponent_fitted": true' FIT_E.json || fail "exponent not fitted"
 
 "$dst" predict FIT_CLM.json --protocol d_family --D 0 --alpha 1 --points 20 -o ZERO.csv || fail "predict D=0"
 awk -F, 'NR > 1 && $4 != 1 {bad=1} END {exit bad}' ZERO.csv || fail "D=0 must give chi_f = 1"

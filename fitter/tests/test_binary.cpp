@@ -125,3 +125,32 @@ TEST(BinaryFit, PredictionLawsFallBackPerQuantity) {
   EXPECT_FALSE(sparse.complete());
   EXPECT_NE(sparse.reason.find("m:"), std::string::npos);
 }
+
+// laws.covariance (all three laws together) must hold each law's own
+// covariance as its diagonal block, for the joint fit (one 9 x 9 matrix) and
+// for the two-stage one (propagated through the combination fits'
+// sensitivities); and it must carry the groups' phic-m correlation between
+// the laws, which is why it exists.
+TEST(BinaryFit, LawCovarianceBlocksAreTheLawsOwnAndCorrelateThem) {
+  for (bool joint : {true, false}) {
+    SCOPED_TRACE(joint ? "joint" : "two_stage");
+    std::mt19937_64 rng(99);
+    BinaryFitOptions options;
+    options.joint = joint;
+    const auto fit = fit_binary(synthesize_binary(BinaryTruth{}, {}, rng), options);
+    ASSERT_EQ(fit.method, joint ? "joint" : "two_stage");
+    const auto laws = prediction_laws(fit);
+    ASSERT_EQ(laws.covariance.size(), 81u);
+    const ChiLaw* own[3] = {&*laws.phic, &*laws.k, &*laws.m};
+    for (int q = 0; q < 3; ++q)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+          const double expected = own[q]->covariance[a * 3 + b];
+          EXPECT_NEAR(laws.covariance[(3 * q + a) * 9 + 3 * q + b], expected, 1e-6 * std::abs(expected) + 1e-15)
+              << "law " << q << " (" << a << ", " << b << ")";
+        }
+    // phic_nf with m_nf: a group's phic and m are strongly correlated.
+    const double c = laws.covariance[1 * 9 + 7] / std::sqrt(laws.covariance[1 * 9 + 1] * laws.covariance[7 * 9 + 7]);
+    EXPECT_GT(std::abs(c), 0.3) << "correlation phic_nf - m_nf = " << c;
+  }
+}

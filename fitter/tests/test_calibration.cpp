@@ -10,6 +10,7 @@
 
 #include "dst/fitter/binary_fit.hpp"
 #include "dst/fitter/clm_fit.hpp"
+#include "dst/fitter/predict.hpp"
 #include "dst/fitter/synthetic.hpp"
 
 using namespace dst::fitter;
@@ -222,3 +223,67 @@ TEST(Calibration, UnderstatedErrorsAreScaledByTheBirgeRatio) {
   }
   expect_calibrated(combination_b, "combination b (understated errors)");
 }
+
+// The prediction bands of `dst predict` over noisy replicas of the whole chain
+// (binary fit -> CLM chi_f and phi fits -> draws): the one-sigma band of ln eta
+// must contain the true ln eta about 68 % of the time. The bounds [0.5, 0.9]
+// leave room for the correlations the draws ignore (between the laws) and for
+// the replicas' points being correlated (4 points per replica), and still fail
+// a band that is too narrow (a missing source) or much too wide.
+class PredictionBandCalibration : public ::testing::TestWithParam<bool> {};
+
+TEST_P(PredictionBandCalibration, CoversTheTruth) {
+  const ClmTruth truth;
+  const PredictionModel exact{truth.binary.phic, truth.binary.k, truth.binary.m, truth.binary.phic,
+                              truth.kprime,      truth.phi_exponent, truth.chi, {}, {}, false};
+  std::mt19937_64 rng(2718);
+  BinaryFitOptions binary_options;
+  binary_options.joint = GetParam();
+  SyntheticClmOptions chi_options;
+  chi_options.fcl = {0.1, 0.3, 1.0, 3.0, 10.0};
+  SyntheticClmOptions phi_options = chi_options;
+  phi_options.chi_noise = 0.001;  // errors in variables, as in ClmChiAndPhiErrors
+  const std::vector<double> J{1e-3, 1e-2};
+  const CurveSpec curves[] = {{Protocol::const_fcl_pd, 0.3}, {Protocol::const_fcl_pd, 3.0}};
+  int inside = 0, checked = 0;
+  double actual2 = 0, band2 = 0;
+  for (int r = 0; r < 60; ++r) {
+    const auto binary = fit_binary(synthesize_binary(truth.binary, {}, rng), binary_options);
+    const auto laws = prediction_laws(binary);
+    const auto chi = fit_chi(synthesize_clm(truth, chi_options, rng));
+    if (!laws.complete() || laws.phic->form != ChiLawForm::combination || chi.method == "none") continue;
+    ASSERT_EQ(binary.method, GetParam() ? "joint" : "two_stage");
+    ASSERT_EQ(laws.covariance.size(), 81u);
+    PhiFitOptions po;
+    po.fixed_phic = laws.phic->combination;
+    const auto phi = fit_phi(synthesize_clm(truth, phi_options, rng), po);
+    if (!phi.determined) continue;
+    PredictionModel model{*laws.phic, *laws.k,           *laws.m,   laws.phic->combination,
+                          phi.kprime_law, truth.phi_exponent, chi.model, chi.model_covariance, laws.covariance, true};
+    const auto draws = draw_models(model, 200, 1000 + r, nullptr);
+    for (const auto& spec : curves) {
+      auto curve = predict_curve(model, spec, J);
+      add_bands(curve, draws);
+      const auto reference = predict_curve(exact, spec, J);
+      for (std::size_t i = 0; i < J.size(); ++i) {
+        const auto &p = curve.points[i], &t = reference.points[i];
+        if (!p.valid || !t.valid) continue;
+        const double d = std::log(p.eta) - std::log(t.eta);
+        ++checked;
+        inside += std::abs(d) <= p.ln_eta_err;
+        actual2 += d * d;
+        band2 += p.ln_eta_err * p.ln_eta_err;
+      }
+    }
+  }
+  ASSERT_GE(checked, 200);
+  const double coverage = static_cast<double>(inside) / checked;
+  RecordProperty("coverage", std::to_string(coverage));
+  std::printf("one-sigma prediction band covers the truth in %d of %d points (%.2f); rms error %.4f, rms band %.4f\n",
+              inside, checked, coverage, std::sqrt(actual2 / checked), std::sqrt(band2 / checked));
+  EXPECT_GT(coverage, 0.5);
+  EXPECT_LT(coverage, 0.9);
+}
+
+INSTANTIATE_TEST_SUITE_P(BinaryMethod, PredictionBandCalibration, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "joint" : "two_stage"; });

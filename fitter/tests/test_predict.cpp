@@ -1,7 +1,9 @@
 // Prediction along protocols (paper Eqs. eta-J and D).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dst/fitter/predict.hpp"
 #include "dst/fitter/synthetic.hpp"
@@ -11,7 +13,7 @@ using namespace dst::fitter;
 namespace {
 PredictionModel truth_model() {
   const ClmTruth t;
-  return {t.binary.phic, t.binary.k, t.binary.m, t.binary.phic, t.kprime, t.phi_exponent, t.chi};
+  return {t.binary.phic, t.binary.k, t.binary.m, t.binary.phic, t.kprime, t.phi_exponent, t.chi, {}, {}, false};
 }
 void expect_same_curve(const Curve& a, const Curve& b, double rel) {
   ASSERT_EQ(a.points.size(), b.points.size());
@@ -174,6 +176,137 @@ TEST(Predict, LoadPrefersTheLawsSection) {
   EXPECT_EQ(model.phic(0.3), t.binary.phic(0.3));
   // The model predicts with the interpolated m: finite eta below phic.
   const auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.1}, log_spaced(1e-4, 1e-1, 20));
-  for (const auto& p : curve.points)
-    if (p.valid) EXPECT_NEAR(std::log(p.eta), std::log(model.k(p.chi_f)) - model.m(p.chi_f) * std::log(model.phic(p.chi_f) - p.phi), 1e-12);
+  for (const auto& p : curve.points) {
+    if (p.valid) {
+      EXPECT_NEAR(std::log(p.eta), std::log(model.k(p.chi_f)) - model.m(p.chi_f) * std::log(model.phic(p.chi_f) - p.phi), 1e-12);
+    }
+  }
+}
+
+// ---- Prediction bands (draw_models / add_bands) ----
+
+namespace {
+const CurveSpec kFrictionless{Protocol::d_family, 0.0, std::numeric_limits<double>::infinity(), 1e-3};
+}  // namespace
+
+TEST(PredictBands, WithoutCovariancesEveryLawIsHeldAndTheBandIsTheCurve) {
+  const auto model = truth_model();
+  PredictionUncertainty report;
+  const auto draws = draw_models(model, 20, 7, &report);
+  EXPECT_TRUE(report.drawn.empty());
+  EXPECT_EQ(report.fixed.size(), 6u);  // four laws, chi_f, phi_model.phic
+  auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
+  add_bands(curve, draws);
+  for (const auto& p : curve.points) {
+    EXPECT_NEAR(p.eta_lo, p.eta, 1e-13 * p.eta);  // exp(ln eta): equal to rounding
+    EXPECT_NEAR(p.eta_hi, p.eta, 1e-13 * p.eta);
+    EXPECT_EQ(p.ln_eta_err, 0.0);
+    EXPECT_EQ(p.phi_lo, p.phi);
+  }
+}
+
+// On the frictionless curve chi_f = 0 exactly, so ln eta = ln k_nf - m_nf ln(gap)
+// with gap = -k'_nf J^e independent of phic (Eq. phi uses the same phic): the
+// delta method gives sigma_ln_eta^2 = (sigma_k/k_nf)^2 + (ln gap)^2 sigma_m^2.
+TEST(PredictBands, SmallCovariancesGiveTheDeltaMethodSpread) {
+  auto model = truth_model();
+  const double sk = 0.01 * model.k.combination.frictionless, sm = 0.01;
+  model.k.covariance = {0, 0, 0, 0, sk * sk, 0, 0, 0, 0};
+  model.m.covariance = {0, 0, 0, 0, sm * sm, 0, 0, 0, 0};
+  const auto draws = draw_models(model, 4000, 11, nullptr);
+  auto curve = predict_curve(model, kFrictionless, log_spaced(1e-4, 1e-1, 7));
+  add_bands(curve, draws);
+  for (const auto& p : curve.points) {
+    ASSERT_TRUE(p.valid);
+    const double gap = model.phic(0.0) - p.phi;
+    const double expected = std::hypot(sk / model.k.combination.frictionless, std::log(gap) * sm);
+    EXPECT_NEAR(p.ln_eta_err, expected, 0.05 * expected) << "J = " << p.J;
+    EXPECT_LT(p.eta_lo, p.eta);
+    EXPECT_GT(p.eta_hi, p.eta);
+  }
+}
+
+// chi_f's six numbers: the band of chi_f follows d chi_f / d a2 * sigma(a2).
+TEST(PredictBands, ChiCovariancePropagatesToChiF) {
+  auto model = truth_model();
+  const double sa = 0.02;
+  model.chi_covariance.assign(36, 0.0);
+  model.chi_covariance[2 * 6 + 2] = sa * sa;  // a2
+  const auto draws = draw_models(model, 4000, 3, nullptr);
+  auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.3}, log_spaced(1e-3, 1e-1, 5));
+  add_bands(curve, draws);
+  for (const auto& p : curve.points) {
+    ChiModel up = model.chi, down = model.chi;
+    up.a2 += 1e-6;
+    down.a2 -= 1e-6;
+    const double slope = (up(p.fcl, p.J) - down(p.fcl, p.J)) / 2e-6;
+    const double expected = std::abs(slope) * sa;
+    EXPECT_NEAR((p.chi_f_hi - p.chi_f_lo) / 2, expected, 0.06 * expected) << "J = " << p.J;
+  }
+}
+
+TEST(PredictBands, ScalingTheCovarianceScalesTheBand) {
+  auto model = truth_model();
+  model.m.covariance = {1e-4, 0, 0, 0, 2e-4, 0, 0, 0, 0};
+  auto wide = model;
+  for (double& c : wide.m.covariance) c *= 4;
+  const auto J = log_spaced(1e-4, 1e-2, 5);
+  auto a = predict_curve(model, {Protocol::const_fcl_pd, 1.0}, J), b = a;
+  add_bands(a, draw_models(model, 3000, 5, nullptr));
+  add_bands(b, draw_models(wide, 3000, 5, nullptr));
+  for (std::size_t i = 0; i < J.size(); ++i)
+    EXPECT_NEAR(b.points[i].ln_eta_err / a.points[i].ln_eta_err, 2.0, 0.03);  // same draws, doubled: exactly 2 to first order
+}
+
+TEST(PredictBands, OneSeedOneResultAnotherSeedAnother) {
+  auto model = truth_model();
+  model.phic.covariance = {1e-6, 0, 0, 0, 1e-6, 0, 0, 0, 0.01};
+  model.phi_phic_is_phic = true;
+  PredictionUncertainty report;
+  const auto a = draw_models(model, 50, 9, &report), b = draw_models(model, 50, 9, nullptr),
+             c = draw_models(model, 50, 10, nullptr);
+  EXPECT_NE(std::find(report.drawn.begin(), report.drawn.end(), "laws.phic"), report.drawn.end());
+  ASSERT_EQ(a.size(), 50u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].phic.combination.frictional, b[i].phic.combination.frictional);
+    EXPECT_EQ(a[i].phic.combination.b, b[i].phic.combination.b);
+    EXPECT_GT(a[i].phic.combination.b, 0);                                // drawn in ln b
+    EXPECT_EQ(a[i].phi_phic.frictional, a[i].phic.combination.frictional);  // drawn together
+  }
+  EXPECT_NE(a[0].phic.combination.frictional, c[0].phic.combination.frictional);
+}
+
+// A draw with phi >= phic is jammed: its eta is infinite, so when more than
+// 15.87 % of the draws jam the upper band is inf (never a finite number that
+// ignores them).
+TEST(PredictBands, JammedDrawsOpenTheUpperBand) {
+  auto model = truth_model();
+  const auto J = log_spaced(1e-4, 1e-1, 5);
+  const double gap = model.phic(0.0) - predict_curve(model, kFrictionless, J).points.front().phi;
+  // k'_nf (gap / J^e below zero) drawn with sigma four times that: about 40 %
+  // of the draws have k'_nf > 0, i.e. phi above phic, at J = 1e-4.
+  const double s = 4 * gap / std::pow(1e-4, model.phi_exponent);
+  model.kprime.covariance = {0, 0, 0, 0, s * s, 0, 0, 0, 0};
+  auto curve = predict_curve(model, kFrictionless, J);
+  add_bands(curve, draw_models(model, 400, 2, nullptr));
+  EXPECT_TRUE(std::isinf(curve.points.front().eta_hi));
+  EXPECT_TRUE(std::isinf(curve.points.front().ln_eta_err));
+  EXPECT_TRUE(std::isfinite(curve.points.front().eta_lo));
+}
+
+TEST(PredictBands, CovarianceRoundTripsAndBadOnesNameTheKey) {
+  ChiLaw law(CombinationLaw{0.8, 0.85, 2.0}, "two_stage");
+  law.covariance = {1e-4, 1e-6, 0.001, 1e-6, 1e-5, 0.002, 0.001, 0.002, 0.09};
+  const auto back = chi_law_from_json(to_json(law), "fit.json", "laws.phic");
+  EXPECT_EQ(back.covariance, law.covariance);
+  auto bad = to_json(law);
+  bad["covariance"] = {1.0, 2.0};
+  try {
+    chi_law_from_json(bad, "fit.json", "laws.phic");
+    FAIL() << "a 2-number covariance of a 3-parameter law was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("fit.json: key 'laws.phic.covariance'"), std::string::npos) << e.what();
+  }
+  bad["covariance"] = {1e-4, 1e-6, 0.001, 1e-6, 1e-5, 0.002, 0.5, 0.002, 0.09};
+  EXPECT_THROW(chi_law_from_json(bad, "fit.json", "laws.phic"), std::invalid_argument);  // not symmetric
 }

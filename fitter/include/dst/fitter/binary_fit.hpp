@@ -39,6 +39,7 @@ struct CombinationSet {
 
 struct JointFit {
   CombinationSet laws;  // same shape as the two-stage result
+  std::vector<double> covariance;  // 9 x 9 of (phic, k, m laws' (y_f, y_nf, b)), row-major, scaled
   bool determined = false;
   std::string reason;
   SolverReport solver;
@@ -63,6 +64,15 @@ struct PredictionLaws {
   std::optional<ChiLaw> phic, k, m;
   std::string reason;  // why a law is absent
   bool complete() const { return phic && k && m; }
+  // Covariance of the three laws' numbers together, law_parameters(phic) then
+  // k then m (chi_law.hpp), row-major; its diagonal blocks are the laws' own.
+  // The joint fit gives it whole. Otherwise the laws are functions of the
+  // groups' (phic, k, m), whose within-group covariances correlate them: by
+  // linear propagation, Cov(law q, law r) = s_q s_r S_q C_qr S_r^T with S the
+  // sensitivity (J^T W J)^-1 J^T W of a combination fit (the identity for
+  // interpolated knots), s its Birge factor and C_qr the groups' cov(q, r).
+  // Empty when the laws are incomplete.
+  std::vector<double> covariance;
 };
 PredictionLaws prediction_laws(const BinaryFit& fit);
 nlohmann::json to_json(const PredictionLaws& laws);

@@ -31,6 +31,10 @@ struct ChiLaw {
   std::vector<ChiLawKnot> knots; // form == interpolated: increasing chi, at least 2
   std::string source;            // "joint", "two_stage" or "groups"
   std::string reason;            // why the combination law was not used (interpolated only)
+  // Covariance of the law's numbers, row-major, for the prediction bands of
+  // `dst predict`: combination (frictional, frictionless, b), 3 x 3;
+  // interpolated: the knot values, n x n. Empty when unknown (older FIT.json).
+  std::vector<double> covariance;
 
   ChiLaw() = default;
   // A combination law as a ChiLaw (tests and synthetic models).
@@ -42,10 +46,20 @@ struct ChiLaw {
 // Knots sorted by chi; throws std::invalid_argument if fewer than two distinct chi.
 ChiLaw interpolated_law(std::vector<ChiLawKnot> knots, std::string reason);
 
+// Number of the law's parameters (3, or the number of knots) and their values
+// in covariance order; set_parameters is the inverse (a drawn law).
+std::vector<double> law_parameters(const ChiLaw& law);
+void set_law_parameters(ChiLaw& law, const std::vector<double>& values);
+
 nlohmann::json to_json(const ChiLaw& law);
 // Reads what to_json wrote. Throws std::invalid_argument naming the file and
 // the key, e.g. "results/fits/clm.json: key 'laws.m.knots[2].chi': missing".
 ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const std::string& key);
+
+// j["covariance"] as an n x n row-major matrix (finite, symmetric, diagonal >= 0),
+// or empty when absent or null. `where` is "FILE: key 'PREFIX" (the message
+// closes the quote). Throws std::invalid_argument.
+std::vector<double> read_covariance(const nlohmann::json& j, std::size_t n, const std::string& where);
 
 // phic(chi), k(chi) and m(chi) of Eq. eta-chi from the `laws` section that
 // `dst fit binary` writes and `dst fit clm` copies. Throws std::invalid_argument

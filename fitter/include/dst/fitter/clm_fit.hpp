@@ -42,6 +42,7 @@ struct NamedFit {
   std::string form;
   std::vector<std::string> names;
   std::vector<Estimate> params;
+  std::vector<double> covariance;  // of params, row-major (scaled); empty if unknown
   bool determined = false;
   std::string reason;
   SolverReport solver;
@@ -53,6 +54,9 @@ struct ChiFit {
   NamedFit joint;                   // six parameters over all rows
   std::string method;               // "joint", "two_stage" or "none"
   ChiModel model;                   // the chosen method's parameters
+  // Covariance of model (ln_x1, p1, a2, c2, a3, c3), 6 x 6 row-major: the joint
+  // fit's, or block-diagonal from the three two-stage laws. Empty if unknown.
+  std::vector<double> model_covariance;
 };
 
 ChiGroupFit fit_chi_group(const std::string& label, double fcl, const std::vector<ClmRow>& rows);

@@ -23,6 +23,7 @@
 //    two statements coincide (P ~ 1/J there).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -38,12 +39,39 @@ struct PredictionModel {
   ChiLaw kprime;               // k'(chi) of Eq. phi (combination or piecewise linear)
   double phi_exponent = 0.45;
   ChiModel chi;
+  // For the prediction bands: the covariance of chi (ln_x1, p1, a2, c2, a3, c3),
+  // 6 x 6 row-major, empty if unknown; the laws carry their own (ChiLaw::covariance).
+  std::vector<double> chi_covariance;
+  // Covariance of phic, k and m together (PredictionLaws::covariance): when
+  // present the three are drawn together, else each from its own block.
+  std::vector<double> eta_laws_covariance;
+  // Eq. phi uses the binary fit's phic law itself (dst fit clm --binary): a draw
+  // moves both together, as the k' fit was made at that phic.
+  bool phi_phic_is_phic = false;
 };
 
 // Reads a FIT.json produced by `dst fit clm --binary`: phic, k, m from its
 // `laws` section (or, without one, its top-level combination keys). Throws
 // std::invalid_argument "FIT.json: key 'phi_model.kprime_f': missing" etc.
 PredictionModel load_prediction_model(const nlohmann::json& fit, const std::string& path);
+
+// Prediction bands by a parametric bootstrap over the fit covariances: each
+// draw takes every law (phic, k, m, k', and the six numbers of chi_f) from a
+// normal distribution about its fitted values with the covariance FIT.json
+// stores (already scaled by the Birge ratio, estimate.hpp), a combination
+// law's exponent b drawn in ln b (the fit's own parameter, so b stays > 0).
+// phic, k and m are drawn together from laws.covariance (they share the
+// groups' correlated (phic, k, m)); k' and chi_f independently of them and of
+// each other (separate fits of other data).
+struct PredictionUncertainty {
+  int samples = 0;
+  std::uint64_t seed = 1;
+  std::vector<std::string> drawn;  // "laws.phic", ..., "chi_f_model"
+  std::vector<std::string> fixed;  // "laws.m: no covariance in FIT.json", ...
+};
+// `samples` models drawn from `model` (deterministic for one seed); fills `report`.
+std::vector<PredictionModel> draw_models(const PredictionModel& model, int samples, std::uint64_t seed,
+                                         PredictionUncertainty* report);
 
 enum class Protocol { const_fcl_pd, const_fcl_gd, d_family };
 Protocol parse_protocol(const std::string& name);  // throws std::invalid_argument
@@ -67,6 +95,12 @@ struct CurvePoint {
   double dphi_dlogP = 0;  // d phi / d log P at fixed gamma-dot and f_cl (local)
   int negative_compressibility = 0;  // 1 where dphi_dlogP < 0
   int phi_falls_as_P_rises = 0;      // along the curve on the segment ending here: 1, 0, or -1 not applicable
+  // The band of the drawn models (add_bands): 15.87 and 84.13 percentiles (one
+  // sigma for a normal spread). A drawn model with phi >= phic has eta = inf
+  // (jammed), so eta_hi is inf when more than 15.87 % of the draws jam there.
+  // ln_eta_err = (ln eta_hi - ln eta_lo) / 2. NaN without draws.
+  double chi_f_lo = kNaN, chi_f_hi = kNaN, phi_lo = kNaN, phi_hi = kNaN;
+  double eta_lo = kNaN, eta_hi = kNaN, ln_eta_err = kNaN;
 };
 
 struct Cusp {
@@ -95,10 +129,13 @@ StatePoint model_state(const PredictionModel& model, double x, double J);
 
 std::vector<double> log_spaced(double lo, double hi, int n);
 Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const std::vector<double>& J);
+// Sets the band columns of every point of `curve` from the drawn models.
+void add_bands(Curve& curve, const std::vector<PredictionModel>& draws);
 
 // CSV with columns <param>,J,fcl,chi_f,phi,eta,pressure,branch,dphi_dlogP,
-// negative_compressibility,phi_falls_as_P_rises,valid.
+// negative_compressibility,phi_falls_as_P_rises,valid, then the band columns
+// chi_f_lo,chi_f_hi,phi_lo,phi_hi,eta_lo,eta_hi,ln_eta_err.
 std::string curves_csv(const std::vector<Curve>& curves);
-nlohmann::json curves_json(const std::vector<Curve>& curves);
+nlohmann::json curves_json(const std::vector<Curve>& curves, const PredictionUncertainty& uncertainty = {});
 
 }  // namespace dst::fitter
