@@ -222,17 +222,25 @@ def main():
           "(see above).\n")
     elif fit and clm_rows:
         d = []
-        within = 0
+        within = within_laws = 0
         m_law, phic_law = dstfig.law(fit, "m"), dstfig.law(fit, "phic")
+        draws = dstfig.drawn_laws(fit)
         for r in clm_rows:
             pred = dstfig.eta_model(fit, r["phi"], r["chi_f"])
             if pred > 0 and not math.isnan(pred):
                 d.append(abs(math.log(r["eta"]) - math.log(pred)))
                 # the run's own error, with its phi error propagated through Eq. 4
-                # (the laws' errors are not propagated: a lower bound on sigma)
                 slope = m_law(r["chi_f"]) / (phic_law(r["chi_f"]) - r["phi"])
                 sigma = math.hypot(r["eta_err"] / r["eta"], slope * r["phi_err"])
                 within += d[-1] <= 2 * sigma
+                # and with the laws' errors: the spread of ln eta over drawn laws
+                # (a draw whose phic is at or below phi is jammed: ln eta = inf)
+                if draws:
+                    chi, phi = r["chi_f"], r["phi"]
+                    ln = sorted(math.log(k(chi)) - m(chi) * math.log(pc(chi) - phi) if pc(chi) > phi and k(chi) > 0
+                                else math.inf for pc, k, m in draws)
+                    lo, hi = ln[int(0.1587 * (len(ln) - 1))], ln[int(math.ceil(0.8413 * (len(ln) - 1)))]
+                    within_laws += d[-1] <= 2 * math.hypot(sigma, (hi - lo) / 2)
         if not fit.get("determined"):
             laws = fit.get("laws", {})
             w("The binary combination fit is not fully determined, so Eq. 4 is evaluated with the "
@@ -246,12 +254,54 @@ def main():
             w(f"{len(d)} CLM runs with φ below the predicted φc(χ_f): median |Δ ln η| = "
               f"{statistics.median(d):.3f}, worst {max(d):.3f}; {big} of {len(d)} differ by more "
               f"than 25 %; {within} of {len(d)} agree within 2σ of the run's own error (η error "
-              "and φ error propagated through Eq. 4; the fitted laws' errors are not included). "
-              "The paper calls its agreement 'astonishing'.\n")
+              "and φ error propagated through Eq. 4)"
+              + (f", {within_laws} of {len(d)} when the fitted laws' errors are added (200 draws of "
+                 "φc, k, m from `laws.covariance`, as `dst predict` draws them)" if draws else
+                 "; the fitted laws' errors are not included (the FIT.json has no `laws.covariance`)")
+              + ". The paper calls its agreement 'astonishing'.\n")
         else:
             w("No CLM run falls below the fitted φc(χ_f).\n")
     else:
         w("Not available yet: the CLM families are still being computed (see Families).\n")
+
+    # The paper's claim proper: chi_f(f_cl/Pd, J) and phi(chi_f, J) of the CLM fit with
+    # Eq. 4 of the binary fit predict each protocol's flow curve (dst predict, with bands).
+    w("## CLM runs against the full prediction (`dst predict`)\n")
+    compared = []
+    for name, col, pred_file in (("clm_pd", "fcl", "const_fcl_pd.csv"), ("clm_gd", "fcl_gd", "const_fcl_gd.csv")):
+        curves = dstfig.read_csv(os.path.join(R, "predictions", pred_file))
+        if not curves or "ln_eta_err" not in curves[0]:
+            continue
+        param = next(iter(curves[0]))  # the first column names the curve (fcl_pd or fcl_gd)
+        for r in tables[name]:
+            if r.get("termination") not in ("completed", "target_error_reached"):
+                continue
+            pts = sorted((c["J"], c) for c in curves if abs(c[param] - r[col]) <= 1e-9 * abs(r[col])
+                         and c["valid"] == 1)
+            for (ja, a), (jb, b) in zip(pts, pts[1:]):
+                if ja <= r["J"] <= jb:
+                    t = (math.log(r["J"]) - math.log(ja)) / (math.log(jb) - math.log(ja))
+                    lerp = lambda k: (1 - t) * a[k] + t * b[k]  # noqa: E731
+                    ln_eta = (1 - t) * math.log(a["eta"]) + t * math.log(b["eta"])
+                    s_eta = max(a["ln_eta_err"], b["ln_eta_err"])
+                    s_phi = max(a["phi_hi"] - a["phi_lo"], b["phi_hi"] - b["phi_lo"]) / 2
+                    d_eta = abs(math.log(r["eta"]) - ln_eta)
+                    d_phi = abs(r["phi"] - lerp("phi"))
+                    compared.append((d_eta, d_eta <= 2 * math.hypot(r["eta_err"] / r["eta"], s_eta),
+                                     d_phi, d_phi <= 2 * math.hypot(r["phi_err"], s_phi), s_eta, s_phi))
+                    break
+    if compared:
+        n = len(compared)
+        w(f"Each CLM run against its protocol's predicted curve at its J (`predictions/const_fcl_pd.csv`, "
+          f"`const_fcl_gd.csv`: χ_f from the CLM fit, φ from Eq. phi, η from the binary fit's Eq. 4; one-sigma bands "
+          f"from 200 drawn models, docs/fitting.md). {n} runs: median |Δ ln η| = "
+          f"{statistics.median(c[0] for c in compared):.3f}, {sum(c[1] for c in compared)} of {n} within 2σ "
+          f"(run error and band combined; median band σ(ln η) = {statistics.median(c[4] for c in compared):.3f}); "
+          f"median |Δφ| = {statistics.median(c[2] for c in compared):.4f}, {sum(c[3] for c in compared)} of {n} "
+          f"within 2σ (median band σ(φ) = {statistics.median(c[5] for c in compared):.4f}). With honest errors "
+          "about 95 % would be; `paper.d_family_data` asks for the binomial 1 % quantile of that.\n")
+    else:
+        w("Not available: no prediction with bands for the CLM protocols (`dst make workflows/paper.yaml`).\n")
 
     w("## Cusps and negative dynamic compressibility\n")
     w("From the data. Along a constant f_cl/(γ̇η0 d) series γ̇ and f_cl are fixed and P "

@@ -24,6 +24,8 @@ targets:
   # chi_f(f_cl/Pd, J) is fitted per f_cl/Pd group, as the paper fits it (Fig. S3a): on
   # the constant-f_cl/Pd family; the constant-f_cl/(gammadot eta0 d) runs test it.
   clm_fit: {fit: clm, tables: [clm_pd], binary_fit: binary_fit, output: fits/clm.json, args: [--skip-invalid-rows, --allow-undetermined]}
+  # The two CLM protocols at the values the runs use (the report compares them, bands included).
+  flow_curves_pd: {predict: const_fcl_pd, fit: clm_fit, output: predictions/const_fcl_pd.csv, args: [--fcl, "0.01,0.03,0.1,0.3,1,3"]}
   flow_curves_gd: {predict: const_fcl_gd, fit: clm_fit, output: predictions/const_fcl_gd.csv, args: [--fcl-gd, "30,100,300,1000,3000"]}
   flow_curves_d: {predict: d_family, fit: clm_fit, output: predictions/d_family.csv, args: [--alpha, "-2,-1.5,-0.5,0.5,1", --D, "1", --J0, "1e-3"]}
   flow_curves_d_frictional: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictional.csv, args: [--alpha, "0", --D, "0"]}

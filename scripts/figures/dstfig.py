@@ -121,6 +121,42 @@ def law(fit, name):
     return lambda chi: combination(fit, name, chi)
 
 
+def drawn_laws(fit, samples=200, seed=1):
+    """Draws of (phic, k, m) from the fit's `laws.covariance`, as `dst predict` draws
+    them (together; a combination law's b in ln b): a list of (phic, k, m) functions
+    of chi, or [] when the FIT.json has no covariance (made by an older dst)."""
+    laws = (fit or {}).get("laws") or {}
+    cov = laws.get("covariance")
+    entries = [laws.get(n) for n in ("phic", "k", "m")]
+    if not cov or not all(isinstance(e, dict) for e in entries):
+        return []
+    mean, scale = [], []
+    for e in entries:
+        if e["form"] == "combination":
+            mean += [e["frictional"], e["frictionless"], math.log(e["b"])]
+            scale += [1.0, 1.0, 1.0 / e["b"]]
+        else:
+            mean += [k["value"] for k in e["knots"]]
+            scale += [1.0] * len(e["knots"])
+    n = len(mean)
+    c = np.array(cov, dtype=float).reshape(n, n) * np.outer(scale, scale)
+    draws = np.random.default_rng(seed).multivariate_normal(mean, c, size=samples, method="eigh")
+    out = []
+    for d in draws:
+        fns, at = [], 0
+        for e in entries:
+            e = dict(e)
+            if e["form"] == "combination":
+                e["frictional"], e["frictionless"], e["b"] = d[at], d[at + 1], math.exp(d[at + 2])
+                at += 3
+            else:
+                e["knots"] = [dict(k, value=d[at + i]) for i, k in enumerate(e["knots"])]
+                at += len(e["knots"])
+            fns.append(law_from_entry(e))
+        out.append(tuple(fns))
+    return out
+
+
 def laws_complete(fit):
     """True when phic, k and m are all available for Eq. 4 (some may be interpolated)."""
     return bool(fit) and all(law(fit, n) is not None for n in ("phic", "k", "m"))

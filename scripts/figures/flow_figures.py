@@ -105,6 +105,7 @@ def fig_d_family(w, results):
     if not paths:
         return w.skip("fig3_d_family", "no d_family predictions")
     fig, ax = plt.subplots()
+    bands = False
     for path in paths:
         rows = dstfig.read_csv(path)
         by = groups(rows, "alpha") if rows and "alpha" in rows[0] else {"": rows}
@@ -120,11 +121,19 @@ def fig_d_family(w, results):
             elif "frictionless" in base:
                 lab, color, style = r"D = $\infty$ (frictionless)", "grey", ":"
             ax.plot([r["phi"] for r in g], [r["eta"] for r in g], style, color=color, label=lab, lw=1)
+            # one-sigma band of eta at the predicted phi (dst predict's drawn models);
+            # thin lines, as phi need not be monotonic along a curve
+            if "eta_lo" in g[0]:
+                for edge in ("eta_lo", "eta_hi"):
+                    ax.plot([r["phi"] for r in g], [r[edge] if math.isfinite(r[edge]) else float("nan") for r in g],
+                            "-", color=color, lw=0.4, alpha=0.5)
+            bands = bands or "eta_lo" in g[0]
     ax.set_yscale("log")
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$\eta/\eta_0$")
     ax.legend(frameon=False)
-    ax.set_title(r"D-family, $J_0$ = 0.001, D = 1 (Eq. 6)", fontsize=7)
+    ax.set_title(r"D-family, $J_0$ = 0.001, D = 1 (Eq. 6)" + (r"; thin: 1$\sigma$ band of $\eta$" if bands else ""),
+                 fontsize=7)
     w.save(fig, "fig3_d_family", paths)
 
 

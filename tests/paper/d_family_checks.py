@@ -11,10 +11,13 @@ mapping: `dst predict --protocol d_family` at alpha = 0 and -1 gives the same cu
          encodes both protocols exactly.
 data:    the D-family predictions at alpha = 0 and -1 against every committed CLM
          run of paper_clm_pd and paper_clm_gd. A point agrees when
-         |ln eta_data - ln eta_pred| <= 2 sigma_ln(eta_data) + 0.05 (the 0.05 stands
-         for the prediction's own fit uncertainty, which dst predict does not
-         propagate). Every point must agree. The tolerance is fixed here, before
-         looking at the comparison, and is never tuned to data.
+         |ln eta_data - ln eta_pred| <= 2 sqrt(sigma_ln(eta_data)^2 + sigma_ln(eta_pred)^2),
+         sigma_ln(eta_pred) the prediction's own band (ln_eta_err of `dst predict`,
+         a parametric bootstrap over the fit covariances). With honest errors a
+         point agrees with probability 0.9545, so the check passes when the number
+         that agree is at least the 1 % quantile of Binomial(n, 0.9545): a model that
+         describes the data fails it once in a hundred times. The rule is fixed
+         from statistics alone and never tuned to the data.
 Both need results/fits/clm.json (a CLM fit on determined binary laws); without it
 they are skipped (exit 77).
 """
@@ -40,13 +43,24 @@ def predict(dst, fit, out, *args):
 
 
 def curve_at(rows, J):
-    """ln eta of a predicted curve at J, interpolated in ln J (None outside or undefined)."""
-    pts = sorted((r["J"], r["eta"]) for r in rows if r["eta"] > 0 and math.isfinite(r["eta"]))
-    for (ja, ea), (jb, eb) in zip(pts, pts[1:]):
+    """(ln eta, its band sigma) of a predicted curve at J, interpolated in ln J
+    (None outside or undefined; sigma may be inf where drawn models jam)."""
+    pts = sorted((r["J"], r["eta"], r["ln_eta_err"]) for r in rows if r["eta"] > 0 and math.isfinite(r["eta"]))
+    for (ja, ea, sa), (jb, eb, sb) in zip(pts, pts[1:]):
         if ja <= J <= jb:
             t = (math.log(J) - math.log(ja)) / (math.log(jb) - math.log(ja))
-            return (1 - t) * math.log(ea) + t * math.log(eb)
+            return (1 - t) * math.log(ea) + t * math.log(eb), max(sa, sb)
     return None
+
+
+def binomial_quantile(n, p, q):
+    """Smallest k with P(X <= k) >= q for X ~ Binomial(n, p)."""
+    cdf = 0.0
+    for k in range(n + 1):
+        cdf += math.comb(n, k) * p**k * (1 - p) ** (n - k)
+        if cdf >= q:
+            return k
+    return n
 
 
 def main():
@@ -83,19 +97,22 @@ def main():
                     for r in rows:
                         if float(f"{float(r[column]):.6g}") != value:
                             continue
-                        pred = curve_at(curve, float(r["J"]))
+                        at = curve_at(curve, float(r["J"]))
                         eta, err = float(r["eta"]), float(r["eta_err"])
-                        if pred is None or eta <= 0:
+                        if at is None or eta <= 0:
                             continue
+                        pred, pred_err = at
                         d = abs(math.log(eta) - pred)
-                        tol = 2 * err / eta + 0.05
+                        tol = 2 * math.sqrt((err / eta) ** 2 + pred_err**2)
                         checked += 1
                         agreed += d <= tol
                         worst = max(worst, d)
                         if d > tol:
                             print(f"{family} {column} = {value:g}, J = {float(r['J']):.3g}: |d ln eta| = {d:.3f} > {tol:.3f}")
-            print(f"{agreed}/{checked} CLM points agree with the D-family prediction (worst |d ln eta| = {worst:.3f})")
-            ok = checked > 0 and agreed == checked
+            need = binomial_quantile(checked, 0.9545, 0.01)
+            print(f"{agreed}/{checked} CLM points agree with the D-family prediction within 2 sigma (data and "
+                  f"prediction band; need {need}; worst |d ln eta| = {worst:.3f})")
+            ok = checked > 0 and agreed >= need
     print("ok" if ok else "FAIL")
     return 0 if ok else 1
 
