@@ -482,14 +482,15 @@ nlohmann::json curves_json(const std::vector<Curve>& curves, const PredictionUnc
             {"eta_lo", "15.87 percentile of eta over the drawn models, a jammed draw counting as inf; eta_hi the 84.13"},
             {"ln_eta_err", "(ln eta_hi - ln eta_lo) / 2: one sigma of ln eta (inf when eta_hi is)"}}},
           {"uncertainty",
-           {{"method", "parametric bootstrap: models drawn from the FIT.json covariances (Birge-scaled), each law "
-                       "independently; combination exponents drawn in ln b"},
+           {{"method", "parametric bootstrap: models drawn from the FIT.json covariances (Birge-scaled): phic, k "
+                       "and m together (laws.covariance), k' and chi_f each on its own; combination exponents drawn "
+                       "in ln b"},
             {"samples", uncertainty.samples},
             {"seed", uncertainty.seed},
             {"drawn", uncertainty.drawn},
             {"fixed", uncertainty.fixed},
-            {"ignored", "correlations between laws (phic, k and m of one binary group are correlated; FIT.json "
-                        "keeps no covariance between laws)"}}},
+            {"ignored", "correlations of the binary laws with k' and chi_f (fitted to another table), and the "
+                        "error of each binary group's mean chi_f"}}},
           {"curves", list}};
 }
 
