@@ -285,10 +285,13 @@ def main():
                     ln_eta = (1 - t) * math.log(a["eta"]) + t * math.log(b["eta"])
                     s_eta = max(a["ln_eta_err"], b["ln_eta_err"])
                     s_phi = max(a["phi_hi"] - a["phi_lo"], b["phi_hi"] - b["phi_lo"]) / 2
+                    s_chi = max(a["chi_f_hi"] - a["chi_f_lo"], b["chi_f_hi"] - b["chi_f_lo"]) / 2
                     d_eta = abs(math.log(r["eta"]) - ln_eta)
                     d_phi = abs(r["phi"] - lerp("phi"))
+                    d_chi = abs(r["chi_f"] - lerp("chi_f"))
                     compared.append((d_eta, d_eta <= 2 * math.hypot(r["eta_err"] / r["eta"], s_eta),
-                                     d_phi, d_phi <= 2 * math.hypot(r["phi_err"], s_phi), s_eta, s_phi))
+                                     d_phi, d_phi <= 2 * math.hypot(r["phi_err"], s_phi), s_eta, s_phi,
+                                     d_chi, d_chi <= 2 * math.hypot(r["chi_f_err"], s_chi), s_chi))
                     break
     if compared:
         n = len(compared)
@@ -298,8 +301,29 @@ def main():
           f"{statistics.median(c[0] for c in compared):.3f}, {sum(c[1] for c in compared)} of {n} within 2σ "
           f"(run error and band combined; median band σ(ln η) = {statistics.median(c[4] for c in compared):.3f}); "
           f"median |Δφ| = {statistics.median(c[2] for c in compared):.4f}, {sum(c[3] for c in compared)} of {n} "
-          f"within 2σ (median band σ(φ) = {statistics.median(c[5] for c in compared):.4f}). With honest errors "
+          f"within 2σ (median band σ(φ) = {statistics.median(c[5] for c in compared):.4f}); median |Δχ_f| = "
+          f"{statistics.median(c[6] for c in compared):.3f}, {sum(c[7] for c in compared)} of {n} within 2σ "
+          f"(median band σ(χ_f) = {statistics.median(c[8] for c in compared):.3f}). With honest errors "
           "about 95 % would be; `paper.d_family_data` asks for the binomial 1 % quantile of that.\n")
+        chi_fit = dstfig.read_json(os.path.join(R, "fits", "clm.json")) or {}
+        red = (chi_fit.get("reduced_chi2") or {}).get("chi_f")
+        if red:
+            # Eq. chi_f is monotonic in J; list the groups whose measured chi_f rises as J falls
+            rising = []
+            for v, g in dstfig.groups(tables["clm_pd"], "fcl").items():
+                g = sorted(g, key=lambda r: r["J"])
+                steps = [(a, b) for a, b in zip(g, g[1:])
+                         if a["chi_f"] - b["chi_f"] > 2 * math.hypot(a["chi_f_err"], b["chi_f_err"])]
+                if steps:
+                    rising.append(f"f_cl/(P d) = {v:g} (" + ", ".join(
+                        f"J {b['J']:.2g}→{a['J']:.2g}: χ_f {b['chi_f']:.3f}→{a['chi_f']:.3f}" for a, b in steps) + ")")
+            w(f"The weakest link is χ_f(f_cl/(P d), J): the six-number smooth model of docs/fitting.md has "
+              f"χ²_red = {red:.0f} on the constant-f_cl/(P d) runs (its errors are scaled by √χ²_red, which "
+              "is why the bands are wide)."
+              + (" Eq. chi_f is monotonic in J, but the measured χ_f rises significantly (> 2σ) as J falls at "
+                 + "; ".join(rising) + "." if rising else "")
+              + " Interpolating the per-group (k1, k2, k3) in ln(f_cl/(P d)) instead of the smooth laws is the "
+              "next thing to try.\n")
     else:
         w("Not available: no prediction with bands for the CLM protocols (`dst make workflows/paper.yaml`).\n")
 

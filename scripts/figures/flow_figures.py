@@ -78,12 +78,15 @@ def fig_binary(w, tables, fit, fit_path):
     w.save(fig, "fig1_eta_phi_binary", [tables["_paths"]["binary"]] + ([fit_path] if fit else []))
 
 
-def fig_clm(w, tables, fit, fit_path, name, key, label):
+def fig_clm(w, tables, fit, fit_path, name, key, label, prediction_path=None):
     rows = tables.get(name, [])
     if not rows:
         return w.skip(f"fig2_eta_phi_{name}", f"no {name} table")
     fig, ax = plt.subplots()
     gs = groups(rows, key)
+    # the full prediction of this protocol (dst predict: chi_f, phi and eta from the fits)
+    predicted = dstfig.read_csv(prediction_path) if prediction_path else []
+    param = next(iter(predicted[0])) if predicted else None
     for color, (v, g) in zip(colors(len(gs)), gs.items()):
         errorbar(ax, g, "phi", "eta", color=color, label=f"{label}={v:g}")
         if dstfig.laws_complete(fit):
@@ -91,13 +94,19 @@ def fig_clm(w, tables, fit, fit_path, name, key, label):
             g = sorted(g, key=lambda r: r["J"])
             ax.plot([r["phi"] for r in g], [dstfig.eta_model(fit, r["phi"], r["chi_f"]) for r in g],
                     "--", color=color, lw=0.8)
+        curve = [c for c in predicted if abs(c[param] - v) <= 1e-9 * abs(v) and c["valid"] == 1
+                 and min(r["J"] for r in g) <= c["J"] <= max(r["J"] for r in g)]
+        if curve:
+            ax.plot([c["phi"] for c in curve], [c["eta"] for c in curve], "-", color=color, lw=0.6, alpha=0.8)
     ax.set_yscale("log")
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$\eta/\eta_0$")
     ax.legend(frameon=False)
     forms = "" if not fit or fit.get("determined") else f"; {dstfig.law_forms(fit)}"
-    ax.set_title(f"CLM, constant {label} (dashed: binary-fit Eq. 4{forms})", fontsize=7)
-    w.save(fig, f"fig2_eta_phi_{name}", [tables["_paths"][name]] + ([fit_path] if fit else []))
+    full = "; solid: dst predict" if predicted else ""
+    ax.set_title(f"CLM, constant {label}\ndashed: binary-fit Eq. 4 at the measured φ, χ_f{forms}{full}", fontsize=7)
+    w.save(fig, f"fig2_eta_phi_{name}", [tables["_paths"][name]] + ([fit_path] if fit else [])
+           + ([prediction_path] if predicted else []))
 
 
 def fig_d_family(w, results):
@@ -279,8 +288,10 @@ def main():
     clm_fit = dstfig.read_json(clm_path)
 
     fig_binary(w, tables, fit, fit_path)
-    fig_clm(w, tables, fit, fit_path, "clm_pd", "fcl", r"$f_{cl}/(Pd)$")
-    fig_clm(w, tables, fit, fit_path, "clm_gd", "fcl_gd", r"$f_{cl}/(\dot\gamma\eta_0 d)$")
+    predictions = os.path.join(args.results, "predictions")
+    fig_clm(w, tables, fit, fit_path, "clm_pd", "fcl", r"$f_{cl}/(Pd)$", os.path.join(predictions, "const_fcl_pd.csv"))
+    fig_clm(w, tables, fit, fit_path, "clm_gd", "fcl_gd", r"$f_{cl}/(\dot\gamma\eta_0 d)$",
+            os.path.join(predictions, "const_fcl_gd.csv"))
     fig_d_family(w, args.results)
     fig_const_phi(w, tables)
     fig_coefficients(w, fit, fit_path)
