@@ -305,25 +305,31 @@ def main():
           f"{statistics.median(c[6] for c in compared):.3f}, {sum(c[7] for c in compared)} of {n} within 2σ "
           f"(median band σ(χ_f) = {statistics.median(c[8] for c in compared):.3f}). With honest errors "
           "about 95 % would be; `paper.d_family_data` asks for the binomial 1 % quantile of that.\n")
-        chi_fit = dstfig.read_json(os.path.join(R, "fits", "clm.json")) or {}
-        red = (chi_fit.get("reduced_chi2") or {}).get("chi_f")
-        if red:
-            # Eq. chi_f is monotonic in J; list the groups whose measured chi_f rises as J falls
-            rising = []
-            for v, g in dstfig.groups(tables["clm_pd"], "fcl").items():
-                g = sorted(g, key=lambda r: r["J"])
-                steps = [(a, b) for a, b in zip(g, g[1:])
-                         if a["chi_f"] - b["chi_f"] > 2 * math.hypot(a["chi_f_err"], b["chi_f_err"])]
-                if steps:
-                    rising.append(f"f_cl/(P d) = {v:g} (" + ", ".join(
-                        f"J {b['J']:.2g}→{a['J']:.2g}: χ_f {b['chi_f']:.3f}→{a['chi_f']:.3f}" for a, b in steps) + ")")
-            w(f"The weakest link is χ_f(f_cl/(P d), J): the six-number smooth model of docs/fitting.md has "
-              f"χ²_red = {red:.0f} on the constant-f_cl/(P d) runs (its errors are scaled by √χ²_red, which "
-              "is why the bands are wide)."
-              + (" Eq. chi_f is monotonic in J, but the measured χ_f rises significantly (> 2σ) as J falls at "
-                 + "; ".join(rising) + "." if rising else "")
-              + " Interpolating the per-group (k1, k2, k3) in ln(f_cl/(P d)) instead of the smooth laws is the "
-              "next thing to try.\n")
+        # Which stage misses: redo the prediction with the measured chi_f in place of the
+        # chi_f model (Eq. phi at the run's chi_f and J, then Eq. 4 there).
+        clm = dstfig.read_json(os.path.join(R, "fits", "clm.json")) or {}
+        pm = clm.get("phi_model") or {}
+        kprime = dstfig.law_from_entry(pm.get("kprime_law"))
+        if kprime and all(isinstance(pm.get(k), dict) for k in ("phic_f", "phic_nf", "b_phic", "exponent")):
+            pf, pnf, pb = pm["phic_f"]["value"], pm["phic_nf"]["value"], pm["b_phic"]["value"]
+            e = pm["exponent"]["value"]
+            d_phi_m, d_eta_m = [], []
+            for r in tables["clm_pd"] + tables["clm_gd"]:
+                if r.get("termination") not in ("completed", "target_error_reached"):
+                    continue
+                chi = min(max(r["chi_f"], 0.0), 1.0)
+                phi = pf * chi ** pb + pnf * (1 - chi ** pb) + kprime(chi) * r["J"] ** e
+                d_phi_m.append(abs(phi - r["phi"]))
+                eta = dstfig.eta_model(fit, phi, chi)
+                if eta > 0:
+                    d_eta_m.append(abs(math.log(eta / r["eta"])))
+            red = (clm.get("reduced_chi2") or {}).get("chi_f")
+            w("Which stage misses: with each run's measured χ_f in place of the χ_f model, Eq. phi gives median "
+              f"|Δφ| = {statistics.median(d_phi_m):.4f} and Eq. 4 then median |Δ ln η| = "
+              f"{statistics.median(d_eta_m):.3f} ({len(d_eta_m)} runs), against "
+              f"{statistics.median(c[2] for c in compared):.4f} and {statistics.median(c[0] for c in compared):.3f} "
+              f"with it. The χ_f model (χ²_red = {red:.0f}, its errors scaled by √χ²_red) accounts for the "
+              "difference; the rest is Eq. phi and the binary Eq. 4 themselves.\n")
     else:
         w("Not available: no prediction with bands for the CLM protocols (`dst make workflows/paper.yaml`).\n")
 
