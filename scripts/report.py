@@ -222,6 +222,7 @@ def main():
           "(see above).\n")
     elif fit and clm_rows:
         d = []
+        above = 0  # runs whose eta exceeds Eq. 4's
         within = within_laws = 0
         m_law, phic_law = dstfig.law(fit, "m"), dstfig.law(fit, "phic")
         draws = dstfig.drawn_laws(fit)
@@ -229,6 +230,7 @@ def main():
             pred = dstfig.eta_model(fit, r["phi"], r["chi_f"])
             if pred > 0 and not math.isnan(pred):
                 d.append(abs(math.log(r["eta"]) - math.log(pred)))
+                above += r["eta"] > pred
                 # the run's own error, with its phi error propagated through Eq. 4
                 slope = m_law(r["chi_f"]) / (phic_law(r["chi_f"]) - r["phi"])
                 sigma = math.hypot(r["eta_err"] / r["eta"], slope * r["phi_err"])
@@ -252,7 +254,8 @@ def main():
         if d:
             big = sum(1 for x in d if x > math.log(1.25))
             w(f"{len(d)} CLM runs with φ below the predicted φc(χ_f): median |Δ ln η| = "
-              f"{statistics.median(d):.3f}, worst {max(d):.3f}; {big} of {len(d)} differ by more "
+              f"{statistics.median(d):.3f}, worst {max(d):.3f}; the measured η is the larger in {above} of "
+              f"{len(d)}; {big} of {len(d)} differ by more "
               f"than 25 %; {within} of {len(d)} agree within 2σ of the run's own error (η error "
               "and φ error propagated through Eq. 4)"
               + (f", {within_laws} of {len(d)} when the fitted laws' errors are added (200 draws of "
