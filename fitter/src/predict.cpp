@@ -208,6 +208,12 @@ std::vector<PredictionModel> draw_models(const PredictionModel& model, int sampl
   else
     r.fixed.push_back("phi_model.phic: not the binary phic law with a covariance; held at its value");
 
+  // Nothing to draw (a FIT.json without covariances): no band, rather than a
+  // band of zero width that would claim an exact prediction.
+  if (laws.empty() && !chi) {
+    r.samples = 0;
+    return {};
+  }
   std::mt19937_64 rng(seed);
   std::vector<PredictionModel> out;
   out.reserve(static_cast<std::size_t>(std::max(samples, 0)));

@@ -189,14 +189,29 @@ namespace {
 const CurveSpec kFrictionless{Protocol::d_family, 0.0, std::numeric_limits<double>::infinity(), 1e-3};
 }  // namespace
 
-TEST(PredictBands, WithoutCovariancesEveryLawIsHeldAndTheBandIsTheCurve) {
+TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
   const auto model = truth_model();
   PredictionUncertainty report;
   const auto draws = draw_models(model, 20, 7, &report);
+  EXPECT_TRUE(draws.empty());
+  EXPECT_EQ(report.samples, 0);
   EXPECT_TRUE(report.drawn.empty());
   EXPECT_EQ(report.fixed.size(), 6u);  // four laws, chi_f, phi_model.phic
   auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
   add_bands(curve, draws);
+  for (const auto& p : curve.points) {
+    EXPECT_TRUE(std::isnan(p.eta_lo));  // never a zero-width band
+    EXPECT_TRUE(std::isnan(p.ln_eta_err));
+  }
+}
+
+// Held laws leave the band to the drawn ones: with only m drawn at zero
+// covariance the band collapses onto the curve.
+TEST(PredictBands, ZeroCovarianceGivesTheCurveItself) {
+  auto model = truth_model();
+  model.m.covariance.assign(9, 0.0);
+  auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
+  add_bands(curve, draw_models(model, 20, 7, nullptr));
   for (const auto& p : curve.points) {
     EXPECT_NEAR(p.eta_lo, p.eta, 1e-13 * p.eta);  // exp(ln eta): equal to rounding
     EXPECT_NEAR(p.eta_hi, p.eta, 1e-13 * p.eta);
