@@ -261,7 +261,8 @@ def main():
               + (f", {within_laws} of {len(d)} when the fitted laws' errors are added (200 draws of "
                  "φc, k, m from `laws.covariance`, as `dst predict` draws them)" if draws else
                  "; the fitted laws' errors are not included (the FIT.json has no `laws.covariance`)")
-              + ". The paper calls its agreement 'astonishing'.\n")
+              + ". The paper calls its agreement 'astonishing'. `figures/paper/s7_clm_vs_binary_law` draws "
+              "ln(η/η_Eq.4) of every run against its χ_f.\n")
         else:
             w("No CLM run falls below the fitted φc(χ_f).\n")
     else:

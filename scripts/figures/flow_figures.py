@@ -109,6 +109,48 @@ def fig_clm(w, tables, fit, fit_path, name, key, label, prediction_path=None):
            + ([prediction_path] if predicted else []))
 
 
+def fig_clm_residual(w, tables, fit, fit_path):
+    """ln(eta / Eq. 4) of every CLM run against its chi_f: does the binary law
+    collapse the CLM data, as the paper finds? Error bars: the run's eta error with
+    its phi error propagated through Eq. 4; the shaded band: the fitted laws'
+    one-sigma spread (draws from laws.covariance) at the run's phi and chi_f."""
+    rows = [("clm_pd", r) for r in tables.get("clm_pd", [])] + [("clm_gd", r) for r in tables.get("clm_gd", [])]
+    if not rows or not dstfig.laws_complete(fit):
+        return w.skip("s7_clm_vs_binary_law", "needs the CLM tables and complete binary laws")
+    phic, m = dstfig.law(fit, "phic"), dstfig.law(fit, "m")
+    draws = dstfig.drawn_laws(fit)
+    fig, ax = plt.subplots()
+    styles = {"clm_pd": ("o", "C0", r"constant $f_{cl}/(Pd)$"), "clm_gd": ("s", "C3", r"constant $f_{cl}/(\dot\gamma\eta_0 d)$")}
+    for name, (marker, color, label) in styles.items():
+        pts = []
+        for n, r in rows:
+            pred = dstfig.eta_model(fit, r["phi"], r["chi_f"]) if n == name else float("nan")
+            if not pred > 0:
+                continue
+            slope = m(r["chi_f"]) / (phic(r["chi_f"]) - r["phi"])
+            err = math.hypot(r["eta_err"] / r["eta"], slope * r["phi_err"])
+            band = float("nan")
+            if draws:
+                ln = sorted(math.log(k(r["chi_f"])) - mm(r["chi_f"]) * math.log(pc(r["chi_f"]) - r["phi"])
+                            if pc(r["chi_f"]) > r["phi"] and k(r["chi_f"]) > 0 else math.inf for pc, k, mm in draws)
+                band = (ln[int(math.ceil(0.8413 * (len(ln) - 1)))] - ln[int(0.1587 * (len(ln) - 1))]) / 2
+            pts.append((r["chi_f"], math.log(r["eta"] / pred), err, band))
+        if not pts:
+            continue
+        pts.sort()
+        ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] for p in pts], fmt=marker, mfc="none",
+                    color=color, label=label, ms=3)
+        if draws:
+            ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[min(p[3], 5.0) for p in pts], fmt="none",
+                        ecolor=color, alpha=0.25, elinewidth=4)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel(r"$\chi_f$")
+    ax.set_ylabel(r"$\ln(\eta / \eta_{\mathrm{Eq.\,4}})$ at the measured $\phi$, $\chi_f$")
+    ax.legend(frameon=False)
+    ax.set_title("CLM runs vs the binary law (bars: run error; shade: laws' 1σ)", fontsize=7)
+    w.save(fig, "s7_clm_vs_binary_law", [tables["_paths"]["clm_pd"], tables["_paths"]["clm_gd"], fit_path])
+
+
 def fig_d_family(w, results):
     paths = sorted(glob.glob(os.path.join(results, "predictions", "*d_family*.csv")))
     if not paths:
@@ -293,6 +335,7 @@ def main():
     fig_clm(w, tables, fit, fit_path, "clm_gd", "fcl_gd", r"$f_{cl}/(\dot\gamma\eta_0 d)$",
             os.path.join(predictions, "const_fcl_gd.csv"))
     fig_d_family(w, args.results)
+    fig_clm_residual(w, tables, fit, fit_path)
     fig_const_phi(w, tables)
     fig_coefficients(w, fit, fit_path)
     fig_vs_J(w, tables, clm_fit, clm_path, "chi_f", r"$\chi_f$", "s3_chi_J")
