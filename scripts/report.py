@@ -223,7 +223,7 @@ def main():
     elif fit and clm_rows:
         d = []
         above = 0  # runs whose eta exceeds Eq. 4's
-        within = within_laws = 0
+        within = within_laws = laws_unbounded = 0
         m_law, phic_law = dstfig.law(fit, "m"), dstfig.law(fit, "phic")
         draws = dstfig.drawn_laws(fit)
         for r in clm_rows:
@@ -242,7 +242,10 @@ def main():
                     ln = sorted(math.log(k(chi)) - m(chi) * math.log(pc(chi) - phi) if pc(chi) > phi and k(chi) > 0
                                 else math.inf for pc, k, m in draws)
                     lo, hi = ln[int(0.1587 * (len(ln) - 1))], ln[int(math.ceil(0.8413 * (len(ln) - 1)))]
-                    within_laws += d[-1] <= 2 * math.hypot(sigma, (hi - lo) / 2)
+                    if math.isfinite(hi - lo):
+                        within_laws += d[-1] <= 2 * math.hypot(sigma, (hi - lo) / 2)
+                    else:
+                        laws_unbounded += 1  # over 15.87 % of the drawn laws jam at this phi
         if not fit.get("determined"):
             laws = fit.get("laws", {})
             w("The binary combination fit is not fully determined, so Eq. 4 is evaluated with the "
@@ -258,8 +261,10 @@ def main():
               f"{len(d)}; {big} of {len(d)} differ by more "
               f"than 25 %; {within} of {len(d)} agree within 2σ of the run's own error (η error "
               "and φ error propagated through Eq. 4)"
-              + (f", {within_laws} of {len(d)} when the fitted laws' errors are added (200 draws of "
-                 "φc, k, m from `laws.covariance`, as `dst predict` draws them)" if draws else
+              + (f", {within_laws} of {len(d) - laws_unbounded} when the fitted laws' errors are added (200 "
+                 "draws of φc, k, m from `laws.covariance`, as `dst predict` draws them"
+                 + (f"; {laws_unbounded} runs where over 15.87 % of the draws jam are left out" if laws_unbounded
+                    else "") + ")" if draws else
                  "; the fitted laws' errors are not included (the FIT.json has no `laws.covariance`)")
               + ". The paper calls its agreement 'astonishing'. `figures/paper/s7_clm_vs_binary_law` draws "
               "ln(η/η_Eq.4) of every run against its χ_f.\n")
@@ -272,6 +277,7 @@ def main():
     # Eq. 4 of the binary fit predict each protocol's flow curve (dst predict, with bands).
     w("## CLM runs against the full prediction (`dst predict`)\n")
     compared = []
+    unbounded = 0
     for name, col, pred_file in (("clm_pd", "fcl", "const_fcl_pd.csv"), ("clm_gd", "fcl_gd", "const_fcl_gd.csv")):
         curves = dstfig.read_csv(os.path.join(R, "predictions", pred_file))
         if not curves or "ln_eta_err" not in curves[0]:
@@ -288,6 +294,9 @@ def main():
                     lerp = lambda k: (1 - t) * a[k] + t * b[k]  # noqa: E731
                     ln_eta = (1 - t) * math.log(a["eta"]) + t * math.log(b["eta"])
                     s_eta = max(a["ln_eta_err"], b["ln_eta_err"])
+                    if not math.isfinite(s_eta):
+                        unbounded += 1  # drawn models jam here: nothing to compare
+                        break
                     s_phi = max(a["phi_hi"] - a["phi_lo"], b["phi_hi"] - b["phi_lo"]) / 2
                     s_chi = max(a["chi_f_hi"] - a["chi_f_lo"], b["chi_f_hi"] - b["chi_f_lo"]) / 2
                     d_eta = abs(math.log(r["eta"]) - ln_eta)
@@ -308,7 +317,9 @@ def main():
           f"within 2σ (median band σ(φ) = {statistics.median(c[5] for c in compared):.4f}); median |Δχ_f| = "
           f"{statistics.median(c[6] for c in compared):.3f}, {sum(c[7] for c in compared)} of {n} within 2σ "
           f"(median band σ(χ_f) = {statistics.median(c[8] for c in compared):.3f}). With honest errors "
-          "about 95 % would be; `paper.d_family_data` asks for the binomial 1 % quantile of that.\n")
+          "about 95 % would be; `paper.d_family_data` asks for the binomial 1 % quantile of that"
+          + (f". {unbounded} more runs sit where the band is unbounded (over 15.87 % of the drawn models jam) "
+             "and are not counted" if unbounded else "") + ".\n")
         # Which stage misses: redo the prediction with the measured chi_f in place of the
         # chi_f model (Eq. phi at the run's chi_f and J, then Eq. 4 there).
         clm = dstfig.read_json(os.path.join(R, "fits", "clm.json")) or {}

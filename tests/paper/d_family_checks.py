@@ -17,7 +17,9 @@ data:    the D-family predictions at alpha = 0 and -1 against every committed CL
          point agrees with probability 0.9545, so the check passes when the number
          that agree is at least the 1 % quantile of Binomial(n, 0.9545): a model that
          describes the data fails it once in a hundred times. The rule is fixed
-         from statistics alone and never tuned to the data.
+         from statistics alone and never tuned to the data. Points where more than
+         15.87 % of the drawn models jam (an unbounded band) test nothing and are
+         left out.
 Both need results/fits/clm.json (a CLM fit on determined binary laws); without it
 they are skipped (exit 77).
 """
@@ -83,7 +85,7 @@ def main():
                 b = predict(dst, fit, out, "--protocol", "const_fcl_gd", "--fcl-gd", str(fcl_gd))
                 ok &= same_curves(a, b, f"alpha = -1, D = {fcl_gd * J0:g} vs f_cl/(gammadot eta0 d) = {fcl_gd:g}")
         else:
-            checked = agreed = 0
+            checked = agreed = untestable = 0
             worst = 0.0
             for family, alpha, column, to_D in (("paper_clm_pd", "0", "fcl", lambda v: v),
                                                 ("paper_clm_gd", "-1", "fcl_gd", lambda v: v * J0)):
@@ -102,6 +104,9 @@ def main():
                         if at is None or eta <= 0:
                             continue
                         pred, pred_err = at
+                        if not math.isfinite(pred_err):
+                            untestable += 1  # drawn models jam here: the prediction says nothing
+                            continue
                         d = abs(math.log(eta) - pred)
                         tol = 2 * math.sqrt((err / eta) ** 2 + pred_err**2)
                         checked += 1
@@ -111,7 +116,8 @@ def main():
                             print(f"{family} {column} = {value:g}, J = {float(r['J']):.3g}: |d ln eta| = {d:.3f} > {tol:.3f}")
             need = binomial_quantile(checked, 0.9545, 0.01)
             print(f"{agreed}/{checked} CLM points agree with the D-family prediction within 2 sigma (data and "
-                  f"prediction band; need {need}; worst |d ln eta| = {worst:.3f})")
+                  f"prediction band; need {need}; worst |d ln eta| = {worst:.3f}); {untestable} more where the "
+                  "band is unbounded (drawn models jam) are not counted")
             ok = checked > 0 and agreed >= need
     print("ok" if ok else "FAIL")
     return 0 if ok else 1
