@@ -224,26 +224,19 @@ def main():
         d = []
         above = 0  # runs whose eta exceeds Eq. 4's
         within = within_laws = laws_unbounded = 0
-        m_law, phic_law = dstfig.law(fit, "m"), dstfig.law(fit, "phic")
         draws = dstfig.drawn_laws(fit)
         for r in clm_rows:
             pred = dstfig.eta_model(fit, r["phi"], r["chi_f"])
             if pred > 0 and not math.isnan(pred):
                 d.append(abs(math.log(r["eta"]) - math.log(pred)))
                 above += r["eta"] > pred
-                # the run's own error, with its phi error propagated through Eq. 4
-                slope = m_law(r["chi_f"]) / (phic_law(r["chi_f"]) - r["phi"])
-                sigma = math.hypot(r["eta_err"] / r["eta"], slope * r["phi_err"])
+                sigma = dstfig.run_ln_eta_sigma(fit, r)
                 within += d[-1] <= 2 * sigma
                 # and with the laws' errors: the spread of ln eta over drawn laws
-                # (a draw whose phic is at or below phi is jammed: ln eta = inf)
                 if draws:
-                    chi, phi = r["chi_f"], r["phi"]
-                    ln = sorted(math.log(k(chi)) - m(chi) * math.log(pc(chi) - phi) if pc(chi) > phi and k(chi) > 0
-                                else math.inf for pc, k, m in draws)
-                    lo, hi = ln[int(0.1587 * (len(ln) - 1))], ln[int(math.ceil(0.8413 * (len(ln) - 1)))]
-                    if math.isfinite(hi - lo):
-                        within_laws += d[-1] <= 2 * math.hypot(sigma, (hi - lo) / 2)
+                    band = dstfig.ln_eta_draw_sigma(draws, r["phi"], r["chi_f"])
+                    if math.isfinite(band):
+                        within_laws += d[-1] <= 2 * math.hypot(sigma, band)
                     else:
                         laws_unbounded += 1  # over 15.87 % of the drawn laws jam at this phi
         if not fit.get("determined"):

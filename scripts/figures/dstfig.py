@@ -157,6 +157,24 @@ def drawn_laws(fit, samples=200, seed=1):
     return out
 
 
+def ln_eta_draw_sigma(draws, phi, chi):
+    """Half the 15.87-84.13 % width of ln eta of Eq. 4 over drawn laws (drawn_laws)
+    at (phi, chi): the laws' one sigma there. A draw whose phic is at or below phi
+    is jammed (ln eta = inf), so this is inf when over 15.87 % of them jam."""
+    ln = sorted(math.log(k(chi)) - m(chi) * math.log(pc(chi) - phi) if pc(chi) > phi and k(chi) > 0 else math.inf
+                for pc, k, m in draws)
+    lo, hi = ln[int(0.15865 * (len(ln) - 1))], ln[int(math.ceil(0.84135 * (len(ln) - 1)))]
+    return (hi - lo) / 2 if math.isfinite(hi) else math.inf
+
+
+def run_ln_eta_sigma(fit, row):
+    """One sigma of ln(eta / Eq. 4) from the run itself: its eta error, with its
+    phi error propagated through Eq. 4 (d ln eta / d phi = m / (phic - phi))."""
+    chi, phi = row["chi_f"], row["phi"]
+    slope = law(fit, "m")(chi) / (law(fit, "phic")(chi) - phi)
+    return math.hypot(row["eta_err"] / row["eta"], slope * row["phi_err"])
+
+
 def laws_complete(fit):
     """True when phic, k and m are all available for Eq. 4 (some may be interpolated)."""
     return bool(fit) and all(law(fit, n) is not None for n in ("phic", "k", "m"))

@@ -117,7 +117,6 @@ def fig_clm_residual(w, tables, fit, fit_path):
     rows = [("clm_pd", r) for r in tables.get("clm_pd", [])] + [("clm_gd", r) for r in tables.get("clm_gd", [])]
     if not rows or not dstfig.laws_complete(fit):
         return w.skip("s7_clm_vs_binary_law", "needs the CLM tables and complete binary laws")
-    phic, m = dstfig.law(fit, "phic"), dstfig.law(fit, "m")
     draws = dstfig.drawn_laws(fit)
     fig, ax = plt.subplots()
     styles = {"clm_pd": ("o", "C0", r"constant $f_{cl}/(Pd)$"), "clm_gd": ("s", "C3", r"constant $f_{cl}/(\dot\gamma\eta_0 d)$")}
@@ -127,14 +126,8 @@ def fig_clm_residual(w, tables, fit, fit_path):
             pred = dstfig.eta_model(fit, r["phi"], r["chi_f"]) if n == name else float("nan")
             if not pred > 0:
                 continue
-            slope = m(r["chi_f"]) / (phic(r["chi_f"]) - r["phi"])
-            err = math.hypot(r["eta_err"] / r["eta"], slope * r["phi_err"])
-            band = float("nan")
-            if draws:
-                ln = sorted(math.log(k(r["chi_f"])) - mm(r["chi_f"]) * math.log(pc(r["chi_f"]) - r["phi"])
-                            if pc(r["chi_f"]) > r["phi"] and k(r["chi_f"]) > 0 else math.inf for pc, k, mm in draws)
-                band = (ln[int(math.ceil(0.8413 * (len(ln) - 1)))] - ln[int(0.1587 * (len(ln) - 1))]) / 2
-            pts.append((r["chi_f"], math.log(r["eta"] / pred), err, band))
+            band = dstfig.ln_eta_draw_sigma(draws, r["phi"], r["chi_f"]) if draws else float("nan")
+            pts.append((r["chi_f"], math.log(r["eta"] / pred), dstfig.run_ln_eta_sigma(fit, r), band))
         if not pts:
             continue
         pts.sort()
