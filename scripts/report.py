@@ -75,12 +75,11 @@ def main():
 
     # What run.target_rel_error and warm starts save (issue 5): the strain each run
     # measured against its run.strain, and the transient discarded, warm against fresh.
-    import yaml  # python3-yaml (scripts/install-deps.sh)
     used = allowed = 0.0
     transients = {"warm": [], "fresh": []}
     for r in records:
         s_ = r.get("summary", {})
-        cfg = yaml.safe_load(r["resolved_yaml"])
+        cfg = dstfig.load_yaml(r["resolved_yaml"])
         if s_.get("termination") not in ("completed", "target_error_reached"):
             continue
         used += s_.get("strain", 0.0)

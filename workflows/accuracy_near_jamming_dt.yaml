@@ -1,4 +1,6 @@
-# Time step near jamming: dt_factor 0.2, 0.4 (the default), 0.5.
+# Time step near jamming: dt_factor 0.1, 0.2, 0.4 (the default), 0.5, each for 2 strain.
+# 0.1 is the reference's time step over the others' strain: beside the 3-strain
+# reference it separates the effect of dt from that of the run's length.
 family: accuracy_near_jamming_dt
 protocol: grid
 base:
@@ -7,4 +9,4 @@ base:
   control: {mode: pressure, J: 1.0e-4}
   run: {strain: 2, target_rel_error: 0, settle_strain: 0.5}
 values:
-  run.dt_factor: [0.2, 0.4, 0.5]
+  run.dt_factor: [0.1, 0.2, 0.4, 0.5]

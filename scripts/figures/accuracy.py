@@ -23,7 +23,6 @@ import math
 import os
 import sys
 
-import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dstfig  # noqa: E402
@@ -50,7 +49,7 @@ def cost_seconds(summary):
 
 def load_point(results, row):
     record = dstfig.read_json(os.path.join(results, "runs", row["run_id"], "record.json"))
-    config = yaml.safe_load(record["resolved_yaml"])
+    config = dstfig.load_yaml(record["resolved_yaml"])
     return config, record["summary"]
 
 
@@ -63,7 +62,7 @@ def failed_runs(results, seed, J):
         run_yaml = os.path.join(folder, "run.yaml")
         if not os.path.exists(run_yaml):
             continue
-        config = yaml.safe_load(open(run_yaml))
+        config = dstfig.load_yaml(open(run_yaml).read())
         if config.get("system", {}).get("seed") != seed or config.get("control", {}).get("J") != J:
             continue
         reason = json.load(open(path)).get("reason", "")

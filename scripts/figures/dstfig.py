@@ -32,6 +32,23 @@ STYLE = {
 plt.rcParams.update(STYLE)
 
 
+def load_yaml(text):
+    """YAML as dst reads it. PyYAML follows YAML 1.1, where `1e-4` (no dot) is a
+    string; yaml-cpp, which dst uses, reads it as the number. Numbers in that form
+    are resolved as floats here too, so a run file means the same to both."""
+    import re
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    Loader.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)(?:[eE][-+]?[0-9]+)$"),
+        list("-+0123456789."))
+    return yaml.load(text, Loader=Loader)
+
+
 def read_csv(path):
     """Rows of a dst CSV (tables, predictions) as dicts, numbers as floats; '#' lines skipped."""
     if not path or not os.path.exists(path):
