@@ -1,4 +1,7 @@
-# The converged reference near jamming: a quarter of the default step, 1.5x the strain.
+# The converged reference near jamming: a quarter of the default step, 1.5x the strain,
+# two seeds (replicas). One seed was not enough: near jamming phi over 2-3 strain
+# differs between seeds and trajectories by ~0.003, and the dt series' two seeds
+# showed opposite trends with dt.
 family: accuracy_near_jamming_reference
 protocol: grid
 base:
@@ -9,3 +12,4 @@ base:
 values:
   run.dt_factor: [0.1]
   run.strain: [3]
+  system.seed: [4444, 4445]
