@@ -90,7 +90,8 @@ def main():
         return 0
     ref = ref_rows[0]
     ref_config, ref_summary = load_point(args.results, ref)
-    summary["reference"] = {"run_id": ref["run_id"], "eta": ref["eta"], "eta_err": ref["eta_err"],
+    summary["reference"] = {"run_id": ref["run_id"], "replicas": int(ref.get("replicas", 1) or 1),
+                            "eta": ref["eta"], "eta_err": ref["eta_err"],
                             "phi": ref["phi"], "phi_err": ref["phi_err"],
                             "cpu_seconds": cost_seconds(ref_summary),
                             "dt_factor": ref_config["run"]["dt_factor"], "strain": ref_config["run"]["strain"]}
@@ -141,7 +142,9 @@ def main():
     summary["regime"] = {"J": ref_config["control"]["J"], "fcl": ref_config["friction"]["fcl"],
                          "phi_reference": ref["phi"]}
     axes[0].set_title(f"J = {ref_config['control']['J']:g}, CLM f_cl/(P d) = {ref_config['friction']['fcl']:g}; reference: dt_factor "
-                      f"{summary['reference']['dt_factor']:g}, {summary['reference']['strain']:g} strain (dotted)",
+                      f"{summary['reference']['dt_factor']:g}, {summary['reference']['strain']:g} strain (dotted)"
+                      + (f"; rows with seed replicas are their mean (reference: {int(ref['replicas'])} seeds), "
+                         "cost per run" if int(ref.get("replicas", 1) or 1) > 1 else ""),
                       fontsize=6, loc="left")
     if summary["failed"]:
         text = "blew up: " + ", ".join(f"dt_factor {f['dt_factor']}" for f in summary["failed"])
