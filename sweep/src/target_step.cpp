@@ -77,12 +77,24 @@ const std::string& ProgramHash() {
   return hash;
 }
 
+// A path as a stamp records it: absolute paths (a figure's script and the modules
+// beside it) relative to the workflow file's folder, so that the committed stamps
+// stay current in a clone or worktree at another path.
+std::string PortablePath(const std::string& path, const fs::path& anchor) {
+  const fs::path p(path);
+  if (!p.is_absolute()) return path;
+  const fs::path relative = p.lexically_normal().lexically_relative(anchor);
+  return relative.empty() ? path : relative.generic_string();
+}
+
 nlohmann::json CurrentStamp(const std::string& results_dir, const Workflow& workflow, const Target& t) {
+  const fs::path anchor = fs::absolute(fs::path(workflow.file)).parent_path().lexically_normal();
   nlohmann::json stamp;
-  stamp["argv"] = TargetArgv(results_dir, workflow, t);
+  stamp["argv"] = nlohmann::json::array();
+  for (const std::string& arg : TargetArgv(results_dir, workflow, t)) stamp["argv"].push_back(PortablePath(arg, anchor));
   stamp["argv"][0] = fs::path(stamp["argv"][0].get<std::string>()).filename().string();  // a moved binary is no change
   nlohmann::json inputs = nlohmann::json::object();
-  for (const std::string& f : InputFiles(results_dir, workflow, t)) inputs[f] = ContentHash(f);
+  for (const std::string& f : InputFiles(results_dir, workflow, t)) inputs[PortablePath(f, anchor)] = ContentHash(f);
   stamp["inputs"] = inputs;
   // Fits and predictions are made by this binary: a changed fitter refits (the argv
   // names the binary but not its version).

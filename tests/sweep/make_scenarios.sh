@@ -144,6 +144,11 @@ YAML
   out=$("$DST" make wf.yaml --results res --explain)
   expect_in "target plot is up to date" "$out"
   [ "$(wc -l < res/figs/figure_calls)" -eq 1 ] || fail "figure rebuilt without a change"
+  # A copy at another path (a clone, a worktree) finds the stamps current: they
+  # record the script and its modules relative to the workflow's folder.
+  mkdir moved && cp -a fam.yaml fig.py wf.yaml res moved/
+  out=$(cd moved && "$DST" make wf.yaml --results res -n --explain)
+  expect_in "target plot is up to date" "$out"
   write_family fam "[0.01, 0.03]"
   out=$("$DST" make wf.yaml --results res -n --explain)
   expect_in "would build target plot: its input fam will change" "$out"
