@@ -2,7 +2,7 @@
 # physics (CLM f_cl/(P d) = 0.1, pressure control, k_n/P = 2000, N = 948) at J = 1e-2,
 # changed in one setting; its error is measured against a converged reference run
 # (dt_factor 0.05, 40 strain). `dst make workflows/accuracy.yaml -j 2` computes what is
-# missing (about 15 CPU minutes); the figure and summary land in results/accuracy/.
+# missing (about 22 CPU minutes); the figure and summary land in results/accuracy/.
 # The other regimes: accuracy_low_J.yaml (J = 1e-3), accuracy_near_jamming.yaml (1e-4).
 workflow: accuracy
 targets:
