@@ -58,6 +58,7 @@ BandSample MeasureBand(const SystemState& s, const NeighborList& list, double kn
   double sxx = 0, sxy = 0, syx = 0, syy_c = 0;
   long touching_in_band = 0, frictional_in_band = 0, sliding_in_band = 0;
   long contact_ends_in_band = 0;
+  double fn_in_band = 0.0, frictional_fn_in_band = 0.0;
   double sum_overlap = 0.0;
   long touching = 0;
   const PairForces& f = list.forces;
@@ -80,8 +81,10 @@ BandSample MeasureBand(const SystemState& s, const NeighborList& list, double kn
     const double yc = p.y[i] + t * f.by[c];
     if (yc >= band.y_lo && yc <= band.y_hi) {
       ++touching_in_band;
+      fn_in_band += f.fn[c];
       if (f.mu[c] > 0.0) {
         ++frictional_in_band;
+        frictional_fn_in_band += f.fn[c];
         const double ft = std::hypot(f.fx[c] + f.fn[c] * f.bx[c] / std::hypot(f.bx[c], f.by[c]),
                                      f.fy[c] + f.fn[c] * f.by[c] / std::hypot(f.bx[c], f.by[c]));
         if (ft >= f.mu[c] * f.fn[c] * (1.0 - 1e-9)) ++sliding_in_band;
@@ -99,6 +102,7 @@ BandSample MeasureBand(const SystemState& s, const NeighborList& list, double kn
   out.sigma_xy = 0.5 * (sxy + syx) / area;
   out.contacts = touching_in_band;
   out.chi_f = touching_in_band > 0 ? static_cast<double>(frictional_in_band) / touching_in_band : 0.0;
+  out.chi_f_force = fn_in_band > 0.0 ? frictional_fn_in_band / fn_in_band : 0.0;
   out.sliding = frictional_in_band > 0 ? static_cast<double>(sliding_in_band) / frictional_in_band : 0.0;
   out.z = out.disks > 0 ? static_cast<double>(contact_ends_in_band) / out.disks : 0.0;
   out.mean_overlap = touching > 0 ? sum_overlap / touching : 0.0;

@@ -52,9 +52,12 @@ Termination TerminationFromString(const std::string& t) {
 RunSummary ReadSummaryGroup(hid_t file) {
   Handle g = h5::OpenGroup(file, "summary");
   RunSummary s;
+  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   for (const auto& f : kSummaryEstimates) {
-    (s.*f.member).value = h5::ReadAttrDouble(g, f.name);
-    (s.*f.member).err = h5::ReadAttrDouble(g, std::string(f.name) + "_err");
+    // An estimate added after the file was written (chi_f_force) reads as NaN.
+    const bool present = h5::HasAttr(g, f.name);
+    (s.*f.member).value = present ? h5::ReadAttrDouble(g, f.name) : kUnknown;
+    (s.*f.member).err = present ? h5::ReadAttrDouble(g, std::string(f.name) + "_err") : kUnknown;
     // Files older than the flag: not known to be converged.
     const std::string flag = std::string(f.name) + "_err_converged";
     (s.*f.member).converged = h5::HasAttr(g, flag) && h5::ReadAttrInt(g, flag) != 0;

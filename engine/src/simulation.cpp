@@ -69,7 +69,7 @@ double ProcessCpuSeconds() {
 constexpr const char* kObservables[] = {
     "phi", "eta", "mu", "sigma_xy", "pressure", "sigma_xx", "chi_f", "z", "sliding_fraction",
     "mean_overlap", "max_overlap", "velocity_slope", "wall_shear_stress", "wall_normal_stress",
-    "gap"};
+    "gap", "chi_f_force"};
 
 class Simulation {
  public:
@@ -281,6 +281,11 @@ bool Simulation::TryResume() {
   a_.provenance.command_line = keep.command_line;
   a_.provenance.git_describe = keep.git_describe;
   a_.has_summary = false;
+  // A checkpoint written by a build that sampled fewer observables: the missing
+  // ones are unknown (NaN) before the resume, so their averages are NaN too.
+  for (const char* name : kObservables)
+    if (!a_.series.values.count(name))
+      a_.series.values[name].assign(a_.series.size(), std::numeric_limits<double>::quiet_NaN());
   AssignDrag(a_.state);  // derived from the radii, so not stored
   list_.Build(a_.state);
   list_.SetHistory(a_.history.i, a_.history.j, a_.history.xi_x, a_.history.xi_y);
@@ -451,7 +456,8 @@ void Simulation::Sample() {
                            b.sigma_xy,     b.sigma_yy,      b.sigma_xx,
                            b.chi_f,        b.z,             b.sliding,
                            b.mean_overlap, b.max_overlap,   b.velocity_slope / gd,
-                           b.wall_shear,   b.wall_normal,   b.gap};
+                           b.wall_shear,   b.wall_normal,   b.gap,
+                           b.chi_f_force};
   static_assert(std::size(values) == std::size(kObservables));
   for (std::size_t k = 0; k < std::size(kObservables); ++k) se.values[kObservables[k]].push_back(values[k]);
   if (a_.velocity_profile_sum.empty()) {
@@ -525,6 +531,7 @@ RunSummary Simulation::Summarise(Termination t, const std::string& message) {
     s.eta = SteadyEstimate("eta", first);
     s.mu = SteadyEstimate("mu", first);
     s.chi_f = SteadyEstimate("chi_f", first);
+    s.chi_f_force = SteadyEstimate("chi_f_force", first);
     s.z = SteadyEstimate("z", first);
     s.sigma_xy = SteadyEstimate("sigma_xy", first);
     Estimate p = SteadyEstimate("pressure", first);

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+
+#include <hdf5.h>
 
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
@@ -38,6 +41,7 @@ void ExpectSameSummary(const RunSummary& a, const RunSummary& b) {
   EXPECT_EQ(a.eta.err, b.eta.err);
   EXPECT_EQ(a.mu.value, b.mu.value);
   EXPECT_EQ(a.chi_f.value, b.chi_f.value);
+  EXPECT_EQ(a.chi_f_force.value, b.chi_f_force.value);
   EXPECT_EQ(a.z.value, b.z.value);
   EXPECT_EQ(a.pressure.value, b.pressure.value);
   EXPECT_EQ(a.steps, b.steps);
@@ -145,6 +149,46 @@ TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
   ASSERT_EQ(resumed.termination, Termination::kCompleted);
   ExpectSameSummary(full, resumed);
   EXPECT_FALSE(std::filesystem::exists(broken.output_dir + "/checkpoint.h5"));
+}
+
+TEST(Simulation, CheckpointOfAnOlderBuildResumesWithTheNewObservableUnknown) {
+  // A run interrupted under a build that did not sample chi_f_force resumes under
+  // this one: the other estimates are as a straight run's, chi_f_force is NaN
+  // (its samples before the resume are unknown), and a finished run has it.
+  RunConfig c = Tiny();
+  c.run.checkpoint_every = 0.25;
+  RunOptions straight;
+  straight.output_dir = testing::TempDir("straight_new_observable");
+  const RunSummary full = RunSimulation(c, Prov("old_build"), straight);
+  ASSERT_EQ(full.termination, Termination::kCompleted);
+  EXPECT_GT(full.chi_f_force.value, 0.0);
+  EXPECT_LE(full.chi_f_force.value, 1.0);
+  EXPECT_GE(full.chi_f_force.value, full.chi_f.value);  // CLM: the strong contacts are the frictional ones
+
+  RunOptions broken;
+  broken.output_dir = testing::TempDir("old_checkpoint");
+  std::atomic<bool> stop{false};
+  broken.stop_requested = &stop;
+  broken.progress_interval_seconds = 0.0;
+  broken.on_progress = [&](const Progress& p) {
+    if (p.phase == Phase::kShear && p.strain > 0.5) stop = true;
+  };
+  ASSERT_EQ(RunSimulation(c, Prov("old_build"), broken).termination, Termination::kInterrupted);
+  const std::string checkpoint = broken.output_dir + "/checkpoint.h5";
+  {
+    const hid_t file = H5Fopen(checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    ASSERT_GE(H5Ldelete(file, "/observables/chi_f_force", H5P_DEFAULT), 0);
+    H5Fclose(file);
+  }
+  stop = false;
+  broken.on_progress = nullptr;
+  const RunSummary resumed = RunSimulation(c, Prov("old_build"), broken);
+  ASSERT_EQ(resumed.termination, Termination::kCompleted) << resumed.message;
+  EXPECT_EQ(resumed.phi.value, full.phi.value);
+  EXPECT_EQ(resumed.eta.value, full.eta.value);
+  EXPECT_EQ(resumed.chi_f.value, full.chi_f.value);
+  EXPECT_TRUE(std::isnan(resumed.chi_f_force.value));
 }
 
 TEST(Simulation, CheckpointOfAnotherConfigurationIsRefused) {

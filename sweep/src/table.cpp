@@ -22,6 +22,7 @@ constexpr const char* kUnitsLine =
     "# J = eta0*gammadot/P; fcl = f_cl/(P d); fcl_gd = f_cl/(gammadot*eta0*d); rate = gammadot*eta0*d/f_cl; "
     "phi_target = imposed area fraction (volume control); phi = measured area fraction of the central band; "
     "eta = sigma_xy/(eta0*gammadot) in eta0; mu = sigma_xy/sigma_yy; chi_f = frictional/all contacts; "
+    "chi_f_force = normal force on frictional/on all contacts (nan: run made before the column); "
     "z = contacts per particle; pressure = sigma_yy in P (pressure control) or f_cl/d (volume control); "
     "strain = sheared strain; *_err = standard error of the mean; nan = not applicable to this protocol. "
     "Volume-control rows give the measured J and fcl.";
@@ -44,8 +45,8 @@ double SummaryNumber(const nlohmann::json& summary, const char* key) {
 const std::vector<std::string>& TableColumns() {
   static const std::vector<std::string> columns = {
       "run_id", "family", "protocol", "model", "J", "fcl", "fcl_gd", "frictional_fraction", "phi_target", "rate",
-      "D", "alpha", "J0", "phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "z", "z_err",
-      "pressure", "pressure_err", "strain", "transient_strain", "measured_time", "phi_err_converged",
+      "D", "alpha", "J0", "phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "chi_f_force",
+      "chi_f_force_err", "z", "z_err", "pressure", "pressure_err", "strain", "transient_strain", "measured_time", "phi_err_converged",
       "eta_err_converged", "replicas", "termination"};
   return columns;
 }
@@ -89,7 +90,7 @@ std::vector<std::string> ReplicaRow(const std::vector<const PlannedRun*>& runs,
                                   ToString(run.resolved.config.friction.model), Number(J), Number(fcl),
                                   Number(fcl_gd), Number(c.frictional_fraction), Number(c.phi_target),
                                   Number(c.rate), Number(c.D), Number(c.alpha), Number(c.J0)};
-  for (const char* key : {"phi", "eta", "mu", "chi_f", "z", "pressure"}) {
+  for (const char* key : {"phi", "eta", "mu", "chi_f", "chi_f_force", "z", "pressure"}) {
     const std::string err_key = std::string(key) + "_err";
     const double m = mean_of(key);
     double err = SummaryNumber(summaries.front(), err_key.c_str());

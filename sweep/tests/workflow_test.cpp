@@ -1,6 +1,8 @@
 #include "dst/sweep/workflow.hpp"
 
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <sstream>
 
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/record.hpp"
@@ -84,6 +86,24 @@ TEST(Table, HeaderNamesUnitsAndColumnsThenOneRowPerRun) {
   }
   std::getline(in, row);
   EXPECT_EQ(row.rfind(family.runs[0].id + ",fam,binary,binary,0.01,nan,nan,0,nan,nan", 0), 0u) << row;
+  {
+    // A record made before chi_f_force existed gives nan there, not an error.
+    const auto split = [](const std::string& line) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+      return cells;
+    };
+    const auto names = split(header), cells = split(row);
+    ASSERT_EQ(names.size(), cells.size());
+    const auto at = [&](const std::string& name) {
+      return cells[std::find(names.begin(), names.end(), name) - names.begin()];
+    };
+    ASSERT_NE(std::find(names.begin(), names.end(), "chi_f_force"), names.end());
+    EXPECT_EQ(at("chi_f_force"), "nan");
+    EXPECT_EQ(at("chi_f_force_err"), "nan");
+    EXPECT_EQ(at("chi_f"), "0.5");
+  }
   int rows = 1;
   while (std::getline(in, row)) ++rows;
   EXPECT_EQ(rows, 2);

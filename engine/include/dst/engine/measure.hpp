@@ -26,6 +26,12 @@ struct BandSample {
   double sigma_yy = 0.0;   // contact-virial normal stress, compression positive
   double sigma_xx = 0.0;
   double chi_f = 0.0;      // frictional contacts / contacts (contact point in the band)
+  // The same contacts weighted by their normal force: the share of the contact
+  // normal force that frictional contacts carry. In a binary mix frictional
+  // contacts are a random subset (chi_f_force ~ chi_f); under the CLM they are the
+  // strongest ones (chi_f_force > chi_f), which is why chi_f alone does not make a
+  // CLM suspension comparable to a binary one (docs/physics.md, "chi_f_force").
+  double chi_f_force = 0.0;
   double z = 0.0;          // contacts per disk centred in the band
   double sliding = 0.0;    // fraction of frictional contacts at the Coulomb limit
   double mean_overlap = 0.0, max_overlap = 0.0;  // all touching pairs, in d

@@ -29,6 +29,7 @@ struct RunSummary {
   Estimate eta;       // sigma_xy / (eta0 gammadot), in eta0
   Estimate mu;        // sigma_xy / sigma_yy
   Estimate chi_f;     // frictional contacts / all contacts, central band
+  Estimate chi_f_force;  // normal force on frictional contacts / on all contacts, central band
   Estimate z;         // contacts per particle, central band
   Estimate pressure;  // sigma_yy in units of P (pressure mode) or f_cl/d (volume mode)
   Estimate sigma_xy;  // shear stress in the same units
@@ -65,6 +66,7 @@ struct SummaryEstimateField {
 inline constexpr SummaryEstimateField kSummaryEstimates[] = {
     {"phi", &RunSummary::phi},           {"eta", &RunSummary::eta},
     {"mu", &RunSummary::mu},             {"chi_f", &RunSummary::chi_f},
+    {"chi_f_force", &RunSummary::chi_f_force},  // NaN when read from a file older than the field
     {"z", &RunSummary::z},               {"pressure", &RunSummary::pressure},
     {"sigma_xy", &RunSummary::sigma_xy},
 };
