@@ -15,6 +15,14 @@ targets:
   clm_pd: {family: paper_clm_pd.yaml}
   clm_gd: {family: paper_clm_gd.yaml}
   d_family: {family: paper_d_family.yaml}
+  # Is chi_f the state variable that makes a CLM suspension comparable to a binary
+  # mixture (the paper's Eq. 4)? Under the CLM the frictional contacts are the
+  # strongest, in a binary mix a random subset. These runs (seed 2, physics as above)
+  # also measure chi_f_force, the share of the contact normal force on frictional
+  # contacts; figure s8_state_variable compares the CLM viscosity with the binary law
+  # at the measured chi_f and at the binary chi_f of equal chi_f_force.
+  state_variable_binary: {family: paper_state_variable_binary.yaml}
+  state_variable_clm: {family: paper_state_variable_clm.yaml}
   # The principal fit uses every J (1e-4 ... 0.1), as the paper's Fig. 1 does. Physics
   # version 1 restricted it to J <= 0.01 because its runs at J >= 0.03 were not at
   # steady pressure; version 2 settles the wall (docs/physics.md). Eq. eta-phi is a
@@ -37,5 +45,6 @@ targets:
   figures:
     figure: ../scripts/figures/paper.py
     inputs: [const_phi, const_phi_dense, const_phi_stiff, binary, references, clm_pd, clm_gd, d_family, binary_fit, clm_fit,
+             state_variable_binary, state_variable_clm,
              flow_curves_gd, flow_curves_d, flow_curves_d_frictional, flow_curves_d_frictionless]
     output: figures/paper

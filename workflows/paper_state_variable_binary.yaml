@@ -1,7 +1,8 @@
 # Binary mixtures as in paper_binary (same base), seed 2, to measure chi_f_force
 # (the share of the contact normal force on frictional contacts) beside chi_f.
-# Which fraction makes a CLM suspension comparable to a binary one: state_variable.yaml.
-family: state_variable_binary
+# Which fraction makes a CLM suspension comparable to a binary one: paper.yaml,
+# figure s8_state_variable and the report's section on it.
+family: paper_state_variable_binary
 protocol: binary
 base:
   system: {n: 948, lx: 47, seed: 2}

@@ -1,6 +1,6 @@
 # CLM at constant f_cl/(P d) as in paper_clm_pd (same base), seed 2, measuring
-# chi_f_force beside chi_f (state_variable.yaml).
-family: state_variable_clm
+# chi_f_force beside chi_f (paper_state_variable_binary.yaml says why).
+family: paper_state_variable_clm
 protocol: const_fcl_pd
 warm_start: along J descending
 base:
