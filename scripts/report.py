@@ -21,6 +21,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import binary_fit_checks  # noqa: E402
 
 PAPER_B = binary_fit_checks.PAPER
+import flow_figures  # noqa: E402  (the state-variable comparison, shared with figure s8)
 
 
 def fmt(entry, digits=3):
@@ -35,6 +36,61 @@ def table_info(path):
     with open(path) as f:
         partial = [line.strip("# \n") for line in f if line.startswith("# partial")]
     return dstfig.read_table(path), (partial[0] if partial else "complete")
+
+
+def state_variable_section(w, tables, fit):
+    """Is chi_f the state variable Eq. 4 needs? The CLM runs of the state-variable
+    family against the binary law at their chi_f and at the binary chi_f of equal
+    chi_f_force, with the binary runs of the same family (another seed) as control."""
+    w("## Which frictional fraction is the state variable? (`chi_f_force`)\n")
+    clm, binary = flow_figures.state_variable_points(tables, fit)
+    if not clm:
+        w("Not available: needs the state-variable families (`dst make workflows/paper.yaml "
+          "state_variable_binary state_variable_clm`, about 1 CPU hour) and complete binary laws.\n")
+        return
+
+    def sigma(res):
+        return math.hypot(res[1], res[2]) if math.isfinite(res[2]) else res[1]
+
+    def summary(points, key):
+        res = [p[key] for p in points]
+        fin = [r for r in res if math.isfinite(r[0])]
+        within = sum(abs(r[0]) <= 2 * sigma(r) for r in fin if math.isfinite(r[2]))
+        counted = sum(math.isfinite(r[2]) for r in fin)
+        return (f"median Δ ln η = {statistics.median(r[0] for r in fin):+.2f}, median |Δ ln η| = "
+                f"{statistics.median(abs(r[0]) for r in fin):.2f}, {within} of {counted} within 2σ"
+                + (f", {len(res) - len(fin)} past φc there" if len(res) > len(fin) else ""))
+
+    def ratio(rows):
+        vals = [r["chi_f_force"] / r["chi_f"] for r in rows if r["chi_f"] > 0.02 and math.isfinite(r["chi_f_force"])]
+        return statistics.median(vals) if vals else math.nan
+
+    b_rows, c_rows = tables["state_variable_binary"], tables["state_variable_clm"]
+    w("Eq. 4 assumes that a CLM suspension with a fraction χ_f of frictional contacts flows like a binary "
+      "mixture with the same χ_f. But the two choose their frictional contacts differently: in a binary mix "
+      "they are the contacts between frictional disks, under the CLM the contacts whose normal force exceeds "
+      "f_cl, i.e. the strongest. `chi_f_force` (docs/physics.md), the share of the contact normal force on "
+      "frictional contacts, measures the difference. The families `paper_state_variable_binary` "
+      f"({len(b_rows)} runs, N_f = 0.2–0.8) and `paper_state_variable_clm` ({len(c_rows)} runs, f_cl/(Pd) = "
+      "0.3, 1, 3), both at J = 3e-4 … 0.03 and seed 2 (the fit's runs have seed 1), record it. "
+      f"Median chi_f_force / χ_f: binary {ratio(b_rows):.2f}, CLM {ratio(c_rows):.2f}.\n")
+    w("Each CLM run is compared with the binary law (`fits/binary.json`) at its φ twice: at its χ_f, and at "
+      "the χ_f of a binary mixture at the same J whose chi_f_force equals the run's (interpolated between "
+      "the binary runs, `dstfig.equivalent_binary_chi`). σ combines the run's error and the laws' band "
+      "(200 draws). The binary runs are the control: they test the law on another seed.\n")
+    w(f"- binary control, at its χ_f: {summary(binary, 'count')};")
+    w(f"- CLM at its χ_f: {summary(clm, 'count')};")
+    w(f"- CLM at the binary χ_f of equal chi_f_force: {summary(clm, 'force')}.\n")
+    bins = ((0.0, 0.3), (0.3, 0.7), (0.7, 1.01))
+    w("| measured χ_f | CLM runs | median Δ ln η at χ_f | at equal chi_f_force |\n|---|---|---|---|")
+    for lo, hi in bins:
+        pts = [p for p in clm if lo <= p["row"]["chi_f"] < hi]
+        med = lambda key: statistics.median(p[key][0] for p in pts)  # noqa: E731
+        if pts:
+            w(f"| {lo:.1f}–{min(hi, 1.0):.1f} | {len(pts)} | {med('count'):+.2f} | {med('force'):+.2f} |")
+    w("\n`figures/paper/s8_state_variable` draws both. Positive: the CLM run is more viscous than the binary "
+      "law says. Single seed per state point; the errors of χ_f and φ are single-run ones (see "
+      "\"Are the error bars honest?\").\n")
 
 
 def main():
@@ -128,7 +184,7 @@ def main():
     w("| family | runs in table | state |\n|---|---|---|")
     tables = {}
     for name in ("binary", "clm_pd", "clm_gd", "references", "d_family", "const_phi", "const_phi_dense",
-                 "const_phi_stiff"):
+                 "const_phi_stiff", "state_variable_binary", "state_variable_clm"):
         rows, state = table_info(os.path.join(R, f"paper_{name}", "table.csv"))
         tables[name] = rows or []
         w(f"| paper_{name} | {len(rows) if rows else 0} | {state if rows is not None else 'not run yet'} |")
@@ -278,26 +334,19 @@ def main():
         for r in tables[name]:
             if r.get("termination") not in ("completed", "target_error_reached"):
                 continue
-            pts = sorted((c["J"], c) for c in curves if abs(c[param] - r[col]) <= 1e-9 * abs(r[col])
-                         and c["valid"] == 1)
-            for (ja, a), (jb, b) in zip(pts, pts[1:]):
-                if ja <= r["J"] <= jb:
-                    t = (math.log(r["J"]) - math.log(ja)) / (math.log(jb) - math.log(ja))
-                    lerp = lambda k: (1 - t) * a[k] + t * b[k]  # noqa: E731
-                    ln_eta = (1 - t) * math.log(a["eta"]) + t * math.log(b["eta"])
-                    s_eta = max(a["ln_eta_err"], b["ln_eta_err"])
-                    if not math.isfinite(s_eta):
-                        unbounded += 1  # drawn models jam here: nothing to compare
-                        break
-                    s_phi = max(a["phi_hi"] - a["phi_lo"], b["phi_hi"] - b["phi_lo"]) / 2
-                    s_chi = max(a["chi_f_hi"] - a["chi_f_lo"], b["chi_f_hi"] - b["chi_f_lo"]) / 2
-                    d_eta = abs(math.log(r["eta"]) - ln_eta)
-                    d_phi = abs(r["phi"] - lerp("phi"))
-                    d_chi = abs(r["chi_f"] - lerp("chi_f"))
-                    compared.append((d_eta, d_eta <= 2 * math.hypot(r["eta_err"] / r["eta"], s_eta),
-                                     d_phi, d_phi <= 2 * math.hypot(r["phi_err"], s_phi), s_eta, s_phi,
-                                     d_chi, d_chi <= 2 * math.hypot(r["chi_f_err"], s_chi), s_chi))
-                    break
+            at = dstfig.curve_at([c for c in curves if abs(c[param] - r[col]) <= 1e-9 * abs(r[col])], r["J"])
+            if at is None:
+                continue
+            s_eta, s_phi, s_chi = at["ln_eta_sigma"], at["phi_sigma"], at["chi_f_sigma"]
+            if not math.isfinite(s_eta):
+                unbounded += 1  # drawn models jam here: nothing to compare
+                continue
+            d_eta = abs(math.log(r["eta"]) - at["ln_eta"])
+            d_phi = abs(r["phi"] - at["phi"])
+            d_chi = abs(r["chi_f"] - at["chi_f"])
+            compared.append((d_eta, d_eta <= 2 * math.hypot(r["eta_err"] / r["eta"], s_eta),
+                             d_phi, d_phi <= 2 * math.hypot(r["phi_err"], s_phi), s_eta, s_phi,
+                             d_chi, d_chi <= 2 * math.hypot(r["chi_f_err"], s_chi), s_chi))
     if compared:
         n = len(compared)
         w(f"Each CLM run against its protocol's predicted curve at its J (`predictions/const_fcl_pd.csv`, "
@@ -339,6 +388,8 @@ def main():
               "difference; the rest is Eq. phi and the binary Eq. 4 themselves.\n")
     else:
         w("Not available: no prediction with bands for the CLM protocols (`dst make workflows/paper.yaml`).\n")
+
+    state_variable_section(w, tables, fit)
 
     w("## Cusps and negative dynamic compressibility\n")
     w("From the data. Along a constant f_cl/(γ̇η0 d) series γ̇ and f_cl are fixed and P "

@@ -63,3 +63,7 @@ set_tests_properties(paper.d_family_data PROPERTIES LABELS paper SKIP_RETURN_COD
 # (as root the read-only case runs as the user nobody; skipped (77) only if it cannot).
 add_test(NAME reliability.disk_full COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/disk_full.sh $<TARGET_FILE:dst>)
 set_tests_properties(reliability.disk_full PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The figure helpers that compute (the binary chi_f of equal chi_f_force, Eq. 4 residuals).
+add_test(NAME figures.dstfig COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figures/dstfig_test.py)
+set_tests_properties(figures.dstfig PROPERTIES LABELS integration)

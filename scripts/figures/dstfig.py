@@ -192,6 +192,61 @@ def run_ln_eta_sigma(fit, row):
     return math.hypot(row["eta_err"] / row["eta"], slope * row["phi_err"])
 
 
+def curve_at(rows, J):
+    """One predicted curve (rows of a `dst predict` CSV) at J, interpolated in ln J
+    between its two neighbouring valid points: ln eta (linear in ln eta), phi and
+    chi_f (linear), and their one-sigma band half-widths, the larger of the two
+    neighbours' (ln_eta_err for ln eta: inf where drawn models jam; NaN without a
+    band). None outside the curve."""
+    pts = sorted((r["J"], r) for r in rows
+                 if r.get("valid", 1) == 1 and r["eta"] > 0 and math.isfinite(r["eta"]))
+    for (ja, a), (jb, b) in zip(pts, pts[1:]):
+        if ja <= J <= jb:
+            t = (math.log(J) - math.log(ja)) / (math.log(jb) - math.log(ja)) if jb > ja else 0.0
+
+            def half(k):
+                return max(a.get(k + "_hi", math.nan) - a.get(k + "_lo", math.nan),
+                           b.get(k + "_hi", math.nan) - b.get(k + "_lo", math.nan)) / 2
+
+            return {"ln_eta": (1 - t) * math.log(a["eta"]) + t * math.log(b["eta"]),
+                    "ln_eta_sigma": max(a.get("ln_eta_err", math.nan), b.get("ln_eta_err", math.nan)),
+                    "phi": (1 - t) * a["phi"] + t * b["phi"], "phi_sigma": half("phi"),
+                    "chi_f": (1 - t) * a["chi_f"] + t * b["chi_f"], "chi_f_sigma": half("chi_f")}
+    return None
+
+
+def equivalent_binary_chi(binary_rows, J, chi_f_force):
+    """The chi_f of a binary mixture at the same J whose frictional contacts carry the
+    same share of the normal force (chi_f_force): chi_f interpolated linearly against
+    chi_f_force over the binary rows at this J (relative tolerance 1e-6), with the
+    exact ends (0, 0) (no frictional disk) and (1, 1) (all frictional). NaN when no
+    binary row has this J or chi_f_force is unknown (a run made before the column).
+    ValueError when chi_f_force does not rise with chi_f over the rows: then no
+    equivalent is defined."""
+    pts = [(r["chi_f_force"], r["chi_f"]) for r in binary_rows
+           if abs(r["J"] - J) <= 1e-6 * abs(J) and math.isfinite(r.get("chi_f_force", math.nan))]
+    if not pts or not math.isfinite(chi_f_force):
+        return math.nan
+    pts = sorted([(0.0, 0.0)] + [p for p in pts if 0.0 < p[1] < 1.0] + [(1.0, 1.0)], key=lambda p: p[1])
+    forces = [p[0] for p in pts]
+    if any(b <= a for a, b in zip(forces, forces[1:])):
+        raise ValueError(f"chi_f_force does not rise with chi_f in the binary rows at J = {J:g}: {pts}")
+    return float(np.interp(chi_f_force, forces, [p[1] for p in pts]))
+
+
+def eq4_residual(fit, draws, row, chi):
+    """ln(eta / Eq. 4) of a run evaluated at its phi and at the given chi, with its
+    one sigma: the run's own (run_ln_eta_sigma at that chi) and the laws' spread
+    over the drawn laws (ln_eta_draw_sigma; inf where the draws jam). Returns
+    (residual, run_sigma, laws_sigma); the residual is -inf when phi >= phic(chi)."""
+    pred = eta_model(fit, row["phi"], chi)
+    if not pred > 0:
+        return -math.inf, math.nan, math.nan
+    at = dict(row, chi_f=chi)
+    laws_sigma = ln_eta_draw_sigma(draws, row["phi"], chi) if draws else math.nan
+    return math.log(row["eta"] / pred), run_ln_eta_sigma(fit, at), laws_sigma
+
+
 def laws_complete(fit):
     """True when phic, k and m are all available for Eq. 4 (some may be interpolated)."""
     return bool(fit) and all(law(fit, n) is not None for n in ("phic", "k", "m"))

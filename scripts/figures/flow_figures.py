@@ -3,7 +3,8 @@
     python3 scripts/figures/flow_figures.py --results results --output results/figures/paper --prefix paper_
 
 Families are found as RESULTS/<prefix><name>/table.csv with name in binary,
-clm_pd, clm_gd, const_phi, references, d_family; fits as RESULTS/fits/*.json;
+clm_pd, clm_gd, const_phi, references, d_family, state_variable_binary and
+state_variable_clm; fits as RESULTS/fits/*.json;
 predictions as RESULTS/predictions/*.csv. A figure whose inputs are missing is
 skipped and listed in manifest.json (never drawn from made-up data).
 """
@@ -142,6 +143,75 @@ def fig_clm_residual(w, tables, fit, fit_path):
     ax.legend(frameon=False)
     ax.set_title("CLM runs vs the binary law (bars: run error; shade: laws' 1σ)", fontsize=7)
     w.save(fig, "s7_clm_vs_binary_law", [tables["_paths"]["clm_pd"], tables["_paths"]["clm_gd"], fit_path])
+
+
+def state_variable_points(tables, fit):
+    """The state-variable comparison of the report and figure s8: for every CLM run
+    of the state-variable family, ln(eta / Eq. 4) at its measured chi_f and at the
+    binary chi_f of equal chi_f_force (dstfig.equivalent_binary_chi), and for every
+    binary run of that family (another seed than the fit's) the same at its chi_f,
+    the control. Returns (clm, binary) lists of dicts; empty without the tables, a
+    complete binary law or any chi_f_force."""
+    binary = tables.get("state_variable_binary", [])
+    clm = tables.get("state_variable_clm", [])
+    if not binary or not clm or not dstfig.laws_complete(fit):
+        return [], []
+    draws = dstfig.drawn_laws(fit)
+    out_clm, out_binary = [], []
+    for r in clm:
+        chi_eq = dstfig.equivalent_binary_chi(binary, r["J"], r["chi_f_force"])
+        if not math.isfinite(chi_eq):
+            continue
+        count = dstfig.eq4_residual(fit, draws, r, r["chi_f"])
+        force = dstfig.eq4_residual(fit, draws, r, chi_eq)
+        out_clm.append({"row": r, "chi_eq": chi_eq, "count": count, "force": force})
+    for r in binary:
+        out_binary.append({"row": r, "count": dstfig.eq4_residual(fit, draws, r, r["chi_f"])})
+    return out_clm, out_binary
+
+
+def fig_state_variable(w, tables, fit, fit_path):
+    """(a) chi_f_force against chi_f: the frictional contacts' share of the normal
+    force, binary (a random subset of contacts) and CLM (the strongest ones).
+    (b) ln(eta / Eq. 4) of the CLM runs at the measured chi_f (open) and at the binary
+    chi_f of equal chi_f_force (filled), with the binary runs of another seed as the
+    control. Bars: run and laws' one sigma combined."""
+    clm, binary = state_variable_points(tables, fit)
+    if not clm:
+        return w.skip("s8_state_variable", "needs the state-variable tables with chi_f_force and complete binary laws")
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(6.8, 2.8))
+    b_rows = tables["state_variable_binary"]
+    for color, (J, g) in zip(colors(len(groups(b_rows, "J"))), groups(b_rows, "J").items()):
+        errorbar(ax, g, "chi_f", "chi_f_force", color=color, fmt="s-", lw=0.5, label=f"binary, J={J:.2g}")
+    for marker, (fcl, g) in zip("o^v", groups(tables["state_variable_clm"], "fcl").items()):
+        errorbar(ax, g, "chi_f", "chi_f_force", color="C3", fmt=marker, label=f"CLM, $f_{{cl}}/(Pd)$={fcl:g}")
+    ax.plot([0, 1], [0, 1], "k:", lw=0.6)
+    ax.set_xlabel(r"$\chi_f$ (frictional / all contacts)")
+    ax.set_ylabel(r"$\chi_f^{\mathrm{force}}$ (their share of $\sum f_n$)")
+    ax.legend(frameon=False, fontsize=5.5)
+
+    def sigma(res):
+        return math.hypot(res[1], res[2]) if math.isfinite(res[2]) else res[1]
+
+    def finite(points, key):
+        return [p for p in points if math.isfinite(p[key][0])]
+
+    ctrl = finite(binary, "count")
+    bx.errorbar([p["row"]["chi_f"] for p in ctrl], [p["count"][0] for p in ctrl],
+                yerr=[min(sigma(p["count"]), 5.0) for p in ctrl], fmt="s", color="0.5", mfc="none", ms=3,
+                label="binary (seed 2) at its $\chi_f$")
+    for key, mfc, label in (("count", "none", "CLM at its $\chi_f$"),
+                            ("force", "C3", "CLM at the binary $\chi_f$ of equal $\chi_f^{\mathrm{force}}$")):
+        pts = finite(clm, key)
+        bx.errorbar([p["row"]["chi_f"] for p in pts], [p[key][0] for p in pts],
+                    yerr=[min(sigma(p[key]), 5.0) for p in pts], fmt="o", color="C3", mfc=mfc, ms=3, label=label)
+    bx.axhline(0, color="k", lw=0.6)
+    bx.set_xlabel(r"measured $\chi_f$")
+    bx.set_ylabel(r"$\ln(\eta/\eta_{\mathrm{Eq.\,4}})$ at the measured $\phi$")
+    bx.legend(frameon=False, fontsize=5.5)
+    fig.suptitle("Which frictional fraction is the state variable? (bars: run and laws' 1σ)", fontsize=7)
+    w.save(fig, "s8_state_variable", [tables["_paths"]["state_variable_binary"],
+                                      tables["_paths"]["state_variable_clm"], fit_path])
 
 
 def fig_d_family(w, results):
@@ -309,7 +379,7 @@ def main():
     w = dstfig.FigureWriter(args.output)
     tables = {"_paths": {}}
     for name in ("binary", "clm_pd", "clm_gd", "const_phi", "const_phi_dense", "const_phi_stiff", "references",
-                 "d_family"):
+                 "d_family", "state_variable_binary", "state_variable_clm"):
         path = os.path.join(args.results, args.prefix + name, "table.csv")
         tables[name] = dstfig.read_table(path)
         tables["_paths"][name] = path
@@ -329,6 +399,7 @@ def main():
             os.path.join(predictions, "const_fcl_gd.csv"))
     fig_d_family(w, args.results)
     fig_clm_residual(w, tables, fit, fit_path)
+    fig_state_variable(w, tables, fit, fit_path)
     fig_const_phi(w, tables)
     fig_coefficients(w, fit, fit_path)
     fig_vs_J(w, tables, clm_fit, clm_path, "chi_f", r"$\chi_f$", "s3_chi_J")

@@ -31,6 +31,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "figures"))
+import dstfig  # noqa: E402  (curve_at: the same interpolation the report uses)
+
 J0 = 1e-3
 
 
@@ -42,17 +45,6 @@ def read_rows(path):
 def predict(dst, fit, out, *args):
     subprocess.run([dst, "predict", fit, "-o", out, *args], check=True, stdout=subprocess.DEVNULL)
     return [{k: float(v) if k != "curve" else v for k, v in r.items()} for r in read_rows(out)]
-
-
-def curve_at(rows, J):
-    """(ln eta, its band sigma) of a predicted curve at J, interpolated in ln J
-    (None outside or undefined; sigma may be inf where drawn models jam)."""
-    pts = sorted((r["J"], r["eta"], r["ln_eta_err"]) for r in rows if r["eta"] > 0 and math.isfinite(r["eta"]))
-    for (ja, ea, sa), (jb, eb, sb) in zip(pts, pts[1:]):
-        if ja <= J <= jb:
-            t = (math.log(J) - math.log(ja)) / (math.log(jb) - math.log(ja))
-            return (1 - t) * math.log(ea) + t * math.log(eb), max(sa, sb)
-    return None
 
 
 def binomial_quantile(n, p, q):
@@ -99,11 +91,11 @@ def main():
                     for r in rows:
                         if float(f"{float(r[column]):.6g}") != value:
                             continue
-                        at = curve_at(curve, float(r["J"]))
+                        at = dstfig.curve_at(curve, float(r["J"]))
                         eta, err = float(r["eta"]), float(r["eta_err"])
                         if at is None or eta <= 0:
                             continue
-                        pred, pred_err = at
+                        pred, pred_err = at["ln_eta"], at["ln_eta_sigma"]
                         if not math.isfinite(pred_err):
                             untestable += 1  # drawn models jam here: the prediction says nothing
                             continue
