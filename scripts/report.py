@@ -38,6 +38,28 @@ def table_info(path):
     return dstfig.read_table(path), (partial[0] if partial else "complete")
 
 
+def constant_m_test(fit):
+    """Do the groups' m depend on chi_f at all? The weighted mean of the determined
+    groups' m and the chi^2 of that one constant, with its p-value: b_m describes how
+    m goes from m_nf to m_f, so when one m fits every group b_m has nothing to fit."""
+    ms = [(g["m"]["value"], g["m"]["err"]) for g in (fit or {}).get("groups", [])
+          if g.get("determined") and g.get("m", {}).get("err", 0) > 0]
+    if len(ms) < 3:
+        return None
+    wts = [1 / e ** 2 for _, e in ms]
+    mean = sum(wt * m for (m, _), wt in zip(ms, wts)) / sum(wts)
+    chi2 = sum(((m - mean) / e) ** 2 for m, e in ms)
+    dof = len(ms) - 1
+    # upper tail of chi^2 with dof degrees of freedom (regularised gamma, series)
+    x, a = chi2 / 2, dof / 2
+    term = total = 1 / a
+    for n in range(1, 500):
+        term *= x / (a + n)
+        total += term
+    p = 1 - math.exp(-x + a * math.log(x) - math.lgamma(a)) * total if x > 0 else 1.0
+    return mean, 1 / math.sqrt(sum(wts)), chi2, dof, max(p, 0.0)
+
+
 def state_variable_section(w, tables, fit):
     """Is chi_f the state variable Eq. 4 needs? The CLM runs of the state-variable
     family against the binary law at their chi_f and at the binary chi_f of equal
@@ -269,6 +291,16 @@ def main():
             w(f" {len(bad)} of {len(fit_low['groups'])} groups are not determined there: "
               + "; ".join(f"N_f = {g['group']}: {g.get('reason')}" for g in bad) + ".")
         w("")
+    tests = [(label, constant_m_test(f)) for label, f in (("all J", fit), ("J ≤ 0.01", fit_low))]
+    tests = [(label, t) for label, t in tests if t]
+    if tests:
+        w("**Does m depend on χ_f at all?** b_m says how m goes from m_nf to m_f; it can only be "
+          "measured where the groups' m differ. One m for every group (weighted mean, χ² of the "
+          "constant): " + "; ".join(f"{label}: m = {t[0]:.2f} ± {t[1]:.2f}, χ² = {t[2]:.1f} for {t[3]} "
+                                    f"degrees of freedom (p = {t[4]:.2g}, "
+                                    + ("m changes with χ_f" if t[4] < 0.01 else "consistent with one m: b_m is "
+                                       "undefined there, whatever the paper's 2.2") + ")"
+                                    for label, t in tests) + ".\n")
     # CLM data against the binary fit's Eq. 4 at the measured phi and chi_f
     w("## CLM runs against the binary-fit prediction\n")
     clm_rows = tables["clm_pd"] + tables["clm_gd"]
