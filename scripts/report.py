@@ -60,6 +60,48 @@ def constant_m_test(fit):
     return mean, 1 / math.sqrt(sum(wts)), chi2, dof, max(p, 0.0)
 
 
+def seed_replica_pulls(w, R):
+    """Another seed is another packing and, in a binary mix, another choice of the
+    frictional disks. Runs whose resolved configs differ only in system.seed (and in
+    the start they were warm-started from) are replicas; their pulls (seed b - seed a)
+    / sqrt(err_a^2 + err_b^2) see sample-to-sample variation, which the re-run check
+    above does not. Read from the records, so tables that already average the
+    replicas do not hide it."""
+    sets = {}
+    for path in glob.glob(os.path.join(R, "runs", "*", "record.json")):
+        rec = dstfig.read_json(path)
+        try:
+            cfg = dstfig.load_yaml(rec["resolved_yaml"])
+            seed = cfg["system"].pop("seed")
+            cfg.pop("initial", None)
+        except (KeyError, TypeError, AttributeError):
+            continue
+        sets.setdefault(json.dumps(cfg, sort_keys=True), {})[seed] = (cfg, rec["summary"])
+    rows = {}
+    for replicas in sets.values():
+        if len(replicas) < 2:
+            continue
+        (cfg, a), (_, b) = [replicas[k] for k in sorted(replicas)[:2]]
+        model = cfg["friction"]["model"]
+        if cfg["control"]["mode"] != "pressure" or model not in ("binary", "clm"):
+            continue
+        rows.setdefault((model, float(f"{cfg['control']['J']:.6g}")), []).append((a, b))
+    if not rows:
+        return
+    w(f"**Seed replicas.** {sum(len(v) for v in rows.values())} state points have runs with two seeds "
+      "(their configs differ only in `system.seed`). RMS of (seed b − seed a)/√(σa² + σb²), ≈ 1 when the "
+      "errors include sample-to-sample variation:\n")
+    w("| friction | J | pairs | φ | η | μ | χ_f |\n|---|---|---|---|---|---|---|")
+    for (model, J), pairs in sorted(rows.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
+        def rms(q):
+            z = [(b[q] - a[q]) / math.hypot(a[q + "_err"], b[q + "_err"]) for a, b in pairs
+                 if all(isinstance(x.get(q), (int, float)) and isinstance(x.get(q + "_err"), (int, float))
+                        for x in (a, b)) and math.hypot(a[q + "_err"], b[q + "_err"]) > 0]
+            return f"{math.sqrt(sum(x * x for x in z) / len(z)):.1f}" if z else ""
+        w(f"| {model} | {J:.3g} | {len(pairs)} | {rms('phi')} | {rms('eta')} | {rms('mu')} | {rms('chi_f')} |")
+    w("")
+
+
 def state_variable_section(w, tables, fit):
     """Is chi_f the state variable Eq. 4 needs? The CLM runs of the state-variable
     family against the binary law at their chi_f and at the binary chi_f of equal
@@ -534,6 +576,7 @@ def main():
         w("")
     else:
         w("Not checked yet (`scripts/error_bar_check.py`).\n")
+    seed_replica_pulls(w, R)
 
     w("## Steady state: is the band pressure the imposed P?\n")
     w("Force balance requires the central band's σ_yy to equal P on average in steady "

@@ -12,3 +12,8 @@ base:
 values:
   J: [0.1, 0.0316227766017, 0.01, 0.00316227766017, 0.001, 0.000316227766017, 0.0001]
   frictional_fraction: [0, 0.2, 0.4, 0.6, 0.8, 1]
+  # Two seeds per state point (another packing, another choice of frictional disks):
+  # a row is their mean, its error includes their spread (docs/workflows.md, "Tables").
+  # One run's error misses that sample-to-sample variation (results/error_bars/).
+  # Seed 2 at J <= 0.03 and 0 < N_f < 1 is shared with paper_state_variable_binary.
+  system.seed: [1, 2]
