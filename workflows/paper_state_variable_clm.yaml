@@ -10,4 +10,6 @@ base:
   output: {snapshot_every: 0}
 values:
   fcl: [0.3, 1, 3]
-  J: [0.0316227766017, 0.01, 0.00316227766017, 0.001, 0.000316227766017]
+  # J = 0.1 heads the warm-start chain as in paper_clm_pd: the runs are then the
+  # seed-2 replicas of that family too (the same ids), computed once.
+  J: [0.1, 0.0316227766017, 0.01, 0.00316227766017, 0.001, 0.000316227766017]
