@@ -17,10 +17,11 @@ targets:
   d_family: {family: paper_d_family.yaml}
   # Is chi_f the state variable that makes a CLM suspension comparable to a binary
   # mixture (the paper's Eq. 4)? Under the CLM the frictional contacts are the
-  # strongest, in a binary mix a random subset. These runs (seed 2, physics as above)
-  # also measure chi_f_force, the share of the contact normal force on frictional
-  # contacts; figure s8_state_variable compares the CLM viscosity with the binary law
-  # at the measured chi_f and at the binary chi_f of equal chi_f_force.
+  # strongest, in a binary mix a random subset. The seed-2 halves of binary and
+  # clm_pd (the same runs) also measure chi_f_force, the share of the contact normal
+  # force on frictional contacts, and are tabled on their own; figure
+  # s8_state_variable compares the CLM viscosity with the binary law at the measured
+  # chi_f and at the binary chi_f of equal chi_f_force.
   state_variable_binary: {family: paper_state_variable_binary.yaml}
   state_variable_clm: {family: paper_state_variable_clm.yaml}
   # The principal fit uses every J (1e-4 ... 0.1), as the paper's Fig. 1 does. Physics

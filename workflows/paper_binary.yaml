@@ -15,5 +15,5 @@ values:
   # Two seeds per state point (another packing, another choice of frictional disks):
   # a row is their mean, its error includes their spread (docs/workflows.md, "Tables").
   # One run's error misses that sample-to-sample variation (results/error_bars/).
-  # Seed 2 at J <= 0.03 and 0 < N_f < 1 is shared with paper_state_variable_binary.
+  # Seed 2 is paper_state_variable_binary (the same runs).
   system.seed: [1, 2]

@@ -11,6 +11,6 @@ base:
 values:
   fcl: [0.01, 0.03, 0.1, 0.3, 1, 3]
   J: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}
-  # Two seeds per state point, as paper_binary; seed 2 at f_cl/(Pd) = 0.3, 1, 3 and
-  # J >= 3e-4 is shared with paper_state_variable_clm.
+  # Two seeds per state point, as paper_binary; seed 2 is paper_state_variable_clm
+  # (the same runs).
   system.seed: [1, 2]
