@@ -110,7 +110,8 @@ def state_variable_section(w, tables, fit):
     clm, binary = flow_figures.state_variable_points(tables, fit)
     if not clm:
         w("Not available: needs the state-variable families (`dst make workflows/paper.yaml "
-          "state_variable_binary state_variable_clm`, about 1 CPU hour) and complete binary laws.\n")
+          "state_variable_binary state_variable_clm`, the seed-2 runs, about 2.5 CPU hours) and complete "
+          "binary laws.\n")
         return
 
     def sigma(res):
@@ -134,15 +135,16 @@ def state_variable_section(w, tables, fit):
       "mixture with the same χ_f. But the two choose their frictional contacts differently: in a binary mix "
       "they are the contacts between frictional disks, under the CLM the contacts whose normal force exceeds "
       "f_cl, i.e. the strongest. `chi_f_force` (docs/physics.md), the share of the contact normal force on "
-      "frictional contacts, measures the difference. The families `paper_state_variable_binary` "
-      f"({len(b_rows)} runs, N_f = 0.2–0.8) and `paper_state_variable_clm` ({len(c_rows)} runs, f_cl/(Pd) = "
-      "0.3, 1, 3), both at J = 3e-4 … 0.03 and seed 2 (the fit's runs have seed 1), record it. "
-      f"Median chi_f_force / χ_f: binary {ratio(b_rows):.2f}, CLM {ratio(c_rows):.2f}.\n")
+      "frictional contacts, measures the difference. The seed-2 runs of paper_binary and paper_clm_pd "
+      "record it (the seed-1 runs predate the column); they are tabled on their own as "
+      f"`paper_state_variable_binary` ({len(b_rows)} runs) and `paper_state_variable_clm` ({len(c_rows)} runs). "
+      f"Median chi_f_force / χ_f where χ_f > 0.02: binary {ratio(b_rows):.2f}, CLM {ratio(c_rows):.2f}.\n")
     w("Each CLM run is compared with the binary law (`fits/binary.json`) at its φ twice: at its χ_f, and at "
       "the χ_f of a binary mixture at the same J whose chi_f_force equals the run's (interpolated between "
       "the binary runs, `dstfig.equivalent_binary_chi`). σ combines the run's error and the laws' band "
-      "(200 draws). The binary runs are the control: they test the law on another seed.\n")
-    w(f"- binary control, at its χ_f: {summary(binary, 'count')};")
+      "(200 draws). The binary runs are the control: the law at their own χ_f (they are half of the "
+      "data the law was fitted to, so this tests the fit, not a prediction).\n")
+    w(f"- binary, at its χ_f: {summary(binary, 'count')};")
     w(f"- CLM at its χ_f: {summary(clm, 'count')};")
     w(f"- CLM at the binary χ_f of equal chi_f_force: {summary(clm, 'force')}.\n")
     bins = ((0.0, 0.3), (0.3, 0.7), (0.7, 1.01))

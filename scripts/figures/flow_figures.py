@@ -183,7 +183,7 @@ def fig_state_variable(w, tables, fit, fit_path):
     b_rows = tables["state_variable_binary"]
     for color, (J, g) in zip(colors(len(groups(b_rows, "J"))), groups(b_rows, "J").items()):
         errorbar(ax, g, "chi_f", "chi_f_force", color=color, fmt="s-", lw=0.5, label=f"binary, J={J:.2g}")
-    for marker, (fcl, g) in zip("o^v", groups(tables["state_variable_clm"], "fcl").items()):
+    for marker, (fcl, g) in zip("o^vDPX<>", groups(tables["state_variable_clm"], "fcl").items()):
         errorbar(ax, g, "chi_f", "chi_f_force", color="C3", fmt=marker, label=f"CLM, $f_{{cl}}/(Pd)$={fcl:g}")
     ax.plot([0, 1], [0, 1], "k:", lw=0.6)
     ax.set_xlabel(r"$\chi_f$ (frictional / all contacts)")
