@@ -127,8 +127,10 @@ def state_variable_section(w, tables, fit):
                 + (f", {len(res) - len(fin)} past φc there" if len(res) > len(fin) else ""))
 
     def ratio(rows):
-        vals = [r["chi_f_force"] / r["chi_f"] for r in rows if r["chi_f"] > 0.02 and math.isfinite(r["chi_f_force"])]
-        return statistics.median(vals) if vals else math.nan
+        # where the choice matters: near chi_f = 1 every fraction is 1
+        vals = [r["chi_f_force"] / r["chi_f"] for r in rows
+                if 0.02 < r["chi_f"] < 0.5 and math.isfinite(r["chi_f_force"])]
+        return f"{statistics.median(vals):.2f} ({len(vals)} runs)" if vals else "no runs"
 
     b_rows, c_rows = tables["state_variable_binary"], tables["state_variable_clm"]
     w("Eq. 4 assumes that a CLM suspension with a fraction χ_f of frictional contacts flows like a binary "
@@ -138,7 +140,7 @@ def state_variable_section(w, tables, fit):
       "frictional contacts, measures the difference. The seed-2 runs of paper_binary and paper_clm_pd "
       "record it (the seed-1 runs predate the column); they are tabled on their own as "
       f"`paper_state_variable_binary` ({len(b_rows)} runs) and `paper_state_variable_clm` ({len(c_rows)} runs). "
-      f"Median chi_f_force / χ_f where χ_f > 0.02: binary {ratio(b_rows):.2f}, CLM {ratio(c_rows):.2f}.\n")
+      f"Median chi_f_force / χ_f where 0.02 < χ_f < 0.5: binary {ratio(b_rows)}, CLM {ratio(c_rows)}.\n")
     w("Each CLM run is compared with the binary law (`fits/binary.json`) at its φ twice: at its χ_f, and at "
       "the χ_f of a binary mixture at the same J whose chi_f_force equals the run's (interpolated between "
       "the binary runs, `dstfig.equivalent_binary_chi`). σ combines the run's error and the laws' band "
