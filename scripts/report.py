@@ -605,8 +605,9 @@ def main():
       "20× too small (`scripts/error_bar_check.py`, docs/physics.md).")
     w("- The errors are those of one sample's time average: another seed (another packing and, "
       "in a binary mix, another set of frictional disks) differs by more in χ_f. The tables "
-      "combine seed replicas (their spread enters the error), but the paper's families run one "
-      "seed each; the fits widen their errors by the Birge ratio where the points scatter more "
+      "combine seed replicas (their spread enters the error): paper_binary and paper_clm_pd run "
+      "two seeds per state point, the other families one (\"Seed replicas\" above says how much "
+      "that matters); the fits widen their errors by the Birge ratio where the points scatter more "
       "than their errors allow.")
     w("- The top wall settles for 1500 η0/P before measuring (physics version 2 on); "
       "MSER then discards what is left of the transient. The table above checks the band "
