@@ -149,8 +149,8 @@ def state_variable_points(tables, fit):
     """The state-variable comparison of the report and figure s8: for every CLM run
     of the state-variable family, ln(eta / Eq. 4) at its measured chi_f and at the
     binary chi_f of equal chi_f_force (dstfig.equivalent_binary_chi), and for every
-    binary run of that family (another seed than the fit's) the same at its chi_f,
-    the control. Returns (clm, binary) lists of dicts; empty without the tables, a
+    binary run of that family (seed 2, half of what the binary law was fitted to)
+    the same at its chi_f, the check of the fit. Returns (clm, binary) lists of dicts; empty without the tables, a
     complete binary law or any chi_f_force."""
     binary = tables.get("state_variable_binary", [])
     clm = tables.get("state_variable_clm", [])
@@ -174,8 +174,8 @@ def fig_state_variable(w, tables, fit, fit_path):
     """(a) chi_f_force against chi_f: the frictional contacts' share of the normal
     force, binary (a random subset of contacts) and CLM (the strongest ones).
     (b) ln(eta / Eq. 4) of the CLM runs at the measured chi_f (open) and at the binary
-    chi_f of equal chi_f_force (filled), with the binary runs of another seed as the
-    control. Bars: run and laws' one sigma combined."""
+    chi_f of equal chi_f_force (filled), with the binary seed-2 runs at their chi_f
+    for reference. Bars: run and laws' one sigma combined."""
     clm, binary = state_variable_points(tables, fit)
     if not clm:
         return w.skip("s8_state_variable", "needs the state-variable tables with chi_f_force and complete binary laws")
