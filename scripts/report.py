@@ -114,8 +114,7 @@ def state_variable_section(w, tables, fit):
           "binary laws.\n")
         return
 
-    def sigma(res):
-        return math.hypot(res[1], res[2]) if math.isfinite(res[2]) else res[1]
+    sigma = dstfig.residual_sigma
 
     def summary(points, key):
         res = [p[key] for p in points]
@@ -359,15 +358,13 @@ def main():
         within = within_laws = laws_unbounded = 0
         draws = dstfig.drawn_laws(fit)
         for r in clm_rows:
-            pred = dstfig.eta_model(fit, r["phi"], r["chi_f"])
-            if pred > 0 and not math.isnan(pred):
-                d.append(abs(math.log(r["eta"]) - math.log(pred)))
-                above += r["eta"] > pred
-                sigma = dstfig.run_ln_eta_sigma(fit, r)
+            res, sigma, band = dstfig.eq4_residual(fit, draws, r, r["chi_f"])
+            if math.isfinite(res):
+                d.append(abs(res))
+                above += res > 0
                 within += d[-1] <= 2 * sigma
                 # and with the laws' errors: the spread of ln eta over drawn laws
                 if draws:
-                    band = dstfig.ln_eta_draw_sigma(draws, r["phi"], r["chi_f"])
                     if math.isfinite(band):
                         within_laws += d[-1] <= 2 * math.hypot(sigma, band)
                     else:

@@ -27,11 +27,19 @@ SystemState ChainOfThree() {
   return s;
 }
 
+// The band sample of s after one force evaluation under fp (the band holds every
+// contact point: no excluded layers, walls far away).
+BandSample MeasureAfterForces(SystemState s, const ForceParams& fp) {
+  NeighborList list(0.3);
+  list.Build(s);
+  ComputeContactForces(s, list, fp);
+  return MeasureBand(s, list, fp.kn, 0.0);
+}
+
 TEST(MeasureBand, ChiFCountsContactsAndChiFForceWeighsThemByNormalForce) {
   // CLM with f_cl between the two normal forces (k_n 2000: f_n = 40 and 10): only
   // the strong contact is frictional, so chi_f = 1/2 and chi_f_force = 40/50.
   for (const double fcl : {20.0, 5.0, 100.0}) {
-    SystemState s = ChainOfThree();
     ForceParams fp;
     fp.kn = 2000.0;
     fp.kt = 1000.0;
@@ -39,10 +47,7 @@ TEST(MeasureBand, ChiFCountsContactsAndChiFForceWeighsThemByNormalForce) {
     fp.mu = 1.0;
     fp.fcl = fcl;
     fp.dt = 1e-3;
-    NeighborList list(0.3);
-    list.Build(s);
-    ComputeContactForces(s, list, fp);
-    const BandSample b = MeasureBand(s, list, fp.kn, 0.0);
+    const BandSample b = MeasureAfterForces(ChainOfThree(), fp);
     ASSERT_EQ(b.contacts, 2);
     const double strong = 2000.0 * 0.02, weak = 2000.0 * 0.005;
     if (fcl == 20.0) {
@@ -68,10 +73,7 @@ TEST(MeasureBand, BinaryMixWeighsTheFrictionalPairByItsForce) {
     fp.model = FrictionModel::kBinary;
     fp.mu = 1.0;
     fp.dt = 1e-3;
-    NeighborList list(0.3);
-    list.Build(s);
-    ComputeContactForces(s, list, fp);
-    const BandSample b = MeasureBand(s, list, fp.kn, 0.0);
+    const BandSample b = MeasureAfterForces(s, fp);
     EXPECT_DOUBLE_EQ(b.chi_f, 0.5);
     const double strong = 0.02, weak = 0.005;
     EXPECT_NEAR(b.chi_f_force, (frictionless == 2 ? strong : weak) / (strong + weak), 1e-9);

@@ -119,6 +119,21 @@ TEST(Simulation, BitwiseSameResultForEveryThreadCount) {
   ExpectSameSummary(one, two);
 }
 
+// Runs c into o.output_dir and stops it, as SIGINT would, once the shear strain
+// passes stop_at (the run keeps its checkpoint); o is left without the stop hooks.
+RunSummary RunUntilStrain(const RunConfig& c, const std::string& hash, RunOptions& o, double stop_at) {
+  std::atomic<bool> stop{false};
+  o.stop_requested = &stop;
+  o.progress_interval_seconds = 0.0;
+  o.on_progress = [&](const Progress& p) {
+    if (p.phase == Phase::kShear && p.strain > stop_at) stop = true;
+  };
+  const RunSummary s = RunSimulation(c, Prov(hash), o);
+  o.stop_requested = nullptr;
+  o.on_progress = nullptr;
+  return s;
+}
+
 TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
   RunConfig c = Tiny();
   c.run.checkpoint_every = 0.25;
@@ -130,21 +145,12 @@ TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
   // Interrupt twice at different points, then let it finish.
   RunOptions broken;
   broken.output_dir = testing::TempDir("broken");
-  std::atomic<bool> stop{false};
-  broken.stop_requested = &stop;
-  broken.progress_interval_seconds = 0.0;
   for (double stop_at : {0.4, 0.7}) {
-    stop = false;
-    broken.on_progress = [&](const Progress& p) {
-      if (p.phase == Phase::kShear && p.strain > stop_at) stop = true;
-    };
-    const RunSummary part = RunSimulation(c, Prov("resume"), broken);
+    const RunSummary part = RunUntilStrain(c, "resume", broken, stop_at);
     ASSERT_EQ(part.termination, Termination::kInterrupted) << part.message;
     ASSERT_TRUE(std::filesystem::exists(broken.output_dir + "/checkpoint.h5"));
     ASSERT_FALSE(std::filesystem::exists(broken.output_dir + "/run.h5"));
   }
-  stop = false;
-  broken.on_progress = nullptr;
   const RunSummary resumed = RunSimulation(c, Prov("resume"), broken);
   ASSERT_EQ(resumed.termination, Termination::kCompleted);
   ExpectSameSummary(full, resumed);
@@ -167,13 +173,7 @@ TEST(Simulation, CheckpointOfAnOlderBuildResumesWithTheNewObservableUnknown) {
 
   RunOptions broken;
   broken.output_dir = testing::TempDir("old_checkpoint");
-  std::atomic<bool> stop{false};
-  broken.stop_requested = &stop;
-  broken.progress_interval_seconds = 0.0;
-  broken.on_progress = [&](const Progress& p) {
-    if (p.phase == Phase::kShear && p.strain > 0.5) stop = true;
-  };
-  ASSERT_EQ(RunSimulation(c, Prov("old_build"), broken).termination, Termination::kInterrupted);
+  ASSERT_EQ(RunUntilStrain(c, "old_build", broken, 0.5).termination, Termination::kInterrupted);
   const std::string checkpoint = broken.output_dir + "/checkpoint.h5";
   {
     const hid_t file = H5Fopen(checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -181,8 +181,6 @@ TEST(Simulation, CheckpointOfAnOlderBuildResumesWithTheNewObservableUnknown) {
     ASSERT_GE(H5Ldelete(file, "/observables/chi_f_force", H5P_DEFAULT), 0);
     H5Fclose(file);
   }
-  stop = false;
-  broken.on_progress = nullptr;
   const RunSummary resumed = RunSimulation(c, Prov("old_build"), broken);
   ASSERT_EQ(resumed.termination, Termination::kCompleted) << resumed.message;
   EXPECT_EQ(resumed.phi.value, full.phi.value);

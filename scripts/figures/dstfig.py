@@ -247,6 +247,13 @@ def eq4_residual(fit, draws, row, chi):
     return math.log(row["eta"] / pred), run_ln_eta_sigma(fit, at), laws_sigma
 
 
+def residual_sigma(residual):
+    """The one sigma of an eq4_residual: run and laws' sigma combined, the run's
+    alone where the laws' is unknown (no draws) or unbounded (draws jam)."""
+    _, run_sigma, laws_sigma = residual
+    return math.hypot(run_sigma, laws_sigma) if math.isfinite(laws_sigma) else run_sigma
+
+
 def laws_complete(fit):
     """True when phic, k and m are all available for Eq. 4 (some may be interpolated)."""
     return bool(fit) and all(law(fit, n) is not None for n in ("phic", "k", "m"))

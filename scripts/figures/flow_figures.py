@@ -124,11 +124,11 @@ def fig_clm_residual(w, tables, fit, fit_path):
     for name, (marker, color, label) in styles.items():
         pts = []
         for n, r in rows:
-            pred = dstfig.eta_model(fit, r["phi"], r["chi_f"]) if n == name else float("nan")
-            if not pred > 0:
+            if n != name:
                 continue
-            band = dstfig.ln_eta_draw_sigma(draws, r["phi"], r["chi_f"]) if draws else float("nan")
-            pts.append((r["chi_f"], math.log(r["eta"] / pred), dstfig.run_ln_eta_sigma(fit, r), band))
+            res, run_sigma, band = dstfig.eq4_residual(fit, draws, r, r["chi_f"])
+            if math.isfinite(res):
+                pts.append((r["chi_f"], res, run_sigma, band))
         if not pts:
             continue
         pts.sort()
@@ -190,8 +190,7 @@ def fig_state_variable(w, tables, fit, fit_path):
     ax.set_ylabel(r"$\chi_f^{\mathrm{force}}$ (their share of $\sum f_n$)")
     ax.legend(frameon=False, fontsize=5.5)
 
-    def sigma(res):
-        return math.hypot(res[1], res[2]) if math.isfinite(res[2]) else res[1]
+    sigma = dstfig.residual_sigma
 
     def finite(points, key):
         return [p for p in points if math.isfinite(p[key][0])]

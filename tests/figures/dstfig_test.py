@@ -57,6 +57,11 @@ class Eq4Residual(unittest.TestCase):
         res, _, _ = dstfig.eq4_residual(self.FIT, None, dict(row, eta=row["eta"] * math.e), 0.5)
         self.assertAlmostEqual(res, 1.0)
 
+    def test_sigma_combines_run_and_laws_where_the_laws_are_bounded(self):
+        self.assertAlmostEqual(dstfig.residual_sigma((0.1, 0.3, 0.4)), 0.5)
+        self.assertEqual(dstfig.residual_sigma((0.1, 0.3, math.inf)), 0.3)
+        self.assertEqual(dstfig.residual_sigma((0.1, 0.3, math.nan)), 0.3)
+
     def test_past_jamming_is_minus_infinity(self):
         row = {"phi": 0.83, "eta": 100.0, "eta_err": 1.0, "phi_err": 0.001, "chi_f": 1.0}
         self.assertEqual(dstfig.eq4_residual(self.FIT, None, row, 1.0)[0], -math.inf)
