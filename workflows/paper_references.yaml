@@ -11,3 +11,5 @@ base:
 values:
   friction.model: [frictionless, constant]
   control.J: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}
+  # Two seeds per state point, as paper_clm_pd.
+  system.seed: [1, 2]
