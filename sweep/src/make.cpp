@@ -26,16 +26,24 @@ struct Plan {
   std::size_t total_runs = 0;
 };
 
-// Every distinct run of the selected families, with every family it belongs to.
-std::vector<RunTask> CollectRuns(const std::vector<const Target*>& targets) {
+// Every distinct run of the selected families, labelled with every family of the
+// workflow that contains it: a run shared with a family not asked for this time
+// (e.g. seed-2 halves tabled under two names) still belongs to that family too.
+std::vector<RunTask> CollectRuns(const Workflow& workflow, const std::vector<const Target*>& targets) {
+  std::map<std::string, std::vector<std::string>> families_of;
+  for (const Target& t : workflow.targets) {
+    if (t.kind != TargetKind::kFamily) continue;
+    for (const PlannedRun& run : t.family->runs) {
+      std::vector<std::string>& names = families_of[run.id];
+      if (names.empty() || names.back() != t.family->name) names.push_back(t.family->name);
+    }
+  }
   std::vector<RunTask> runs;
-  std::map<std::string, std::size_t> index;
+  std::set<std::string> seen;
   for (const Target* t : targets) {
     if (t->kind != TargetKind::kFamily) continue;
     for (const PlannedRun& run : t->family->runs) {
-      auto [it, fresh] = index.emplace(run.id, runs.size());
-      if (fresh) runs.push_back({run, {}, ""});
-      runs[it->second].families.push_back(t->family->name);
+      if (seen.insert(run.id).second) runs.push_back({run, families_of.at(run.id), ""});
     }
   }
   return runs;
@@ -121,7 +129,7 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
   std::vector<const Target*> targets;
   if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
   const std::string& results = options.results_dir;
-  Plan plan = MakePlan(results, CollectRuns(targets));
+  Plan plan = MakePlan(results, CollectRuns(workflow, targets));
 
   if (options.dry_run || options.explain) {
     fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,

@@ -224,6 +224,26 @@ for r, J in zip(rows, (0.01, 0.04)):
     assert abs(float(r["eta_err"]) - 0.01 / J / math.sqrt(3)) < 1e-9, r
 PY
   ;;
+shared_run_families)
+  # A run two families share is recorded under both, even when only one is asked for.
+  write_family one "[0.01, 0.02]"
+  write_family two "[0.02, 0.04]"
+  cat > wf.yaml <<'YAML'
+workflow: wf
+targets:
+  one: {family: one.yaml}
+  two: {family: two.yaml}
+YAML
+  out=$("$DST" make wf.yaml one --results res -n 2>&1) || fail "dry run failed: $out"
+  expect_in "(one,two " "$out"
+  "$DST" make wf.yaml one --results res >/dev/null 2>&1 || fail "make one failed"
+  expect_calls 2
+  python3 - res/runs <<'PY' || fail "record families wrong"
+import glob, json, sys
+labels = sorted(tuple(json.load(open(f))["families"]) for f in glob.glob(sys.argv[1] + "/*/record.json"))
+assert labels == [("one",), ("one", "two")], labels
+PY
+  ;;
 *) fail "unknown scenario" ;;
 esac
 echo "ok [$SCENARIO]"

@@ -12,7 +12,7 @@ namespace dst::sweep {
 
 struct RunTask {
   PlannedRun run;
-  std::vector<std::string> families;  // every selected family that contains this run
+  std::vector<std::string> families;  // every family of the workflow that contains this run
   std::string reason;                 // why it must run (for --explain and logs)
 };
 
