@@ -250,12 +250,18 @@ def main():
     w("## Families\n")
     w("| family | runs in table | state |\n|---|---|---|")
     tables = {}
+    partial = False
     for name in ("binary", "clm_pd", "clm_gd", "references", "d_family", "const_phi", "const_phi_dense",
                  "const_phi_stiff", "state_variable_binary", "state_variable_clm"):
         rows, state = table_info(os.path.join(R, f"paper_{name}", "table.csv"))
         tables[name] = rows or []
         w(f"| paper_{name} | {len(rows) if rows else 0} | {state if rows is not None else 'not run yet'} |")
+        partial = partial or (state or "").startswith("partial")
     w("")
+    if partial:
+        w("A partial family's table leaves out the runs that are not done: failed (e.g. a blow-up) or never "
+          "run, and the runs warm-started from a failed one. `dst status workflows/paper.yaml --explain` names "
+          "each with its reason; a replica group with a missing seed is a single run in its row (`replicas`).\n")
 
     fit = dstfig.read_json(os.path.join(R, "fits", "binary.json"))
     w("## Binary fits (paper Eqs. 2–4)\n")

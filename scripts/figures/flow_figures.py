@@ -175,7 +175,8 @@ def fig_state_variable(w, tables, fit, fit_path):
     force, binary (a random subset of contacts) and CLM (the strongest ones).
     (b) ln(eta / Eq. 4) of the CLM runs at the measured chi_f (open) and at the binary
     chi_f of equal chi_f_force (filled), with the binary seed-2 runs at their chi_f
-    for reference. Bars: run and laws' one sigma combined."""
+    for reference. Bars: run and laws' one sigma combined; points beyond ±2.5 are
+    arrows at the edge."""
     clm, binary = state_variable_points(tables, fit)
     if not clm:
         return w.skip("s8_state_variable", "needs the state-variable tables with chi_f_force and complete binary laws")
@@ -204,6 +205,18 @@ def fig_state_variable(w, tables, fit, fit_path):
         pts = finite(clm, key)
         bx.errorbar([p["row"]["chi_f"] for p in pts], [p[key][0] for p in pts],
                     yerr=[min(sigma(p[key]), 5.0) for p in pts], fmt="o", color="C3", mfc=mfc, ms=3, label=label)
+    # A few runs nearest jamming lie far off (Eq. 4 diverges there); drawn at the
+    # edge as arrows so they do not stretch the axis for all the others.
+    limit = 2.5
+    off = [(p["row"]["chi_f"], p[key][0]) for points, key in ((ctrl, "count"), (finite(clm, "count"), "count"),
+                                                               (finite(clm, "force"), "force"))
+           for p in points if abs(p[key][0]) > limit]
+    if off:
+        bx.set_ylim(-limit, limit)
+        for x, y in off:
+            bx.plot([x], [math.copysign(limit * 0.97, y)], marker="^" if y > 0 else "v", color="k", ms=3)
+        bx.text(0.98, 0.02, f"{len(off)} beyond ±{limit:g} (arrows)", transform=bx.transAxes, ha="right",
+                va="bottom", fontsize=5.5)
     bx.axhline(0, color="k", lw=0.6)
     bx.set_xlabel(r"measured $\chi_f$")
     bx.set_ylabel(r"$\ln(\eta/\eta_{\mathrm{Eq.\,4}})$ at the measured $\phi$")
