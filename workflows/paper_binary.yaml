@@ -11,7 +11,9 @@ base:
   output: {snapshot_every: 0}   # the last snapshot only: J = 0.1 shears 2000 strain
 values:
   J: [0.1, 0.0316227766017, 0.01, 0.00316227766017, 0.001, 0.000316227766017, 0.0001]
-  frictional_fraction: [0, 0.2, 0.4, 0.6, 0.8, 1]
+  # 0.7 and 0.9 (chi_f ~ 0.5, 0.8) sample the binary law where most CLM runs lie
+  # (chi_f > 0.7, figure s8) and where chi^b changes fastest.
+  frictional_fraction: [0, 0.2, 0.4, 0.6, 0.7, 0.8, 0.9, 1]
   # Two seeds per state point (another packing, another choice of frictional disks):
   # a row is their mean, its error includes their spread (docs/workflows.md, "Tables").
   # One run's error misses that sample-to-sample variation (results/error_bars/).
