@@ -52,6 +52,10 @@ double StableTimeStep(const RunConfig& config, double min_zeta) {
   return config.run.dt_factor * min_zeta / DeriveUnits(config).kn;
 }
 
+double TransientOverlapBound(const RunSettings& run) {
+  return std::max(run.max_overlap, std::min(3.0 * run.max_overlap, 0.5));
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -139,6 +143,10 @@ class Simulation {
                      : fmt::format("at step {} of this phase (strain {:.6g} into it)", phase_steps_,
                                    phase_strain_);
   }
+  std::string BoundName(double bound) const {
+    return shearing_ ? fmt::format("run.max_overlap = {}", bound)
+                     : fmt::format("{} (the bound before shearing, 3 x run.max_overlap up to 0.5)", bound);
+  }
   Clock::time_point session_start_ = Clock::now();
   double session_cpu_start_ = ProcessCpuSeconds();
   Clock::time_point last_report_{};
@@ -199,8 +207,9 @@ bool Simulation::Forces(double dt, bool keep_pair_forces) {
     ++a_.counters.list_builds;
   }
   last_stats_ = ComputeContactForces(a_.state, list_, fp_);
+  const double bound = shearing_ ? cfg_.run.max_overlap : TransientOverlapBound(cfg_.run);
   // !(x <= bound) also catches NaN.
-  if (!(last_stats_.max_rel_overlap <= cfg_.run.max_overlap)) {
+  if (!(last_stats_.max_rel_overlap <= bound)) {
     // The overlaps depend on the positions only: a second, storing pass finds the
     // same worst pair (the history it advances is discarded with the failed run).
     if (!keep_pair_forces) RefreshPairForces();
@@ -210,18 +219,18 @@ bool Simulation::Forces(double dt, bool keep_pair_forces) {
     const double viscous_stiffness = units_.kn / (TranslationalDrag(1.0) * units_.gammadot);
     if (viscous_stiffness < 100.0) {
       blow_up_ = fmt::format(
-          "overlap {:.3g} of the pair diameter between disks {} and {} exceeds run.max_overlap = {} "
+          "overlap {:.3g} of the pair diameter between disks {} and {} exceeds {} "
           "{}: the shear rate is too high for this stiffness "
           "(k_n/(zeta gammadot d) = {:.3g} < 100): lower control.J or raise contact.kn (now {})",
-          last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, cfg_.run.max_overlap,
+          last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, BoundName(bound),
           Where(), viscous_stiffness, cfg_.contact.kn);
       return false;
     }
     blow_up_ = fmt::format(
-        "overlap {:.3g} of the pair diameter between disks {} and {} exceeds run.max_overlap = {} "
+        "overlap {:.3g} of the pair diameter between disks {} and {} exceeds {} "
         "{}: the time step is too large for this stiffness (lower "
         "run.dt_factor, now {}) or the disks are too soft for the load (raise contact.kn, now {})",
-        last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, cfg_.run.max_overlap,
+        last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, BoundName(bound),
         Where(), cfg_.run.dt_factor, cfg_.contact.kn);
     return false;
   }

@@ -313,6 +313,43 @@ TEST(Stability, TooLargeTimeStepStopsWithClearMessage) {
   EXPECT_FALSE(std::filesystem::exists(o.output_dir + "/run.h5"));
 }
 
+// Compaction (under 10 P) and settling squeeze Tiny()'s pairs to 0.0195 of their
+// diameter, the measured shear to 0.0148 (both measured with this build). The states
+// before shearing are discarded, so there a run stops only beyond
+// TransientOverlapBound; the shear phase keeps run.max_overlap.
+TEST(Stability, ASqueezeBeforeShearingStopsTheRunOnlyBeyondTheTransientBound) {
+  EXPECT_DOUBLE_EQ(TransientOverlapBound(RunSettings{}), 0.3);
+  RunSettings loose;
+  loose.max_overlap = 0.2;
+  EXPECT_DOUBLE_EQ(TransientOverlapBound(loose), 0.5);
+  loose.max_overlap = 0.6;
+  EXPECT_DOUBLE_EQ(TransientOverlapBound(loose), 0.6);
+
+  RunConfig c = Tiny();
+  c.run.max_overlap = 0.017;  // below the transient peak, above the sheared one
+  RunOptions o;
+  o.output_dir = testing::TempDir("transient_squeeze");
+  const RunSummary s = RunSimulation(c, Prov("squeeze"), o);
+  ASSERT_EQ(s.termination, Termination::kCompleted) << s.message;
+  EXPECT_LT(s.max_overlap, c.run.max_overlap);
+
+  c.run.max_overlap = 0.005;  // 3 x 0.005 is below the transient peak too
+  o.output_dir = testing::TempDir("transient_squeeze_beyond");
+  const RunSummary t = RunSimulation(c, Prov("beyond"), o);
+  ASSERT_EQ(t.termination, Termination::kBlowUp);
+  EXPECT_NE(t.message.find("the bound before shearing"), std::string::npos) << t.message;
+}
+
+TEST(Stability, TheShearPhaseKeepsRunMaxOverlap) {
+  RunConfig c = Tiny();
+  c.run.max_overlap = 0.012;  // above nothing before shearing (bound 0.036), below the sheared peak
+  RunOptions o;
+  o.output_dir = testing::TempDir("shear_overlap");
+  const RunSummary s = RunSimulation(c, Prov("shear"), o);
+  ASSERT_EQ(s.termination, Termination::kBlowUp);
+  EXPECT_NE(s.message.find("exceeds run.max_overlap = 0.012 at step"), std::string::npos) << s.message;
+}
+
 TEST(Stability, ShearRateTooHighForStiffnessIsNamed) {
   RunConfig c = Tiny();
   c.control.J = 5.0;  // k_n/(zeta gammadot d) = 2000/(39 * 5) ~ 10

@@ -89,7 +89,8 @@ struct RunSettings {
   // J = 0.01-0.1 (results/error_bars/): a shorter average cannot know its own error.
   double min_measure_time = 2000.0;
   double max_time = 0.0;  // > 0: also stop after this long sheared (eta0/P), whatever the strain
-  double max_overlap = 0.1;        // blow-up bound on overlap / mean pair diameter
+  double max_overlap = 0.1;        // blow-up bound on overlap / mean pair diameter (shear phase;
+                                   // TransientOverlapBound before it)
   int threads = 1;                 // OpenMP threads inside the run
 };
 
