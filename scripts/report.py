@@ -83,7 +83,7 @@ def seed_replica_pulls(w, R):
             continue
         (cfg, a), (_, b) = [replicas[k] for k in sorted(replicas)[:2]]
         model = cfg["friction"]["model"]
-        if cfg["control"]["mode"] != "pressure" or model not in ("binary", "clm"):
+        if cfg["control"]["mode"] != "pressure":
             continue
         rows.setdefault((model, float(f"{cfg['control']['J']:.6g}")), []).append((a, b))
     if not rows:

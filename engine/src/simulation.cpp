@@ -206,6 +206,7 @@ bool Simulation::Forces(double dt, bool keep_pair_forces) {
     list_.Build(a_.state);
     ++a_.counters.list_builds;
   }
+  const double previous_max_overlap = last_stats_.max_rel_overlap;
   last_stats_ = ComputeContactForces(a_.state, list_, fp_);
   const double bound = shearing_ ? cfg_.run.max_overlap : TransientOverlapBound(cfg_.run);
   // !(x <= bound) also catches NaN.
@@ -224,6 +225,19 @@ bool Simulation::Forces(double dt, bool keep_pair_forces) {
           "(k_n/(zeta gammadot d) = {:.3g} < 100): lower control.J or raise contact.kn (now {})",
           last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, BoundName(bound),
           Where(), viscous_stiffness, cfg_.contact.kn);
+      return false;
+    }
+    // A time step past the stability limit makes the overlaps oscillate and grow by
+    // a large factor a step; a load the springs cannot carry raises them smoothly
+    // (the worst overlap changing by under 1 % a step).
+    const double change = std::abs(last_stats_.max_rel_overlap - previous_max_overlap);
+    if (previous_max_overlap > 0.0 && change < 0.01 * last_stats_.max_rel_overlap) {
+      blow_up_ = fmt::format(
+          "overlap {:.3g} of the pair diameter between disks {} and {} exceeds {} "
+          "{}: it rose smoothly ({:.3g} a step before), so the time step is not the cause: the disks "
+          "are too soft for the load (raise contact.kn, now {}) or run.max_overlap (now {}) is too tight for it",
+          last_stats_.max_rel_overlap, last_stats_.worst_i, last_stats_.worst_j, BoundName(bound),
+          Where(), previous_max_overlap, cfg_.contact.kn, cfg_.run.max_overlap);
       return false;
     }
     blow_up_ = fmt::format(

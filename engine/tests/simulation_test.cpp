@@ -310,6 +310,7 @@ TEST(Stability, TooLargeTimeStepStopsWithClearMessage) {
   ASSERT_EQ(s.termination, Termination::kBlowUp);
   EXPECT_NE(s.message.find("run.dt_factor"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("step"), std::string::npos) << s.message;
+  EXPECT_EQ(s.message.find("rose smoothly"), std::string::npos) << s.message;
   EXPECT_FALSE(std::filesystem::exists(o.output_dir + "/run.h5"));
 }
 
@@ -348,6 +349,8 @@ TEST(Stability, TheShearPhaseKeepsRunMaxOverlap) {
   const RunSummary s = RunSimulation(c, Prov("shear"), o);
   ASSERT_EQ(s.termination, Termination::kBlowUp);
   EXPECT_NE(s.message.find("exceeds run.max_overlap = 0.012 at step"), std::string::npos) << s.message;
+  // A load the springs cannot carry, not an unstable step: the message says so.
+  EXPECT_NE(s.message.find("rose smoothly"), std::string::npos) << s.message;
 }
 
 TEST(Stability, ShearRateTooHighForStiffnessIsNamed) {
