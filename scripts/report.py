@@ -38,6 +38,13 @@ def table_info(path):
     return dstfig.read_table(path), (partial[0] if partial else "complete")
 
 
+def two_stage_bs(fit):
+    """The b exponents of a FIT.json's two-stage fits, as text."""
+    stages = fit.get("two_stage", {})
+    return ", ".join(f"b_{q} = {fmt(stages.get(q, {}).get('b'), 2)}" if stages.get(q, {}).get("determined")
+                     else f"b_{q} not determined" for q in ("phic", "k", "m"))
+
+
 def constant_m_test(fit):
     """Do the groups' m depend on chi_f at all? The weighted mean of the determined
     groups' m and the chi^2 of that one constant, with its p-value: b_m describes how
@@ -272,9 +279,10 @@ def main():
         if rf:
             w(f"Rows with J ≤ {rf['max_J']:g} ({rf['rows_dropped']} rows at higher J left out: Eq. 2 "
               "is a law near jamming, and those runs are not at steady pressure, see below).\n")
+        chi2_of = "the joint fit" if fit.get("method") == "joint" else "the two-stage combination fits"
         w(f"Method: **{fit.get('method')}** (the joint fit: "
-          f"{fit.get('joint', {}).get('reason') or 'determined'}); reduced χ² of the two-stage "
-          f"combination fits: {json.dumps(fit.get('reduced_chi2'))}. Every error below is scaled by the "
+          f"{fit.get('joint', {}).get('reason') or 'determined'}); reduced χ² of {chi2_of}: "
+          f"{json.dumps(fit.get('reduced_chi2'))}. Every error below is scaled by the "
           "Birge ratio √max(1, χ²_red) of its fit (`error_scale` in FIT.json, docs/fitting.md): where the "
           "points scatter more than their errors allow, the parameters are known no better than that.\n")
         if not fit.get("determined"):
@@ -324,6 +332,13 @@ def main():
             verdict.append("the combination laws are not determined, so b_φc, b_k and b_m cannot be "
                            "compared as the paper states them; the two-stage values above, where "
                            "determined, differ from the paper's")
+        if fit.get("method") == "joint" and fit.get("two_stage"):
+            # Both estimates of the same table: where they differ by more than their
+            # errors, Eq. 2 with the combination laws does not describe every group.
+            w("The two-stage fits of the same table (each quantity's per-group values fitted against "
+              f"χ_f): {two_stage_bs(fit)}. Where the two estimates differ by more than their errors, Eq. 2 "
+              "with the combination laws does not describe every group at once (the joint fit's reduced "
+              f"χ² is {fit.get('reduced_chi2'):.1f}).\n")
         w("**Agreement with the paper:** " + "; ".join(verdict) + ". The test `paper.b_exponents` "
           "(label `paper`, `make test-paper`) checks this with a tolerance fixed beforehand "
           "(±2σ or ±25 %, and an interval no wider than the paper's value) and fails where we differ or cannot tell; it is kept out of `make test` and CI for "
@@ -334,9 +349,7 @@ def main():
         w("The same fit restricted to J ≤ 0.01, `fits/binary_low_J.json` (Eq. 2 is a law near "
           "jamming): " + ", ".join(f"{k} = {fmt(fit_low.get(k), 2)}" for k in ("b_phic", "b_k", "b_m", "phic_f", "phic_nf"))
           + f" (method {fit_low.get('method')}; {fit_low.get('reason') or 'determined'}). Its two-stage fits: "
-          + ", ".join(f"b_{q} = {fmt(fit_low.get('two_stage', {}).get(q, {}).get('b'), 2)}"
-                      if fit_low.get("two_stage", {}).get(q, {}).get("determined") else f"b_{q} not determined"
-                      for q in ("phic", "k", "m")) + ".")
+          + two_stage_bs(fit_low) + ".")
         bad = [g for g in fit_low.get("groups", []) if not g.get("determined")]
         if bad:
             w(f" {len(bad)} of {len(fit_low['groups'])} groups are not determined there: "
