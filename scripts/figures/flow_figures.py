@@ -289,6 +289,8 @@ def fig_const_phi(w, tables):
 
 
 def fig_coefficients(w, fit, fit_path):
+    """k, phic and m of each N_f group against its chi_f, with the combination law the
+    predictions use and, when that is the joint fit's, the two-stage law too."""
     if not fit or not fit.get("groups"):
         return w.skip("s2_k_phic_m_chi", "no binary fit")
     fig, axes = plt.subplots(1, 3, figsize=(7.0, 2.3))
@@ -306,6 +308,15 @@ def fig_coefficients(w, fit, fit_path):
             b = entry.get("b", dstfig.value(fit, "b_" + name))
             src = entry.get("source", fit.get("method", ""))
             ax.plot(chis, [y(c) for c in chis], "--", color="C1", label=f"b = {b:.2f} ({src.replace('_', '-')})")
+            # The joint fit trades the groups' phic, k and m against each other; the
+            # two-stage law is fitted to the points drawn here, so show both.
+            stage = (fit.get("two_stage") or {}).get(name) or {}
+            if src == "joint" and stage.get("determined"):
+                two = dstfig.law_from_entry({"form": "combination", "frictional": stage["frictional"]["value"],
+                                             "frictionless": stage["frictionless"]["value"],
+                                             "b": stage["b"]["value"]})
+                ax.plot(chis, [two(c) for c in chis], ":", color="C3",
+                        label=f"b = {stage['b']['value']:.2f} (two-stage)")
             ax.legend(frameon=False)
         ax.set_xlabel(r"$\chi_f$")
         ax.set_ylabel(label)
