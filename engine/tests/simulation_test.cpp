@@ -34,6 +34,13 @@ RunConfig Tiny() {
   return c;
 }
 
+// One fresh run of c in its own temporary folder (the Stability cases).
+RunSummary RunFresh(const RunConfig& c, const std::string& name) {
+  RunOptions o;
+  o.output_dir = testing::TempDir(name);
+  return RunSimulation(c, Prov(name), o);
+}
+
 void ExpectSameSummary(const RunSummary& a, const RunSummary& b) {
   EXPECT_EQ(a.phi.value, b.phi.value);
   EXPECT_EQ(a.phi.err, b.phi.err);
@@ -328,25 +335,21 @@ TEST(Stability, ASqueezeBeforeShearingStopsTheRunOnlyBeyondTheTransientBound) {
 
   RunConfig c = Tiny();
   c.run.max_overlap = 0.017;  // below the transient peak, above the sheared one
-  RunOptions o;
-  o.output_dir = testing::TempDir("transient_squeeze");
-  const RunSummary s = RunSimulation(c, Prov("squeeze"), o);
+  const RunSummary s = RunFresh(c, "transient_squeeze");
   ASSERT_EQ(s.termination, Termination::kCompleted) << s.message;
   EXPECT_LT(s.max_overlap, c.run.max_overlap);
 
   c.run.max_overlap = 0.005;  // 3 x 0.005 is below the transient peak too
-  o.output_dir = testing::TempDir("transient_squeeze_beyond");
-  const RunSummary t = RunSimulation(c, Prov("beyond"), o);
+  const RunSummary t = RunFresh(c, "transient_squeeze_beyond");
   ASSERT_EQ(t.termination, Termination::kBlowUp);
   EXPECT_NE(t.message.find("the bound before shearing"), std::string::npos) << t.message;
 }
 
 TEST(Stability, TheShearPhaseKeepsRunMaxOverlap) {
   RunConfig c = Tiny();
-  c.run.max_overlap = 0.012;  // above nothing before shearing (bound 0.036), below the sheared peak
-  RunOptions o;
-  o.output_dir = testing::TempDir("shear_overlap");
-  const RunSummary s = RunSimulation(c, Prov("shear"), o);
+  // Below the sheared peak; the bound before shearing, 0.036, is above the peak there.
+  c.run.max_overlap = 0.012;
+  const RunSummary s = RunFresh(c, "shear_overlap");
   ASSERT_EQ(s.termination, Termination::kBlowUp);
   EXPECT_NE(s.message.find("exceeds run.max_overlap = 0.012 at step"), std::string::npos) << s.message;
   // A load the springs cannot carry, not an unstable step: the message says so.
@@ -356,9 +359,7 @@ TEST(Stability, TheShearPhaseKeepsRunMaxOverlap) {
 TEST(Stability, ShearRateTooHighForStiffnessIsNamed) {
   RunConfig c = Tiny();
   c.control.J = 5.0;  // k_n/(zeta gammadot d) = 2000/(39 * 5) ~ 10
-  RunOptions o;
-  o.output_dir = testing::TempDir("fastshear");
-  const RunSummary s = RunSimulation(c, Prov("fast"), o);
+  const RunSummary s = RunFresh(c, "fastshear");
   ASSERT_EQ(s.termination, Termination::kBlowUp);
   EXPECT_NE(s.message.find("shear rate is too high"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("control.J"), std::string::npos) << s.message;
@@ -367,9 +368,7 @@ TEST(Stability, ShearRateTooHighForStiffnessIsNamed) {
 TEST(Stability, TooSoftDisksStopWithClearMessage) {
   RunConfig c = Tiny();
   c.contact.kn = 5.0;  // k_n/P = 5: overlaps of order P d / k_n = 0.2 d
-  RunOptions o;
-  o.output_dir = testing::TempDir("soft");
-  const RunSummary s = RunSimulation(c, Prov("soft"), o);
+  const RunSummary s = RunFresh(c, "soft");
   ASSERT_EQ(s.termination, Termination::kBlowUp);
   EXPECT_NE(s.message.find("contact.kn"), std::string::npos) << s.message;
 }
