@@ -321,7 +321,7 @@ TEST(Stability, TooLargeTimeStepStopsWithClearMessage) {
   EXPECT_FALSE(std::filesystem::exists(o.output_dir + "/run.h5"));
 }
 
-// Compaction (under 10 P) and settling squeeze Tiny()'s pairs to 0.0195 of their
+// Compaction (its first stage under 10 P) and settling squeeze Tiny()'s pairs to 0.0195 of their
 // diameter, the measured shear to 0.0148 (both measured with this build). The states
 // before shearing are discarded, so there a run stops only beyond
 // TransientOverlapBound; the shear phase keeps run.max_overlap.

@@ -45,9 +45,9 @@ Units DeriveUnits(const RunConfig& config);
 double StableTimeStep(const RunConfig& config, double min_zeta);
 
 // The overlap bound before shearing (compaction and settling, whose states are
-// discarded): 3 x run.max_overlap, at most 0.5 (never below run.max_overlap). The
-// packing compacted under 10 P dilates at the start of a high-J run and squeezes a
-// pair smoothly past 0.1 (seed 2 of paper_clm_gd at J = 0.1, f_cl/(gammadot eta0 d)
+// discarded): 3 x run.max_overlap, at most 0.5 (never below run.max_overlap).
+// Compaction presses under 10 P, then relaxes unsheared under P; the packing then
+// dilates at the start of a high-J run, and that squeezes a pair smoothly past 0.1 (seed 2 of paper_clm_gd at J = 0.1, f_cl/(gammadot eta0 d)
 // = 100: a peak of 0.103 over ~100 steps, changing 0.1 % a step), which the
 // measured state never reaches; a numerical blow-up grows past any bound within a
 // few steps. The shear phase keeps run.max_overlap.
