@@ -52,8 +52,15 @@ double StableTimeStep(const RunConfig& config, double min_zeta) {
   return config.run.dt_factor * min_zeta / DeriveUnits(config).kn;
 }
 
+namespace {
+// TransientOverlapBound = max(max_overlap, min(kFactor * max_overlap, kCap)); the
+// blow-up message names the same two numbers.
+constexpr double kTransientOverlapFactor = 3.0;
+constexpr double kTransientOverlapCap = 0.5;
+}  // namespace
+
 double TransientOverlapBound(const RunSettings& run) {
-  return std::max(run.max_overlap, std::min(3.0 * run.max_overlap, 0.5));
+  return std::max(run.max_overlap, std::min(kTransientOverlapFactor * run.max_overlap, kTransientOverlapCap));
 }
 
 namespace {
@@ -145,7 +152,8 @@ class Simulation {
   }
   std::string BoundName(double bound) const {
     return shearing_ ? fmt::format("run.max_overlap = {}", bound)
-                     : fmt::format("{} (the bound before shearing, 3 x run.max_overlap up to 0.5)", bound);
+                     : fmt::format("{} (the bound before shearing, {:g} x run.max_overlap up to {:g})", bound,
+                                   kTransientOverlapFactor, kTransientOverlapCap);
   }
   Clock::time_point session_start_ = Clock::now();
   double session_cpu_start_ = ProcessCpuSeconds();
