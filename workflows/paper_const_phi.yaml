@@ -13,3 +13,5 @@ base:
 values:
   phi: [0.43, 0.54, 0.63]
   rate: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}
+  # Two seeds per state point, as the pressure families.
+  system.seed: [1, 2]

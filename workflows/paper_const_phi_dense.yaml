@@ -11,3 +11,5 @@ base:
 values:
   phi: [0.76]
   rate: {from: 1.0e-4, to: 1.0e-2, points: 5, spacing: log}
+  # Two seeds per state point, as paper_const_phi.
+  system.seed: [1, 2]

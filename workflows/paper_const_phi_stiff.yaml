@@ -13,3 +13,5 @@ base:
 values:
   phi: [0.76]
   rate: [0.01, 0.0316227766017, 0.1]
+  # Two seeds per state point, as paper_const_phi.
+  system.seed: [1, 2]

@@ -13,3 +13,5 @@ values:
   J0: 1.0e-3
   alpha: [-2, -1.5, -0.5, 0.5, 1]
   J: [1.0e-4, 3.0e-4, 2.0e-3, 5.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
+  # Two seeds per state point, as paper_clm_gd.
+  system.seed: [1, 2]
