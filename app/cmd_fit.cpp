@@ -352,7 +352,7 @@ int run_predict(const PredictArgs& a) {
 
 void register_predict(CLI::App& app) {
   auto args = std::make_shared<PredictArgs>();
-  auto* cmd = app.add_subcommand("predict", "eta, phi, chi_f along curves of the (J, f_cl/Pd) plane");
+  auto* cmd = app.add_subcommand("predict", "Predict eta, phi, chi_f along curves of the (J, f_cl/Pd) plane");
   cmd->add_option("fit", args->fit, "FIT.json of `dst fit clm --binary ...`")->required();
   cmd->add_option("-o,--output", args->output, "CURVES.csv to write (sidecar CURVES.csv.json)")->required();
   cmd->add_option("--protocol", args->protocol, "const_fcl_pd, const_fcl_gd or d_family")
@@ -391,7 +391,7 @@ void register_fit_synth_clm(CLI::App& fit) {
 }  // namespace
 
 void register_fit_commands(CLI::App& app) {
-  auto* fit = app.add_subcommand("fit", "fit tables of steady states (binary series, CLM series)");
+  auto* fit = app.add_subcommand("fit", "Fit tables of steady states (binary series, CLM series)");
   fit->require_subcommand(1);
   register_fit_binary(*fit);
   register_fit_clm(*fit);

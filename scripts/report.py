@@ -38,6 +38,14 @@ def table_info(path):
     return dstfig.read_table(path), (partial[0] if partial else "complete")
 
 
+def seeds_per_row(rows):
+    """The `replicas` counts of a table's rows, e.g. "2" or "1–2" (a seed still missing)."""
+    counts = sorted({int(r["replicas"]) for r in rows if r.get("replicas") == r.get("replicas")})
+    if not counts:
+        return ""
+    return str(counts[0]) if len(counts) == 1 else f"{counts[0]}–{counts[-1]}"
+
+
 def two_stage_bs(fit):
     """The b exponents of a FIT.json's two-stage fits, as text."""
     stages = fit.get("two_stage", {})
@@ -84,29 +92,43 @@ def seed_replica_pulls(w, R):
         except (KeyError, TypeError, AttributeError):
             continue
         sets.setdefault(json.dumps(cfg, sort_keys=True), {})[seed] = (cfg, rec["summary"])
-    rows = {}
+    rows, volume_rows = {}, {}
     for replicas in sets.values():
         if len(replicas) < 2:
             continue
         (cfg, a), (_, b) = [replicas[k] for k in sorted(replicas)[:2]]
         model = cfg["friction"]["model"]
-        if cfg["control"]["mode"] != "pressure":
-            continue
-        rows.setdefault((model, float(f"{cfg['control']['J']:.6g}")), []).append((a, b))
-    if not rows:
+        if cfg["control"]["mode"] == "pressure":
+            rows.setdefault((model, float(f"{cfg['control']['J']:.6g}")), []).append((a, b))
+        else:  # volume control: phi is imposed, the pressure is measured
+            key = (model, float(f"{cfg['control']['phi']:.6g}"), float(cfg["contact"]["kn"]))
+            volume_rows.setdefault(key, []).append((a, b))
+    if not rows and not volume_rows:
         return
-    w(f"**Seed replicas.** {sum(len(v) for v in rows.values())} state points have runs with two seeds "
+
+    def rms(pairs, q):
+        z = [(b[q] - a[q]) / math.hypot(a[q + "_err"], b[q + "_err"]) for a, b in pairs
+             if all(isinstance(x.get(q), (int, float)) and isinstance(x.get(q + "_err"), (int, float))
+                    for x in (a, b)) and math.hypot(a[q + "_err"], b[q + "_err"]) > 0]
+        return f"{math.sqrt(sum(x * x for x in z) / len(z)):.1f}" if z else ""
+
+    pairs_total = sum(len(v) for v in rows.values()) + sum(len(v) for v in volume_rows.values())
+    w(f"**Seed replicas.** {pairs_total} state points have runs with two seeds "
       "(their configs differ only in `system.seed`). RMS of (seed b − seed a)/√(σa² + σb²), ≈ 1 when the "
       "errors include sample-to-sample variation:\n")
-    w("| friction | J | pairs | φ | η | μ | χ_f |\n|---|---|---|---|---|---|---|")
-    for (model, J), pairs in sorted(rows.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
-        def rms(q):
-            z = [(b[q] - a[q]) / math.hypot(a[q + "_err"], b[q + "_err"]) for a, b in pairs
-                 if all(isinstance(x.get(q), (int, float)) and isinstance(x.get(q + "_err"), (int, float))
-                        for x in (a, b)) and math.hypot(a[q + "_err"], b[q + "_err"]) > 0]
-            return f"{math.sqrt(sum(x * x for x in z) / len(z)):.1f}" if z else ""
-        w(f"| {model} | {J:.3g} | {len(pairs)} | {rms('phi')} | {rms('eta')} | {rms('mu')} | {rms('chi_f')} |")
-    w("")
+    if rows:
+        w("| friction | J | pairs | φ | η | μ | χ_f |\n|---|---|---|---|---|---|---|")
+        for (model, J), pairs in sorted(rows.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
+            w(f"| {model} | {J:.3g} | {len(pairs)} | {rms(pairs, 'phi')} | {rms(pairs, 'eta')} | "
+              f"{rms(pairs, 'mu')} | {rms(pairs, 'chi_f')} |")
+        w("")
+    if volume_rows:
+        w("Volume control (φ imposed; pairs over every rate of the series):\n")
+        w("| friction | φ | k_n (f_cl/d) | pairs | pressure | η | μ | χ_f |\n|---|---|---|---|---|---|---|---|")
+        for (model, phi, kn), pairs in sorted(volume_rows.items()):
+            w(f"| {model} | {phi:.3g} | {kn:g} | {len(pairs)} | {rms(pairs, 'pressure')} | {rms(pairs, 'eta')} | "
+              f"{rms(pairs, 'mu')} | {rms(pairs, 'chi_f')} |")
+        w("")
 
 
 def state_variable_section(w, tables, fit):
@@ -255,14 +277,15 @@ def main():
       + ", ".join(f"{v} ({n})" for v, n in sorted(versions.items())) + ".\n")
 
     w("## Families\n")
-    w("| family | runs in table | state |\n|---|---|---|")
+    w("| family | rows (state points) | seeds per row | state |\n|---|---|---|---|")
     tables = {}
     partial = False
     for name in ("binary", "clm_pd", "clm_gd", "references", "d_family", "const_phi", "const_phi_dense",
                  "const_phi_stiff", "state_variable_binary", "state_variable_clm"):
         rows, state = table_info(os.path.join(R, f"paper_{name}", "table.csv"))
         tables[name] = rows or []
-        w(f"| paper_{name} | {len(rows) if rows else 0} | {state if rows is not None else 'not run yet'} |")
+        w(f"| paper_{name} | {len(rows) if rows else 0} | {seeds_per_row(rows or [])} | "
+          f"{state if rows is not None else 'not run yet'} |")
         partial = partial or (state or "").startswith("partial")
     w("")
     if partial:
@@ -619,12 +642,16 @@ def main():
       "are then lower bounds (counted under Compute). Version 2 stopped high-J runs after 1–2 "
       "strain, and their φ was both biased (the gap still compacting) and given errors up to "
       "20× too small (`scripts/error_bar_check.py`, docs/physics.md).")
+    single = [f"paper_{n}" for n, rows in tables.items() if rows and seeds_per_row(rows) != "2"
+              and not n.startswith("state_variable")]
     w("- The errors are those of one sample's time average: another seed (another packing and, "
       "in a binary mix, another set of frictional disks) differs by more in χ_f. The tables "
-      "combine seed replicas (their spread enters the error): paper_binary and paper_clm_pd run "
-      "two seeds per state point, the other families one (\"Seed replicas\" above says how much "
-      "that matters); the fits widen their errors by the Birge ratio where the points scatter more "
-      "than their errors allow.")
+      "combine seed replicas (their spread enters the error; \"seeds per row\" under Families): "
+      + (f"{', '.join(single)} still have rows of one seed" if single else
+         "every family runs two seeds per state point (the state-variable tables are the seed-2 "
+         "halves of paper_binary and paper_clm_pd)")
+      + " (\"Seed replicas\" above says how much that matters); the fits widen their errors by the "
+      "Birge ratio where the points scatter more than their errors allow.")
     w("- The top wall settles for 1500 η0/P before measuring (physics version 2 on); "
       "MSER then discards what is left of the transient. The table above checks the band "
       "pressure of every run.")
