@@ -103,9 +103,13 @@ def fig_clm(w, tables, fit, fit_path, name, key, label, prediction_path=None):
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$\eta/\eta_0$")
     ax.legend(frameon=False)
-    forms = "" if not fit or fit.get("determined") else f"; {dstfig.law_forms(fit)}"
-    full = "; solid: dst predict" if predicted else ""
-    ax.set_title(f"CLM, constant {label}\ndashed: binary-fit Eq. 4 at the measured φ, χ_f{forms}{full}", fontsize=7)
+    # One key per line: on one line the title ran past the axes and was cut off.
+    lines = [f"CLM, constant {label}", r"dashed: binary-fit Eq. 4 at the measured $\phi$, $\chi_f$"]
+    if fit and not fit.get("determined"):
+        lines.append(dstfig.law_forms(fit))
+    if predicted:
+        lines.append(r"solid: dst predict ($\chi_f$, $\phi$ and $\eta$ from the fits)")
+    ax.set_title("\n".join(lines), fontsize=7)
     w.save(fig, f"fig2_eta_phi_{name}", [tables["_paths"][name]] + ([fit_path] if fit else [])
            + ([prediction_path] if predicted else []))
 
