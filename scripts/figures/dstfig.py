@@ -310,6 +310,15 @@ def git_describe():
         return "unknown"
 
 
+def portable_path(path):
+    """`path` relative to the working directory when it lies below it: `dst make` passes
+    the script's absolute path, and the recorded command (manifest, PNG and PDF
+    metadata) should run from any clone and not change the bytes with the checkout's
+    location."""
+    rel = os.path.relpath(os.path.abspath(path))
+    return path if rel.startswith("..") else rel
+
+
 class FigureWriter:
     """Saves each figure as PNG and PDF and records the command that made it."""
 
@@ -318,7 +327,7 @@ class FigureWriter:
         os.makedirs(output_dir, exist_ok=True)
         self.made = []
         self.skipped = []
-        self.command = " ".join([os.path.basename(sys.executable)] + sys.argv)
+        self.command = " ".join([os.path.basename(sys.executable), portable_path(sys.argv[0])] + sys.argv[1:])
 
     def save(self, fig, name, inputs):
         meta_png = {"Software": "dst " + git_describe(), "Description": self.command}
