@@ -40,6 +40,11 @@ add_test(NAME reliability.regenerate_committed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/regenerate.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results 2)
 set_tests_properties(reliability.regenerate_committed PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 900)
 
+# results/README.md is what scripts/report.py makes of the committed results.
+add_test(NAME reliability.report_matches_results
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/report_matches.sh /usr/bin/python3 ${CMAKE_SOURCE_DIR})
+set_tests_properties(reliability.report_matches_results PROPERTIES LABELS integration TIMEOUT 300)
+
 # The fit of the committed paper binary table (issue 6). `paper.fit_sanity` runs in
 # the default suite; `paper.b_exponents` compares with the paper's b values and is
 # label `paper` (make test-paper): see results/README.md for where we disagree.
