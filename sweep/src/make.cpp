@@ -1,5 +1,6 @@
 #include "dst/sweep/make.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -232,15 +233,24 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
   std::vector<const Target*> targets;
   if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
   PrintSlurmStatus(options.results_dir, workflow);
-  fmt::print("{:<24} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", "family", "runs", "done", "running", "failed",
-             "partial", "missing");
+  // The name columns are 24 and 17 wide or as wide as the longest name, so long names
+  // keep the columns aligned.
+  std::size_t family_width = 24, target_width = 17;
+  for (const Target* t : targets) {
+    if (t->kind == TargetKind::kFamily)
+      family_width = std::max(family_width, t->family->name.size());
+    else
+      target_width = std::max(target_width, t->name.size());
+  }
+  fmt::print("{:<{}} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", "family", family_width, "runs", "done", "running",
+             "failed", "partial", "missing");
   bool complete = true;
   for (const Target* t : targets) {
     if (t->kind != TargetKind::kFamily) continue;
     std::map<RunState, int> counts;
     for (const PlannedRun& run : t->family->runs) ++counts[InspectRun(options.results_dir, run.id).state];
     int missing = counts[RunState::kMissing] + counts[RunState::kInvalid];
-    fmt::print("{:<24} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", t->family->name, t->family->runs.size(),
+    fmt::print("{:<{}} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", t->family->name, family_width, t->family->runs.size(),
                counts[RunState::kDone], counts[RunState::kRunning], counts[RunState::kFailed],
                counts[RunState::kPartial], missing);
     complete = complete && counts[RunState::kDone] == static_cast<int>(t->family->runs.size());
@@ -254,7 +264,7 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) continue;
     TargetStaleness s = TargetIsStale(options.results_dir, workflow, *t);
-    fmt::print("target {:<17} {}\n", t->name, s.stale ? "stale: " + s.reason : "up to date");
+    fmt::print("target {:<{}} {}\n", t->name, target_width, s.stale ? "stale: " + s.reason : "up to date");
   }
   return complete ? 0 : 1;
 }

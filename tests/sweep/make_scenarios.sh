@@ -224,6 +224,20 @@ for r, J in zip(rows, (0.01, 0.04)):
     assert abs(float(r["eta_err"]) - 0.01 / J / math.sqrt(3)) < 1e-9, r
 PY
   ;;
+status_long_name)
+  # dst status keeps its columns aligned when a family's name is longer than 24.
+  name=a_family_name_of_thirty_chars  # 29 characters
+  write_family $name "[0.01, 0.02]"
+  "$DST" make $name.yaml --results res >/dev/null || fail "make"
+  out=$("$DST" status $name.yaml --results res)
+  header=$(sed -n 1p <<<"$out") row=$(sed -n 2p <<<"$out")
+  # "family" padded to the name's width, a space, then "runs" right-aligned in 5
+  [ "${header%%runs*}" = "family$(printf '%*s' $((${#name} - 6 + 2)) '')" ] || fail "header not padded to the name: '$header'"
+  [ "${#header}" -eq "${#row}" ] || fail "header and row differ in width:
+$header
+$row"
+  expect_in "$name     2     2" "$out"
+  ;;
 shared_run_families)
   # A run two families share is recorded under both, even when only one is asked for.
   write_family one "[0.01, 0.02]"
