@@ -250,9 +250,9 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
     std::map<RunState, int> counts;
     for (const PlannedRun& run : t->family->runs) ++counts[InspectRun(options.results_dir, run.id).state];
     int missing = counts[RunState::kMissing] + counts[RunState::kInvalid];
-    fmt::print("{:<{}} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", t->family->name, family_width, t->family->runs.size(),
-               counts[RunState::kDone], counts[RunState::kRunning], counts[RunState::kFailed],
-               counts[RunState::kPartial], missing);
+    fmt::print("{:<{}} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", t->family->name, family_width,
+               t->family->runs.size(), counts[RunState::kDone], counts[RunState::kRunning],
+               counts[RunState::kFailed], counts[RunState::kPartial], missing);
     complete = complete && counts[RunState::kDone] == static_cast<int>(t->family->runs.size());
     if (options.explain) {
       for (const PlannedRun& run : t->family->runs) {
