@@ -13,7 +13,7 @@ foreach(BAD_INPUT IN LISTS DST_BAD_INPUTS)
 endforeach()
 
 # dst make / status end to end with the fake runner (tests/fake_runner).
-foreach(SCENARIO quick_workflow change_one_value killed_run blow_up concurrent stale_claim bad_input figure_target interrupted killed_make real_engine replicas shared_run_families)
+foreach(SCENARIO quick_workflow change_one_value killed_run blow_up concurrent stale_claim bad_input figure_target interrupted killed_make real_engine replicas shared_run_families status_long_name)
   add_test(NAME sweep_make.${SCENARIO}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/make_scenarios.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR} ${SCENARIO})
   set_tests_properties(sweep_make.${SCENARIO} PROPERTIES LABELS integration TIMEOUT 300)
@@ -39,6 +39,11 @@ set_tests_properties(reliability.kill_resume PROPERTIES LABELS integration TIMEO
 add_test(NAME reliability.regenerate_committed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/regenerate.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results 2)
 set_tests_properties(reliability.regenerate_committed PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# results/README.md is what scripts/report.py makes of the committed results.
+add_test(NAME reliability.report_matches_results
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/report_matches.sh /usr/bin/python3 ${CMAKE_SOURCE_DIR})
+set_tests_properties(reliability.report_matches_results PROPERTIES LABELS integration TIMEOUT 300)
 
 # The fit of the committed paper binary table (issue 6). `paper.fit_sanity` runs in
 # the default suite; `paper.b_exponents` compares with the paper's b values and is
