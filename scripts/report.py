@@ -535,13 +535,13 @@ def main():
       "(a negative dynamic compressibility, which draws a cusp in η(φ)). For constant "
       "f_cl/(P d) it finds η and φ both monotonic. A step counts as significant when "
       "|Δφ| > 2 σ (σ combining both runs' errors).\n")
-    falling = {}  # protocol -> the series values where phi falls significantly
+    falling = {}  # protocol label -> (values with a significant fall, values without, agrees with the paper)
     for name, col, label in (("clm_gd", "fcl_gd", "f_cl/(γ̇η0 d)"), ("clm_pd", "fcl", "f_cl/(P d)")):
         rows = tables[name]
         if not rows:
             w(f"- paper_{name}: no data yet.")
             continue
-        falling[label] = ([], [], [])  # values with falls, without; and whether each agrees with the paper
+        falling[label] = ([], [], [])
         for value, g in dstfig.groups(rows, col).items():
             g = sorted(g, key=lambda r: -r["J"])  # J falling: P rising at fixed gammadot
             falls = []
