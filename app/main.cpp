@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "dst/engine/config.hpp"
 #include "dst/version.hpp"
 
 namespace dst::app {
@@ -21,7 +22,8 @@ int main(int argc, char** argv) {
   dst::app::command_line().assign(argv, argv + argc);
   CLI::App app{"dst: discontinuous shear thickening of dense suspensions under pressure"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("dst ") + dst::kGitDescribe);
+  app.set_version_flag("--version", std::string("dst ") + dst::kGitDescribe + " (physics version " +
+                                        std::to_string(dst::kPhysicsVersion) + ")");
   dst::app::register_run_commands(app);
   dst::app::register_fit_commands(app);
   dst::app::register_sweep_commands(app);

@@ -35,6 +35,10 @@ endforeach()
 add_test(NAME reliability.kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_resume.sh $<TARGET_FILE:dst>)
 set_tests_properties(reliability.kill_resume PROPERTIES LABELS integration TIMEOUT 600)
 
+# The band sigma_yy averages to P in every committed pressure-controlled v4 run.
+add_test(NAME reliability.pressure_balance
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reliability/pressure_balance.py ${CMAKE_SOURCE_DIR}/results)
+set_tests_properties(reliability.pressure_balance PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 120)
 # Committed results regenerate from their stored configs (within errors).
 add_test(NAME reliability.regenerate_committed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/regenerate.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results 2)

@@ -31,6 +31,7 @@ const char* ToString(Integrator i) {
     case Integrator::kEuler: return "euler";
     case Integrator::kHeun: return "heun";
     case Integrator::kAdaptive: return "adaptive";
+    case Integrator::kRkc: return "rkc";
   }
   return "?";
 }
@@ -67,13 +68,13 @@ bool RunConfig::IsValid(std::string* why) const {
   const double values[] = {system.lx, system.polydispersity, system.excluded_layers, contact.kn,
                            contact.kt_over_kn, friction.mu, friction.fcl,
                            friction.frictional_fraction, control.J, control.phi, control.rate,
-                           run.strain, run.transient, run.settle_strain, run.settle_time, run.dt_factor, run.max_displacement,
+                           run.strain, run.transient, run.settle_strain, run.settle_time, run.undrained_settle_time, run.dt_factor, run.max_displacement,
                            run.sample_every, run.checkpoint_every, run.target_rel_error,
                            run.target_phi_error, run.min_measure_time, run.max_time, run.max_overlap, output.snapshot_every};
   const char* names[] = {"system.lx", "system.polydispersity", "system.excluded_layers",
                          "contact.kn", "contact.kt_over_kn", "friction.mu", "friction.fcl",
                          "friction.frictional_fraction", "control.J", "control.phi",
-                         "control.rate", "run.strain", "run.transient", "run.settle_strain", "run.settle_time", "run.dt_factor",
+                         "control.rate", "run.strain", "run.transient", "run.settle_strain", "run.settle_time", "run.undrained_settle_time", "run.dt_factor",
                          "run.max_displacement", "run.sample_every", "run.checkpoint_every",
                          "run.target_rel_error", "run.target_phi_error", "run.min_measure_time", "run.max_time",
                          "run.max_overlap", "output.snapshot_every"};
@@ -103,6 +104,8 @@ bool RunConfig::IsValid(std::string* why) const {
   c.require(run.strain > 0, "run.strain", run.strain, "must be > 0");
   c.require(run.settle_strain >= 0, "run.settle_strain", run.settle_strain, "must be >= 0");
   c.require(run.settle_time >= 0, "run.settle_time", run.settle_time, "must be >= 0");
+  c.require(run.undrained_settle_time >= 0, "run.undrained_settle_time", run.undrained_settle_time,
+            "must be >= 0");
   c.require(run.transient < run.strain, "run.transient", run.transient,
             "must be smaller than run.strain");
   // Euler on one contact between the two smallest disks is stable only for
@@ -124,6 +127,10 @@ bool RunConfig::IsValid(std::string* why) const {
             "must be in (0, 1)");
   c.require(run.integrator != Integrator::kHeun, "run.integrator", 1,
             "heun is not implemented yet; use euler or adaptive");
+  c.require(run.rkc_stages >= 2 && run.rkc_stages <= 256, "run.rkc_stages", run.rkc_stages,
+            "must be in [2, 256]");
+  c.require(std::isfinite(run.rkc_damping) && run.rkc_damping >= 0 && run.rkc_damping <= 100, "run.rkc_damping",
+            run.rkc_damping, "must be in [0, 100]");
   c.require(run.threads >= 1 && run.threads <= 256, "run.threads", run.threads,
             "must be in [1, 256]");
   c.require(output.velocity_bins >= 1, "output.velocity_bins", output.velocity_bins,

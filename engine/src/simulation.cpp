@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include <sys/resource.h>
@@ -15,6 +16,7 @@
 #include "dst/engine/measure.hpp"
 #include "dst/engine/neighbor_list.hpp"
 #include "dst/engine/packing.hpp"
+#include "dst/engine/rkc.hpp"
 #include "dst/engine/statistics.hpp"
 #include "dst/version.hpp"
 
@@ -52,6 +54,12 @@ double StableTimeStep(const RunConfig& config, double min_zeta) {
   return config.run.dt_factor * min_zeta / DeriveUnits(config).kn;
 }
 
+double IntegratorTimeStep(const RunConfig& config, double min_zeta) {
+  if (config.run.integrator != Integrator::kRkc) return StableTimeStep(config, min_zeta);
+  const RkcCoefficients c = MakeRkc1(config.run.rkc_stages, config.run.rkc_damping);
+  return 0.5 * c.beta * StableTimeStep(config, min_zeta);
+}
+
 namespace {
 // TransientOverlapBound = max(max_overlap, min(kFactor * max_overlap, kCap)); the
 // blow-up message names the same two numbers.
@@ -61,6 +69,23 @@ constexpr double kTransientOverlapCap = 0.5;
 
 double TransientOverlapBound(const RunSettings& run) {
   return std::max(run.max_overlap, std::min(kTransientOverlapFactor * run.max_overlap, kTransientOverlapCap));
+}
+
+MotionParams MeasuredShearMotion(const RunConfig& config, const SystemState& s) {
+  const Units units = DeriveUnits(config);
+  MotionParams mp;
+  mp.gammadot = units.gammadot;
+  mp.drained = false;  // the paper: drag relative to V^a = gammadot y x, nothing else
+  if (config.control.mode == ControlMode::kPressure) {
+    mp.wall = WallMotion::kPressureLoad;
+    mp.load = units.pressure * s.lx;
+    double zeta_wall = 0.0;
+    for (int k = s.first_top(); k < s.total(); ++k) zeta_wall += s.p.zeta[k];
+    mp.zeta_wall = zeta_wall;
+  } else {
+    mp.wall = WallMotion::kFixedGap;
+  }
+  return mp;
 }
 
 namespace {
@@ -114,6 +139,13 @@ class Simulation {
   // keep_pair_forces: this step measures (band sample, snapshot), so list_.forces
   // must hold every pair's force; otherwise the fused kernel skips storing them.
   bool Forces(double dt, bool keep_pair_forces = false);
+  // The integrator's seam in the measured shear. BeginStep evaluates the forces of
+  // the state that starts the step (sampling and snapshots read them, with the
+  // overlap checks); FinishStep advances to the next state and returns the
+  // largest non-affine displacement of a free disk (or < 0 on a fault, with
+  // blow_up_ set).
+  bool BeginStep(const MotionParams& mp, double dt, bool measures);
+  double FinishStep(const MotionParams& mp, double dt);
   // list_.forces for the current positions without advancing the contact history.
   void RefreshPairForces();
   bool CheckParticles();
@@ -122,11 +154,15 @@ class Simulation {
   void WriteCheckpoint();
   RunSummary Summarise(Termination t, const std::string& message);
   Estimate SteadyEstimate(const std::string& name, std::size_t first) const;
+  Estimate SteadyRatio(const std::string& numerator, const std::string& denominator, std::size_t first) const;
   double SteadyDriftZ(const std::string& name, std::size_t first) const;
   std::size_t TransientSamples() const;
   void Report(Phase phase, double strain, double target, long step, bool force = false);
   bool StopRequested() const { return opt_.stop_requested && opt_.stop_requested->load(); }
-  MotionParams ShearMotion(bool drained) const;
+  // The measured shear (the paper's model) and, drained, the settling device.
+  MotionParams MeasuredMotion() const;
+  MotionParams DrainedSettleMotion() const;
+  bool SettleFor(double strain, const MotionParams& mp);
   double ZetaWall() const;
 
   RunConfig cfg_;
@@ -136,6 +172,7 @@ class Simulation {
   NeighborList list_{0.3};
   ForceParams fp_;
   ForceStats last_stats_;
+  std::optional<RkcStepper> rkc_;  // run.integrator: rkc
   std::string blow_up_;
   bool need_compaction_ = true;
   double liftoff_gap_ = std::numeric_limits<double>::infinity();
@@ -172,17 +209,14 @@ double Simulation::ZetaWall() const {
   return z;
 }
 
-MotionParams Simulation::ShearMotion(bool drained) const {
-  MotionParams mp;
-  mp.gammadot = units_.gammadot;
-  mp.drained = drained;
-  if (cfg_.control.mode == ControlMode::kPressure) {
-    mp.wall = WallMotion::kPressureLoad;
-    mp.load = units_.pressure * a_.state.lx;
-    mp.zeta_wall = ZetaWall();
-  } else {
-    mp.wall = WallMotion::kFixedGap;
-  }
+MotionParams Simulation::MeasuredMotion() const { return MeasuredShearMotion(cfg_, a_.state); }
+
+MotionParams Simulation::DrainedSettleMotion() const {
+  // A preparation device only: the fluid dilates with the gap, V^a_y =
+  // (dh/dt)(y - y_bottom)/h, so the gap relaxes from the compacted to the sheared
+  // density in ~1000 eta0/P instead of draining every disk through the fluid.
+  MotionParams mp = MeasuredMotion();
+  mp.drained = true;
   return mp;
 }
 
@@ -257,6 +291,25 @@ bool Simulation::Forces(double dt, bool keep_pair_forces) {
     return false;
   }
   return true;
+}
+
+bool Simulation::BeginStep(const MotionParams& mp, double dt, bool measures) {
+  if (!rkc_) return Forces(dt, measures);
+  // The springs are part of rkc's state: this evaluation projects them (dt = 0).
+  if (!Forces(0.0, measures)) return false;
+  ComputeVelocities(a_.state, mp);
+  rkc_->BeginStep(a_.state, list_);
+  return true;
+}
+
+double Simulation::FinishStep(const MotionParams& mp, double dt) {
+  if (!rkc_) return AdvanceEuler(a_.state, mp, dt);
+  std::string why;
+  if (!rkc_->FinishStep(a_.state, list_, fp_, mp, dt, 0.25 * list_.skin(), &why)) {
+    blow_up_ = why + " " + Where();
+    return -1.0;
+  }
+  return rkc_->last_max_move();
 }
 
 void Simulation::RefreshPairForces() {
@@ -449,19 +502,11 @@ bool Simulation::Compact() {
   return true;
 }
 
-bool Simulation::Settle() {
-  const double settle_strain =
-      std::max(cfg_.run.settle_strain, cfg_.run.settle_time * units_.gammadot);
-  if (cfg_.control.mode != ControlMode::kPressure || settle_strain <= 0) return true;
+bool Simulation::SettleFor(double settle_strain, const MotionParams& mp) {
   SystemState& s = a_.state;
-  const MotionParams mp = ShearMotion(/*drained=*/true);
   const double dt = StableTimeStep(cfg_, min_zeta_);
   phase_start_seconds_ = ElapsedSeconds();
   phase_start_strain_ = 0.0;
-  // The top wall moves at (F - P Lx)/zeta_w with zeta_w the sum of its disks' drags,
-  // so the gap relaxes to its sheared value in ~1000 eta0/P whatever J (measured at
-  // J = 0.1: the gap dilates from 24 to 33 d, 95 % of it within 1000 eta0/P), i.e.
-  // 100 strain at J = 0.1 but 0.1 strain at J = 1e-4. run.settle_time covers it.
   phase_steps_ = 0;
   for (double strain = 0.0; strain < settle_strain; strain += units_.gammadot * dt) {
     phase_strain_ = strain;
@@ -474,6 +519,24 @@ bool Simulation::Settle() {
     }
   }
   return CheckParticles();
+}
+
+bool Simulation::Settle() {
+  if (cfg_.control.mode != ControlMode::kPressure) return true;
+  // 1. Drained: the top wall moves at (F - P Lx)/zeta_w with zeta_w the sum of its
+  // disks' drags, so the gap relaxes to its sheared value in ~1000 eta0/P whatever J
+  // (measured at J = 0.1: the gap dilates from 24 to 33 d, 95 % of it within
+  // 1000 eta0/P), i.e. 100 strain at J = 0.1 but 0.1 strain at J = 1e-4.
+  const double drained_strain =
+      std::max(cfg_.run.settle_strain, cfg_.run.settle_time * units_.gammadot);
+  if (drained_strain > 0 && !SettleFor(drained_strain, DrainedSettleMotion())) return false;
+  if (StopRequested()) return true;
+  // 2. Undrained, the measured model: the drained fluid changes the fluctuations
+  // (CLM chi_f by a third at J = 1e-3, docs/physics.md), so the state it made must
+  // relax under the paper's drag before anything is sampled.
+  const double undrained_strain = cfg_.run.undrained_settle_time * units_.gammadot;
+  if (undrained_strain > 0 && !SettleFor(undrained_strain, MeasuredMotion())) return false;
+  return true;
 }
 
 void Simulation::Sample() {
@@ -529,15 +592,26 @@ std::size_t Simulation::TransientSamples() const {
     return static_cast<std::size_t>(
         std::lower_bound(se.strain.begin(), se.strain.end(), cfg_.run.transient) - se.strain.begin());
   }
-  // Detect it on the slowest observables: eta, phi and chi_f, keeping the latest.
+  // Detect it on the slowest observables, keeping the latest: eta, phi, chi_f and
+  // the band pressure, which is where a gap not yet relaxed (a state left by the
+  // drained settle, a wall still moving) shows first.
   std::size_t cut = 0;
-  for (const char* name : {"eta", "phi", "chi_f"}) cut = std::max(cut, DetectTransientMser(se.values.at(name)));
+  for (const char* name : {"eta", "phi", "chi_f", "pressure"})
+    cut = std::max(cut, DetectTransientMser(se.values.at(name)));
   return cut;
 }
 
 double Simulation::SteadyDriftZ(const std::string& name, std::size_t first) const {
   const auto& v = a_.series.values.at(name);
   return HalvesDriftZ(std::vector<double>(v.begin() + std::min(first, v.size()), v.end()));
+}
+
+Estimate Simulation::SteadyRatio(const std::string& numerator, const std::string& denominator,
+                                 std::size_t first) const {
+  const auto& a = a_.series.values.at(numerator);
+  const auto& b = a_.series.values.at(denominator);
+  return RatioOfMeans(std::vector<double>(a.begin() + std::min(first, a.size()), a.end()),
+                      std::vector<double>(b.begin() + std::min(first, b.size()), b.end()));
 }
 
 Estimate Simulation::SteadyEstimate(const std::string& name, std::size_t first) const {
@@ -560,7 +634,10 @@ RunSummary Simulation::Summarise(Termination t, const std::string& message) {
     s.eta_drift_z = SteadyDriftZ("eta", first);
     s.phi = SteadyEstimate("phi", first);
     s.eta = SteadyEstimate("eta", first);
-    s.mu = SteadyEstimate("mu", first);
+    // mu = <sigma_xy>/<sigma_yy>, not the mean of per-sample ratios: the band's
+    // sigma_yy fluctuates by ~0.9 P around P near jamming (minimum 0.08 P), and the
+    // mean of ratios then fell 15 % below the ratio of means (docs/physics.md).
+    s.mu = SteadyRatio("sigma_xy", "pressure", first);
     s.chi_f = SteadyEstimate("chi_f", first);
     s.chi_f_force = SteadyEstimate("chi_f_force", first);
     s.z = SteadyEstimate("z", first);
@@ -596,9 +673,13 @@ RunSummary Simulation::Summarise(Termination t, const std::string& message) {
 RunSummary Simulation::Shear() {
   SystemState& s = a_.state;
   LoopCounters& c = a_.counters;
-  const MotionParams mp = ShearMotion(cfg_.control.drained);
-  const double dt_stable = StableTimeStep(cfg_, min_zeta_);
+  const MotionParams mp = MeasuredMotion();
+  const double dt_stable = IntegratorTimeStep(cfg_, min_zeta_);
   const bool adaptive = cfg_.run.integrator == Integrator::kAdaptive;
+  if (cfg_.run.integrator == Integrator::kRkc)
+    rkc_.emplace(MakeRkc1(cfg_.run.rkc_stages, cfg_.run.rkc_damping));
+  // Progress and the stop flag every ~1024 force evaluations, whatever the integrator.
+  const long progress_every = rkc_ ? std::max(1, 1024 / cfg_.run.rkc_stages) : 1024;
   if (c.dt <= 0.0) c.dt = dt_stable;
   phase_start_seconds_ = ElapsedSeconds();
   phase_start_strain_ = c.strain;
@@ -622,7 +703,7 @@ RunSummary Simulation::Shear() {
       ++c.list_builds;
     }
     const bool measures = c.strain >= c.next_sample || c.strain >= c.next_snapshot;
-    if (!Forces(c.dt, measures) || ((c.step & 255) == 0 && !CheckParticles()))
+    if (!BeginStep(mp, c.dt, measures) || ((c.step & 255) == 0 && !CheckParticles()))
       return Summarise(Termination::kBlowUp, blow_up_);
     if (c.strain >= c.next_sample) {
       c.next_sample += cfg_.run.sample_every;
@@ -634,7 +715,8 @@ RunSummary Simulation::Shear() {
                                                          : std::numeric_limits<double>::infinity();
       TakeSnapshot();
     }
-    const double moved = AdvanceEuler(s, mp, c.dt);
+    const double moved = FinishStep(mp, c.dt);
+    if (moved < 0.0) return Summarise(Termination::kBlowUp, blow_up_);
     ++c.step;
     c.time += c.dt;
     c.strain += units_.gammadot * c.dt;
@@ -668,7 +750,7 @@ RunSummary Simulation::Shear() {
                                      cfg_.run.target_rel_error, cfg_.run.target_phi_error, measured_time));
       }
     }
-    if ((c.step & 1023) == 0) {
+    if (c.step % progress_every == 0) {
       Report(Phase::kShear, c.strain, strain_cap, c.step);
       if (StopRequested()) {
         WriteCheckpoint();

@@ -58,6 +58,28 @@ Estimate BlockAverage(const std::vector<double>& x) {
   return e;
 }
 
+Estimate RatioOfMeans(const std::vector<double>& a, const std::vector<double>& b) {
+  Estimate e;
+  e.converged = false;
+  const std::size_t n = a.size();
+  const double mean_b = n ? std::accumulate(b.begin(), b.end(), 0.0) / static_cast<double>(n) : 0.0;
+  if (n == 0 || b.size() != n || mean_b == 0.0) {
+    e.value = std::numeric_limits<double>::quiet_NaN();
+    e.err = std::numeric_limits<double>::infinity();
+    return e;
+  }
+  const double mean_a = std::accumulate(a.begin(), a.end(), 0.0) / static_cast<double>(n);
+  const double r = mean_a / mean_b;
+  // First-order (delta method): r_hat - r ~ mean of (a_t - r b_t)/<b>.
+  std::vector<double> linearised(n);
+  for (std::size_t t = 0; t < n; ++t) linearised[t] = (a[t] - r * b[t]) / mean_b;
+  const Estimate lin = BlockAverage(linearised);
+  e.value = r;
+  e.err = lin.err;
+  e.converged = lin.converged;
+  return e;
+}
+
 double HalvesDriftZ(const std::vector<double>& x) {
   if (x.size() < 8) return std::numeric_limits<double>::infinity();
   const std::size_t half = x.size() / 2;

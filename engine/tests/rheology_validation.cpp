@@ -18,6 +18,7 @@ RunConfig Steady(FrictionModel model, double J) {
   c.run.strain = small ? 6.0 : 15.0;
   c.run.settle_strain = 1.0;
   c.run.settle_time = RunConfig{}.run.settle_time;  // the default: the gap must be steady
+  c.run.undrained_settle_time = RunConfig{}.run.undrained_settle_time;
   c.run.transient = -1.0;
   c.system.excluded_layers = small ? 2.0 : 3.0;
   return c;
@@ -87,6 +88,31 @@ TEST(SteadyShear, CriticalLoadModelInterpolatesBetweenLimits) {
   const RunSummary some = RunSteady(mid, "clm_1");
   EXPECT_GT(some.chi_f.value, 0.02);
   EXPECT_LT(some.chi_f.value, 0.9);
+}
+
+// The measured shear is the paper's undrained model (physics version 4). On a
+// 400-disk CLM scene at J = 1e-3, f_cl/(P d) = 1, an independent implementation
+// of the paper's equations (drained compaction, then undrained shear) gives
+// chi_f = 0.325 +- 0.007 and 0.341 +- 0.006 for two seeds (25-strain windows):
+// 0.33 +- 0.01. The drained measured shear of versions <= 3 gave 0.44 on the same
+// scene, which this test rejects by ~7 of its standard deviations.
+TEST(PaperModel, UndrainedClmChiFAtJ1e3IsTheIndependentValue) {
+  const bool small = testing::SmallScale();
+  RunConfig c = testing::SmallPressureRun(1e-3, 400, 16.0);
+  c.friction.model = FrictionModel::kCriticalLoad;
+  c.friction.mu = 1.0;
+  c.friction.fcl = 1.0;
+  c.system.seed = 1;
+  c.system.excluded_layers = 5.0;
+  c.run.settle_strain = 0.5;
+  c.run.settle_time = RunConfig{}.run.settle_time;
+  c.run.undrained_settle_time = RunConfig{}.run.undrained_settle_time;
+  c.run.strain = small ? 8.0 : 20.0;
+  c.run.transient = -1.0;
+  const RunSummary s = RunSteady(c, "paper_model_clm_1e3");
+  constexpr double kIndependent = 0.333, kIndependentErr = 0.01;
+  const double tolerance = 2.5 * std::hypot(kIndependentErr, s.chi_f.err);
+  EXPECT_NEAR(s.chi_f.value, kIndependent, tolerance) << "chi_f " << s.chi_f.value << " +- " << s.chi_f.err;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "dst/engine/simulation.hpp"
 #include "dst/engine/dynamics.hpp"
 #include "dst/engine/neighbor_list.hpp"
+#include "dst/engine/packing.hpp"
 #include "dst/engine/step_benchmark.hpp"
 #include "test_util.hpp"
 
@@ -29,6 +30,10 @@ RunConfig Tiny() {
   RunConfig c = testing::SmallPressureRun(2e-2, 120, 12.0);
   c.run.strain = 1.0;
   c.run.settle_strain = 0.2;
+  // The measured shear is undrained (physics version 4): the drained settle must
+  // bring the gap near its sheared value first, or the undrained start squeezes
+  // pairs past run.max_overlap while the gap dilates through the fluid.
+  c.run.settle_time = 200.0;
   c.run.transient = 0.2;
   c.run.sample_every = 0.02;
   return c;
@@ -104,6 +109,7 @@ TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
   capped.run.target_phi_error = 0.05;
   capped.run.min_measure_time = 0.0;
   capped.run.max_time = 40.0;  // 4 strain at J = 0.1, far below run.strain
+  capped.run.settle_time = 300.0;  // drained, so the undrained shear starts near its gap
   RunOptions o2;
   o2.output_dir = testing::TempDir("max_time");
   const RunSummary t = RunSimulation(capped, Prov("max_time"), o2);
@@ -162,6 +168,39 @@ TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
   ASSERT_EQ(resumed.termination, Termination::kCompleted);
   ExpectSameSummary(full, resumed);
   EXPECT_FALSE(std::filesystem::exists(broken.output_dir + "/checkpoint.h5"));
+}
+
+// rkc keeps no state between steps beyond the run's (positions, walls, springs),
+// so a resumed rkc run is bitwise the straight one too, with friction (CLM) on.
+TEST(Simulation, RkcResumedFromCheckpointEqualsStraightRun) {
+  RunConfig c = Tiny();
+  c.run.integrator = Integrator::kRkc;
+  c.run.rkc_stages = 8;
+  c.run.strain = 2.0;
+  c.run.checkpoint_every = 0.25;
+  RunOptions straight;
+  straight.output_dir = testing::TempDir("rkc_straight");
+  const RunSummary full = RunSimulation(c, Prov("rkc_resume"), straight);
+  ASSERT_EQ(full.termination, Termination::kCompleted) << full.message;
+  EXPECT_NEAR(full.dt, IntegratorTimeStep(c, full.dt / IntegratorTimeStep(c, 1.0)), 1e-15);
+  RunOptions broken;
+  broken.output_dir = testing::TempDir("rkc_broken");
+  const RunSummary part = RunUntilStrain(c, "rkc_resume", broken, 0.9);
+  ASSERT_EQ(part.termination, Termination::kInterrupted) << part.message;
+  const RunSummary resumed = RunSimulation(c, Prov("rkc_resume"), broken);
+  ASSERT_EQ(resumed.termination, Termination::kCompleted);
+  ExpectSameSummary(full, resumed);
+  // The same physics as Euler on the same scene, within the noise of 1.8 strain.
+  RunConfig e = c;
+  e.run.integrator = Integrator::kEuler;
+  RunOptions euler;
+  euler.output_dir = testing::TempDir("rkc_vs_euler");
+  const RunSummary ref = RunSimulation(e, Prov("rkc_vs_euler"), euler);
+  ASSERT_EQ(ref.termination, Termination::kCompleted);
+  EXPECT_NEAR(full.phi.value, ref.phi.value, 0.02);
+  EXPECT_NEAR(full.mu.value, ref.mu.value, 0.25 * ref.mu.value);
+  // One rkc step spans beta/2 = 17 Euler steps of dt at 8 stages, eps = 2.
+  EXPECT_GT(full.dt, 10.0 * ref.dt);
 }
 
 TEST(Simulation, CheckpointOfAnOlderBuildResumesWithTheNewObservableUnknown) {
@@ -305,6 +344,36 @@ TEST(Simulation, VolumeControlHoldsTheGap) {
 }
 
 // Each method pushed past its limit stops with a message that names the cause.
+// The measured shear is the paper's model: under pressure control the wall moves,
+// and the fluid does not follow it in y (physics version 4). With no contact force
+// every free disk then moves with the affine flow gammadot (y - y_mid) x exactly.
+TEST(MeasuredShear, FluidHasNoYVelocityUnderPressureControl) {
+  RunConfig c = testing::SmallPressureRun(1e-2, 120, 12.0);
+  SystemState s = CreateRandomPacking(c);
+  const MotionParams measured = MeasuredShearMotion(c, s);
+  EXPECT_FALSE(measured.drained);
+  EXPECT_EQ(measured.wall, WallMotion::kPressureLoad);
+  std::fill(s.p.fx.begin(), s.p.fx.end(), 0.0);
+  std::fill(s.p.fy.begin(), s.p.fy.end(), 0.0);
+  std::fill(s.p.torque.begin(), s.p.torque.end(), 0.0);
+  ComputeVelocities(s, measured);
+  ASSERT_LT(s.v_top, 0.0);  // unbalanced load: the wall moves, the fluid must not
+  for (int k = 0; k < s.n_free; ++k) {
+    ASSERT_EQ(s.p.vy[k], 0.0) << "disk " << k;
+    ASSERT_DOUBLE_EQ(s.p.vx[k], c.control.J * (s.p.y[k] - s.y_mid())) << "disk " << k;
+  }
+  // The drained settle (a preparation device) is what this excludes.
+  MotionParams drained = measured;
+  drained.drained = true;
+  ComputeVelocities(s, drained);
+  double largest_vy = 0.0;
+  for (int k = 0; k < s.n_free; ++k) largest_vy = std::max(largest_vy, std::abs(s.p.vy[k]));
+  EXPECT_GT(largest_vy, 0.0);
+  // Volume control: the walls stay put.
+  c.control.mode = ControlMode::kVolume;
+  EXPECT_EQ(MeasuredShearMotion(c, s).wall, WallMotion::kFixedGap);
+}
+
 TEST(Stability, TooLargeTimeStepStopsWithClearMessage) {
   RunConfig c = Tiny();
   c.run.dt_factor = 1.0;
@@ -322,7 +391,7 @@ TEST(Stability, TooLargeTimeStepStopsWithClearMessage) {
 }
 
 // Compaction (its first stage under 10 P) and settling squeeze Tiny()'s pairs to 0.0195 of their
-// diameter, the measured shear to 0.0148 (both measured with this build). The states
+// diameter, the (undrained) measured shear to 0.0095 (physics version 4). The states
 // before shearing are discarded, so there a run stops only beyond
 // TransientOverlapBound; the shear phase keeps run.max_overlap.
 TEST(Stability, ASqueezeBeforeShearingStopsTheRunOnlyBeyondTheTransientBound) {
@@ -347,11 +416,11 @@ TEST(Stability, ASqueezeBeforeShearingStopsTheRunOnlyBeyondTheTransientBound) {
 
 TEST(Stability, TheShearPhaseKeepsRunMaxOverlap) {
   RunConfig c = Tiny();
-  // Below the sheared peak; the bound before shearing, 0.036, is above the peak there.
-  c.run.max_overlap = 0.012;
+  // Below the sheared peak; the bound before shearing, 0.024, is above the peak there.
+  c.run.max_overlap = 0.008;
   const RunSummary s = RunFresh(c, "shear_overlap");
-  ASSERT_EQ(s.termination, Termination::kBlowUp);
-  EXPECT_NE(s.message.find("exceeds run.max_overlap = 0.012 at step"), std::string::npos) << s.message;
+  ASSERT_EQ(s.termination, Termination::kBlowUp) << "sheared peak " << s.max_overlap;
+  EXPECT_NE(s.message.find("exceeds run.max_overlap = 0.008 at step"), std::string::npos) << s.message;
   // A load the springs cannot carry, not an unstable step: the message says so.
   EXPECT_NE(s.message.find("rose smoothly"), std::string::npos) << s.message;
 }

@@ -86,6 +86,45 @@ TEST(HalvesDriftZ, PassesStationarySeriesAndCatchesADrift) {
   EXPECT_EQ(HalvesDriftZ(std::vector<double>(64, 0.5)), 0.0);
 }
 
+// mu's estimator: with a denominator that fluctuates strongly (sd 0.8 of its mean,
+// as the band sigma_yy near jamming), the mean of per-sample ratios is biased and
+// the ratio of means is not; its delta-method error covers the truth at ~95 %.
+TEST(RatioOfMeans, UnbiasedWhereTheMeanOfRatiosIsNot) {
+  const double r_true = 0.4;
+  int inside = 0;
+  const int replicas = 40;
+  double mean_of_ratios = 0.0;
+  for (int rep = 0; rep < replicas; ++rep) {
+    const auto noise_b = Ar1(1 << 14, 0.8, 500 + rep);
+    const auto noise_a = Ar1(1 << 14, 0.8, 900 + rep);
+    std::vector<double> a(noise_b.size()), b(noise_b.size());
+    double sum_ratio = 0.0;
+    for (std::size_t t = 0; t < b.size(); ++t) {
+      // sigma_yy > 0 with a heavy relative spread: log-normal, mean exactly 1, sd 0.94.
+      b[t] = std::exp(0.8 * noise_b[t] - 0.32);
+      // sigma_xy follows sigma_yy only halfway, so <a>/<b> = r_true exactly while
+      // <a/b> = r_true (1 + <1/b>)/2 = 1.45 r_true.
+      a[t] = r_true * (0.5 * b[t] + 0.5) + 0.05 * noise_a[t];
+      sum_ratio += a[t] / b[t];
+    }
+    mean_of_ratios += sum_ratio / static_cast<double>(b.size()) / replicas;
+    const Estimate e = RatioOfMeans(a, b);
+    EXPECT_TRUE(std::isfinite(e.err));
+    EXPECT_GT(e.err, 0.0);
+    if (std::abs(e.value - r_true) < 2 * e.err) ++inside;
+  }
+  EXPECT_GE(inside, replicas * 8 / 10);
+  // The bias the estimator exists to avoid.
+  EXPECT_GT(mean_of_ratios, 1.3 * r_true);
+}
+
+TEST(RatioOfMeans, DegenerateInputsGiveNaN) {
+  EXPECT_TRUE(std::isnan(RatioOfMeans({}, {}).value));
+  EXPECT_TRUE(std::isnan(RatioOfMeans({1.0, 2.0}, {0.0, 0.0}).value));
+  EXPECT_TRUE(std::isnan(RatioOfMeans({1.0, 2.0}, {1.0}).value));
+  EXPECT_TRUE(std::isinf(RatioOfMeans({1.0, 2.0}, {1.0}).err));
+}
+
 TEST(BlockAverage, TooFewSamplesHaveInfiniteError) {
   EXPECT_FALSE(BlockAverage({1.0, 2.0, 3.0}).converged);
   EXPECT_TRUE(std::isinf(BlockAverage({1.0, 2.0}).err));

@@ -30,6 +30,7 @@ inline RunConfig SmallPressureRun(double J = 1e-2, int n = 200, double lx = 16.0
   c.run.strain = 3.0;
   c.run.settle_strain = 0.5;
   c.run.settle_time = 0.0;  // unit tests settle by strain only; validation sets its own
+  c.run.undrained_settle_time = 0.0;
   c.run.sample_every = 0.01;
   c.run.checkpoint_every = 0.0;
   c.output.snapshot_every = 0.0;

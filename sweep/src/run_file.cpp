@@ -38,14 +38,16 @@ void ForEachField(Config& c, Visitor&& visit) {
   visit("control.J", c.control.J);
   visit("control.phi", c.control.phi);
   visit("control.rate", c.control.rate);
-  visit("control.drained", c.control.drained);
   visit("run.strain", c.run.strain);
   visit("run.transient", c.run.transient);
   visit("run.settle_strain", c.run.settle_strain);
   visit("run.settle_time", c.run.settle_time);
+  visit("run.undrained_settle_time", c.run.undrained_settle_time);
   visit("run.dt_factor", c.run.dt_factor);
   visit("run.integrator", c.run.integrator);
   visit("run.max_displacement", c.run.max_displacement);
+  visit("run.rkc_stages", c.run.rkc_stages);
+  visit("run.rkc_damping", c.run.rkc_damping);
   visit("run.sample_every", c.run.sample_every);
   visit("run.checkpoint_every", c.run.checkpoint_every);
   visit("run.target_rel_error", c.run.target_rel_error);
@@ -73,7 +75,8 @@ bool ParseEnum(const std::string& text, const Enum (&values)[N], Enum* out) {
 constexpr FrictionModel kFrictionModels[] = {FrictionModel::kFrictionless, FrictionModel::kConstant,
                                              FrictionModel::kCriticalLoad, FrictionModel::kBinary};
 constexpr ControlMode kControlModes[] = {ControlMode::kPressure, ControlMode::kVolume};
-constexpr Integrator kIntegrators[] = {Integrator::kEuler, Integrator::kHeun, Integrator::kAdaptive};
+constexpr Integrator kIntegrators[] = {Integrator::kEuler, Integrator::kHeun, Integrator::kAdaptive,
+                                       Integrator::kRkc};
 
 std::pair<std::string, std::string> SplitKeyPath(const std::string& key_path) {
   std::size_t dot = key_path.find('.');

@@ -11,7 +11,7 @@ trap 'chmod -R u+w "$work"; rm -rf "$work"' EXIT
 cat > "$work/run.yaml" <<'YAML'
 system: {n: 120, lx: 12, seed: 5}
 control: {mode: pressure, J: 2.0e-2}
-run: {strain: 0.5, settle_strain: 0.1, settle_time: 0, checkpoint_every: 0.1, transient: 0.1}
+run: {strain: 0.5, settle_strain: 0.1, settle_time: 0, undrained_settle_time: 0, checkpoint_every: 0.1, transient: 0.1}
 output: {snapshot_every: 0.1}
 YAML
 "$dst" run "$work/run.yaml" -o "$work/results/first" -q >/dev/null

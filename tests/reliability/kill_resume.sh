@@ -11,7 +11,7 @@ cat > "$work/run.yaml" <<'YAML'
 system: {n: 160, lx: 14, seed: 11}
 friction: {model: clm, fcl: 0.1}
 control: {mode: pressure, J: 1.0e-2}
-run: {strain: 2.0, settle_strain: 0.2, settle_time: 0, checkpoint_every: 0.05, sample_every: 0.01}
+run: {strain: 2.0, settle_strain: 0.2, settle_time: 0, undrained_settle_time: 0, checkpoint_every: 0.05, sample_every: 0.01}
 output: {snapshot_every: 0.5}
 YAML
 "$dst" run "$work/run.yaml" -o "$work/straight" -q >/dev/null

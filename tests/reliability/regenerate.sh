@@ -2,26 +2,25 @@
 # Committed results can never drift from the code: re-run a few committed cheap
 # (high-J, no warm start) runs from the resolved configuration stored in their
 # records and check the new summaries agree with the committed ones within their
-# errors (3 sigma of the combined standard errors). Records of the newest physics
-# version present only.
+# errors (3 sigma of the combined standard errors). Records of this build's physics
+# version only: while a version change is being computed the old version's records
+# are kept beside the new ones (docs/workflows.md), and no code can reproduce them.
 #   regenerate.sh DST RESULTS_DIR [COUNT]
 set -euo pipefail
 dst=$1
 results=$2
 count=${3:-2}
+version=$("$dst" --version | sed -n 's/.*(physics version \([0-9]*\)).*/\1/p')
+[ -n "$version" ] || { echo "FAIL: no physics version in: $("$dst" --version)"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mapfile -t picks < <(python3 - "$results" "$count" <<'PY'
+mapfile -t picks < <(python3 - "$results" "$count" "$version" <<'PY'
 import glob, json, os, sys
-results, count = sys.argv[1], int(sys.argv[2])
+results, count, version = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 cands = []
 records = [(p, json.load(open(p))) for p in sorted(glob.glob(os.path.join(results, "runs", "*", "record.json")))]
-# Only the newest physics version present: while a version change is being computed,
-# the old version's records are kept beside the new ones but this code cannot
-# reproduce them (docs/workflows.md, "Changing the physics version").
-newest = max((r.get("physics_version", 0) for _, r in records), default=0)
 for path, r in records:
-    if r.get("physics_version") != newest:
+    if r.get("physics_version") != version:
         continue
     s = r.get("summary", {})
     if r.get("warm_start_from") or s.get("termination") not in ("completed", "target_error_reached"):
@@ -33,7 +32,7 @@ for _, path in sorted(cands)[:count]:
 PY
 )
 if [ ${#picks[@]} -eq 0 ]; then
-  echo "SKIP: no committed cheap run records under $results/runs"
+  echo "SKIP: no committed cheap run records of physics version $version under $results/runs"
   exit 77
 fi
 fail=0

@@ -130,7 +130,7 @@ seconds_per_strain() {
 system: {n: 120, lx: 12, seed: 9}
 friction: {model: clm, fcl: 0.1}
 control: {mode: pressure, J: 2.0e-2}
-run: {strain: 30, settle_strain: 0.1, settle_time: 0, transient: 1, sample_every: 0.5, checkpoint_every: 0}
+run: {strain: 30, settle_strain: 0.1, settle_time: 0, undrained_settle_time: 0, transient: 1, sample_every: 0.5, checkpoint_every: 0}
 output: {snapshot_every: 0}
 YAML
   "$DST" run calibrate.yaml -o calibrate -q >/dev/null 2>&1 || return 1
@@ -148,7 +148,7 @@ family: $1
 protocol: const_fcl_pd
 base:
   system: {n: 120, lx: 12}
-  run: {strain: $2, settle_strain: 0.1, settle_time: 0, transient: 1, sample_every: 0.5, checkpoint_every: $(($2 / 40 + 1))}
+  run: {strain: $2, settle_strain: 0.1, settle_time: 0, undrained_settle_time: 0, transient: 1, sample_every: 0.5, checkpoint_every: $(($2 / 40 + 1))}
   output: {snapshot_every: 0}
 values:
   fcl: 0.1

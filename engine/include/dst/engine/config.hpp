@@ -9,7 +9,10 @@ namespace dst {
 
 // Bumped whenever a change alters the numbers a run produces (physics, stepping,
 // measurement). Part of every run id, so the sweep cache re-runs stale results.
-inline constexpr int kPhysicsVersion = 3;
+// 4: the measured shear under pressure control is undrained (the paper's drag
+//    relative to gammadot y x only), after a drained then an undrained settle;
+//    mu = <sigma_xy>/<sigma_yy>; the transient is also detected on the pressure.
+inline constexpr int kPhysicsVersion = 4;
 
 enum class FrictionModel {
   kFrictionless,  // mu_ij = 0 for every contact
@@ -27,6 +30,7 @@ enum class Integrator {
   kEuler,     // explicit overdamped Euler, fixed dt
   kHeun,      // second-order predictor-corrector, fixed dt
   kAdaptive,  // Euler with dt bounded by the stability limit and a max displacement
+  kRkc,       // first-order damped Runge-Kutta-Chebyshev, run.rkc_stages stages (rkc.hpp)
 };
 
 struct SystemConfig {
@@ -56,12 +60,10 @@ struct ControlConfig {
   double J = 1e-3;    // pressure mode: eta0 gammadot / P
   double phi = 0.76;  // volume mode: area fraction between the walls
   double rate = 1e-2; // volume mode: gammadot eta0 d / f_cl
-  // Pressure mode: the fluid dilates with the gap, V^a_y = (dh/dt)(y - y_bottom)/h
-  // (a homogeneous dilation, as LF_DEM controls pressure). In steady state dh/dt
-  // averages zero and the paper's V^a = gammadot y x is recovered; without it the
-  // gap can only relax by draining disks through the fluid, which takes ~1e4 eta0/P
-  // (1000 strain at J = 0.1), so high-J runs never reach steady state.
-  bool drained = true;
+  // The measured shear is always the paper's model: drag relative to
+  // V^a = gammadot y x, nothing else, so a moving wall squeezes the disks through
+  // the fluid. (Until physics version 4 the fluid also dilated with the gap,
+  // "drained"; that moved CLM chi_f by a third at J = 1e-3, docs/physics.md.)
 };
 
 struct RunSettings {
@@ -75,8 +77,19 @@ struct RunSettings {
   // speed, so the gap reaches its sheared value after ~1000 eta0/P whatever J
   // (docs/physics.md, "Settling"). Settling lasts max(settle_strain, settle_time J).
   double settle_time = 1500.0;
-  double dt_factor = 0.4;    // dt = dt_factor * min zeta_i / k_n (limit ~0.48: docs/physics.md)
+  // Pressure control: then this long (eta0/P) sheared undrained, the measured
+  // model, so no state made under the drained fluid reaches the measurement: the
+  // gap's autocorrelation time undrained is 40-160 eta0/P at J = 0.1-1e-3 for
+  // 400 disks, and grows as N (docs/physics.md, "Settling").
+  double undrained_settle_time = 2000.0;
+  // dt = dt_factor * (beta/2) * min zeta_i / k_n, a fraction of the integrator's
+  // stability bound (Euler: beta = 2; limit ~0.48 for Euler: docs/physics.md).
+  double dt_factor = 0.4;
   Integrator integrator = Integrator::kEuler;
+  // rkc: stages s and damping eps (w0 = 1 + eps/s^2); beta(16, 2) ~ 0.97 s^2, so dt
+  // is ~124 Euler steps for 16 force evaluations. Accuracy: results/accuracy_rkc/.
+  int rkc_stages = 16;
+  double rkc_damping = 2.0;
   double max_displacement = 2e-3;  // adaptive: max non-affine displacement per step (d)
   double sample_every = 0.01;      // strain between observable samples
   double checkpoint_every = 1.0;   // strain between checkpoints (<= 0: none), at least 1 % of the run

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dst/engine/config.hpp"
+#include "dst/engine/dynamics.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/summary.hpp"
 
@@ -42,7 +43,11 @@ struct Units {
 Units DeriveUnits(const RunConfig& config);
 
 // The time step from the stability bound: dt = dt_factor * min zeta_i / k_n.
+// Compaction and settling always step with it (explicit Euler).
 double StableTimeStep(const RunConfig& config, double min_zeta);
+// The measured shear's time step: StableTimeStep scaled by the integrator's
+// stability bound over Euler's (beta/2; 1 for euler and adaptive).
+double IntegratorTimeStep(const RunConfig& config, double min_zeta);
 
 // The overlap bound before shearing (compaction and settling, whose states are
 // discarded): 3 x run.max_overlap, at most 0.5 (never below run.max_overlap).
@@ -52,6 +57,11 @@ double StableTimeStep(const RunConfig& config, double min_zeta);
 // measured state never reaches; a numerical blow-up grows past any bound within a
 // few steps. The shear phase keeps run.max_overlap.
 double TransientOverlapBound(const RunSettings& run);
+
+// The motion of the measured shear: the paper's model, drag relative to the
+// affine flow V^a = gammadot (y - y_mid) x and nothing else (never drained), the
+// top wall under the load P lx (pressure control) or fixed (volume control).
+MotionParams MeasuredShearMotion(const RunConfig& config, const SystemState& s);
 
 // Runs (or resumes, or recognises as complete) one simulation. Configuration or
 // I/O problems throw std::runtime_error; numerical trouble and interruptions are

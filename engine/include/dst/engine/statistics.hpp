@@ -27,6 +27,13 @@ Estimate BlockAverage(const std::vector<double>& x);
 // a converged error. Fewer than 8 samples: infinity.
 double HalvesDriftZ(const std::vector<double>& x);
 
+// The ratio of means r = <a>/<b> of two series sampled together (mu =
+// <sigma_xy>/<sigma_yy>), with the delta-method error: the BlockAverage error of
+// the linearised series (a_t - r b_t)/<b>, so the correlation of both series is
+// blocked together. Not the mean of the per-sample ratios, which is biased when b
+// fluctuates strongly. Empty, mismatched or <b> = 0: value NaN, err inf.
+Estimate RatioOfMeans(const std::vector<double>& a, const std::vector<double>& b);
+
 // MSER-5 (White, Simulation 69, 323 (1997)): batch the series in means of 5 and
 // choose the truncation d (at most half the batches) minimising
 // var(tail) / (n - d)^2; returns the number of samples to discard.
