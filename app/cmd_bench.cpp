@@ -27,7 +27,47 @@ struct BenchArgs {
   bool json = false;
   std::string work_dir;
   int tile_from = 4096;  // sizes above this (multiples of it) are tiled in x
+  bool per_strain = false;  // also: CPU per unit strain, euler against rkc, near jamming
 };
+
+// CPU per unit strain of explicit Euler and of rkc (default stages and damping),
+// both at the production dt_factor 0.4, on the 948-disk scene at J = 1e-3 and 1e-4,
+// measured in this one run: the ratio is the lever the rkc integrator buys.
+nlohmann::json PerStrain(const std::string& work, double seconds, bool quiet) {
+  nlohmann::json rows = nlohmann::json::array();
+  if (!quiet) fmt::print("\n{:>8} {:>9} {:>14} {:>12} {:>10}\n", "J", "integr.", "evals/strain", "s/strain", "speedup");
+  for (double J : {1e-3, 1e-4}) {
+    RunConfig euler = ReferenceScene(948);
+    euler.control.J = J;
+    euler.run.dt_factor = 0.4;
+    const std::string dir = fmt::format("{}/per_strain_J{:g}", work, J);
+    std::filesystem::remove_all(dir);
+    const RunArchive scene = PrepareScene(euler, dir);
+    RunConfig rkc = euler;
+    rkc.run.integrator = Integrator::kRkc;
+    double euler_per_strain = 0.0;
+    for (const RunConfig* c : {&euler, &rkc}) {
+      const StepTiming probe = TimeSteps(*c, scene, 20);
+      const long steps = std::max<long>(50, static_cast<long>(seconds / (probe.seconds / 20.0)));
+      const StepTiming t = TimeSteps(*c, scene, steps);
+      if (c == &euler) euler_per_strain = t.seconds_per_strain;
+      const double speedup = euler_per_strain / t.seconds_per_strain;
+      rows.push_back({{"J", J},
+                      {"integrator", ToString(c->run.integrator)},
+                      {"rkc_stages", c->run.rkc_stages},
+                      {"rkc_damping", c->run.rkc_damping},
+                      {"dt_factor", c->run.dt_factor},
+                      {"steps", steps},
+                      {"evaluations_per_strain", t.evaluations_per_strain},
+                      {"seconds_per_strain", t.seconds_per_strain},
+                      {"speedup_over_euler", speedup}});
+      if (!quiet)
+        fmt::print("{:>8.0e} {:>9} {:>14.4g} {:>12.4g} {:>10.2f}\n", J, ToString(c->run.integrator),
+                   t.evaluations_per_strain, t.seconds_per_strain, speedup);
+    }
+  }
+  return rows;
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -99,6 +139,7 @@ int BenchCommand(const BenchArgs& a) {
                    t.steps_per_strain, sec_per_strain, t.pairs_per_particle);
     }
   }
+  if (a.per_strain) out["per_strain"] = PerStrain(work, a.seconds, a.json);
   if (a.json) fmt::print("{}\n", out.dump(2));
   return kExitOk;
 }
@@ -118,6 +159,8 @@ void register_bench_commands(CLI::App& app) {
                   "prepare a size N > this that is a multiple of it as N/this copies of this size's scene "
                   "side by side in x (default 4096; 0: compact every size itself)");
   cmd->add_flag("--json", a->json, "one JSON object");
+  cmd->add_flag("--per-strain", a->per_strain,
+                "also time CPU per unit strain of euler and rkc on the 948-disk scene at J = 1e-3 and 1e-4");
   cmd->callback([a] { exit_code() = BenchCommand(*a); });
 }
 

@@ -4,7 +4,7 @@ family: quick_binary
 protocol: binary
 base:
   system: {n: 240, lx: 16}
-  run: {strain: 4, checkpoint_every: 1}
+  run: {strain: 4, checkpoint_every: 1, undrained_settle_time: 500}  # CI-sized: a quarter of the default undrained settle
   output: {snapshot_every: 0}
 values:
   frictional_fraction: [0, 0.25, 0.5, 0.75, 1]

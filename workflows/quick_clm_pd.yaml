@@ -4,7 +4,7 @@ protocol: const_fcl_pd
 warm_start: along J
 base:
   system: {n: 240, lx: 16}
-  run: {strain: 4, checkpoint_every: 1}
+  run: {strain: 4, checkpoint_every: 1, undrained_settle_time: 500}  # CI-sized: a quarter of the default undrained settle
   output: {snapshot_every: 0}
 values:
   fcl: [0.1, 1]

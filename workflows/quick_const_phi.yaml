@@ -7,7 +7,7 @@ base:
   # volume control: k_n is in f_cl/d; dense runs at high rate reach P ~ 30 f_cl/d,
   # so k_n = 2e4 keeps k_n/P above ~600
   contact: {kn: 2.0e4}
-  run: {strain: 4, checkpoint_every: 1}
+  run: {strain: 4, checkpoint_every: 1, undrained_settle_time: 500}  # CI-sized: a quarter of the default undrained settle
   output: {snapshot_every: 0}
   friction: {model: clm}
 values:

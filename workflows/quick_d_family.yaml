@@ -3,7 +3,7 @@ family: quick_d_family
 protocol: d_family
 base:
   system: {n: 240, lx: 16}
-  run: {strain: 4, checkpoint_every: 1}
+  run: {strain: 4, checkpoint_every: 1, undrained_settle_time: 500}  # CI-sized: a quarter of the default undrained settle
   output: {snapshot_every: 0}
 values:
   D: 1

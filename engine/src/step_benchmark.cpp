@@ -1,11 +1,16 @@
 #include "dst/engine/step_benchmark.hpp"
 
+#include <optional>
+#include <stdexcept>
+#include <string>
+
 #include <chrono>
 #include <cmath>
 #include <utility>
 #include <limits>
 
 #include "dst/engine/dynamics.hpp"
+#include "dst/engine/rkc.hpp"
 #include "dst/engine/neighbor_list.hpp"
 #include "dst/engine/packing.hpp"
 #include "dst/engine/simulation.hpp"
@@ -117,7 +122,11 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   fp.keep_pair_forces = false;
   double min_zeta = std::numeric_limits<double>::infinity();
   for (int k = 0; k < s.n_free; ++k) min_zeta = std::min(min_zeta, s.p.zeta[k]);
-  fp.dt = StableTimeStep(config, min_zeta);
+  const bool rkc = config.run.integrator == Integrator::kRkc;
+  const double dt = IntegratorTimeStep(config, min_zeta);
+  fp.dt = rkc ? 0.0 : dt;  // rkc: the springs are state, the kernel only projects them
+  std::optional<RkcStepper> stepper;
+  if (rkc) stepper.emplace(MakeRkc1(config.run.rkc_stages, config.run.rkc_damping));
   MotionParams mp;
   mp.gammadot = u.gammadot;
   mp.wall = WallMotion::kPressureLoad;
@@ -129,7 +138,15 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   for (long step = 0; step < steps; ++step) {
     if (list.NeedsRebuild(s)) list.Build(s);
     const ForceStats st = ComputeContactForces(s, list, fp);
-    AdvanceEuler(s, mp, fp.dt);
+    if (stepper) {
+      ComputeVelocities(s, mp);
+      stepper->BeginStep(s, list);
+      std::string why;
+      if (!stepper->FinishStep(s, list, fp, mp, dt, 0.25 * list.skin(), &why))
+        throw std::runtime_error("bench: " + why);
+    } else {
+      AdvanceEuler(s, mp, dt);
+    }
     if ((step & 63) == 0) {
       pairs += static_cast<double>(list.size());
       contacts += static_cast<double>(st.touching);
@@ -141,7 +158,8 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   t.particles = s.total();
   t.seconds = seconds;
   t.ns_per_particle_step = 1e9 * seconds / (static_cast<double>(steps) * t.particles);
-  t.steps_per_strain = 1.0 / (u.gammadot * fp.dt);
+  t.steps_per_strain = 1.0 / (u.gammadot * dt);
+  t.evaluations_per_strain = t.steps_per_strain * (rkc ? config.run.rkc_stages : 1);
   t.seconds_per_strain = seconds / steps * t.steps_per_strain;
   const double samples = std::ceil(steps / 64.0);
   t.pairs_per_particle = pairs / samples / t.particles;

@@ -32,13 +32,15 @@ struct StepTiming {
   double seconds = 0.0;
   double ns_per_particle_step = 0.0;
   double steps_per_strain = 0.0;
+  double evaluations_per_strain = 0.0;  // force evaluations (rkc: stages per step)
   double seconds_per_strain = 0.0;
   double pairs_per_particle = 0.0;
   double contacts_per_particle = 0.0;
   long list_builds = 0;
 };
 
-// Times `steps` steps of the shear loop from the prepared state.
+// Times `steps` steps of the shear loop from the prepared state, with the
+// config's integrator (euler, or rkc with its stages; one rkc step is s evaluations).
 StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long steps, int threads = 1);
 
 }  // namespace dst

@@ -1,0 +1,173 @@
+"""The rkc accuracy chart (workflows/accuracy_rkc.yaml): every rkc variant against
+explicit Euler on the same scenes.
+
+    accuracy_rkc.py --results RESULTS --output FOLDER --input TABLE.csv ...
+
+Each input is the table of one family of the chart; the family accuracy_rkc_euler
+is the reference. Runs are read from their records (results/runs/<id>/record.json,
+matched on the family name), so every number here has a record behind it. For each
+(friction rule, J) the seeds are averaged (mean, standard error from the runs'
+errors), and each observable gets
+  delta = rkc - euler, sigma = the combined standard error, and a verdict:
+  within (|delta| + 2 sigma <= tol), outside (|delta| - 2 sigma > tol) or
+  unresolved (neither) at the tolerances below,
+plus the force evaluations per unit strain of each integrator (exact, from dt and
+the stage count). Runs that stopped (the rkc displacement guard, a blow-up) are
+listed with their message. Writes FOLDER/summary.json and FOLDER/accuracy_rkc.{png,pdf}.
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dstfig  # noqa: E402
+from dstfig import plt  # noqa: E402
+
+REFERENCE = "accuracy_rkc_euler"
+# Tolerances of the chart: phi absolute, the others relative (z: 1 %, the most
+# sensitive observable: weak contacts flicker inside a large step).
+TOLERANCES = {"phi": ("abs", 0.002), "eta": ("rel", 0.05), "mu": ("rel", 0.05),
+              "chi_f": ("abs", 0.02), "z": ("rel", 0.01)}
+DONE = ("completed", "target_error_reached")
+
+
+def records_of(results, family):
+    out = []
+    for path in sorted(glob.glob(os.path.join(results, "runs", "*", "record.json"))):
+        r = dstfig.read_json(path)
+        if r and family in r.get("families", []):
+            out.append(r)
+    return out
+
+
+def stopped_runs(results, family):
+    out = []
+    for path in sorted(glob.glob(os.path.join(results, "runs", "*", "failed.json"))):
+        run_yaml = os.path.join(os.path.dirname(path), "run.yaml")
+        failed = dstfig.read_json(path) or {}
+        if family in json.dumps(failed) or (os.path.exists(run_yaml) and family in open(run_yaml).read()):
+            out.append({"run_id": os.path.basename(os.path.dirname(path)),
+                        "message": failed.get("message", failed.get("reason", ""))})
+    return out
+
+
+def scene(record):
+    c = dstfig.load_yaml(record["resolved_yaml"])
+    return (c["friction"]["model"], float(c["control"]["J"])), c
+
+
+def evaluations_per_strain(config, summary):
+    stages = config["run"].get("rkc_stages", 16) if config["run"]["integrator"] == "rkc" else 1
+    return stages / (summary["gammadot"] * summary["dt"])
+
+
+def seed_mean(records, key):
+    values = [r["summary"][key] for r in records]
+    errs = [r["summary"][key + "_err"] for r in records]
+    n = len(values)
+    return sum(values) / n, math.sqrt(sum(e * e for e in errs)) / n
+
+
+def verdict(key, delta, sigma, ref):
+    kind, tol = TOLERANCES[key]
+    scale = abs(ref) if kind == "rel" else 1.0
+    d, s = abs(delta) / scale, sigma / scale
+    if d + 2 * s <= tol:
+        return "within"
+    if d - 2 * s > tol:
+        return "outside"
+    return "unresolved"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--output", required=True)
+    ap.add_argument("--input", action="append", default=[])
+    args = ap.parse_args()
+    os.makedirs(args.output, exist_ok=True)
+    families = [os.path.basename(os.path.dirname(p)) for p in args.input]
+    by_family = {}
+    for fam in families:
+        grouped = {}
+        for r in records_of(args.results, fam):
+            if r["summary"].get("termination") not in DONE:
+                continue
+            key, config = scene(r)
+            grouped.setdefault(key, []).append((r, config))
+        by_family[fam] = grouped
+    summary = {"schema": "dst.accuracy_rkc_summary", "schema_version": 1, "git_describe": dstfig.git_describe(),
+               "reference": REFERENCE, "tolerances": {k: {"kind": v[0], "tol": v[1]} for k, v in TOLERANCES.items()},
+               "points": [], "stopped": []}
+    ref = by_family.get(REFERENCE, {})
+    for fam in families:
+        summary["stopped"] += [dict(s, family=fam) for s in stopped_runs(args.results, fam)]
+        if fam == REFERENCE:
+            continue
+        for key, runs in sorted(by_family[fam].items()):
+            if key not in ref:
+                continue
+            ref_seeds = {r["summary"]["seed"]: r for r, _ in ref[key]}
+            pairs = [(r, ref_seeds[r["summary"]["seed"]]) for r, _ in runs if r["summary"]["seed"] in ref_seeds]
+            if not pairs:
+                continue
+            config = runs[0][1]
+            ref_config = ref[key][0][1]
+            point = {"family": fam, "model": key[0], "J": key[1], "seeds": sorted(p[0]["summary"]["seed"] for p in pairs),
+                     "run_ids": [p[0]["id"] for p in pairs], "reference_run_ids": [p[1]["id"] for p in pairs],
+                     "integrator": config["run"]["integrator"], "rkc_stages": config["run"].get("rkc_stages"),
+                     "rkc_damping": config["run"].get("rkc_damping"),
+                     "evaluations_per_strain": evaluations_per_strain(config, pairs[0][0]["summary"]),
+                     "reference_evaluations_per_strain": evaluations_per_strain(ref_config, pairs[0][1]["summary"]),
+                     "cpu_seconds": sum(p[0]["summary"]["cpu_seconds"] for p in pairs),
+                     "reference_cpu_seconds": sum(p[1]["summary"]["cpu_seconds"] for p in pairs),
+                     "observables": {}}
+            point["fewer_evaluations"] = point["reference_evaluations_per_strain"] / point["evaluations_per_strain"]
+            for obs in TOLERANCES:
+                if key[0] == "frictionless" and obs == "chi_f":
+                    continue
+                a, ea = seed_mean([p[0] for p in pairs], obs)
+                b, eb = seed_mean([p[1] for p in pairs], obs)
+                sigma = math.hypot(ea, eb)
+                point["observables"][obs] = {"rkc": a, "rkc_err": ea, "euler": b, "euler_err": eb,
+                                             "delta": a - b, "sigma": sigma,
+                                             "z": (a - b) / sigma if sigma > 0 else math.inf,
+                                             "verdict": verdict(obs, a - b, sigma, b)}
+            summary["points"].append(point)
+    with open(os.path.join(args.output, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+    # One panel per observable: z-score of rkc - euler per variant and scene.
+    obs_list = list(TOLERANCES)
+    fig, axes = plt.subplots(1, len(obs_list), figsize=(2.3 * len(obs_list), 3.0), sharey=True)
+    variants = [f for f in families if f != REFERENCE]
+    scenes = sorted({(p["model"], p["J"]) for p in summary["points"]})
+    for ax, obs in zip(axes, obs_list):
+        for vi, fam in enumerate(variants):
+            for si, sc in enumerate(scenes):
+                pts = [p for p in summary["points"] if p["family"] == fam and (p["model"], p["J"]) == sc]
+                if not pts or obs not in pts[0]["observables"]:
+                    continue
+                o = pts[0]["observables"][obs]
+                color = {"within": "C2", "outside": "C3", "unresolved": "C7"}[o["verdict"]]
+                ax.plot(max(-6, min(6, o["z"])), si + 0.15 * (vi - len(variants) / 2), "o", color=color, ms=3)
+        ax.axvline(-2, color="k", lw=0.4, ls=":")
+        ax.axvline(2, color="k", lw=0.4, ls=":")
+        ax.set_xlim(-6.5, 6.5)
+        ax.set_title(obs, fontsize=8)
+        ax.set_xlabel("(rkc - euler)/sigma", fontsize=7)
+    axes[0].set_yticks(range(len(scenes)))
+    axes[0].set_yticklabels([f"{m} J={J:g}" for m, J in scenes], fontsize=6)
+    fig.suptitle("rkc vs Euler: " + ", ".join(v.replace("accuracy_rkc_", "") for v in variants)
+                 + " (offset in that order; green within, red outside, grey unresolved)", fontsize=7)
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(args.output, f"accuracy_rkc.{ext}"))
+    print(f"accuracy_rkc: {len(summary['points'])} points, {len(summary['stopped'])} stopped runs")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
