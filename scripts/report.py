@@ -189,6 +189,77 @@ def state_variable_section(w, tables, fit):
       "\"Are the error bars honest?\").\n")
 
 
+
+# Keys that differ between physics versions 3 and 4 by construction, not by state point:
+# v3 had control.drained, v4 has run.undrained_settle_time and the rkc keys.
+VERSION_KEYS = (("control", "drained"), ("run", "undrained_settle_time"), ("run", "rkc_stages"),
+                ("run", "rkc_damping"))
+
+
+def version_change_section(w, R, brief):
+    """Physics version 4 (undrained measured shear, mu as a ratio of means) against
+    version 3, state point by state point: the records whose resolved configs agree
+    except for the version's own keys are the same run made twice. Pulls are
+    (new - old)/sqrt(err_new^2 + err_old^2); mu's also contains the change of
+    estimator (a ratio of means replaced the mean of ratios)."""
+    by_version = {}
+    for path in glob.glob(os.path.join(R, "runs", "*", "record.json")):
+        rec = dstfig.read_json(path)
+        if not rec or rec.get("summary", {}).get("termination") not in ("completed", "target_error_reached"):
+            continue
+        fams = [f for f in rec.get("families", []) if f.startswith("paper_")]
+        if not fams:
+            continue
+        cfg = dstfig.load_yaml(rec["resolved_yaml"])
+        if cfg["control"]["mode"] != "pressure":
+            continue
+        for section, key in VERSION_KEYS:
+            cfg.get(section, {}).pop(key, None)
+        cfg.pop("initial", None)
+        by_version.setdefault(rec.get("physics_version"), {})[json.dumps(cfg, sort_keys=True)] = (fams[0], cfg, rec)
+    new, old = by_version.get(4, {}), by_version.get(3, {})
+    w("## Physics version 4: the undrained measured shear, against version 3\n")
+    if not new:
+        w("No run of physics version 4 is committed yet.\n")
+        return
+    pairs = [(new[k], old[k]) for k in sorted(new) if k in old]
+    w(f"{len(new)} pressure-controlled paper runs of version 4 are committed so far, {len(pairs)} of them "
+      "at a state point with a version-3 run. Version 4 shears the measured run undrained (the paper's "
+      "model: the fluid does not follow the moving wall), settles undrained 2000 η0/P first, and reports "
+      "μ = ⟨σ_xy⟩/⟨σ_yy⟩ (docs/physics.md). Old → new per state point, pull = Δ/σ; the tables, fits and "
+      "figures stay on version 3 until every family is re-run (docs/workflows.md).\n")
+    if not pairs:
+        return
+    w("| family | model | N_f or f_cl/(P d) | J | seed | φ old → new (pull) | η old → new (pull) | "
+      "μ old → new (pull) | χ_f old → new (pull) |\n|---|---|---|---|---|---|---|---|---|")
+    pulls = {q: [] for q in ("phi", "eta", "mu", "chi_f")}
+    for (fam, cfg, a), (_, _, b) in sorted(pairs, key=lambda p: (p[0][0], p[0][1]["friction"]["model"],
+                                                                -p[0][1]["control"]["J"], p[0][1]["system"]["seed"])):
+        sa, sb = a["summary"], b["summary"]
+        model = cfg["friction"]["model"]
+        param = (cfg["friction"]["frictional_fraction"] if model == "binary"
+                 else cfg["friction"]["fcl"] if model == "clm" else "")
+        cells = []
+        for q, digits in (("phi", 4), ("eta", 3), ("mu", 3), ("chi_f", 3)):
+            sig = math.hypot(sa[q + "_err"], sb[q + "_err"])
+            pull = (sa[q] - sb[q]) / sig if sig > 0 else float("nan")
+            if model == "frictionless" and q == "chi_f":
+                cells.append("–")
+                continue
+            if math.isfinite(pull):
+                pulls[q].append(pull)
+            fmt_ = (lambda v: f"{v:.{digits}f}") if q != "eta" else (lambda v: f"{v:.4g}")
+            cells.append(f"{fmt_(sb[q])} → {fmt_(sa[q])} ({pull:+.1f})")
+        w(f"| {fam} | {model} | {param} | {cfg['control']['J']:.3g} | {cfg['system']['seed']} | " + " | ".join(cells) + " |")
+    w("")
+    parts = []
+    for q, v in pulls.items():
+        if v:
+            parts.append(f"{q} median pull {statistics.median(v):+.1f} (RMS {math.sqrt(sum(x * x for x in v) / len(v)):.1f}, {len(v)} points)")
+    w("Over these points: " + "; ".join(parts) + ".\n")
+    brief.append(f"**Physics version 4:** {len(new)} undrained runs committed, {len(pairs)} compared with version 3 "
+                 "(see Physics version 4).")
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--results", default="results")
@@ -666,6 +737,7 @@ def main():
     else:
         w("Not checked yet (`scripts/error_bar_check.py`).\n")
     seed_replica_pulls(w, R)
+    version_change_section(w, R, brief)
 
     w("## Steady state: is the band pressure the imposed P?\n")
     w("Force balance requires the central band's σ_yy to equal P on average in steady "
