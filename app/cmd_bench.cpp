@@ -53,12 +53,13 @@ nlohmann::json PerStrain(const std::string& work, double seconds, bool quiet) {
       if (c == &euler) euler_per_strain = t.seconds_per_strain;
       const double speedup = euler_per_strain / t.seconds_per_strain;
       rows.push_back({{"J", J},
+                      {"n", c->system.n},
                       {"integrator", ToString(c->run.integrator)},
                       {"rkc_stages", c->run.rkc_stages},
                       {"rkc_damping", c->run.rkc_damping},
                       {"dt_factor", c->run.dt_factor},
                       {"steps", steps},
-                      {"evaluations_per_strain", t.evaluations_per_strain},
+                      {"force_evaluations_per_strain", t.evaluations_per_strain},
                       {"seconds_per_strain", t.seconds_per_strain},
                       {"speedup_over_euler", speedup}});
       if (!quiet)
@@ -139,7 +140,15 @@ int BenchCommand(const BenchArgs& a) {
                    t.steps_per_strain, sec_per_strain, t.pairs_per_particle);
     }
   }
-  if (a.per_strain) out["per_strain"] = PerStrain(work, a.seconds, a.json);
+  if (a.per_strain) {
+    out["per_strain"] = PerStrain(work, a.seconds, a.json);
+    // euler's seconds per strain over rkc's at the defaults, measured in this run:
+    // rkc_speedup_per_strain_J1e-3 and _J1e-4.
+    for (const auto& row : out["per_strain"])
+      if (row["integrator"] == "rkc")
+        out[fmt::format("rkc_speedup_per_strain_J1e{}", std::lround(std::log10(row["J"].get<double>())))] =
+            row["speedup_over_euler"];
+  }
   if (a.json) fmt::print("{}\n", out.dump(2));
   return kExitOk;
 }

@@ -706,7 +706,10 @@ RunSummary Simulation::Shear() {
     if (!BeginStep(mp, c.dt, measures) || ((c.step & 255) == 0 && !CheckParticles()))
       return Summarise(Termination::kBlowUp, blow_up_);
     if (c.strain >= c.next_sample) {
-      c.next_sample += cfg_.run.sample_every;
+      // Sampled at the first step start past each sampling point; a step longer
+      // than run.sample_every (rkc at high J) skips the points it jumped, so the
+      // sampling never shortens a step. Euler's steps are far shorter: one add.
+      while (c.next_sample <= c.strain) c.next_sample += cfg_.run.sample_every;
       Sample();
       if (!CheckParticles()) return Summarise(Termination::kBlowUp, blow_up_);
     }

@@ -425,6 +425,27 @@ TEST(Stability, TheShearPhaseKeepsRunMaxOverlap) {
   EXPECT_NE(s.message.find("rose smoothly"), std::string::npos) << s.message;
 }
 
+// Too many rkc stages for the state: at J = 0.1 a 64-stage step shears ~0.3 strain
+// and moves disks by diameters; the displacement guard (a quarter of the list's
+// skin) stops the run and names the keys, instead of missing contacts silently.
+TEST(Stability, RkcStepTooLargeForTheStateIsNamed) {
+  RunConfig c = testing::SmallPressureRun(0.1, 120, 12.0);
+  c.system.seed = 3;
+  c.friction.fcl = 1.0;
+  c.run.settle_strain = 0.2;
+  c.run.settle_time = 100.0;
+  c.run.undrained_settle_time = 100.0;
+  c.run.integrator = Integrator::kRkc;
+  c.run.rkc_stages = 64;
+  c.run.rkc_damping = 0.0;
+  c.run.dt_factor = 0.45;
+  const RunSummary s = RunFresh(c, "rkc_too_large");
+  ASSERT_EQ(s.termination, Termination::kBlowUp) << s.message;
+  EXPECT_NE(s.message.find("in one rkc step"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("run.rkc_stages"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("run.dt_factor"), std::string::npos) << s.message;
+}
+
 TEST(Stability, ShearRateTooHighForStiffnessIsNamed) {
   RunConfig c = Tiny();
   c.control.J = 5.0;  // k_n/(zeta gammadot d) = 2000/(39 * 5) ~ 10

@@ -3,8 +3,8 @@ explicit Euler on the same scenes.
 
     accuracy_rkc.py --results RESULTS --output FOLDER --input TABLE.csv ...
 
-Each input is the table of one family of the chart; the family accuracy_rkc_euler
-is the reference. Runs are read from their records (results/runs/<id>/record.json,
+Each input is the table of one family of the chart; the family of the same prefix
+ending in _euler (accuracy_rkc_euler, accuracy_rkc_low_clm_euler) is its reference. Runs are read from their records (results/runs/<id>/record.json,
 matched on the family name), so every number here has a record behind it. For each
 (friction rule, J) the seeds are averaged (mean, standard error from the runs'
 errors), and each observable gets
@@ -26,7 +26,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dstfig  # noqa: E402
 from dstfig import plt  # noqa: E402
 
-REFERENCE = "accuracy_rkc_euler"
+# The reference family of a chart: the input family whose name ends in _euler;
+# every family of the same prefix is compared with it.
 # Tolerances of the chart: phi absolute, the others relative (z: 1 %, the most
 # sensitive observable: weak contacts flicker inside a large step).
 TOLERANCES = {"phi": ("abs", 0.002), "eta": ("rel", 0.05), "mu": ("rel", 0.05),
@@ -55,8 +56,12 @@ def stopped_runs(results, family):
 
 
 def scene(record):
+    """(friction rule, J): the rule labelled with f_cl/(P d) under the CLM."""
     c = dstfig.load_yaml(record["resolved_yaml"])
-    return (c["friction"]["model"], float(c["control"]["J"])), c
+    model = c["friction"]["model"]
+    if model == "clm":
+        model = f"clm {float(c['friction']['fcl']):g}"
+    return (model, float(c["control"]["J"])), c
 
 
 def evaluations_per_strain(config, summary):
@@ -100,13 +105,17 @@ def main():
             grouped.setdefault(key, []).append((r, config))
         by_family[fam] = grouped
     summary = {"schema": "dst.accuracy_rkc_summary", "schema_version": 1, "git_describe": dstfig.git_describe(),
-               "reference": REFERENCE, "tolerances": {k: {"kind": v[0], "tol": v[1]} for k, v in TOLERANCES.items()},
+               "references": sorted(f for f in families if f.endswith("_euler")), "tolerances": {k: {"kind": v[0], "tol": v[1]} for k, v in TOLERANCES.items()},
                "points": [], "stopped": []}
-    ref = by_family.get(REFERENCE, {})
+    def reference_of(fam):
+        prefix = fam.rsplit("_", 1)[0]
+        return prefix + "_euler"
+
     for fam in families:
         summary["stopped"] += [dict(s, family=fam) for s in stopped_runs(args.results, fam)]
-        if fam == REFERENCE:
+        if fam.endswith("_euler"):
             continue
+        ref = by_family.get(reference_of(fam), {})
         for key, runs in sorted(by_family[fam].items()):
             if key not in ref:
                 continue
@@ -116,7 +125,7 @@ def main():
                 continue
             config = runs[0][1]
             ref_config = ref[key][0][1]
-            point = {"family": fam, "model": key[0], "J": key[1], "seeds": sorted(p[0]["summary"]["seed"] for p in pairs),
+            point = {"family": fam, "reference_family": reference_of(fam), "model": key[0], "J": key[1], "seeds": sorted(p[0]["summary"]["seed"] for p in pairs),
                      "run_ids": [p[0]["id"] for p in pairs], "reference_run_ids": [p[1]["id"] for p in pairs],
                      "integrator": config["run"]["integrator"], "rkc_stages": config["run"].get("rkc_stages"),
                      "rkc_damping": config["run"].get("rkc_damping"),
@@ -127,7 +136,7 @@ def main():
                      "observables": {}}
             point["fewer_evaluations"] = point["reference_evaluations_per_strain"] / point["evaluations_per_strain"]
             for obs in TOLERANCES:
-                if key[0] == "frictionless" and obs == "chi_f":
+                if key[0] == "frictionless" and obs == "chi_f":  # no frictional contact at all
                     continue
                 a, ea = seed_mean([p[0] for p in pairs], obs)
                 b, eb = seed_mean([p[1] for p in pairs], obs)
@@ -142,7 +151,7 @@ def main():
     # One panel per observable: z-score of rkc - euler per variant and scene.
     obs_list = list(TOLERANCES)
     fig, axes = plt.subplots(1, len(obs_list), figsize=(2.3 * len(obs_list), 3.0), sharey=True)
-    variants = [f for f in families if f != REFERENCE]
+    variants = [f for f in families if not f.endswith("_euler")]
     scenes = sorted({(p["model"], p["J"]) for p in summary["points"]})
     for ax, obs in zip(axes, obs_list):
         for vi, fam in enumerate(variants):
@@ -160,7 +169,7 @@ def main():
         ax.set_xlabel("(rkc - euler)/sigma", fontsize=7)
     axes[0].set_yticks(range(len(scenes)))
     axes[0].set_yticklabels([f"{m} J={J:g}" for m, J in scenes], fontsize=6)
-    fig.suptitle("rkc vs Euler: " + ", ".join(v.replace("accuracy_rkc_", "") for v in variants)
+    fig.suptitle("rkc vs Euler: " + ", ".join(v.rsplit("_", 1)[1] for v in variants)
                  + " (offset in that order; green within, red outside, grey unresolved)", fontsize=7)
     fig.tight_layout()
     for ext in ("png", "pdf"):
