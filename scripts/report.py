@@ -260,6 +260,33 @@ def version_change_section(w, R, brief):
     brief.append(f"**Physics version 4:** {len(new)} undrained runs committed, {len(pairs)} compared with version 3 "
                  "(see Physics version 4).")
 
+
+def replica_plan_section(w, R):
+    """Where more seed replicas narrow the b_m and b_k intervals most
+    (scripts/replica_plan.py, a Fisher estimate from the committed fit)."""
+    plan = dstfig.read_json(os.path.join(R, "replica_plan", "plan.json"))
+    w("## Where more replicas help: a Fisher estimate from the binary fit\n")
+    if not plan:
+        w("No plan yet (`scripts/replica_plan.py`).\n")
+        return
+    w(f"`{plan['command']}` (at {plan['git_describe']}) rebuilds the two stages of the binary fit's "
+      "information matrix from the table and asks, for every state point and for new points at J = "
+      "3e-5 and 1e-5 (φ from each group's law, the errors the paper issue asks for), how much one more "
+      "run would shrink the variances of b_m and b_k, per CPU hour. Its errors before any new run "
+      f"reproduce the fit's (b_m ± {plan['b_m']['err_now']:.3g} against ± {plan['b_m']['err_fit']:.3g}, "
+      f"b_k ± {plan['b_k']['err_now']:.3g} against ± {plan['b_k']['err_fit']:.3g}; test `paper.replica_plan`). "
+      f"A greedy plan within {plan['budget_hours']:g} CPU hours (at most {plan['max_per_point']} new runs "
+      f"per point) picks {len(plan['picks'])} runs ({plan['spent_hours']:.1f} h, "
+      f"{sum(1 for p in plan['picks'] if p['new'])} of them at the new J) and would bring b_m to "
+      f"± {plan['b_m']['err_after_plan']:.3g} and b_k to ± {plan['b_k']['err_after_plan']:.3g}, if the fit's "
+      "misfit scale (its reduced χ²) stayed as it is: replicas narrow the statistical part only, and "
+      "b_m stays undetermined by replicas alone. The most informative single runs per CPU hour:\n")
+    w("| N_f | J | new point | replicas now | gain in var(b_m) | gain in var(b_k) | CPU h per run |\n|---|---|---|---|---|---|---|")
+    for c in plan["candidates"][:10]:
+        w(f"| {c['group']} | {c['J']:.2g} | {'yes' if c['new'] else 'no'} | {c['replicas']} | "
+          f"{100 * c['gain_b_m']:.1f} % | {100 * c['gain_b_k']:.1f} % | {c['cost_hours']:.2f} |")
+    w("\nThe plan is made on the version-3 table; it is remade once the version-4 binary table is complete.\n")
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--results", default="results")
@@ -738,6 +765,7 @@ def main():
         w("Not checked yet (`scripts/error_bar_check.py`).\n")
     seed_replica_pulls(w, R)
     version_change_section(w, R, brief)
+    replica_plan_section(w, R)
 
     w("## Steady state: is the band pressure the imposed P?\n")
     w("Force balance requires the central band's σ_yy to equal P on average in steady "

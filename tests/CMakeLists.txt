@@ -35,6 +35,10 @@ endforeach()
 add_test(NAME reliability.kill_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_resume.sh $<TARGET_FILE:dst>)
 set_tests_properties(reliability.kill_resume PROPERTIES LABELS integration TIMEOUT 600)
 
+# The replica planner's Fisher estimate reproduces the fitter's two-stage b errors.
+add_test(NAME paper.replica_plan
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/replica_plan_check.py /usr/bin/python3 ${CMAKE_SOURCE_DIR})
+set_tests_properties(paper.replica_plan PROPERTIES LABELS integration TIMEOUT 300)
 # The band sigma_yy averages to P in every committed pressure-controlled v4 run.
 add_test(NAME reliability.pressure_balance
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reliability/pressure_balance.py ${CMAKE_SOURCE_DIR}/results)

@@ -1,0 +1,210 @@
+"""Which state points should get more seed replicas? A Fisher-information estimate
+of how much one more run at each point would narrow the two-stage b_m and b_k
+intervals of a binary fit (the paper's procedure: Eq. 2 per chi_f group, then
+phi_c, k and m each against Eq. 3 with g = chi^b).
+
+    replica_plan.py --table results/paper_binary/table.csv --fit results/fits/binary.json \\
+        [--budget-hours 30] [--new-J 3e-5,1e-5] [--new-phi-err 0.002 --new-eta-rel-err 0.05] -o PLAN.json
+
+Stage 1, per group g (parameters phi_c, ln k, m of ln eta = ln k - m ln(phi_c - phi),
+at the fit's values): F_g = sum_i J_i J_i^T / s_i^2 with the fitter's effective
+variance s_i^2 = (eta_err/eta)^2 + (m/(phi_c - phi))^2 phi_err^2 (docs/fitting.md),
+Cov_g = F_g^-1 scaled by the group's error_scale^2 as the fitter scales it.
+Stage 2, per quantity q in (k, m): q(chi) = q_f chi^b + q_nf (1 - chi^b) against the
+groups' q with var(q_g) from stage 1 (delta method for k = exp(ln k)); var(b_q) =
+F^-1[b, b] scaled by the stage-2 error_scale^2.
+One more replica at a row of n replicas adds J_i J_i^T / (n s_i^2) to F_g (an
+independent run with the single-run variance). A candidate's gain is the relative
+fall of var(b_m) and var(b_k); it is ranked by gain per CPU hour (the row's own
+runs' mean cost, from their records), and the plan takes the best until the budget
+is spent, re-evaluating after each pick (a greedy design). With --new-J, points at
+J not yet in the table are candidates too: phi from the group's law at the mu of its
+lowest-J row (eta = mu/J), with the errors the paper issue asks for.
+Writes PLAN.json: the current intervals, every candidate's gains, the picks, and the
+intervals the picks would give. A plan, not a result: the runs decide.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
+import dstfig  # noqa: E402
+
+
+def stage1_jacobian(phic, m, phi):
+    gap = phic - phi
+    return np.array([-m / gap, 1.0, -math.log(gap)])
+
+
+def effective_sigma2(m, phic, phi, phi_err, eta, eta_err):
+    return (eta_err / eta) ** 2 + (m / (phic - phi)) ** 2 * phi_err ** 2
+
+
+class Design:
+    """The Fisher matrices of both stages at the fit's parameter values."""
+
+    def __init__(self, fit, rows):
+        self.fit = fit
+        self.groups = {}
+        for g in fit["groups"]:
+            if not g.get("determined"):
+                continue
+            self.groups[g["group"]] = {
+                "chi": g["chi"]["value"], "phic": g["phic"]["value"], "m": g["m"]["value"],
+                "log_k": g["log_k"]["value"], "k": g["k"]["value"],
+                "scale2": g["solver"]["error_scale"] ** 2, "F": np.zeros((3, 3))}
+        self.column = fit.get("group_column", "frictional_fraction")
+        for r in rows:
+            key = group_key(r[self.column])
+            if key in self.groups:
+                self.add(key, r["phi"], r["phi_err"], r["eta"], r["eta_err"], 1.0)
+
+    def add(self, key, phi, phi_err, eta, eta_err, weight):
+        g = self.groups[key]
+        if not (phi < g["phic"]) or not (eta > 0) or not (eta_err > 0):
+            return
+        j = stage1_jacobian(g["phic"], g["m"], phi)
+        g["F"] = g["F"] + weight * np.outer(j, j) / effective_sigma2(g["m"], g["phic"], phi, phi_err, eta, eta_err)
+
+    def group_variances(self):
+        out = {}
+        for key, g in self.groups.items():
+            try:
+                cov = np.linalg.inv(g["F"]) * g["scale2"]
+            except np.linalg.LinAlgError:
+                continue
+            # k = exp(ln k): var(k) = k^2 var(ln k)
+            out[key] = {"chi": g["chi"], "k": (g["k"], g["k"] ** 2 * cov[1, 1]), "m": (g["m"], cov[2, 2]),
+                        "phic": (g["phic"], cov[0, 0])}
+        return out
+
+    def b_variance(self, quantity):
+        ts = self.fit["two_stage"][quantity]
+        b = ts["b"]["value"]
+        qf, qnf = ts["frictional"]["value"], ts["frictionless"]["value"]
+        F = np.zeros((3, 3))
+        for g in self.group_variances().values():
+            chi = g["chi"]
+            _, var = g[quantity]
+            cb = chi ** b if chi > 0 else 0.0
+            dlog = cb * math.log(chi) if chi > 0 else 0.0
+            j = np.array([cb, 1.0 - cb, (qf - qnf) * dlog])
+            F += np.outer(j, j) / var
+        scale2 = ts["solver"]["error_scale"] ** 2
+        return float(np.linalg.inv(F)[2, 2] * scale2)
+
+
+def group_key(value):
+    return f"{float(value):g}"
+
+
+def run_cost_hours(results, row):
+    ids = str(row["run_id"]).split(";")
+    costs = []
+    for rid in ids:
+        rec = dstfig.read_json(os.path.join(results, "runs", rid.strip(), "record.json"))
+        if rec and isinstance(rec["summary"].get("cpu_seconds"), (int, float)):
+            costs.append(rec["summary"]["cpu_seconds"])
+        elif rec:
+            costs.append(rec.get("wall_seconds", 0.0))
+    return (sum(costs) / len(costs) / 3600.0) if costs else float("nan")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--table", required=True)
+    ap.add_argument("--fit", required=True)
+    ap.add_argument("--results", default=None, help="results folder holding runs/<id>/record.json (default: the table's parent's parent)")
+    ap.add_argument("--budget-hours", type=float, default=30.0)
+    ap.add_argument("--new-J", default="", help="comma-separated J not yet in the table, as candidates")
+    ap.add_argument("--new-phi-err", type=float, default=0.002)
+    ap.add_argument("--new-eta-rel-err", type=float, default=0.05)
+    ap.add_argument("--new-cost-hours", type=float, default=0.25, help="CPU hours of one new-J run (rkc)")
+    ap.add_argument("--max-per-point", type=int, default=4,
+                    help="at most this many new runs per state point (the estimate assumes the fit's "
+                         "misfit scale stays put, which many more replicas of one point would test)")
+    ap.add_argument("-o", "--output", required=True)
+    args = ap.parse_args()
+    results = args.results or os.path.dirname(os.path.dirname(os.path.abspath(args.table)))
+    fit = json.load(open(args.fit))
+    rows = dstfig.read_table(args.table)
+    base = Design(fit, rows)
+    var0 = {q: base.b_variance(q) for q in ("m", "k")}
+    candidates = []
+    for r in rows:
+        key = group_key(r[base.column])
+        if key not in base.groups:
+            continue
+        n = int(r.get("replicas", 1) or 1)
+        candidates.append({"group": key, "J": r["J"], "phi": r["phi"], "eta": r["eta"], "new": False,
+                           # one more run: the single-run variance is n times the row's
+                           "phi_err": r["phi_err"] * math.sqrt(n), "eta_err": r["eta_err"] * math.sqrt(n),
+                           "replicas": n, "cost_hours": run_cost_hours(results, r)})
+    for J in [float(x) for x in args.new_J.split(",") if x.strip()]:
+        for key, g in base.groups.items():
+            group_rows = sorted((r for r in rows if group_key(r[base.column]) == key), key=lambda r: r["J"])
+            if not group_rows:
+                continue
+            mu = group_rows[0]["mu"]
+            eta = mu / J
+            phi = g["phic"] - (g["k"] / eta) ** (1.0 / g["m"])
+            candidates.append({"group": key, "J": J, "phi": phi, "eta": eta, "new": True,
+                               "phi_err": args.new_phi_err, "eta_err": args.new_eta_rel_err * eta,
+                               "replicas": 0, "cost_hours": args.new_cost_hours})
+
+    def gains(design, c):
+        trial = Design.__new__(Design)
+        trial.fit, trial.column = design.fit, design.column
+        trial.groups = {k: dict(v, F=v["F"].copy()) for k, v in design.groups.items()}
+        trial.add(c["group"], c["phi"], c["phi_err"], c["eta"], c["eta_err"], 1.0)
+        return {q: 1.0 - trial.b_variance(q) / design.b_variance(q) for q in ("m", "k")}, trial
+
+    for c in candidates:
+        g, _ = gains(base, c)
+        c["gain_b_m"], c["gain_b_k"] = g["m"], g["k"]
+        c["score_per_cpu_hour"] = (g["m"] + g["k"]) / c["cost_hours"] if c["cost_hours"] > 0 else 0.0
+    picks, spent, design = [], 0.0, base
+    pool = [c for c in candidates if math.isfinite(c["cost_hours"]) and c["cost_hours"] > 0]
+    while pool:
+        scored = []
+        for c in pool:
+            if sum(1 for p in picks if p["group"] == c["group"] and p["J"] == c["J"]) >= args.max_per_point:
+                continue
+            g, trial = gains(design, c)
+            scored.append(((g["m"] + g["k"]) / c["cost_hours"], c, g, trial))
+        if not scored:
+            break
+        scored.sort(key=lambda t: -t[0])
+        best, c, g, trial = scored[0]
+        if best <= 0 or spent + c["cost_hours"] > args.budget_hours:
+            break
+        picks.append(dict(c, pick_gain_b_m=g["m"], pick_gain_b_k=g["k"]))
+        spent += c["cost_hours"]
+        design = trial  # the same point may be picked again: each pick is one more run
+    var1 = {q: design.b_variance(q) for q in ("m", "k")}
+    plan = {"schema": "dst.replica_plan", "schema_version": 1, "git_describe": dstfig.git_describe(),
+            "table": dstfig.portable_path(args.table), "fit": dstfig.portable_path(args.fit),
+            "budget_hours": args.budget_hours, "spent_hours": spent, "max_per_point": args.max_per_point,
+            "command": " ".join(["scripts/replica_plan.py"] + [dstfig.portable_path(a) if os.path.exists(a) else a
+                                                                  for a in sys.argv[1:]]),
+            "b_m": {"value": fit["two_stage"]["m"]["b"]["value"], "err_now": math.sqrt(var0["m"]),
+                    "err_fit": fit["two_stage"]["m"]["b"]["err"], "err_after_plan": math.sqrt(var1["m"])},
+            "b_k": {"value": fit["two_stage"]["k"]["b"]["value"], "err_now": math.sqrt(var0["k"]),
+                    "err_fit": fit["two_stage"]["k"]["b"]["err"], "err_after_plan": math.sqrt(var1["k"])},
+            "candidates": sorted(candidates, key=lambda c: -c["score_per_cpu_hour"]),
+            "picks": picks}
+    with open(args.output, "w") as f:
+        json.dump(plan, f, indent=1)
+    print(f"replica plan: {len(picks)} runs, {spent:.1f} CPU h; b_m err {math.sqrt(var0['m']):.3g} -> "
+          f"{math.sqrt(var1['m']):.3g} (fit reports {plan['b_m']['err_fit']:.3g}); b_k err "
+          f"{math.sqrt(var0['k']):.3g} -> {math.sqrt(var1['k']):.3g} (fit reports {plan['b_k']['err_fit']:.3g})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

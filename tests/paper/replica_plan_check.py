@@ -1,0 +1,34 @@
+#!/usr/bin/env python3
+"""The replica planner's Fisher reconstruction is the fitter's: from the committed
+binary table and fit, scripts/replica_plan.py's b_m and b_k errors before any new
+run must equal the two-stage errors the fitter reports (within 2 %), and every pick
+must narrow the intervals. A change to the fitter's weighting or error scaling that
+the planner does not follow fails here.
+    replica_plan_check.py PYTHON SOURCE_DIR"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+python, src = sys.argv[1], sys.argv[2]
+with tempfile.TemporaryDirectory() as work:
+    out = os.path.join(work, "plan.json")
+    subprocess.run([python, os.path.join(src, "scripts", "replica_plan.py"),
+                    "--table", os.path.join(src, "results", "paper_binary", "table.csv"),
+                    "--fit", os.path.join(src, "results", "fits", "binary.json"),
+                    "--results", os.path.join(src, "results"), "--budget-hours", "5", "-o", out], check=True)
+    plan = json.load(open(out))
+bad = []
+for q in ("b_m", "b_k"):
+    now, fit = plan[q]["err_now"], plan[q]["err_fit"]
+    if abs(now / fit - 1) > 0.02:
+        bad.append(f"{q}: planner's error {now:.4g} vs the fit's {fit:.4g}")
+    if not plan[q]["err_after_plan"] < now:
+        bad.append(f"{q}: the plan does not narrow the interval ({now:.4g} -> {plan[q]['err_after_plan']:.4g})")
+if not plan["picks"]:
+    bad.append("no pick within 5 CPU hours")
+for line in bad:
+    print("FAIL " + line)
+print("replica plan reproduces the fit's two-stage errors" if not bad else "")
+sys.exit(1 if bad else 0)
