@@ -47,7 +47,10 @@ struct PairSums {
 // step) add each pair's force to its two disks at once, in the same pair order and
 // with the same arithmetic as ScatterPairForces, so both modes give bitwise the
 // same particle forces; only the history is stored per pair.
-template <class Rule, bool kStore>
+// kNormals: also write each pair's unit normal (0 when apart) to onx/ony, which
+// rkc's spring-rate pass reads instead of recomputing the geometry (the same
+// arithmetic, so the same bits as TangentialSpringRatesFromGeometry).
+template <class Rule, bool kStore, bool kNormals>
 DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, const Rule rule, const int* __restrict pi,
                 const int* __restrict pj, const double* __restrict px, const double* __restrict py,
                 const double* __restrict pvx, const double* __restrict pvy,
@@ -56,7 +59,8 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
                 double* __restrict ofx, double* __restrict ofy, double* __restrict ocross,
                 double* __restrict ofn, double* __restrict omu, double* __restrict obx,
                 double* __restrict oby, double* __restrict orel, double* __restrict sfx,
-                double* __restrict sfy, double* __restrict storque) {
+                double* __restrict sfy, double* __restrict storque, double* __restrict onx,
+                double* __restrict ony) {
   const double lx = c.lx, inv_lx = c.inv_lx, kn = c.kn, kt = c.kt, inv_kt = c.inv_kt, dt = c.dt;
   PairSums sums;
   for (long k = 0; k < n_pairs; ++k) {
@@ -70,6 +74,7 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
     const bool touching = r2 < reach * reach;
     if (!touching) {  // about a third of the list: no force and no memory
       hx[k] = hy[k] = 0.0;
+      if constexpr (kNormals) onx[k] = ony[k] = 0.0;
       if constexpr (kStore) {
         ofx[k] = ofy[k] = ocross[k] = ofn[k] = omu[k] = orel[k] = 0.0;
         obx[k] = dx;
@@ -80,6 +85,10 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
     const double r = std::sqrt(r2);
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r;  // unit normal from i to j
+    if constexpr (kNormals) {
+      onx[k] = nx;
+      ony[k] = ny;
+    }
     const double overlap = touching ? reach - r : 0.0;
     const double fn = kn * overlap;  // contact::NormalForce
     const double mu_ij = touching ? rule(fn, pmu[i], pmu[j]) : 0.0;
@@ -174,23 +183,30 @@ PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, con
   const KernelConstants c{s.lx, 1.0 / s.lx, fp.kn, fp.kt, fp.kt > 0.0 ? 1.0 / fp.kt : 0.0, fp.dt,
                           fp.threads};
   const long n = static_cast<long>(list.size());
+  if (fp.store_normals) {
+    list.normal_x.resize(list.size());
+    list.normal_y.resize(list.size());
+  }
   if (!fp.keep_pair_forces && fp.threads <= 1) {
-    return PairKernel<Rule, false>(n, c, rule, list.pi.data(), list.pj.data(), p.x.data(), p.y.data(),
-                                   p.vx.data(), p.vy.data(), p.omega.data(), p.radius.data(),
-                                   p.mu.data(), list.xi_x.data(), list.xi_y.data(), nullptr, nullptr,
-                                   nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, p.fx.data(),
-                                   p.fy.data(), p.torque.data());
+    auto fused = [&](auto kernel) {
+      return kernel(n, c, rule, list.pi.data(), list.pj.data(), p.x.data(), p.y.data(), p.vx.data(),
+                    p.vy.data(), p.omega.data(), p.radius.data(), p.mu.data(), list.xi_x.data(),
+                    list.xi_y.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
+                    p.fx.data(), p.fy.data(), p.torque.data(), list.normal_x.data(), list.normal_y.data());
+    };
+    return fp.store_normals ? fused(PairKernel<Rule, false, true>) : fused(PairKernel<Rule, false, false>);
   }
   // Each thread runs the same kernel on its own contiguous pair range (an omp-for
   // around the loop would outline it and lose the no-alias facts).
   auto run = [&](long begin, long end) {
-    PairKernel<Rule, true>(end - begin, c, rule, list.pi.data() + begin, list.pj.data() + begin,
+    (fp.store_normals ? PairKernel<Rule, true, true> : PairKernel<Rule, true, false>)(end - begin, c, rule, list.pi.data() + begin, list.pj.data() + begin,
                            p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.omega.data(),
                            p.radius.data(), p.mu.data(), list.xi_x.data() + begin,
                            list.xi_y.data() + begin, o.fx.data() + begin, o.fy.data() + begin,
                            o.cross.data() + begin, o.fn.data() + begin, o.mu.data() + begin,
                            o.bx.data() + begin, o.by.data() + begin, o.rel_overlap.data() + begin,
-                           nullptr, nullptr, nullptr);
+                           nullptr, nullptr, nullptr, fp.store_normals ? list.normal_x.data() + begin : nullptr,
+                           fp.store_normals ? list.normal_y.data() + begin : nullptr);
   };
 #if defined(DST_HAVE_OPENMP)
   if (fp.threads > 1) {

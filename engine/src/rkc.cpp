@@ -63,6 +63,39 @@ double RkcAmplification(const RkcCoefficients& c, double z) {
 
 void TangentialSpringRates(const SystemState& s, const NeighborList& list, std::vector<double>* rate_x,
                            std::vector<double>* rate_y) {
+  const std::size_t m = list.size();
+  // A programmer error (the force pass ran without ForceParams::store_normals),
+  // checked in release builds too: reading past the normals would be silent.
+  if (list.normal_x.size() != m || list.normal_y.size() != m)
+    throw std::logic_error("TangentialSpringRates: the force pass did not store the pair normals");
+  rate_x->resize(m);
+  rate_y->resize(m);
+  const double* __restrict vx = s.p.vx.data();
+  const double* __restrict vy = s.p.vy.data();
+  const double* __restrict om = s.p.omega.data();
+  const double* __restrict rad = s.p.radius.data();
+  const double* __restrict nxs = list.normal_x.data();
+  const double* __restrict nys = list.normal_y.data();
+  double* __restrict rx = rate_x->data();
+  double* __restrict ry = rate_y->data();
+  for (std::size_t k = 0; k < m; ++k) {
+    const double nx = nxs[k], ny = nys[k];
+    if (nx == 0.0 && ny == 0.0) {  // apart (a unit normal is never zero)
+      rx[k] = ry[k] = 0.0;
+      continue;
+    }
+    const int i = list.pi[k], j = list.pj[k];
+    const double ri = rad[i], rj = rad[j];
+    const double vrx = (vx[i] - om[i] * ri * ny) - (vx[j] + om[j] * rj * ny);
+    const double vry = (vy[i] + om[i] * ri * nx) - (vy[j] - om[j] * rj * nx);
+    const double vn = vrx * nx + vry * ny;
+    rx[k] = vrx - vn * nx;
+    ry[k] = vry - vn * ny;
+  }
+}
+
+void TangentialSpringRatesFromGeometry(const SystemState& s, const NeighborList& list,
+                                       std::vector<double>* rate_x, std::vector<double>* rate_y) {
   const Particles& p = s.p;
   const std::size_t m = list.size();
   rate_x->resize(m);
@@ -79,7 +112,7 @@ void TangentialSpringRates(const SystemState& s, const NeighborList& list, std::
       (*rate_x)[k] = (*rate_y)[k] = 0.0;
       continue;
     }
-    const double inv_r = 1.0 / std::sqrt(r2);
+    const double inv_r = 1.0 / std::sqrt(r2);  // as the kernel: r = sqrt(r2), then 1/r
     const double nx = dx * inv_r, ny = dy * inv_r;
     // The same relative contact-point velocity as the force kernel (contact_law.hpp).
     const double vrx = (p.vx[i] - p.omega[i] * ri * ny) - (p.vx[j] + p.omega[j] * rj * ny);
@@ -128,6 +161,7 @@ bool RkcStepper::FinishStep(SystemState& s, NeighborList& list, ForceParams fp, 
   // their force; it does not integrate them.
   fp.dt = 0.0;
   fp.keep_pair_forces = false;
+  fp.store_normals = true;
   for (int j = 2; j <= c_.stages; ++j) {
     ComputeContactForces(s, list, fp);  // F(Y_{j-1}), with Y_{j-1}'s springs projected
     ComputeVelocities(s, mp);

@@ -678,6 +678,7 @@ RunSummary Simulation::Shear() {
   const bool adaptive = cfg_.run.integrator == Integrator::kAdaptive;
   if (cfg_.run.integrator == Integrator::kRkc)
     rkc_.emplace(MakeRkc1(cfg_.run.rkc_stages, cfg_.run.rkc_damping));
+  fp_.store_normals = rkc_.has_value();  // the spring-rate pass reads them
   // Progress and the stop flag every ~1024 force evaluations, whatever the integrator.
   const long progress_every = rkc_ ? std::max(1, 1024 / cfg_.run.rkc_stages) : 1024;
   if (c.dt <= 0.0) c.dt = dt_stable;

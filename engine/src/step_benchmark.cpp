@@ -125,6 +125,7 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   const bool rkc = config.run.integrator == Integrator::kRkc;
   const double dt = IntegratorTimeStep(config, min_zeta);
   fp.dt = rkc ? 0.0 : dt;  // rkc: the springs are state, the kernel only projects them
+  fp.store_normals = rkc;
   std::optional<RkcStepper> stepper;
   if (rkc) stepper.emplace(MakeRkc1(config.run.rkc_stages, config.run.rkc_damping));
   MotionParams mp;

@@ -65,6 +65,7 @@ TEST(RkcStepper, OneStepOnALinearPairIsTheStabilityPolynomial) {
     fp.kt = 1000.0;
     fp.model = FrictionModel::kFrictionless;
     fp.dt = 0.0;
+    fp.store_normals = true;
     const double lambda = fp.kn * (1.0 / s.p.zeta[0] + 1.0 / s.p.zeta[1]);
     NeighborList list(0.3);
     list.Build(s);
@@ -101,6 +102,7 @@ TEST(RkcStepper, SpringOfASlidingContactStaysOnTheCoulombCap) {
   fp.kt = 1000.0;
   fp.model = FrictionModel::kConstant;
   fp.mu = 0.5;
+  fp.store_normals = true;
   NeighborList list(0.3);
   list.Build(s);
   ASSERT_EQ(list.size(), 1u);
@@ -119,6 +121,45 @@ TEST(RkcStepper, SpringOfASlidingContactStaysOnTheCoulombCap) {
   const double delta = ri + rj - std::hypot(s.p.x[1] - s.p.x[0], s.p.y[1] - s.p.y[0]);
   ASSERT_GT(delta, 0.0);
   EXPECT_LE(std::hypot(list.xi_x[0], list.xi_y[0]) * fp.kt, fp.mu * fp.kn * delta * (1 + 1e-12));
+}
+
+// The fast spring-rate pass reads the normals the force pass stored; it must give
+// the bits the geometric reference gives, on a squeezed random packing with
+// velocities from the force balance (touching, open and wall pairs).
+TEST(RkcStepper, SpringRatesFromStoredNormalsEqualTheGeometricReference) {
+  RunConfig c;
+  c.system.n = 150;
+  c.system.lx = 12.0;
+  c.system.seed = 11;
+  SystemState s = CreateRandomPacking(c, 0.5);
+  for (int k = 0; k < s.total(); ++k)
+    if (s.p.kind[k] != ParticleKind::kBottomWall) s.p.y[k] = s.y_bottom + 0.62 * (s.p.y[k] - s.y_bottom);
+  s.y_top = s.y_bottom + 0.62 * (s.y_top - s.y_bottom);
+  NeighborList list(0.3);
+  list.Build(s);
+  ForceParams fp;
+  fp.kn = 2000.0;
+  fp.kt = 1000.0;
+  fp.model = FrictionModel::kConstant;
+  fp.dt = 0.0;
+  fp.keep_pair_forces = false;
+  fp.store_normals = true;
+  const ForceStats st = ComputeContactForces(s, list, fp);
+  ASSERT_GT(st.touching, 50);
+  MotionParams mp;
+  mp.gammadot = 1e-3;
+  ComputeVelocities(s, mp);
+  std::vector<double> fx, fy, gx, gy;
+  TangentialSpringRates(s, list, &fx, &fy);
+  TangentialSpringRatesFromGeometry(s, list, &gx, &gy);
+  ASSERT_EQ(fx.size(), list.size());
+  long nonzero = 0;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    ASSERT_EQ(fx[k], gx[k]) << "pair " << k;
+    ASSERT_EQ(fy[k], gy[k]) << "pair " << k;
+    nonzero += (fx[k] != 0.0 || fy[k] != 0.0) ? 1 : 0;
+  }
+  EXPECT_GT(nonzero, 50);
 }
 
 }  // namespace

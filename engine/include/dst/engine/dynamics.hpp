@@ -21,6 +21,9 @@ struct ForceParams {
   // measure nothing: one thread then adds the forces to the disks inside the pair
   // loop, bitwise the same particle forces, ~25 % less time (docs/performance.md).
   bool keep_pair_forces = true;
+  // rkc: also keep every pair's unit normal in list.normal_x/normal_y for the
+  // spring-rate pass (TangentialSpringRates), sparing it the geometry.
+  bool store_normals = false;
 };
 
 struct ForceStats {

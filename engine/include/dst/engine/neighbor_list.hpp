@@ -54,6 +54,9 @@ class NeighborList {
 
   std::vector<int> pi, pj;         // pairs, sorted by (i, j), i < j
   std::vector<double> xi_x, xi_y;  // tangential spring history per pair
+  // Unit normal of each pair at the last force pass with ForceParams::store_normals
+  // (0 when apart); scratch for rkc, not part of the state.
+  std::vector<double> normal_x, normal_y;
   PairForces forces;
 
  private:

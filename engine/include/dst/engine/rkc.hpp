@@ -49,7 +49,7 @@ class RkcStepper {
   const RkcCoefficients& coefficients() const { return c_; }
 
   // The spring rates of the evaluated state (the velocities are in s.p): call
-  // after the forces and velocities of Y_0.
+  // after the forces (with ForceParams::store_normals) and velocities of Y_0.
   void BeginStep(const SystemState& s, const NeighborList& list);
   // Stages 1..s. fp.dt is ignored (the springs are part of the state). Returns
   // false, with *why filled, when a disk moved more than max_move (non-affine) in
@@ -72,7 +72,12 @@ class RkcStepper {
 
 // The spring rates d xi/dt = v_t (tangential relative velocity of the contact
 // points) of every touching pair from the velocities in s.p; zero when apart.
+// The fast path takes the unit normals the force pass stored (ForceParams::
+// store_normals); the geometric one recomputes them from the positions, the
+// reference the tests hold it to (bitwise: the same arithmetic).
 void TangentialSpringRates(const SystemState& s, const NeighborList& list, std::vector<double>* rate_x,
                            std::vector<double>* rate_y);
+void TangentialSpringRatesFromGeometry(const SystemState& s, const NeighborList& list,
+                                       std::vector<double>* rate_x, std::vector<double>* rate_y);
 
 }  // namespace dst
