@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -95,6 +96,7 @@ class FamilyExpander {
     protocol_location_ = At(file_, root_["protocol"]);
     family.warm_start = ReadWarmStart();
     ReadAxes(family.protocol);
+    ReadOverrides();
     CheckLimit();
     ExpandProduct(family);
     AssignIdentities(family);
@@ -147,6 +149,67 @@ class FamilyExpander {
     if (root_["warm_start"] && root_["warm_start"].Scalar() != "none" && !seen.count("J") &&
         !seen.count("control.J")) {
       throw ConfigError(At(file_, root_["warm_start"]), "warm_start", "along J needs a J value list");
+    }
+  }
+
+  // overrides: [{when: {J: {max: 1.0e-4}}, set: {run.integrator: rkc}}]: run keys set
+  // on the runs whose values lie in every range of `when` (inclusive), after base and
+  // the value lists, in order. A region of the (J, f_cl/Pd) plane gets its own
+  // settings (the integrator, the run length) without splitting the family, so its
+  // table and fit stay one; runs outside every region keep their ids.
+  struct Override {
+    struct Range {
+      std::string name;
+      double min = -std::numeric_limits<double>::infinity(), max = std::numeric_limits<double>::infinity();
+    };
+    std::vector<Range> when;
+    std::vector<std::pair<std::string, YAML::Node>> set;
+    SourceLocation location;
+  };
+
+  void ReadOverrides() {
+    const YAML::Node list = root_["overrides"];
+    if (!list) return;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node o = list[i];
+      Override ov;
+      ov.location = At(file_, o);
+      const std::string where = fmt::format("overrides[{}]", i);
+      for (auto it = o["when"].begin(); it != o["when"].end(); ++it) {
+        const std::string name = it->first.Scalar();
+        const bool is_axis = std::any_of(axes_.begin(), axes_.end(), [&](const Axis& a) { return a.name == name; });
+        if (!is_axis)
+          throw ConfigError(At(file_, it->first), where + ".when." + name,
+                            "not one of this family's values (an override selects runs by their values)");
+        Override::Range r;
+        r.name = name;
+        if (it->second["min"]) r.min = NumberOf(it->second["min"]);
+        if (it->second["max"]) r.max = NumberOf(it->second["max"]);
+        if (!(r.min <= r.max))
+          throw ConfigError(At(file_, it->second), where + ".when." + name, "min must not exceed max");
+        ov.when.push_back(r);
+      }
+      for (auto it = o["set"].begin(); it != o["set"].end(); ++it) {
+        const std::string key = it->first.Scalar();
+        if (std::find(RunKeyPaths().begin(), RunKeyPaths().end(), key) == RunKeyPaths().end()) {
+          std::string message = "not a run key";
+          if (auto near = ClosestMatch(key, RunKeyPaths())) message += fmt::format(" (did you mean '{}'?)", *near);
+          throw ConfigError(At(file_, it->first), where + ".set." + key, message);
+        }
+        ov.set.emplace_back(key, it->second);
+      }
+      overrides_.push_back(std::move(ov));
+    }
+  }
+
+  void ApplyOverrides(const std::map<std::string, const YAML::Node*>& point, std::vector<Assignment>& assignments) {
+    for (const Override& ov : overrides_) {
+      const bool selected = std::all_of(ov.when.begin(), ov.when.end(), [&](const Override::Range& r) {
+        const double v = NumberOf(*point.at(r.name));
+        return v >= r.min && v <= r.max;
+      });
+      if (!selected) continue;
+      for (const auto& [key, value] : ov.set) assignments.push_back({key, value, At(file_, value), false});
     }
   }
 
@@ -289,6 +352,7 @@ class FamilyExpander {
           assignments.push_back({axis.name, *point.at(axis.name), where.at(axis.name), false});
         }
       }
+      ApplyOverrides(point, assignments);
       RunTreeSource source;
       source.origin_file = file_;
       source.base_dir = base_dir;
@@ -349,6 +413,7 @@ class FamilyExpander {
   YAML::Node root_;
   ExpansionLimits limits_;
   std::vector<Axis> axes_;
+  std::vector<Override> overrides_;
   SourceLocation protocol_location_;
   SourceLocation values_location_;
 };

@@ -164,3 +164,53 @@ TEST(Family, ForceLiftsTheLimit) {
 
 }  // namespace
 }  // namespace dst::sweep
+
+namespace dst::sweep {
+namespace {
+
+// overrides: a region of the protocol's curve gets its own settings (here the
+// integrator below J = 1e-4) inside one family; the other runs keep their ids,
+// and a warm-start chain runs through the region unbroken.
+TEST(FamilyOverrides, SetRunKeysOnTheSelectedRegionOnly) {
+  testing::ScratchDir dir;
+  const std::string values = "values:\n  frictional_fraction: [0, 1]\n  J: [1.0e-3, 1.0e-4, 1.0e-5]\n";
+  const std::string head = std::string("family: bin\nprotocol: binary\nwarm_start: along J descending\n") + kBase;
+  Family plain = LoadFamilyFile(dir.Write("plain.yaml", head + values));
+  Family split = LoadFamilyFile(dir.Write(
+      "split.yaml", head + values +
+                        "overrides:\n  - when: {J: {max: 1.0e-4}}\n    set: {run.integrator: rkc, run.strain: 2}\n"
+                        "  - when: {J: {max: 1.0e-5}, frictional_fraction: {min: 0.5}}\n    set: {run.rkc_stages: 32}\n"));
+  ASSERT_EQ(split.runs.size(), 6u);
+  for (std::size_t k = 0; k < split.runs.size(); ++k) {
+    const RunConfig& c = split.runs[k].resolved.config;
+    const bool low = c.control.J <= 1e-4;
+    EXPECT_EQ(c.run.integrator, low ? Integrator::kRkc : Integrator::kEuler) << split.runs[k].label;
+    EXPECT_EQ(c.run.strain, low ? 2.0 : 3.0) << split.runs[k].label;
+    const bool both = c.control.J <= 1e-5 && c.friction.frictional_fraction >= 0.5;
+    EXPECT_EQ(c.run.rkc_stages, both ? 32 : 16) << split.runs[k].label;
+    if (!low) {
+      EXPECT_EQ(split.runs[k].id, plain.runs[k].id) << split.runs[k].label;  // outside every region
+    } else {
+      EXPECT_NE(split.runs[k].id, plain.runs[k].id) << split.runs[k].label;
+      EXPECT_FALSE(split.runs[k].warm_start_from_id.empty());  // the chain goes on through the region
+    }
+  }
+}
+
+TEST(FamilyOverrides, BadOverridesNameThePlace) {
+  testing::ScratchDir dir;
+  const std::string head = std::string("family: bin\nprotocol: binary\n") + kBase +
+                           "values:\n  frictional_fraction: [0, 1]\n  J: [1.0e-3, 1.0e-4]\n";
+  ExpectFamilyError(dir.Write("a.yaml", head + "overrides:\n  - when: {J: {max: 1.0e-4}}\n    set: {run.integratr: rkc}\n"),
+                    11, 11, "overrides[0].set.run.integratr: not a run key (did you mean 'run.integrator'?)");
+  ExpectFamilyError(dir.Write("b.yaml", head + "overrides:\n  - when: {fcl: {max: 1}}\n    set: {run.integrator: rkc}\n"),
+                    10, 12, "overrides[0].when.fcl: not one of this family's values");
+  ExpectFamilyError(dir.Write("c.yaml", head + "overrides:\n  - when: {J: {min: 1, max: 0.1}}\n    set: {run.strain: 2}\n"),
+                    10, 15, "min must not exceed max");
+  // The value itself is checked as every run key is, with the run's own rules.
+  EXPECT_THROW(LoadFamilyFile(dir.Write("d.yaml", head + "overrides:\n  - when: {J: {max: 1.0e-4}}\n    set: {run.integrator: rk4}\n")),
+               ConfigError);
+}
+
+}  // namespace
+}  // namespace dst::sweep
