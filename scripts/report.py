@@ -287,6 +287,51 @@ def replica_plan_section(w, R):
           f"{100 * c['gain_b_m']:.1f} % | {100 * c['gain_b_k']:.1f} % | {c['cost_hours']:.2f} |")
     w("\nThe plan is made on the version-3 table; it is remade once the version-4 binary table is complete.\n")
 
+
+def rkc_section(w, R, brief):
+    """The rkc accuracy charts (workflows/accuracy_rkc*.yaml): per chart and rkc
+    variant, the verdicts per observable and the largest differences from Euler."""
+    charts = sorted(glob.glob(os.path.join(R, "accuracy_rkc*", "summary.json")))
+    w("## The rkc integrator against explicit Euler\n")
+    if not charts:
+        w("No rkc chart yet (`dst make workflows/accuracy_rkc.yaml`).\n")
+        return
+    w("Each chart runs the same scenes (400 disks, Lx = 16, undrained, two seeds) with explicit Euler and "
+      "with rkc variants; per (friction rule, J) the seeds are averaged and each observable is within "
+      "(|Δ| + 2σ ≤ tol), outside (|Δ| − 2σ > tol) or unresolved, at tol = 0.002 in φ, 5 % in η and μ, "
+      "0.02 in χ_f, 1 % in z. σ combines the runs' blocking errors, lower bounds where they have not "
+      "converged. \"fewer\" is Euler's force evaluations per unit strain over the variant's.\n")
+    w("| chart | variant | J | fewer | within / unresolved / outside | max abs Δφ | max abs Δη/η | max abs Δz/z | stopped |\n"
+      "|---|---|---|---|---|---|---|---|---|")
+    worst_phi = {}
+    for path in charts:
+        summary = dstfig.read_json(path)
+        chart = os.path.basename(os.path.dirname(path))
+        stopped = summary.get("stopped", [])
+        variants = sorted({(p["family"], p["J"]) for p in summary["points"]}, key=lambda t: (t[0], -t[1]))
+        for fam, J in variants:
+            pts = [p for p in summary["points"] if p["family"] == fam and p["J"] == J]
+            counts = {"within": 0, "unresolved": 0, "outside": 0}
+            dphi = deta = dz = 0.0
+            for p in pts:
+                for q, o in p["observables"].items():
+                    counts[o["verdict"]] += 1
+                o = p["observables"]
+                dphi = max(dphi, abs(o["phi"]["delta"]))
+                deta = max(deta, abs(o["eta"]["delta"]) / abs(o["eta"]["euler"]))
+                dz = max(dz, abs(o["z"]["delta"]) / abs(o["z"]["euler"]))
+            n_stopped = sum(1 for x in stopped if x.get("family") == fam)
+            variant = fam.rsplit("_", 1)[1]
+            worst_phi[(variant, J)] = max(worst_phi.get((variant, J), 0.0), dphi)
+            w(f"| {chart} | {variant} | {J:.0e} | {pts[0]['fewer_evaluations']:.1f} | "
+              f"{counts['within']} / {counts['unresolved']} / {counts['outside']} | {dphi:.4f} | "
+              f"{100 * deta:.1f} % | {100 * dz:.1f} % | {n_stopped} |")
+    w("")
+    s16 = {J: v for (variant, J), v in worst_phi.items() if variant == "s16"}
+    if s16:
+        brief.append("**rkc (s = 16):** largest |Δφ| against Euler " + ", ".join(
+            f"{v:.4f} at J = {J:.0e}" for J, v in sorted(s16.items(), reverse=True)) + " (see The rkc integrator).")
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--results", default="results")
@@ -766,6 +811,7 @@ def main():
     seed_replica_pulls(w, R)
     version_change_section(w, R, brief)
     replica_plan_section(w, R)
+    rkc_section(w, R, brief)
 
     w("## Steady state: is the band pressure the imposed P?\n")
     w("Force balance requires the central band's σ_yy to equal P on average in steady "
