@@ -27,9 +27,12 @@ for r in $(seq "$repeats"); do
   "$dst" bench --json --sizes 948 --repeats 1 > dst_bench.json
   dst_ns+=("$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["ns_per_particle_step"])' dst_bench.json)")
 done
+# rkc against dst's own Euler, per unit strain, measured in one dst run (J = 1e-3, 1e-4)
+"$dst" bench --json --sizes 948 --repeats 1 --per-strain > dst_per_strain.json
 python3 - "$steps" dst_bench.json "${lammps_ns[@]}" -- "${dst_ns[@]}" <<'PY'
 import json, statistics, sys
 bench = json.load(open(sys.argv[2]))
+per_strain = json.load(open("dst_per_strain.json"))
 args = sys.argv[3:]
 cut = args.index("--")
 lammps = [float(x) for x in args[:cut]]
@@ -48,5 +51,10 @@ print(f"dst    ns/particle/step: {dm:.1f} (runs {', '.join(f'{x:.1f}' for x in d
 print(f"per step: dst is {lm/dm:.1f}x faster")
 print(f"steps per unit strain at equal stiffness: LAMMPS {lammps_steps:.0f} S, dst {dst_steps:.1f} S "
       f"(dt_factor {f}): {per_strain_steps_ratio:.0f}x fewer")
-print(f"per unit strain at equal stiffness: dst is {lm/dm*per_strain_steps_ratio:.0f}x faster")
+print(f"per unit strain at equal stiffness: dst is {lm/dm*per_strain_steps_ratio:.0f}x faster (explicit Euler)")
+for J in ("1e-3", "1e-4"):
+    rkc = per_strain.get(f"rkc_speedup_per_strain_J{J}")
+    if rkc:
+        print(f"  with run.integrator: rkc at J = {J}: {rkc:.1f}x less CPU per strain than dst's Euler, "
+              f"so {lm/dm*per_strain_steps_ratio*rkc:.0f}x faster than LAMMPS per unit strain")
 PY
