@@ -10,7 +10,8 @@ base:
   run: {strain: 5000, max_time: 20000, target_rel_error: 0.03, settle_strain: 0.5}
   output: {snapshot_every: 0}   # the last snapshot only: J = 0.1 shears 2000 strain
 values:
-  J: [0.1, 0.0316227766017, 0.01, 0.00316227766017, 0.001, 0.000316227766017, 0.0001]
+  J: [0.1, 0.0316227766017, 0.01, 0.00316227766017, 0.001, 0.000316227766017, 0.0001,
+      3.16227766017e-05, 1.0e-05]
   # 0.7 and 0.9 (chi_f ~ 0.5, 0.8) sample the binary law where most CLM runs lie
   # (chi_f > 0.7, figure s8) and where chi^b changes fastest.
   frictional_fraction: [0, 0.2, 0.4, 0.6, 0.7, 0.8, 0.9, 1]
@@ -19,3 +20,13 @@ values:
   # One run's error misses that sample-to-sample variation (results/error_bars/).
   # Seed 2 is paper_state_variable_binary (the same runs).
   system.seed: [1, 2]
+# Near jamming: the rkc integrator, which at J = 1e-3 and 1e-4 agrees with explicit
+# Euler within the accuracy chart's resolution for 7.7x fewer force evaluations
+# (results/accuracy_rkc/, summarised in results/README.md). The paper's regime
+# (J <= 3e-5): 20000 eta0/P is 0.2 strain at J = 1e-5, so allow 2e5 (2 strain) and
+# average at least 5e4, and settle by time, not by half a strain of Euler.
+overrides:
+  - when: {J: {max: 1.0e-4}}
+    set: {run.integrator: rkc}
+  - when: {J: {max: 4.0e-5}}
+    set: {run.max_time: 200000, run.min_measure_time: 50000, run.settle_strain: 0.02}

@@ -10,6 +10,16 @@ base:
   friction: {mu: 1}
 values:
   friction.model: [frictionless, constant]
-  control.J: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}
+  control.J: {from: 1.0e-5, to: 1.0e-1, points: 9, spacing: log}
   # Two seeds per state point, as paper_clm_pd.
   system.seed: [1, 2]
+# Near jamming: the rkc integrator, which at J = 1e-3 and 1e-4 agrees with explicit
+# Euler within the accuracy chart's resolution for 7.7x fewer force evaluations
+# (results/accuracy_rkc/, summarised in results/README.md). The paper's regime
+# (J <= 3e-5): 20000 eta0/P is 0.2 strain at J = 1e-5, so allow 2e5 (2 strain) and
+# average at least 5e4, and settle by time, not by half a strain of Euler.
+overrides:
+  - when: {control.J: {max: 1.0e-4}}
+    set: {run.integrator: rkc}
+  - when: {control.J: {max: 4.0e-5}}
+    set: {run.max_time: 200000, run.min_measure_time: 50000, run.settle_strain: 0.02}
