@@ -44,14 +44,38 @@ def records_of(results, family):
     return out
 
 
-def stopped_runs(results, family):
+def variant_label(run_config):
+    """The family suffix of a chart's variant: euler, s<stages> (eps = 2) or weak."""
+    r = run_config["run"]
+    if r.get("integrator", "euler") != "rkc":
+        return "euler"
+    if float(r.get("rkc_damping", 2.0)) < 1.0:
+        return "weak"
+    return f"s{int(r.get('rkc_stages', 16))}"
+
+
+def stopped_runs(results, families, chart_J):
+    """Runs of this chart that stopped (the rkc displacement guard, a blow-up): no
+    record, a failed.json with the reason and the run.yaml. A stopped run belongs to
+    the input family whose variant (integrator, stages, damping) it has, at a J of
+    the chart (the J its Euler reference ran at)."""
     out = []
     for path in sorted(glob.glob(os.path.join(results, "runs", "*", "failed.json"))):
         run_yaml = os.path.join(os.path.dirname(path), "run.yaml")
+        if not os.path.exists(run_yaml):
+            continue
+        config = dstfig.load_yaml(open(run_yaml).read())
+        if float(config["control"]["J"]) not in chart_J or config["system"]["n"] != 400:
+            continue
+        label = variant_label(config)
+        fams = [f for f in families if f.rsplit("_", 1)[1] == label]
+        if not fams:
+            continue
         failed = dstfig.read_json(path) or {}
-        if family in json.dumps(failed) or (os.path.exists(run_yaml) and family in open(run_yaml).read()):
-            out.append({"run_id": os.path.basename(os.path.dirname(path)),
-                        "message": failed.get("message", failed.get("reason", ""))})
+        model = config["friction"]["model"]
+        out.append({"run_id": os.path.basename(os.path.dirname(path)), "family": fams[0], "model": model,
+                    "J": float(config["control"]["J"]), "seed": config["system"]["seed"],
+                    "message": failed.get("reason", failed.get("message", ""))})
     return out
 
 
@@ -111,8 +135,9 @@ def main():
         prefix = fam.rsplit("_", 1)[0]
         return prefix + "_euler"
 
+    chart_J = {key[1] for fam in families if fam.endswith("_euler") for key in by_family[fam]}
+    summary["stopped"] = stopped_runs(args.results, families, chart_J)
     for fam in families:
-        summary["stopped"] += [dict(s, family=fam) for s in stopped_runs(args.results, fam)]
         if fam.endswith("_euler"):
             continue
         ref = by_family.get(reference_of(fam), {})
