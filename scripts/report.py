@@ -326,6 +326,10 @@ def rkc_section(w, R, brief):
             w(f"| {chart} | {variant} | {J:.0e} | {pts[0]['fewer_evaluations']:.1f} | "
               f"{counts['within']} / {counts['unresolved']} / {counts['outside']} | {dphi:.4f} | "
               f"{100 * deta:.1f} % | {100 * dz:.1f} % | {n_stopped} |")
+        for fam in sorted({x["family"] for x in stopped} - {f for f, _ in variants}):
+            for J in sorted({x["J"] for x in stopped if x["family"] == fam}, reverse=True):
+                n_stopped = sum(1 for x in stopped if x["family"] == fam and x["J"] == J)
+                w(f"| {chart} | {fam.rsplit('_', 1)[1]} | {J:.0e} | – | every run stopped | – | – | – | {n_stopped} |")
     w("")
     s16 = {J: v for (variant, J), v in worst_phi.items() if variant == "s16"}
     if s16:
