@@ -199,6 +199,28 @@ def main():
     fig.tight_layout()
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(args.output, f"accuracy_rkc.{ext}"))
+    # Error against cost: per observable, |delta|/tol (with its 2 sigma bar) against
+    # the force evaluations per unit strain, Euler at 1 (|delta| = 0 by definition).
+    fig2, axes2 = plt.subplots(1, 3, figsize=(7.5, 2.6), sharey=True)
+    for ax, obs in zip(axes2, ("phi", "eta", "z")):
+        kind, tol = TOLERANCES[obs]
+        for p in summary["points"]:
+            if obs not in p["observables"]:
+                continue
+            o = p["observables"][obs]
+            scale = tol * (abs(o["euler"]) if kind == "rel" else 1.0)
+            ax.errorbar(p["evaluations_per_strain"], abs(o["delta"]) / scale, yerr=2 * o["sigma"] / scale,
+                        fmt="o", ms=3, lw=0.6, color={"within": "C2", "outside": "C3", "unresolved": "C7"}[o["verdict"]])
+            ax.plot(p["reference_evaluations_per_strain"], 0.0, "ks", ms=3)
+        ax.axhline(1.0, color="k", lw=0.5, ls=":")
+        ax.set_xscale("log")
+        ax.set_title(f"{obs} (tol {tol:g}{' rel.' if kind == 'rel' else ''})", fontsize=8)
+        ax.set_xlabel("force evaluations per unit strain", fontsize=7)
+    axes2[0].set_ylabel("|rkc - euler| / tol", fontsize=7)
+    fig2.suptitle("error against cost; Euler: black squares", fontsize=7)
+    fig2.tight_layout()
+    for ext in ("png", "pdf"):
+        fig2.savefig(os.path.join(args.output, f"accuracy_rkc_cost.{ext}"))
     print(f"accuracy_rkc: {len(summary['points'])} points, {len(summary['stopped'])} stopped runs")
     return 0
 
