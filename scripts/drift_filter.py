@@ -1,5 +1,5 @@
 """Which finished physics-version-3 records would the drift test of the target stop
-(HalvesDriftZ < 2 for eta and phi, engine/src/simulation.cpp) have kept running?
+(HalvesDriftZ < 2 for eta and phi, TargetErrorReached in engine/src/sampler.cpp) have kept running?
 
 A stricter stop rule changes only runs that stopped on the target while a half
 differed by >= 2 standard errors: a run the old rule kept going is kept going by the

@@ -119,6 +119,54 @@ TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
   EXPECT_FALSE(t.phi.converged);
 }
 
+// Numbers captured from main at commit 605beed (before Simulation was split into
+// phases, sampler, checkpoint and diagnostics) for Tiny(), run with
+// `dst run` (the same configuration from YAML), read back from /summary in hex:
+// the split must not change one bit. A change of physics changes them on
+// purpose (bump kPhysicsVersion and capture again).
+TEST(Simulation, SummaryEqualsTheOneCapturedBeforeTheSplit) {
+  RunConfig c = Tiny();
+  RunSummary euler = RunFresh(c, "captured_euler");
+  ASSERT_EQ(euler.termination, Termination::kCompleted) << euler.message;
+  EXPECT_EQ(euler.phi.value, 0x1.47ed3a45621b3p-1);
+  EXPECT_EQ(euler.phi.err, 0x1.0d77ee0909598p-10);
+  EXPECT_EQ(euler.eta.value, 0x1.2f03e3fc1727ep+5);
+  EXPECT_EQ(euler.eta.err, 0x1.0c163d7270e9ep+2);
+  EXPECT_EQ(euler.mu.value, 0x1.7709acdf25a1fp-1);
+  EXPECT_EQ(euler.chi_f.value, 0x1.e84ceeab453aep-1);
+  EXPECT_EQ(euler.chi_f_force.value, 0x1.ff71ca98469b6p-1);
+  EXPECT_EQ(euler.z.value, 0x1.0aff2081deb4bp+1);
+  EXPECT_EQ(euler.pressure.value, 0x1.08c0857ee7bd5p+0);
+  EXPECT_EQ(euler.sigma_xy.value, 0x1.83dc0519b73d5p-1);
+  EXPECT_EQ(euler.strain, 0x1.0003350c20f99p+0);
+  EXPECT_EQ(euler.transient_strain, 0x1.99af4b2a466c4p-3);
+  EXPECT_EQ(euler.max_overlap, 0x1.3823a98977600p-7);
+  EXPECT_EQ(euler.dt, 0x1.02c8454f28356p-8);
+  EXPECT_EQ(euler.steps, 12663);
+  EXPECT_EQ(euler.samples, 40);
+
+  c.run.integrator = Integrator::kRkc;
+  c.run.rkc_stages = 8;
+  RunSummary rkc = RunFresh(c, "captured_rkc");
+  ASSERT_EQ(rkc.termination, Termination::kCompleted) << rkc.message;
+  EXPECT_EQ(rkc.phi.value, 0x1.47ebfa2ee5adbp-1);
+  EXPECT_EQ(rkc.phi.err, 0x1.0f73a2d91a2d1p-10);
+  EXPECT_EQ(rkc.eta.value, 0x1.2f8745e1a1376p+5);
+  EXPECT_EQ(rkc.eta.err, 0x1.0ca6626c25597p+2);
+  EXPECT_EQ(rkc.mu.value, 0x1.77cd693995ed7p-1);
+  EXPECT_EQ(rkc.chi_f.value, 0x1.e93f5173a02bbp-1);
+  EXPECT_EQ(rkc.chi_f_force.value, 0x1.ff7a382aff035p-1);
+  EXPECT_EQ(rkc.z.value, 0x1.0a096eb35b1f3p+1);
+  EXPECT_EQ(rkc.pressure.value, 0x1.08a92f41abcfbp+0);
+  EXPECT_EQ(rkc.sigma_xy.value, 0x1.8484307cf7513p-1);
+  EXPECT_EQ(rkc.strain, 0x1.0058685db959dp+0);
+  EXPECT_EQ(rkc.transient_strain, 0x1.9c29c0e701da8p-3);
+  EXPECT_EQ(rkc.max_overlap, 0x1.396eb8ce32f80p-7);
+  EXPECT_EQ(rkc.dt, 0x1.f6a34f2634357p-4);
+  EXPECT_EQ(rkc.steps, 408);
+  EXPECT_EQ(rkc.samples, 40);
+}
+
 TEST(Simulation, BitwiseSameResultForEveryThreadCount) {
   // The pair pass splits across threads without races and the scatter runs in list
   // order, so the thread count cannot change a single bit.

@@ -1,0 +1,165 @@
+#include "run_context.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "dst/engine/measure.hpp"
+#include "dst/engine/packing.hpp"
+#include "dst/version.hpp"
+#include "sampler.hpp"
+
+namespace dst {
+
+RunContext::RunContext(const RunConfig& config, const Provenance& provenance, const RunOptions& options)
+    : cfg(config), opt(options), units(DeriveUnits(config)) {
+  a.provenance = provenance;
+  if (a.provenance.git_describe.empty()) a.provenance.git_describe = kGitDescribe;
+  a.provenance.seed = config.system.seed;
+  fp.kn = units.kn;
+  fp.kt = units.kt;
+  fp.model = config.friction.model;
+  fp.mu = config.friction.mu;
+  fp.fcl = units.fcl;
+  fp.threads = config.run.threads;
+}
+
+std::string RunContext::Path(const char* name) const {
+  return (std::filesystem::path(opt.output_dir) / name).string();
+}
+
+double RunContext::ZetaWall() const {
+  double z = 0.0;
+  for (int k = a.state.first_top(); k < a.state.total(); ++k) z += a.state.p.zeta[k];
+  return z;
+}
+
+MotionParams RunContext::DrainedSettleMotion() const {
+  // A preparation device only: the fluid dilates with the gap, V^a_y =
+  // (dh/dt)(y - y_bottom)/h, so the gap relaxes from the compacted to the sheared
+  // density in ~1000 eta0/P instead of draining every disk through the fluid.
+  MotionParams mp = MeasuredMotion();
+  mp.drained = true;
+  return mp;
+}
+
+void RunContext::DeriveStateBounds() {
+  min_zeta = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < a.state.n_free; ++k) min_zeta = std::min(min_zeta, a.state.p.zeta[k]);
+  // Walls lift off when the global area fraction falls below 0.15: no dense
+  // suspension is left to measure.
+  liftoff_gap = a.state.free_area / (a.state.lx * 0.15) + a.state.wall_radius_bottom + a.state.wall_radius_top;
+}
+
+void RunContext::StartPhaseClock(double strain) {
+  phase_start_seconds_ = clock.WallSeconds(a.counters);
+  phase_start_strain_ = strain;
+}
+
+void RunContext::Report(Phase phase, double strain, double target, long step, bool force) {
+  if (!opt.on_progress) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (!force && std::chrono::duration<double>(now - last_report_).count() < opt.progress_interval_seconds) return;
+  last_report_ = now;
+  Progress p;
+  p.phase = phase;
+  p.strain = strain;
+  p.strain_target = target;
+  p.step = step;
+  p.elapsed_seconds = clock.WallSeconds(a.counters);
+  const double phase_seconds = p.elapsed_seconds - phase_start_seconds_;
+  const double done = strain - phase_start_strain_;
+  if (done > 0 && target > strain) p.eta_seconds = phase_seconds * (target - strain) / done;
+  const auto& v = a.series.values;
+  if (auto it = v.find("phi"); it != v.end() && !it->second.empty()) p.phi = it->second.back();
+  if (auto it = v.find("eta"); it != v.end() && !it->second.empty()) p.eta = it->second.back();
+  opt.on_progress(p);
+}
+
+bool RunContext::Forces(double dt, bool keep_pair_forces) {
+  fp.dt = dt;
+  fp.keep_pair_forces = keep_pair_forces;
+  if (list.NeedsRebuild(a.state)) {
+    list.Build(a.state);
+    ++a.counters.list_builds;
+  }
+  OverlapFault fault;
+  fault.previous_overlap = last_stats.max_rel_overlap;
+  last_stats = ComputeContactForces(a.state, list, fp);
+  fault.bound = site.OverlapBound(cfg.run);
+  // !(x <= bound) also catches NaN.
+  if (last_stats.max_rel_overlap <= fault.bound) return true;
+  // The overlaps depend on the positions only: a second, storing pass finds the
+  // same worst pair (the history it advances is discarded with the failed run).
+  if (!keep_pair_forces) RefreshPairForces();
+  LocateWorstOverlap(list, &last_stats.worst_i, &last_stats.worst_j);
+  fault.overlap = last_stats.max_rel_overlap;
+  fault.worst_i = last_stats.worst_i;
+  fault.worst_j = last_stats.worst_j;
+  blow_up = OverlapFaultMessage(fault, cfg, units, site, a.counters);
+  return false;
+}
+
+bool RunContext::BeginStep(const MotionParams& mp, double dt, bool measures) {
+  if (!rkc) return Forces(dt, measures);
+  // The springs are part of rkc's state: this evaluation projects them (dt = 0).
+  if (!Forces(0.0, measures)) return false;
+  ComputeVelocities(a.state, mp);
+  rkc->BeginStep(a.state, list);
+  return true;
+}
+
+double RunContext::FinishStep(const MotionParams& mp, double dt) {
+  if (!rkc) return AdvanceEuler(a.state, mp, dt);
+  std::string why;
+  if (!rkc->FinishStep(a.state, list, fp, mp, dt, 0.25 * list.skin(), &why)) {
+    blow_up = why + " " + site.Where(a.counters);
+    return -1.0;
+  }
+  return rkc->last_max_move();
+}
+
+void RunContext::RefreshPairForces() {
+  const std::vector<double> xi_x = list.xi_x, xi_y = list.xi_y;
+  fp.keep_pair_forces = true;
+  ComputeContactForces(a.state, list, fp);
+  list.xi_x = xi_x;
+  list.xi_y = xi_y;
+}
+
+bool RunContext::CheckParticles() {
+  blow_up = ParticleFault(a.state, liftoff_gap, cfg, site, a.counters);
+  return blow_up.empty();
+}
+
+void RunContext::Sample() { RecordSample(&a, list, cfg, units); }
+
+void RunContext::TakeSnapshot() {
+  Snapshot sn;
+  sn.step = a.counters.step;
+  sn.time = a.counters.time;
+  sn.strain = a.counters.strain;
+  sn.x = a.state.p.x;
+  sn.y = a.state.p.y;
+  sn.theta = a.state.p.theta;
+  sn.frictional_contacts = FrictionalContactCounts(a.state, list);
+  a.snapshots.push_back(std::move(sn));
+}
+
+void RunContext::WriteCheckpoint() {
+  clock.Bank(&a.counters);
+  WriteCheckpointFile(Path("checkpoint.h5"), &a, list);
+}
+
+bool RunContext::TryResume() {
+  if (!opt.resume) return false;
+  std::optional<RunArchive> saved = ReadCheckpointToResume(Path("checkpoint.h5"), a.provenance);
+  if (!saved) return false;
+  a = std::move(*saved);
+  AssignDrag(a.state);  // derived from the radii, so not stored
+  list.Build(a.state);
+  list.SetHistory(a.history.i, a.history.j, a.history.xi_x, a.history.xi_y);
+  need_compaction = false;
+  return true;
+}
+
+}  // namespace dst

@@ -1,0 +1,153 @@
+// Checkpoint I/O: what a resume reads back, and every /checkpoint field round trips.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "checkpoint.hpp"
+#include "dst/engine/packing.hpp"
+#include "sampler.hpp"
+#include "test_util.hpp"
+
+namespace dst {
+namespace {
+
+RunArchive SmallArchive(const std::string& hash) {
+  const RunConfig c = testing::SmallPressureRun(1e-2, 60, 8.0);
+  RunArchive a;
+  a.provenance.config_hash = hash;
+  a.provenance.resolved_yaml = "test: " + hash + "\n";
+  a.provenance.command_line = "first session";
+  a.provenance.git_describe = "old build";
+  a.state = CreateRandomPacking(c);
+  a.series.step = {0, 1};
+  a.series.time = {0.0, 1.0};
+  a.series.strain = {0.0, 0.01};
+  a.series.values["phi"] = {0.8, 0.81};  // a build that sampled phi alone
+  a.velocity_profile_sum = {1.0, 2.0};
+  a.velocity_profile_count = {1.0, 1.0};
+  return a;
+}
+
+TEST(Checkpoint, NoFileNothingToResume) {
+  EXPECT_FALSE(ReadCheckpointToResume(testing::TempDir("no_checkpoint") + "/checkpoint.h5", Provenance{}));
+}
+
+TEST(Checkpoint, ResumeKeepsThisSessionsProvenanceAndFillsMissingObservables) {
+  const std::string path = testing::TempDir("checkpoint_resume") + "/checkpoint.h5";
+  RunArchive a = SmallArchive("h");
+  a.summary.eta.value = 3.0;
+  a.has_summary = true;
+  NeighborList list(0.3);
+  list.Build(a.state);
+  WriteCheckpointFile(path, &a, list);
+  EXPECT_EQ(a.history.i, list.pi);  // the list's history went into the archive
+
+  Provenance now;
+  now.config_hash = "h";
+  now.command_line = "second session";
+  now.git_describe = "new build";
+  const std::optional<RunArchive> back = ReadCheckpointToResume(path, now);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->provenance.command_line, "second session");
+  EXPECT_EQ(back->provenance.git_describe, "new build");
+  EXPECT_EQ(back->provenance.resolved_yaml, "test: h\n");
+  EXPECT_FALSE(back->has_summary);
+  EXPECT_EQ(back->state.p.x, a.state.p.x);
+  EXPECT_EQ(back->series.values.at("phi"), a.series.values.at("phi"));
+  for (const char* name : kObservables) {
+    ASSERT_EQ(back->series.values.at(name).size(), 2u) << name;
+    if (std::string(name) != "phi") {
+      EXPECT_TRUE(std::isnan(back->series.values.at(name)[0])) << name;
+    }
+  }
+
+  now.config_hash = "other";
+  EXPECT_THROW(ReadCheckpointToResume(path, now), std::runtime_error);
+  EXPECT_TRUE(std::filesystem::exists(path));
+}
+
+// Every field of /checkpoint reads back as written (the one field list in
+// run_file.cpp writes and reads them all).
+TEST(Checkpoint, EveryFieldRoundTrips) {
+  const std::string path = testing::TempDir("checkpoint_fields") + "/checkpoint.h5";
+  RunArchive a = SmallArchive("f");
+  SystemState& s = a.state;
+  for (int k = 0; k < s.total(); ++k) {
+    s.p.vx[k] = 0.1 * k;
+    s.p.vy[k] = -0.2 * k;
+    s.p.omega[k] = 0.3 * k;
+  }
+  s.v_top = -0.125;
+  a.history.i = {0, 1, 2};
+  a.history.j = {3, 4, 5};
+  a.history.xi_x = {0.01, 0.02, 0.03};
+  a.history.xi_y = {-0.01, -0.02, -0.03};
+  LoopCounters& c = a.counters;
+  c.step = 11;
+  c.compaction_steps = 12;
+  c.time = 1.5;
+  c.strain = 2.5;
+  c.next_sample = 3.5;
+  c.next_snapshot = 4.5;
+  c.next_checkpoint = 5.5;
+  c.next_target_check = 6.5;
+  c.dt = 7.5e-3;
+  c.wall_seconds = 8.5;
+  c.cpu_seconds = 9.5;
+  c.list_builds = 13;
+  WriteRunArchive(path, a, /*with_checkpoint=*/true);
+  const RunArchive b = ReadRunArchive(path);
+  const SystemState& t = b.state;
+  EXPECT_EQ(t.n_free, s.n_free);
+  EXPECT_EQ(t.n_bottom, s.n_bottom);
+  EXPECT_EQ(t.n_top, s.n_top);
+  EXPECT_EQ(t.p.x, s.p.x);
+  EXPECT_EQ(t.p.y, s.p.y);
+  EXPECT_EQ(t.p.theta, s.p.theta);
+  EXPECT_EQ(t.p.vx, s.p.vx);
+  EXPECT_EQ(t.p.vy, s.p.vy);
+  EXPECT_EQ(t.p.omega, s.p.omega);
+  EXPECT_EQ(t.p.radius, s.p.radius);
+  EXPECT_EQ(t.p.mu, s.p.mu);
+  EXPECT_EQ(t.p.kind, s.p.kind);
+  EXPECT_EQ(t.lx, s.lx);
+  EXPECT_EQ(t.y_bottom, s.y_bottom);
+  EXPECT_EQ(t.y_top, s.y_top);
+  EXPECT_EQ(t.v_top, s.v_top);
+  EXPECT_EQ(t.wall_radius_bottom, s.wall_radius_bottom);
+  EXPECT_EQ(t.wall_radius_top, s.wall_radius_top);
+  EXPECT_EQ(t.free_area, s.free_area);
+  EXPECT_EQ(b.history.i, a.history.i);
+  EXPECT_EQ(b.history.j, a.history.j);
+  EXPECT_EQ(b.history.xi_x, a.history.xi_x);
+  EXPECT_EQ(b.history.xi_y, a.history.xi_y);
+  const LoopCounters& d = b.counters;
+  EXPECT_EQ(d.step, c.step);
+  EXPECT_EQ(d.compaction_steps, c.compaction_steps);
+  EXPECT_EQ(d.time, c.time);
+  EXPECT_EQ(d.strain, c.strain);
+  EXPECT_EQ(d.next_sample, c.next_sample);
+  EXPECT_EQ(d.next_snapshot, c.next_snapshot);
+  EXPECT_EQ(d.next_checkpoint, c.next_checkpoint);
+  EXPECT_EQ(d.next_target_check, c.next_target_check);
+  EXPECT_EQ(d.dt, c.dt);
+  EXPECT_EQ(d.wall_seconds, c.wall_seconds);
+  EXPECT_EQ(d.cpu_seconds, c.cpu_seconds);
+  EXPECT_EQ(d.list_builds, c.list_builds);
+}
+
+TEST(SessionClock, BankMovesTheSessionIntoTheCounters) {
+  SessionClock clock;
+  LoopCounters c;
+  c.wall_seconds = 100.0;
+  c.cpu_seconds = 50.0;
+  EXPECT_GE(clock.WallSeconds(c), 100.0);
+  clock.Bank(&c);
+  EXPECT_GE(c.wall_seconds, 100.0);
+  EXPECT_GE(c.cpu_seconds, 50.0);
+  EXPECT_GE(clock.WallSeconds(c), c.wall_seconds);
+}
+
+}  // namespace
+}  // namespace dst

@@ -1,0 +1,107 @@
+// The sampler and its stop rule on hand-made series.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "dst/engine/dynamics.hpp"
+#include "dst/engine/packing.hpp"
+#include "sampler.hpp"
+#include "test_util.hpp"
+
+namespace dst {
+namespace {
+
+// n samples every 0.1 strain: eta ~ N(10, 1), phi ~ N(0.8, 0.001) plus phi_drift
+// per sample, pressure and chi_f noise too (the transient detection reads them).
+Series WhiteNoiseSeries(int n, double phi_drift = 0.0) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  Series se;
+  for (int k = 0; k < n; ++k) {
+    se.step.push_back(k);
+    se.time.push_back(k);
+    se.strain.push_back(0.1 * k);
+    se.values["eta"].push_back(10.0 + unit(rng));
+    se.values["phi"].push_back(0.8 + 0.001 * unit(rng) + phi_drift * k);
+    se.values["chi_f"].push_back(0.5 + 0.01 * unit(rng));
+    se.values["pressure"].push_back(1.0 + 0.1 * unit(rng));
+  }
+  return se;
+}
+
+TEST(Sampler, TransientAtRunTransientOrDetected) {
+  Series se = WhiteNoiseSeries(400);
+  EXPECT_EQ(TransientSamples(se, 0.0), 0u);
+  EXPECT_EQ(TransientSamples(se, 0.25), 3u);  // the first sample at strain >= 0.25
+  EXPECT_EQ(TransientSamples(se, 1e9), se.size());
+  // A relaxation at the start of phi is cut by the detection.
+  for (int k = 0; k < 100; ++k) se.values["phi"][k] -= 0.05 * std::exp(-k / 20.0);
+  EXPECT_GT(TransientSamples(se, -1.0), 20u);
+}
+
+TEST(Sampler, SteadyEstimatesStartAtTheFirstSample) {
+  Series se;
+  se.values["a"] = {100.0, 1.0, 2.0, 3.0};
+  se.values["b"] = {1.0, 2.0, 2.0, 2.0};
+  EXPECT_DOUBLE_EQ(SteadyEstimate(se, "a", 1).value, 2.0);
+  EXPECT_DOUBLE_EQ(SteadyRatio(se, "a", "b", 1).value, 1.0);  // ratio of means, not mean of ratios
+  EXPECT_DOUBLE_EQ(SteadyEstimate(se, "a", 0).value, 26.5);
+}
+
+TEST(Sampler, StrainCapIsMaxTimeWhenSooner) {
+  RunSettings run;
+  run.strain = 100.0;
+  run.max_time = 0.0;
+  EXPECT_DOUBLE_EQ(ShearStrainCap(run, 0.1), 100.0);
+  run.max_time = 200.0;
+  EXPECT_DOUBLE_EQ(ShearStrainCap(run, 0.1), 20.0);
+  EXPECT_DOUBLE_EQ(ShearStrainCap(run, 1.0), 100.0);
+}
+
+TEST(Sampler, TargetStopNeedsConvergedErrorsMeasureTimeAndNoDrift) {
+  RunSettings run;
+  run.transient = 0.0;
+  run.target_rel_error = 0.05;
+  run.target_phi_error = 0.001;
+  run.min_measure_time = 0.0;
+  const Series steady = WhiteNoiseSeries(4000);
+  const double strain = steady.strain.back();
+  const auto reached = TargetErrorReached(run, steady, strain, 1.0);
+  ASSERT_TRUE(reached.has_value());
+  EXPECT_NE(reached->find("halves agree"), std::string::npos) << *reached;
+  // Not before run.min_measure_time of averaging (strain 400 at gammadot 1).
+  run.min_measure_time = 500.0;
+  EXPECT_FALSE(TargetErrorReached(run, steady, strain, 1.0).has_value());
+  run.min_measure_time = 0.0;
+  // Not while phi drifts (the halves disagree), though its error is small.
+  EXPECT_FALSE(TargetErrorReached(run, WhiteNoiseSeries(4000, 1e-6), strain, 1.0).has_value());
+  // Not on a series too short for the errors to converge.
+  EXPECT_FALSE(TargetErrorReached(run, WhiteNoiseSeries(20), 2.0, 1.0).has_value());
+}
+
+TEST(Sampler, RecordSampleAppendsEveryObservableAndTheProfile) {
+  const RunConfig c = testing::SmallPressureRun(1e-2, 60, 8.0);
+  RunArchive a;
+  a.state = CreateRandomPacking(c);
+  a.counters.step = 5;
+  a.counters.strain = 0.5;
+  NeighborList list(0.3);
+  list.Build(a.state);
+  ForceParams fp;
+  fp.kn = c.contact.kn;
+  fp.keep_pair_forces = true;
+  ComputeContactForces(a.state, list, fp);
+  RecordSample(&a, list, c, DeriveUnits(c));
+  RecordSample(&a, list, c, DeriveUnits(c));
+  ASSERT_EQ(a.series.size(), 2u);
+  EXPECT_EQ(a.series.step[1], 5);
+  EXPECT_EQ(a.series.strain[1], 0.5);
+  EXPECT_EQ(a.series.values.size(), std::size(kObservables));
+  for (const char* name : kObservables) EXPECT_EQ(a.series.values.at(name).size(), 2u) << name;
+  EXPECT_EQ(a.velocity_profile_sum.size(), static_cast<std::size_t>(c.output.velocity_bins));
+}
+
+}  // namespace
+}  // namespace dst
