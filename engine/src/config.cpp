@@ -1,6 +1,7 @@
 #include "dst/engine/config.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -65,20 +66,36 @@ struct Checker {
 
 bool RunConfig::IsValid(std::string* why) const {
   Checker c{why};
-  const double values[] = {system.lx, system.polydispersity, system.excluded_layers, contact.kn,
-                           contact.kt_over_kn, friction.mu, friction.fcl,
-                           friction.frictional_fraction, control.J, control.phi, control.rate,
-                           run.strain, run.transient, run.settle_strain, run.settle_time, run.undrained_settle_time, run.dt_factor, run.max_displacement,
-                           run.sample_every, run.checkpoint_every, run.target_rel_error,
-                           run.target_phi_error, run.min_measure_time, run.max_time, run.max_overlap, output.snapshot_every};
-  const char* names[] = {"system.lx", "system.polydispersity", "system.excluded_layers",
-                         "contact.kn", "contact.kt_over_kn", "friction.mu", "friction.fcl",
-                         "friction.frictional_fraction", "control.J", "control.phi",
-                         "control.rate", "run.strain", "run.transient", "run.settle_strain", "run.settle_time", "run.undrained_settle_time", "run.dt_factor",
-                         "run.max_displacement", "run.sample_every", "run.checkpoint_every",
-                         "run.target_rel_error", "run.target_phi_error", "run.min_measure_time", "run.max_time",
-                         "run.max_overlap", "output.snapshot_every"};
-  for (std::size_t i = 0; i < std::size(values); ++i) c.finite(names[i], values[i]);
+  // Every real-valued key, named once beside its value: each must be finite.
+  const std::pair<const char*, double> real_keys[] = {
+      {"system.lx", system.lx},
+      {"system.polydispersity", system.polydispersity},
+      {"system.excluded_layers", system.excluded_layers},
+      {"contact.kn", contact.kn},
+      {"contact.kt_over_kn", contact.kt_over_kn},
+      {"friction.mu", friction.mu},
+      {"friction.fcl", friction.fcl},
+      {"friction.frictional_fraction", friction.frictional_fraction},
+      {"control.J", control.J},
+      {"control.phi", control.phi},
+      {"control.rate", control.rate},
+      {"run.strain", run.strain},
+      {"run.transient", run.transient},
+      {"run.settle_strain", run.settle_strain},
+      {"run.settle_time", run.settle_time},
+      {"run.undrained_settle_time", run.undrained_settle_time},
+      {"run.dt_factor", run.dt_factor},
+      {"run.max_displacement", run.max_displacement},
+      {"run.sample_every", run.sample_every},
+      {"run.checkpoint_every", run.checkpoint_every},
+      {"run.target_rel_error", run.target_rel_error},
+      {"run.target_phi_error", run.target_phi_error},
+      {"run.min_measure_time", run.min_measure_time},
+      {"run.max_time", run.max_time},
+      {"run.max_overlap", run.max_overlap},
+      {"output.snapshot_every", output.snapshot_every},
+  };
+  for (const auto& [key, value] : real_keys) c.finite(key, value);
   c.require(system.n >= 2, "system.n", system.n, "must be at least 2");
   c.require(system.n <= 10'000'000, "system.n", system.n, "must be at most 1e7");
   c.require(system.polydispersity >= 0 && system.polydispersity < 1, "system.polydispersity",

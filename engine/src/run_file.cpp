@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <optional>
+#include <type_traits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -168,48 +170,128 @@ void WriteParameters(hid_t file, const Provenance& p) {
   h5::AttrInt(g, "seed", static_cast<long long>(p.seed));
 }
 
+// Where a /checkpoint field lives: an attribute of the group, a dataset with one
+// entry per particle (checked against the counts), or a dataset of any length.
+enum class CheckpointStorage { kAttribute, kPerParticle, kDataset };
+
+struct CheckpointField {
+  const char* name;
+  CheckpointStorage storage;
+  // An attribute added after older checkpoints were written reads as this when
+  // absent; without one a missing field is an error.
+  std::optional<double> if_absent = std::nullopt;
+};
+
+// The one list of /checkpoint fields, in file order: WriteCheckpoint and
+// ReadCheckpoint both walk it, so the two can never disagree. The counts come
+// first: the per-particle arrays are sized by them.
+template <class Archive, class Visitor>
+void ForEachCheckpointField(Archive& a, Visitor&& visit) {
+  using S = CheckpointStorage;
+  auto& st = a.state;
+  auto& p = st.p;
+  visit(CheckpointField{"n_free", S::kAttribute}, st.n_free);
+  visit(CheckpointField{"n_bottom", S::kAttribute}, st.n_bottom);
+  visit(CheckpointField{"n_top", S::kAttribute}, st.n_top);
+  visit(CheckpointField{"x", S::kPerParticle}, p.x);
+  visit(CheckpointField{"y", S::kPerParticle}, p.y);
+  visit(CheckpointField{"theta", S::kPerParticle}, p.theta);
+  visit(CheckpointField{"vx", S::kPerParticle}, p.vx);
+  visit(CheckpointField{"vy", S::kPerParticle}, p.vy);
+  visit(CheckpointField{"omega", S::kPerParticle}, p.omega);
+  visit(CheckpointField{"radius", S::kPerParticle}, p.radius);
+  visit(CheckpointField{"mu", S::kPerParticle}, p.mu);
+  visit(CheckpointField{"kind", S::kPerParticle}, p.kind);
+  visit(CheckpointField{"lx", S::kAttribute}, st.lx);
+  visit(CheckpointField{"y_bottom", S::kAttribute}, st.y_bottom);
+  visit(CheckpointField{"y_top", S::kAttribute}, st.y_top);
+  visit(CheckpointField{"v_top", S::kAttribute}, st.v_top);
+  visit(CheckpointField{"wall_radius_bottom", S::kAttribute}, st.wall_radius_bottom);
+  visit(CheckpointField{"wall_radius_top", S::kAttribute}, st.wall_radius_top);
+  visit(CheckpointField{"free_area", S::kAttribute}, st.free_area);
+  auto& h = a.history;
+  visit(CheckpointField{"history_i", S::kDataset}, h.i);
+  visit(CheckpointField{"history_j", S::kDataset}, h.j);
+  visit(CheckpointField{"history_xi_x", S::kDataset}, h.xi_x);
+  visit(CheckpointField{"history_xi_y", S::kDataset}, h.xi_y);
+  auto& c = a.counters;
+  visit(CheckpointField{"step", S::kAttribute}, c.step);
+  visit(CheckpointField{"compaction_steps", S::kAttribute}, c.compaction_steps);
+  visit(CheckpointField{"time", S::kAttribute}, c.time);
+  visit(CheckpointField{"strain", S::kAttribute}, c.strain);
+  visit(CheckpointField{"next_sample", S::kAttribute}, c.next_sample);
+  visit(CheckpointField{"next_snapshot", S::kAttribute}, c.next_snapshot);
+  visit(CheckpointField{"next_checkpoint", S::kAttribute}, c.next_checkpoint);
+  visit(CheckpointField{"next_target_check", S::kAttribute, -1.0}, c.next_target_check);  // < 0: unset
+  visit(CheckpointField{"dt", S::kAttribute}, c.dt);
+  visit(CheckpointField{"wall_seconds", S::kAttribute}, c.wall_seconds);
+  visit(CheckpointField{"cpu_seconds", S::kAttribute, 0.0}, c.cpu_seconds);
+  visit(CheckpointField{"list_builds", S::kAttribute}, c.list_builds);
+}
+
+struct CheckpointWriter {
+  hid_t group;
+  template <class T>
+  void operator()(const CheckpointField& f, const T& value) const {
+    if constexpr (std::is_same_v<T, std::vector<double>>) {
+      h5::WriteDoubles(group, f.name, value);
+    } else if constexpr (std::is_same_v<T, std::vector<int>> || std::is_same_v<T, std::vector<ParticleKind>>) {
+      std::vector<long long> wide;
+      wide.reserve(value.size());
+      for (auto v : value) wide.push_back(static_cast<long long>(v));
+      h5::WriteInts(group, f.name, wide);
+    } else if constexpr (std::is_integral_v<T>) {
+      h5::AttrInt(group, f.name, value);
+    } else {
+      static_assert(std::is_same_v<T, double>);
+      h5::AttrDouble(group, f.name, value);
+    }
+  }
+};
+
+struct CheckpointReader {
+  hid_t group;
+  SystemState* state;  // the per-particle arrays are sized by its counts
+  template <class T>
+  void operator()(const CheckpointField& f, T& value) const {
+    if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>> ||
+                  std::is_same_v<T, std::vector<ParticleKind>>) {
+      T read;
+      if constexpr (std::is_same_v<T, std::vector<double>>) {
+        read = h5::ReadDoubles(group, f.name);
+      } else {
+        for (auto v : h5::ReadInts(group, f.name)) read.push_back(static_cast<typename T::value_type>(v));
+      }
+      if (f.storage == CheckpointStorage::kPerParticle) {
+        const auto expected = static_cast<std::size_t>(state->total());
+        if (read.size() != expected)
+          throw std::runtime_error(
+              fmt::format("/checkpoint/{} has {} entries, expected {}", f.name, read.size(), expected));
+        // The first per-particle field sizes every array (forces, drags too).
+        if (state->p.size() != expected) state->p.resize(expected);
+      }
+      value = std::move(read);
+    } else {
+      if (f.if_absent && !h5::HasAttr(group, f.name)) {
+        value = static_cast<T>(*f.if_absent);
+      } else if constexpr (std::is_integral_v<T>) {
+        value = static_cast<T>(h5::ReadAttrInt(group, f.name));
+      } else {
+        value = h5::ReadAttrDouble(group, f.name);
+      }
+    }
+  }
+};
+
 void WriteCheckpoint(hid_t file, const RunArchive& a) {
-  const SystemState& st = a.state;
   Handle g = h5::CreateGroup(file, "checkpoint");
-  const Particles& p = st.p;
-  h5::WriteDoubles(g, "x", p.x);
-  h5::WriteDoubles(g, "y", p.y);
-  h5::WriteDoubles(g, "theta", p.theta);
-  h5::WriteDoubles(g, "vx", p.vx);
-  h5::WriteDoubles(g, "vy", p.vy);
-  h5::WriteDoubles(g, "omega", p.omega);
-  h5::WriteDoubles(g, "radius", p.radius);
-  h5::WriteDoubles(g, "mu", p.mu);
-  std::vector<long long> kind;
-  for (auto k : p.kind) kind.push_back(static_cast<long long>(k));
-  h5::WriteInts(g, "kind", kind);
-  h5::AttrInt(g, "n_free", st.n_free);
-  h5::AttrInt(g, "n_bottom", st.n_bottom);
-  h5::AttrInt(g, "n_top", st.n_top);
-  h5::AttrDouble(g, "lx", st.lx);
-  h5::AttrDouble(g, "y_bottom", st.y_bottom);
-  h5::AttrDouble(g, "y_top", st.y_top);
-  h5::AttrDouble(g, "v_top", st.v_top);
-  h5::AttrDouble(g, "wall_radius_bottom", st.wall_radius_bottom);
-  h5::AttrDouble(g, "wall_radius_top", st.wall_radius_top);
-  h5::AttrDouble(g, "free_area", st.free_area);
-  h5::WriteInts(g, "history_i", ToLL(a.history.i));
-  h5::WriteInts(g, "history_j", ToLL(a.history.j));
-  h5::WriteDoubles(g, "history_xi_x", a.history.xi_x);
-  h5::WriteDoubles(g, "history_xi_y", a.history.xi_y);
-  const LoopCounters& c = a.counters;
-  h5::AttrInt(g, "step", c.step);
-  h5::AttrInt(g, "compaction_steps", c.compaction_steps);
-  h5::AttrDouble(g, "time", c.time);
-  h5::AttrDouble(g, "strain", c.strain);
-  h5::AttrDouble(g, "next_sample", c.next_sample);
-  h5::AttrDouble(g, "next_snapshot", c.next_snapshot);
-  h5::AttrDouble(g, "next_checkpoint", c.next_checkpoint);
-  h5::AttrDouble(g, "next_target_check", c.next_target_check);
-  h5::AttrDouble(g, "dt", c.dt);
-  h5::AttrDouble(g, "wall_seconds", c.wall_seconds);
-  h5::AttrDouble(g, "cpu_seconds", c.cpu_seconds);
-  h5::AttrInt(g, "list_builds", c.list_builds);
+  ForEachCheckpointField(a, CheckpointWriter{g});
+}
+
+void ReadCheckpoint(hid_t file, RunArchive& a) {
+  if (!h5::Exists(file, "checkpoint")) throw std::runtime_error("has no /checkpoint group (written by an older dst?)");
+  Handle g = h5::OpenGroup(file, "checkpoint");
+  ForEachCheckpointField(a, CheckpointReader{g, &a.state});
 }
 
 }  // namespace
@@ -323,57 +405,8 @@ RunArchive ReadRunArchive(const std::string& path) {
       a.provenance.command_line = h5::ReadAttrString(g, "command_line");
       a.provenance.seed = static_cast<std::uint64_t>(h5::ReadAttrInt(g, "seed"));
     }
-    if (!h5::Exists(file, "checkpoint"))
-      throw std::runtime_error("has no /checkpoint group (written by an older dst?)");
-    Handle g = h5::OpenGroup(file, "checkpoint");
-    SystemState& st = a.state;
-    st.n_free = static_cast<int>(h5::ReadAttrInt(g, "n_free"));
-    st.n_bottom = static_cast<int>(h5::ReadAttrInt(g, "n_bottom"));
-    st.n_top = static_cast<int>(h5::ReadAttrInt(g, "n_top"));
-    st.p.resize(st.total());
-    Particles& p = st.p;
-    auto read_into = [&](const char* name, std::vector<double>& dst) {
-      std::vector<double> v = h5::ReadDoubles(g, name);
-      if (v.size() != dst.size())
-        throw std::runtime_error(fmt::format("/checkpoint/{} has {} entries, expected {}", name,
-                                             v.size(), dst.size()));
-      dst = std::move(v);
-    };
-    read_into("x", p.x);
-    read_into("y", p.y);
-    read_into("theta", p.theta);
-    read_into("vx", p.vx);
-    read_into("vy", p.vy);
-    read_into("omega", p.omega);
-    read_into("radius", p.radius);
-    read_into("mu", p.mu);
-    const auto kind = h5::ReadInts(g, "kind");
-    for (std::size_t k = 0; k < kind.size() && k < p.kind.size(); ++k)
-      p.kind[k] = static_cast<ParticleKind>(kind[k]);
-    st.lx = h5::ReadAttrDouble(g, "lx");
-    st.y_bottom = h5::ReadAttrDouble(g, "y_bottom");
-    st.y_top = h5::ReadAttrDouble(g, "y_top");
-    st.v_top = h5::ReadAttrDouble(g, "v_top");
-    st.wall_radius_bottom = h5::ReadAttrDouble(g, "wall_radius_bottom");
-    st.wall_radius_top = h5::ReadAttrDouble(g, "wall_radius_top");
-    st.free_area = h5::ReadAttrDouble(g, "free_area");
-    for (auto v : h5::ReadInts(g, "history_i")) a.history.i.push_back(static_cast<int>(v));
-    for (auto v : h5::ReadInts(g, "history_j")) a.history.j.push_back(static_cast<int>(v));
-    a.history.xi_x = h5::ReadDoubles(g, "history_xi_x");
-    a.history.xi_y = h5::ReadDoubles(g, "history_xi_y");
-    LoopCounters& c = a.counters;
-    c.step = h5::ReadAttrInt(g, "step");
-    c.compaction_steps = h5::ReadAttrInt(g, "compaction_steps");
-    c.time = h5::ReadAttrDouble(g, "time");
-    c.strain = h5::ReadAttrDouble(g, "strain");
-    c.next_sample = h5::ReadAttrDouble(g, "next_sample");
-    c.next_snapshot = h5::ReadAttrDouble(g, "next_snapshot");
-    c.next_checkpoint = h5::ReadAttrDouble(g, "next_checkpoint");
-    c.next_target_check = h5::HasAttr(g, "next_target_check") ? h5::ReadAttrDouble(g, "next_target_check") : -1.0;
-    c.dt = h5::ReadAttrDouble(g, "dt");
-    c.wall_seconds = h5::ReadAttrDouble(g, "wall_seconds");
-    c.cpu_seconds = h5::HasAttr(g, "cpu_seconds") ? h5::ReadAttrDouble(g, "cpu_seconds") : 0.0;
-    c.list_builds = h5::ReadAttrInt(g, "list_builds");
+    ReadCheckpoint(file, a);
+    const SystemState& st = a.state;
 
     // Observables
     Handle obs = h5::OpenGroup(file, "observables");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <hdf5.h>
 
@@ -504,7 +505,16 @@ TEST(Config, IsValidNamesKeyValueAndConstraint) {
   c = RunConfig{};
   c.friction.fcl = std::nan("");
   EXPECT_FALSE(c.IsValid(&why));
-  EXPECT_NE(why.find("finite"), std::string::npos);
+  EXPECT_EQ(why, "friction.fcl: nan: must be finite");
+  // The first and the last real-valued key of IsValid's list.
+  c = RunConfig{};
+  c.system.lx = std::nan("");
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_EQ(why, "system.lx: nan: must be finite");
+  c = RunConfig{};
+  c.output.snapshot_every = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_EQ(why, "output.snapshot_every: inf: must be finite");
 }
 
 }  // namespace
