@@ -12,6 +12,9 @@ if(DST_NATIVE)
 endif()
 # -fno-math-errno lets sqrt vectorise (errno is never read); the hot loop needs -O3.
 target_compile_options(dst_engine PRIVATE -O3 -fno-math-errno -fno-trapping-math)
+# A switch over an enum must name every value: a new friction rule (or wall
+# motion, integrator) does not build until each dispatch handles it.
+target_compile_options(dst_engine PRIVATE -Werror=switch)
 if(DST_OPENMP AND OpenMP_CXX_FOUND)
   target_link_libraries(dst_engine PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(dst_engine PUBLIC DST_HAVE_OPENMP=1)

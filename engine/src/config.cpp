@@ -5,19 +5,13 @@
 
 #include <fmt/format.h>
 
+#include "dst/engine/contact_law.hpp"
 #include "dst/engine/summary.hpp"
 
 namespace dst {
 
-const char* ToString(FrictionModel m) {
-  switch (m) {
-    case FrictionModel::kFrictionless: return "frictionless";
-    case FrictionModel::kConstant: return "constant";
-    case FrictionModel::kCriticalLoad: return "clm";
-    case FrictionModel::kBinary: return "binary";
-  }
-  return "?";
-}
+// The keyword is the registration table's (contact_law.hpp).
+const char* ToString(FrictionModel m) { return contact::FrictionKeyword(m); }
 
 const char* ToString(ControlMode m) {
   switch (m) {

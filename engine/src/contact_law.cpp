@@ -8,4 +8,10 @@ std::optional<FrictionModel> FrictionModelFromKeyword(std::string_view keyword) 
   return std::nullopt;
 }
 
+const char* FrictionKeyword(FrictionModel m) {
+  for (const auto& e : kFrictionRules)
+    if (e.model == m) return e.keyword;
+  return "?";
+}
+
 }  // namespace dst::contact

@@ -215,21 +215,8 @@ ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceP
   std::fill(p.fx.begin(), p.fx.end(), 0.0);
   std::fill(p.fy.begin(), p.fy.end(), 0.0);
   std::fill(p.torque.begin(), p.torque.end(), 0.0);
-  PairSums sums;
-  switch (fp.model) {
-    case FrictionModel::kFrictionless:
-      sums = PairPass(s, list, fp, contact::FrictionlessRule{});
-      break;
-    case FrictionModel::kConstant:
-      sums = PairPass(s, list, fp, contact::ConstantRule{fp.mu});
-      break;
-    case FrictionModel::kCriticalLoad:
-      sums = PairPass(s, list, fp, contact::CriticalLoadRule{fp.mu, fp.fcl});
-      break;
-    case FrictionModel::kBinary:
-      sums = PairPass(s, list, fp, contact::BinaryRule{});
-      break;
-  }
+  const PairSums sums =
+      contact::WithFrictionRule(fp.model, fp.mu, fp.fcl, [&](auto rule) { return PairPass(s, list, fp, rule); });
   ForceStats stats;
   // NaN anywhere must surface: std::max drops it, so test the sum too.
   stats.max_rel_overlap =

@@ -9,13 +9,7 @@ namespace dst {
 namespace {
 
 double PairMu(const ForceParams& fp, double fn, double mu_i, double mu_j) {
-  switch (fp.model) {
-    case FrictionModel::kFrictionless: return contact::FrictionlessRule{}(fn, mu_i, mu_j);
-    case FrictionModel::kConstant: return contact::ConstantRule{fp.mu}(fn, mu_i, mu_j);
-    case FrictionModel::kCriticalLoad: return contact::CriticalLoadRule{fp.mu, fp.fcl}(fn, mu_i, mu_j);
-    case FrictionModel::kBinary: return contact::BinaryRule{}(fn, mu_i, mu_j);
-  }
-  return 0.0;
+  return contact::WithFrictionRule(fp.model, fp.mu, fp.fcl, [&](auto rule) { return rule(fn, mu_i, mu_j); });
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "dst/engine/contact_law.hpp"
 
@@ -61,14 +63,40 @@ TEST(FrictionRules, BinaryNeedsTwoFrictionalDisks) {
   EXPECT_EQ(b(1.0, 0.0, 0.0), 0.0);
 }
 
+// The models the dispatch knows, found by probing it (its switch must name every
+// enum value: -Werror=switch), against the table's rows: a value without a row,
+// or a row the dispatch does not know, fails here. No hand-typed list of models.
 TEST(FrictionRules, RegistrationTableCoversEveryModel) {
-  for (FrictionModel m : {FrictionModel::kFrictionless, FrictionModel::kConstant,
-                          FrictionModel::kCriticalLoad, FrictionModel::kBinary}) {
-    auto parsed = FrictionModelFromKeyword(ToString(m));
-    ASSERT_TRUE(parsed.has_value()) << ToString(m);
-    EXPECT_EQ(*parsed, m);
+  std::vector<FrictionModel> dispatched;
+  for (int v = 0; v < 256; ++v) {
+    const auto model = static_cast<FrictionModel>(v);
+    try {
+      WithFrictionRule(model, 1.0, 0.5, [](auto) { return 0; });
+      dispatched.push_back(model);
+    } catch (const std::logic_error&) {
+    }
+  }
+  ASSERT_EQ(dispatched.size(), std::size(kFrictionRules));
+  for (std::size_t k = 0; k < dispatched.size(); ++k) {
+    EXPECT_EQ(kFrictionRules[k].model, dispatched[k]) << kFrictionRules[k].keyword;
+    const auto parsed = FrictionModelFromKeyword(kFrictionRules[k].keyword);
+    ASSERT_TRUE(parsed.has_value()) << kFrictionRules[k].keyword;
+    EXPECT_EQ(*parsed, dispatched[k]);
+    EXPECT_STREQ(ToString(dispatched[k]), kFrictionRules[k].keyword);  // ToString reads the table
   }
   EXPECT_FALSE(FrictionModelFromKeyword("coulomb").has_value());
+}
+
+// The dispatch hands each model its own rule with mu and f_cl.
+TEST(FrictionRules, DispatchGivesEachModelItsRule) {
+  const auto mu_at = [](FrictionModel m, double fn, double mu_i, double mu_j) {
+    return WithFrictionRule(m, 0.7, 0.5, [&](auto rule) { return rule(fn, mu_i, mu_j); });
+  };
+  EXPECT_EQ(mu_at(FrictionModel::kFrictionless, 1.0, 1.0, 1.0), 0.0);
+  EXPECT_EQ(mu_at(FrictionModel::kConstant, 0.1, 0.0, 0.0), 0.7);
+  EXPECT_EQ(mu_at(FrictionModel::kCriticalLoad, 0.4, 0.0, 0.0), 0.0);
+  EXPECT_EQ(mu_at(FrictionModel::kCriticalLoad, 0.6, 0.0, 0.0), 0.7);
+  EXPECT_EQ(mu_at(FrictionModel::kBinary, 1.0, 0.49, 1.0), 0.7);
 }
 
 }  // namespace

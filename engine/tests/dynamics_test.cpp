@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
+#include "dst/engine/contact_law.hpp"
 #include "dst/engine/dynamics.hpp"
 #include "dst/engine/neighbor_list.hpp"
 #include "dst/engine/packing.hpp"
@@ -162,13 +164,16 @@ TEST_P(FusedVsStored, BitwiseSameForcesHistoryAndStats) {
   EXPECT_GT(touching, fused.n_free / 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllRules, FusedVsStored,
-                         ::testing::Values(FrictionModel::kFrictionless, FrictionModel::kConstant,
-                                           FrictionModel::kCriticalLoad, FrictionModel::kBinary));
+// Every row of the registration table: a new rule is covered without an edit here.
+std::vector<FrictionModel> EveryFrictionRule() {
+  std::vector<FrictionModel> models;
+  for (const auto& e : contact::kFrictionRules) models.push_back(e.model);
+  return models;
+}
 
-INSTANTIATE_TEST_SUITE_P(AllRules, FastVsReference,
-                         ::testing::Values(FrictionModel::kFrictionless, FrictionModel::kConstant,
-                                           FrictionModel::kCriticalLoad, FrictionModel::kBinary));
+INSTANTIATE_TEST_SUITE_P(AllRules, FusedVsStored, ::testing::ValuesIn(EveryFrictionRule()));
+
+INSTANTIATE_TEST_SUITE_P(AllRules, FastVsReference, ::testing::ValuesIn(EveryFrictionRule()));
 
 TEST(Objectivity, RigidlyRotatedPairGivesRotatedForces) {
   const double a = 0.7, c = std::cos(a), s_ = std::sin(a);

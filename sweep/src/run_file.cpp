@@ -4,9 +4,13 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "dst/engine/contact_law.hpp"
 
 #include "dst/sweep/run_tree.hpp"
 #include "dst/sweep/schema_validator.hpp"
@@ -61,23 +65,6 @@ void ForEachField(Config& c, Visitor&& visit) {
   visit("initial.from", c.initial.from);
 }
 
-template <class Enum, std::size_t N>
-bool ParseEnum(const std::string& text, const Enum (&values)[N], Enum* out) {
-  for (Enum v : values) {
-    if (text == ToString(v)) {
-      *out = v;
-      return true;
-    }
-  }
-  return false;
-}
-
-constexpr FrictionModel kFrictionModels[] = {FrictionModel::kFrictionless, FrictionModel::kConstant,
-                                             FrictionModel::kCriticalLoad, FrictionModel::kBinary};
-constexpr ControlMode kControlModes[] = {ControlMode::kPressure, ControlMode::kVolume};
-constexpr Integrator kIntegrators[] = {Integrator::kEuler, Integrator::kHeun, Integrator::kAdaptive,
-                                       Integrator::kRkc};
-
 std::pair<std::string, std::string> SplitKeyPath(const std::string& key_path) {
   std::size_t dot = key_path.find('.');
   return {key_path.substr(0, dot), dot == std::string::npos ? "" : key_path.substr(dot + 1)};
@@ -91,9 +78,18 @@ YAML::Node FindKey(const YAML::Node& root, const std::string& key_path) {
   return s[key];
 }
 
-// Copies the tree's values into the config; the schema has already vetted them.
+SourceLocation LocationOfKey(const RunTreeSource& source, const YAML::Node& root, const std::string& key_path);
+
+// Copies the tree's values into the config; the schema has already vetted them,
+// but an enum keyword the engine does not know is still a ConfigError, never the
+// default (the schema's enum and the engine's tables could disagree).
 struct FieldReader {
   const YAML::Node& root;
+  const RunTreeSource& source;
+  template <class Enum>
+  void ReadEnum(const char* key_path, const YAML::Node& node, Enum& field) const {
+    field = ParseEnumKeyword<Enum>(node.Scalar(), LocationOfKey(source, root, key_path), key_path);
+  }
   template <class T>
   void operator()(const char* key_path, T& field) const {
     const YAML::Node node = FindKey(root, key_path);
@@ -108,13 +104,9 @@ struct FieldReader {
       field = node.Scalar();
     } else if constexpr (std::is_same_v<T, bool>) {
       field = ReadScalar(node).boolean;  // the schema admitted only true or false
-    } else if constexpr (std::is_same_v<T, FrictionModel>) {
-      ParseEnum(node.Scalar(), kFrictionModels, &field);
-    } else if constexpr (std::is_same_v<T, ControlMode>) {
-      ParseEnum(node.Scalar(), kControlModes, &field);
     } else {
-      static_assert(std::is_same_v<T, Integrator>);
-      ParseEnum(node.Scalar(), kIntegrators, &field);
+      static_assert(std::is_enum_v<T>);
+      ReadEnum(key_path, node, field);
     }
   }
 };
@@ -204,7 +196,47 @@ void CheckInitialFrom(RunConfig& config, const RunTreeSource& source, const YAML
   config.initial.from = absolute.string();
 }
 
+template <class Enum, std::size_t N>
+std::optional<Enum> FindByToString(const std::string& keyword, const Enum (&values)[N]) {
+  for (Enum v : values)
+    if (keyword == ToString(v)) return v;
+  return std::nullopt;
+}
+
+[[noreturn]] void ThrowUnknownKeyword(const std::string& keyword, const SourceLocation& where,
+                                      const std::string& key_path, const std::vector<std::string>& known) {
+  throw ConfigError(where, key_path,
+                    fmt::format("'{}' is not one of the engine's values ({})", keyword, fmt::join(known, ", ")));
+}
+
 }  // namespace
+
+template <>
+FrictionModel ParseEnumKeyword<FrictionModel>(const std::string& keyword, const SourceLocation& where,
+                                              const std::string& key_path) {
+  if (auto m = contact::FrictionModelFromKeyword(keyword)) return *m;
+  std::vector<std::string> known;
+  for (const auto& e : contact::kFrictionRules) known.emplace_back(e.keyword);
+  ThrowUnknownKeyword(keyword, where, key_path, known);
+}
+
+template <>
+ControlMode ParseEnumKeyword<ControlMode>(const std::string& keyword, const SourceLocation& where,
+                                          const std::string& key_path) {
+  if (auto m = FindByToString(keyword, kControlModes)) return *m;
+  std::vector<std::string> known;
+  for (ControlMode m : kControlModes) known.emplace_back(ToString(m));
+  ThrowUnknownKeyword(keyword, where, key_path, known);
+}
+
+template <>
+Integrator ParseEnumKeyword<Integrator>(const std::string& keyword, const SourceLocation& where,
+                                        const std::string& key_path) {
+  if (auto m = FindByToString(keyword, kIntegrators)) return *m;
+  std::vector<std::string> known;
+  for (Integrator m : kIntegrators) known.emplace_back(ToString(m));
+  ThrowUnknownKeyword(keyword, where, key_path, known);
+}
 
 const std::vector<std::string>& RunKeyPaths() {
   static const std::vector<std::string> paths = [] {
@@ -257,7 +289,7 @@ ResolvedRun ResolveRunTree(const YAML::Node& root, const RunTreeSource& source) 
     throw ConfigError(LocateKey(source, finding->key_path, finding->mark), key, finding->message);
   }
   ResolvedRun resolved;
-  ForEachField(resolved.config, FieldReader{root});
+  ForEachField(resolved.config, FieldReader{root, source});
   CheckInitialFrom(resolved.config, source, root);
   std::string why;
   if (!resolved.config.IsValid(&why)) {

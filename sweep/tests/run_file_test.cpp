@@ -1,5 +1,7 @@
 #include "dst/sweep/run_file.hpp"
 
+#include "dst/engine/contact_law.hpp"
+
 #include <gtest/gtest.h>
 
 #include "dst/sweep/schema_validator.hpp"
@@ -176,6 +178,50 @@ TEST(RunSchema, DefaultsMatchRunConfigAndCoverEveryField) {
   std::size_t count = 0;
   for (auto& [section, s] : root["properties"].items()) count += s["properties"].size();
   EXPECT_EQ(count, RunKeyPaths().size());
+}
+
+// The schema's enums are the engine's tables: friction.model is kFrictionRules,
+// row by row (adding a rule without its schema keyword, or the reverse, fails
+// here); control.mode and run.integrator are kControlModes and kIntegrators.
+TEST(RunSchema, EnumsAreTheEngineTables) {
+  const auto schema_enum = [](const std::string& key_path) {
+    const nlohmann::json* schema = SchemaForKeyPath("run.schema.json", key_path);
+    EXPECT_NE(schema, nullptr) << key_path;
+    return schema ? (*schema)["enum"].get<std::vector<std::string>>() : std::vector<std::string>{};
+  };
+  std::vector<std::string> rules;
+  for (const auto& e : contact::kFrictionRules) rules.emplace_back(e.keyword);
+  EXPECT_EQ(schema_enum("friction.model"), rules);
+  std::vector<std::string> modes;
+  for (ControlMode m : kControlModes) modes.emplace_back(ToString(m));
+  EXPECT_EQ(schema_enum("control.mode"), modes);
+  std::vector<std::string> integrators;
+  for (Integrator i : kIntegrators) integrators.emplace_back(ToString(i));
+  EXPECT_EQ(schema_enum("run.integrator"), integrators);
+}
+
+// Every keyword of the tables loads as its value; one the engine does not know is
+// a ConfigError naming the key and the known values, never the default.
+TEST(RunFile, UnknownEnumKeywordIsAConfigErrorNotTheDefault) {
+  for (const auto& e : contact::kFrictionRules)
+    EXPECT_EQ(ParseEnumKeyword<FrictionModel>(e.keyword, {"run.yaml", 3, 10}, "friction.model"), e.model);
+  EXPECT_EQ(ParseEnumKeyword<ControlMode>("volume", {"run.yaml", 1, 1}, "control.mode"), ControlMode::kVolume);
+  EXPECT_EQ(ParseEnumKeyword<Integrator>("rkc", {"run.yaml", 1, 1}, "run.integrator"), Integrator::kRkc);
+  try {
+    ParseEnumKeyword<FrictionModel>("coulomb", {"run.yaml", 3, 10}, "friction.model");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "run.yaml:3:10: friction.model: 'coulomb' is not one of the engine's values "
+              "(frictionless, constant, clm, binary)");
+  }
+  EXPECT_THROW(ParseEnumKeyword<ControlMode>("shear", {"run.yaml", 1, 1}, "control.mode"), ConfigError);
+  EXPECT_THROW(ParseEnumKeyword<Integrator>("verlet", {"run.yaml", 1, 1}, "run.integrator"), ConfigError);
+  // Through the loader: each keyword of the table reaches the config.
+  for (const auto& e : contact::kFrictionRules) {
+    const ResolvedRun r = ResolveRunNode(YAML::Load(std::string("friction: {model: ") + e.keyword + "}"), "x.yaml");
+    EXPECT_EQ(r.config.friction.model, e.model) << e.keyword;
+  }
 }
 
 }  // namespace

@@ -33,6 +33,12 @@ enum class Integrator {
   kRkc,       // first-order damped Runge-Kutta-Chebyshev, run.rkc_stages stages (rkc.hpp)
 };
 
+// Every value of the two enums above, for the loader's keyword lookup through
+// ToString (friction rules have their table, kFrictionRules in contact_law.hpp).
+inline constexpr ControlMode kControlModes[] = {ControlMode::kPressure, ControlMode::kVolume};
+inline constexpr Integrator kIntegrators[] = {Integrator::kEuler, Integrator::kHeun, Integrator::kAdaptive,
+                                              Integrator::kRkc};
+
 struct SystemConfig {
   int n = 948;                  // free disks
   double lx = 47.0;             // periodic length in mean diameters

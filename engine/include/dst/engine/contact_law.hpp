@@ -5,7 +5,10 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <optional>
+#include <stdexcept>
 #include <string_view>
 
 #include "dst/engine/config.hpp"
@@ -36,7 +39,10 @@ struct BinaryRule {
   double operator()(double, double mu_i, double mu_j) const { return std::sqrt(mu_i * mu_j); }
 };
 
-// Registration table: YAML keyword -> rule. Adding a rule: see ARCHITECTURE.md.
+// Registration table, the one source of keyword <-> model: ToString, the run-file
+// loader (sweep/src/run_file.cpp) and the schema's friction.model enum (a test
+// compares them) all follow it. Rows in enum order (checked below). Adding a
+// rule: see ARCHITECTURE.md.
 struct FrictionRuleEntry {
   const char* keyword;
   FrictionModel model;
@@ -49,7 +55,25 @@ inline constexpr FrictionRuleEntry kFrictionRules[] = {
     {"binary", FrictionModel::kBinary,
      "mu_ij = sqrt(mu_i mu_j); friction.frictional_fraction of the disks have mu_i = mu"},
 };
+constexpr bool FrictionRulesInEnumOrder() {
+  for (std::size_t k = 0; k < std::size(kFrictionRules); ++k)
+    if (static_cast<std::size_t>(kFrictionRules[k].model) != k) return false;
+  return true;
+}
+static_assert(FrictionRulesInEnumOrder(), "kFrictionRules: one row per FrictionModel, in enum order");
+
 std::optional<FrictionModel> FrictionModelFromKeyword(std::string_view keyword);
+// The table's keyword of m ("?" for a value outside the enum).
+const char* FrictionKeyword(FrictionModel m);
+
+// The one dispatch of a model to its rule: calls f(rule) with the rule object of
+// model (mu and fcl in the internal units) and returns what f returns. The fast
+// kernel (dynamics.cpp) and the reference model (reference_model.cpp) both
+// dispatch here. The switch lists every model (-Werror=switch in the engine), so
+// a new enum value does not build until it is dispatched; a value outside the
+// enum is a programmer's bug (std::logic_error).
+template <class F>
+decltype(auto) WithFrictionRule(FrictionModel model, double mu, double fcl, F&& f);
 
 // ---- tangential spring with history and Coulomb cap ----
 // xi is the tangential spring elongation (on disk i, f_t = -k_t xi). Each step:
@@ -99,6 +123,17 @@ inline TangentialResult TangentialSpring(double& xi_x, double& xi_y, double nx, 
     return {ftx, fty, true};
   }
   return {ftx, fty, false};
+}
+
+template <class F>
+decltype(auto) WithFrictionRule(FrictionModel model, double mu, double fcl, F&& f) {
+  switch (model) {
+    case FrictionModel::kFrictionless: return f(FrictionlessRule{});
+    case FrictionModel::kConstant: return f(ConstantRule{mu});
+    case FrictionModel::kCriticalLoad: return f(CriticalLoadRule{mu, fcl});
+    case FrictionModel::kBinary: return f(BinaryRule{});
+  }
+  throw std::logic_error("WithFrictionRule: FrictionModel value outside the enum");
 }
 
 }  // namespace dst::contact

@@ -28,6 +28,19 @@ ResolvedRun ResolveRunTree(const YAML::Node& node, const RunTreeSource& source);
 // Where an error about key_path in a tree from source belongs.
 SourceLocation LocateKey(const RunTreeSource& source, const std::string& key_path, const YAML::Mark& mark);
 
+// The enum value of a run-file keyword (friction.model from kFrictionRules,
+// control.mode and run.integrator from their ToString): a keyword the engine
+// does not know is a ConfigError at where naming key_path, never a default.
+// Defined for FrictionModel, ControlMode and Integrator.
+template <class Enum>
+Enum ParseEnumKeyword(const std::string& keyword, const SourceLocation& where, const std::string& key_path);
+template <>
+FrictionModel ParseEnumKeyword<FrictionModel>(const std::string&, const SourceLocation&, const std::string&);
+template <>
+ControlMode ParseEnumKeyword<ControlMode>(const std::string&, const SourceLocation&, const std::string&);
+template <>
+Integrator ParseEnumKeyword<Integrator>(const std::string&, const SourceLocation&, const std::string&);
+
 // Every "section.key" of the run schema, sorted.
 const std::vector<std::string>& RunKeyPaths();
 
