@@ -80,3 +80,8 @@ set_tests_properties(reliability.disk_full PROPERTIES LABELS integration SKIP_RE
 # The figure helpers that compute (the binary chi_f of equal chi_f_force, Eq. 4 residuals).
 add_test(NAME figures.dstfig COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figures/dstfig_test.py)
 set_tests_properties(figures.dstfig PROPERTIES LABELS integration)
+
+# The Python reader (python/dst_results) against the committed table and fit and a tiny run.
+add_test(NAME python.dst_results COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/python/tests/dst_results_test.py
+         $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
+set_tests_properties(python.dst_results PROPERTIES LABELS integration TIMEOUT 120)

@@ -5,7 +5,6 @@ Every figure is drawn from files the workflow produced: family tables
 (RESULTS/predictions/*.csv). Restyle freely: nothing here computes physics
 beyond evaluating the fitted laws of the paper (Eqs. phic, eta-chi, chi_f, phi).
 """
-import csv
 import functools
 import json
 import math
@@ -18,6 +17,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+# The Python reader of dst results (python/dst_results), from this checkout.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import dst_results  # noqa: E402
 
 STYLE = {
     "figure.figsize": (3.4, 2.7),
@@ -50,21 +53,9 @@ def load_yaml(text):
 
 
 def read_csv(path):
-    """Rows of a dst CSV (tables, predictions) as dicts, numbers as floats; '#' lines skipped."""
-    if not path or not os.path.exists(path):
-        return []
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    rows = []
-    for raw in csv.DictReader(lines):
-        row = {}
-        for k, v in raw.items():
-            try:
-                row[k] = float(v)
-            except (TypeError, ValueError):
-                row[k] = v
-        rows.append(row)
-    return rows
+    """Rows of a dst CSV (tables, predictions) as dicts, numbers as floats; '#' lines
+    skipped ([] for a missing path). The reader is python/dst_results (read_rows)."""
+    return dst_results.read_rows(path)
 
 
 def read_table(path):

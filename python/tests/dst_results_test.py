@@ -1,0 +1,208 @@
+"""The Python reader (python/dst_results) against the committed results and a tiny run.
+    dst_results_test.py DST SOURCE_DIR
+"""
+import csv
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+DST, SOURCE = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(SOURCE, "python"))
+import dst_results  # noqa: E402
+
+TABLE = os.path.join(SOURCE, "results", "paper_binary", "table.csv")
+FIT = os.path.join(SOURCE, "results", "fits", "binary.json")
+HAVE_PANDAS = importlib.util.find_spec("pandas") is not None
+
+TINY_RUN = """\
+system: {n: 40, lx: 8, seed: 3}
+friction: {model: binary, frictional_fraction: 0.5}
+control: {mode: pressure, J: 1.0e-2}
+run: {strain: 0.3, settle_time: 0, undrained_settle_time: 0, sample_every: 0.01}
+output: {snapshot_every: 0.1}
+"""
+
+
+def csv_rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+class CommittedTable(unittest.TestCase):
+    def setUp(self):
+        self.table = dst_results.load_table(TABLE, pandas=False)
+        self.rows = csv_rows(TABLE)
+
+    def test_every_column_and_row_as_arrays(self):
+        self.assertEqual(list(self.table), list(self.rows[0]))
+        for name in ("eta", "phi", "J", "frictional_fraction"):
+            self.assertEqual(self.table[name].dtype, np.float64)
+            np.testing.assert_array_equal(self.table[name], [float(r[name]) for r in self.rows])
+        self.assertEqual(list(self.table["run_id"]), [r["run_id"] for r in self.rows])
+        self.assertEqual(self.table.attrs["columns"]["run_id"]["dtype"], "string")
+
+    def test_units_come_from_the_units_line(self):
+        units = self.table.attrs["units"]
+        self.assertEqual(units["eta"], "eta0")
+        self.assertEqual(units["eta_err"], "eta0")
+        self.assertEqual(units["pressure"], "P (pressure control) or f_cl/d (volume control)")
+        self.assertEqual(units["phi"], "1")
+        self.assertIn("central band", self.table.attrs["columns"]["phi"]["description"])
+        self.assertIsNone(self.table.attrs["partial"])
+        for name in self.table:  # every column has a unit or is text
+            self.assertIsNotNone(units[name], name)
+
+    @unittest.skipUnless(HAVE_PANDAS, "python3-pandas not installed")
+    def test_a_dataframe_where_pandas_exists(self):
+        frame = dst_results.load_table(TABLE)
+        self.assertEqual(list(frame.columns), list(self.table))
+        np.testing.assert_array_equal(frame["eta"].to_numpy(), self.table["eta"])
+        self.assertEqual(frame.attrs["units"]["eta"], "eta0")
+
+    def test_a_partial_line_is_reported(self):
+        with tempfile.TemporaryDirectory() as d, open(TABLE) as f:
+            lines = f.readlines()
+            path = os.path.join(d, "table.csv")
+            with open(path, "w") as out:
+                out.writelines([lines[0], "# partial: 3 of 9 runs done (dst make --no-runs)\n"] + lines[1:])
+            table = dst_results.load_table(path, pandas=False)
+            self.assertEqual(table.attrs["partial"], "3 of 9 runs done (dst make --no-runs)")
+            self.assertEqual(len(table["eta"]), len(self.rows))
+
+
+class SidecarLayout(unittest.TestCase):
+    """The layout of issue 22: header first, units in table.json."""
+
+    def test_header_first_and_units_in_table_json(self):
+        rows = csv_rows(TABLE)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "table.csv")
+            with open(path, "w", newline="") as f:
+                writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+                writer.writeheader()
+                writer.writerows(rows)
+            columns = [{"name": n, "unit": "eta0" if n == "eta" else "1", "description": f"the {n}",
+                        "dtype": {"replicas": "int", "run_id": "string", "family": "string", "protocol": "string",
+                                  "model": "string", "termination": "string"}.get(n, "float64")}
+                       for n in rows[0]]
+            with open(os.path.join(d, "table.json"), "w") as f:
+                json.dump({"columns": columns, "partial": "2 of 9 runs done"}, f)
+            table = dst_results.load_table(path, pandas=False)
+            self.assertEqual(list(table), list(rows[0]))
+            self.assertEqual(table.attrs["units"]["eta"], "eta0")
+            self.assertEqual(table.attrs["columns"]["phi"]["description"], "the phi")
+            self.assertEqual(table["replicas"].dtype, np.int64)
+            np.testing.assert_array_equal(table["replicas"], [int(r["replicas"]) for r in rows])
+            np.testing.assert_array_equal(table["eta"], [float(r["eta"]) for r in rows])
+            self.assertEqual(table.attrs["partial"], "2 of 9 runs done")
+
+
+class CommittedFit(unittest.TestCase):
+    def test_parameters_with_intervals(self):
+        fit = dst_results.load_fit(FIT)
+        with open(FIT) as f:
+            raw = json.load(f)
+        self.assertEqual(fit.kind, raw["kind"])
+        for name in ("phic_f", "phic_nf", "b_phic", "k_f", "m_nf"):
+            p = fit.parameters[name]
+            self.assertEqual((p.value, p.err), (raw[name]["value"], raw[name]["err"]))
+            self.assertEqual(p.interval(), (p.value - p.err, p.value + p.err))
+            self.assertAlmostEqual(p.interval(1.96)[1] - p.value, 1.96 * p.err)
+        self.assertEqual(len(fit.groups), len(raw["groups"]))
+        for group, raw_group in zip(fit.groups, raw["groups"]):
+            self.assertEqual(group["group"], raw_group["group"])
+            self.assertEqual(group["phic"].value, raw_group["phic"]["value"])
+            self.assertEqual(fit.parameters[f"groups/{raw_group['group']}/m"].err, raw_group["m"]["err"])
+        self.assertEqual(fit.parameters["joint/phic/b"].value, raw["joint"]["phic"]["b"]["value"])
+
+
+class TinyRun(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.work = tempfile.TemporaryDirectory()
+        config = os.path.join(cls.work.name, "run.yaml")
+        with open(config, "w") as f:
+            f.write(TINY_RUN)
+        subprocess.run([DST, "run", config, "-o", os.path.join(cls.work.name, "out"), "-q"], check=True,
+                       stdout=subprocess.DEVNULL)
+        cls.path = os.path.join(cls.work.name, "out", "run.h5")
+        cls.loaded = dst_results.load_run(cls.path, pandas=False)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.work.cleanup()
+
+    def test_time_series_with_units(self):
+        import h5py
+
+        series = self.loaded.series
+        with h5py.File(self.path, "r") as f:
+            n = f["observables/strain/value"].shape[0]
+            np.testing.assert_array_equal(series["eta"], f["observables/eta/value"][()])
+        self.assertGreater(n, 10)
+        for name in ("step", "time", "strain", "phi", "eta", "pressure", "chi_f", "gap"):
+            self.assertEqual(len(series[name]), n, name)
+            self.assertIsNotNone(series.attrs["units"][name], name)
+        self.assertEqual(series.attrs["units"]["pressure"], "P")
+        self.assertEqual(series.attrs["units"]["time"], "eta0/P")
+        self.assertTrue(np.all(np.diff(series["strain"]) > 0))
+
+    def test_snapshots_and_walls(self):
+        s = self.loaded.snapshots
+        frames = len(s["step"])
+        self.assertGreaterEqual(frames, 2)
+        self.assertEqual(s["position"].shape, (frames, 40, 2))
+        self.assertEqual(s["angle"].shape, (frames, 40))
+        self.assertEqual(s["diameter"].shape, (40,))
+        self.assertEqual(s["friction_coefficient"].shape, (40,))
+        self.assertEqual(self.loaded.walls["position"].shape[0], frames)
+        self.assertEqual(self.loaded.box["edges"][0], 8.0)
+        # the last frame is the final state, which the checkpoint group holds too
+        np.testing.assert_array_equal(s["position"][-1, :, 0], self.loaded.final_state["x"][:40])
+
+    def test_summary_and_velocity_profile(self):
+        self.assertEqual(self.loaded.summary["termination"], "completed")
+        self.assertEqual(self.loaded.summary["gammadot"], 0.01)
+        self.assertEqual(self.loaded.units["summary.eta"], "eta0")
+        p = self.loaded.velocity_profile
+        self.assertEqual(len(p["relative_height"]), 20)
+        visited = p["count"] > 0
+        self.assertTrue(np.all(np.isnan(p["v_over_gammadot_h"][~visited])))
+        v = p["v_over_gammadot_h"][visited]
+        # a sheared layer: slower than the walls (+-1/2), lower bins moving backwards
+        self.assertTrue(np.all(np.abs(v) < 0.6))
+        self.assertLess(v[0], 0.0)
+        self.assertGreater(v[-1], 0.0)
+        np.testing.assert_allclose(p["v_over_gammadot_h"][visited],
+                                   p["value"][visited] / (0.01 * np.mean(self.loaded.series["gap"])))
+
+    def test_not_a_run_file(self):
+        with tempfile.NamedTemporaryFile(suffix=".h5") as f:
+            import h5py
+
+            with h5py.File(f.name, "w") as h:
+                h.attrs["schema"] = "something.else"
+            with self.assertRaisesRegex(ValueError, "not a dst run file"):
+                dst_results.load_run(f.name)
+
+
+class FigureScriptsReadThroughIt(unittest.TestCase):
+    def test_dstfig_read_csv_is_read_rows(self):
+        sys.path.insert(0, os.path.join(SOURCE, "scripts", "figures"))
+        import dstfig
+
+        rows = dstfig.read_csv(TABLE)
+        self.assertEqual(repr(rows), repr(dst_results.read_rows(TABLE)))  # repr: nan == nan
+        self.assertEqual([r["eta"] for r in rows], [float(r["eta"]) for r in csv_rows(TABLE)])
+        self.assertIsInstance(rows[0]["run_id"], str)
+        self.assertEqual(dstfig.read_csv(os.path.join(SOURCE, "no such table.csv")), [])
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1])
