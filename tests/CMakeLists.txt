@@ -85,3 +85,7 @@ set_tests_properties(figures.dstfig PROPERTIES LABELS integration)
 add_test(NAME python.dst_results COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/python/tests/dst_results_test.py
          $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
 set_tests_properties(python.dst_results PROPERTIES LABELS integration TIMEOUT 120)
+# run.h5 holds every dataset and attribute docs/run-file.md documents, with its shape, and nothing else.
+add_test(NAME run_file.layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_file/layout_test.py
+         $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
+set_tests_properties(run_file.layout PROPERTIES LABELS integration TIMEOUT 120)
