@@ -89,3 +89,6 @@ set_tests_properties(python.dst_results PROPERTIES LABELS integration TIMEOUT 12
 add_test(NAME run_file.layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_file/layout_test.py
          $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
 set_tests_properties(run_file.layout PROPERTIES LABELS integration TIMEOUT 120)
+# dst export: extended XYZ and LAMMPS dump read back frame by frame; bad input exits 2.
+add_test(NAME export.read_back COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/export/export_test.py $<TARGET_FILE:dst>)
+set_tests_properties(export.read_back PROPERTIES LABELS integration TIMEOUT 120)
