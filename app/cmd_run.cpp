@@ -175,6 +175,7 @@ int RunCommand(const RunArgs& args) {
       return kExitOk;
     case Termination::kInterrupted: return 3;
     case Termination::kBlowUp:
+    case Termination::kNoMeasurement:
       std::fprintf(stderr, "dst run: the run failed: %s\n", summary.message.c_str());
       return kExitFailure;
   }

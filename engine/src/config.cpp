@@ -1,6 +1,7 @@
 #include "dst/engine/config.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -42,6 +43,7 @@ const char* ToString(Termination t) {
     case Termination::kTargetErrorReached: return "target_error_reached";
     case Termination::kInterrupted: return "interrupted";
     case Termination::kBlowUp: return "blow_up";
+    case Termination::kNoMeasurement: return "no_measurement";
   }
   return "?";
 }
@@ -58,8 +60,30 @@ struct Checker {
       if (why) *why = fmt::format("{}: {}: {}", key, value, constraint);
     }
   }
+  void require(bool cond, const char* key, double value, const std::string& constraint) {
+    require(cond, key, value, constraint.c_str());
+  }
   void finite(const char* key, double v) { require(std::isfinite(v), key, v, "must be finite"); }
 };
+
+// The largest height the free disks can ever occupy between the wall disks, in d:
+// every disk at its largest diameter (1 + p), packed no looser than the imposed
+// area fraction (volume control) or than lift-off (pressure control, a blow-up
+// below kLiftoffAreaFraction). A band of excluded layers at least half of it can
+// never hold a measurement.
+double LargestAccessibleHeight(const RunConfig& c) {
+  const double largest_d = 1.0 + c.system.polydispersity;
+  const double largest_free_area = c.system.n * M_PI * 0.25 * largest_d * largest_d;
+  const double loosest_phi = c.control.mode == ControlMode::kVolume ? c.control.phi : kLiftoffAreaFraction;
+  return largest_free_area / (c.system.lx * loosest_phi);
+}
+
+// Strain sheared when run.max_time ends the run (infinite without a limit).
+double MaxTimeStrain(const RunConfig& c) {
+  if (c.run.max_time <= 0) return std::numeric_limits<double>::infinity();
+  const double gammadot = c.control.mode == ControlMode::kPressure ? c.control.J : c.control.rate;
+  return c.run.max_time * gammadot;
+}
 
 }  // namespace
 
@@ -123,6 +147,24 @@ bool RunConfig::IsValid(std::string* why) const {
   c.require(run.target_rel_error == 0 || run.max_time == 0 || run.max_time > run.min_measure_time,
             "run.max_time", run.max_time,
             "must exceed run.min_measure_time when run.target_rel_error is set (or be 0: no limit)");
+  // Runs that could only end in no_measurement (Termination): decided here, before
+  // anything is computed, where the configuration alone decides it.
+  if (c.ok) {
+    const double height = LargestAccessibleHeight(*this);
+    c.require(2.0 * system.excluded_layers < height, "system.excluded_layers", system.excluded_layers,
+              fmt::format("leaves no band to measure: twice it must be below the largest gap the {} disks "
+                          "can fill, {:.4g} d (system.n, system.lx, system.polydispersity{}); lower "
+                          "system.excluded_layers",
+                          system.n, height,
+                          control.mode == ControlMode::kVolume ? ", control.phi" : ", at lift-off"));
+    const double max_time_strain = MaxTimeStrain(*this);
+    c.require(run.transient < max_time_strain, "run.max_time", run.max_time,
+              fmt::format("ends the run at strain {:.4g} ({} = {}), not past run.transient = {}: no sample "
+                          "would be averaged; raise run.max_time above {:.4g} or lower run.transient",
+                          max_time_strain, control.mode == ControlMode::kPressure ? "control.J" : "control.rate",
+                          control.mode == ControlMode::kPressure ? control.J : control.rate, run.transient,
+                          run.transient / (max_time_strain / run.max_time)));
+  }
   c.require(run.max_overlap > 0 && run.max_overlap < 1, "run.max_overlap", run.max_overlap,
             "must be in (0, 1)");
   c.require(run.integrator != Integrator::kHeun, "run.integrator", 1,

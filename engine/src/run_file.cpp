@@ -44,7 +44,7 @@ void WriteSummaryGroup(hid_t file, const RunSummary& s) {
 
 Termination TerminationFromString(const std::string& t) {
   for (Termination v : {Termination::kCompleted, Termination::kTargetErrorReached,
-                        Termination::kInterrupted, Termination::kBlowUp})
+                        Termination::kInterrupted, Termination::kBlowUp, Termination::kNoMeasurement})
     if (t == ToString(v)) return v;
   throw std::runtime_error("unknown termination '" + t + "'");
 }

@@ -92,6 +92,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+
 // CPU time of this process (user + system, every thread): the cost of a run on
 // a shared machine, where wall time also counts the other processes.
 double ProcessCpuSeconds() {
@@ -153,6 +155,10 @@ class Simulation {
   void TakeSnapshot();
   void WriteCheckpoint();
   RunSummary Summarise(Termination t, const std::string& message);
+  // Why a run that reached its end measured nothing (empty when it measured):
+  // too few samples after the transient, or a central band that was empty.
+  std::string NoMeasurementReason(std::size_t first) const;
+  std::string EndingLimit() const;
   Estimate SteadyEstimate(const std::string& name, std::size_t first) const;
   Estimate SteadyRatio(const std::string& numerator, const std::string& denominator, std::size_t first) const;
   double SteadyDriftZ(const std::string& name, std::size_t first) const;
@@ -619,11 +625,68 @@ Estimate Simulation::SteadyEstimate(const std::string& name, std::size_t first) 
   return BlockAverage(std::vector<double>(v.begin() + std::min(first, v.size()), v.end()));
 }
 
+std::string Simulation::EndingLimit() const {
+  const bool max_time_ends = cfg_.run.max_time > 0 && cfg_.run.max_time * units_.gammadot < cfg_.run.strain;
+  return max_time_ends ? fmt::format("run.max_time = {} (strain {:.4g})", cfg_.run.max_time,
+                                     cfg_.run.max_time * units_.gammadot)
+                       : fmt::format("run.strain = {}", cfg_.run.strain);
+}
+
+std::string Simulation::NoMeasurementReason(std::size_t first) const {
+  const Series& se = a_.series;
+  const std::size_t averaged = se.size() - std::min(first, se.size());
+  const std::string limit = EndingLimit();
+  const std::string raise = limit.rfind("run.max_time", 0) == 0 ? "raise run.max_time" : "raise run.strain";
+  if (se.size() == 0)
+    return fmt::format("no measurement: {} ended the run before its first sample; {}", limit, raise);
+  if (averaged < static_cast<std::size_t>(kMinMeasuredSamples)) {
+    const std::string transient =
+        cfg_.run.transient >= 0 ? fmt::format("run.transient = {}", cfg_.run.transient)
+                                : fmt::format("the detected transient (to strain {:.4g})",
+                                              first < se.size() ? se.strain[first] : se.strain.back());
+    return fmt::format(
+        "no measurement: {} ended the run with {} sample(s) after {}, fewer than the {} an error bar needs; {}, "
+        "lower run.transient or lower run.sample_every (now {})",
+        limit, averaged, transient, kMinMeasuredSamples, raise, cfg_.run.sample_every);
+  }
+  // MeasureBand measures nothing when the band between the excluded layers is
+  // empty (CentralBand's height <= 0): its samples are exact zeros, not data.
+  const auto& gap = se.values.at("gap");
+  const double walls = a_.state.wall_radius_bottom + a_.state.wall_radius_top;
+  std::size_t empty = 0;
+  double smallest_gap = std::numeric_limits<double>::infinity();
+  for (std::size_t k = first; k < gap.size(); ++k) {
+    smallest_gap = std::min(smallest_gap, gap[k]);
+    if (gap[k] - walls - 2.0 * cfg_.system.excluded_layers <= 0.0) ++empty;
+  }
+  if (empty > 0)
+    return fmt::format(
+        "no measurement: the central band was empty in {} of {} samples after the transient: "
+        "system.excluded_layers = {} next to each wall leaves no band in a gap of {:.4g} d (the smallest seen); "
+        "lower system.excluded_layers below {:.4g}",
+        empty, averaged, cfg_.system.excluded_layers, smallest_gap, 0.5 * (smallest_gap - walls));
+  return "";
+}
+
 RunSummary Simulation::Summarise(Termination t, const std::string& message) {
   RunSummary s;
   s.termination = t;
   s.message = message;
   const Series& se = a_.series;
+  // A run that reached its end without measuring is not complete: it reports no number.
+  if (t == Termination::kCompleted || t == Termination::kTargetErrorReached) {
+    const std::string why = NoMeasurementReason(se.size() > 0 ? TransientSamples() : 0);
+    if (!why.empty()) {
+      s = Summarise(Termination::kNoMeasurement, why);
+      for (const auto& f : kSummaryEstimates) s.*f.member = {kNotMeasured, kNotMeasured, false};
+      for (double RunSummary::*member : {&RunSummary::velocity_slope, &RunSummary::mean_overlap,
+                                         &RunSummary::max_overlap, &RunSummary::phi_drift_z,
+                                         &RunSummary::eta_drift_z})
+        s.*member = kNotMeasured;
+      if (cfg_.control.mode == ControlMode::kVolume) s.J = s.fcl_pd = kNotMeasured;
+      return s;
+    }
+  }
   if (se.size() > 0) {
     const std::size_t first = TransientSamples();
     s.transient_detected = cfg_.run.transient < 0;
@@ -785,7 +848,7 @@ RunSummary Simulation::Run() {
   for (int k = 0; k < a_.state.n_free; ++k) min_zeta_ = std::min(min_zeta_, a_.state.p.zeta[k]);
   // Walls lift off when the global area fraction falls below 0.15: no dense
   // suspension is left to measure.
-  liftoff_gap_ = a_.state.free_area / (a_.state.lx * 0.15) + a_.state.wall_radius_bottom +
+  liftoff_gap_ = a_.state.free_area / (a_.state.lx * kLiftoffAreaFraction) + a_.state.wall_radius_bottom +
                  a_.state.wall_radius_top;
   if (!resumed) {
     if (need_compaction_ && !Compact())

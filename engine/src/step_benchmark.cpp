@@ -9,6 +9,8 @@
 #include <utility>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "dst/engine/dynamics.hpp"
 #include "dst/engine/rkc.hpp"
 #include "dst/engine/neighbor_list.hpp"
@@ -41,13 +43,21 @@ RunArchive PrepareScene(const RunConfig& config, const std::string& work_dir, do
   RunConfig c = config;
   c.run.strain = strain;
   c.run.transient = 0.0;
-  c.run.sample_every = strain / 4;
+  // The scene is a state, not a measurement, but a run is complete only with
+  // kMinMeasuredSamples behind it in a band that is not empty (small scenes have
+  // gaps under 2 x 5 layers). Neither the sampling nor the band changes the
+  // trajectory by a bit.
+  c.run.sample_every = strain / (2 * kMinMeasuredSamples);
+  c.system.excluded_layers = 0.0;
   Provenance p;
   p.config_hash = "bench-scene";
   RunOptions o;
   o.output_dir = work_dir;
   o.resume = false;
-  RunSimulation(c, p, o);
+  const RunSummary done = RunSimulation(c, p, o);
+  if (done.termination != Termination::kCompleted)
+    throw std::runtime_error(fmt::format("preparing the benchmark scene: {}: {}", ToString(done.termination),
+                                         done.message));
   return ReadRunArchive(work_dir + "/run.h5");
 }
 

@@ -459,6 +459,70 @@ TEST(Config, IsValidNamesKeyValueAndConstraint) {
   EXPECT_NE(why.find("finite"), std::string::npos);
 }
 
+// A configuration that could only measure nothing is refused before the run,
+// naming the key: a band of excluded layers wider than any gap the disks can fill,
+// and a run.max_time that ends the run before run.transient.
+TEST(Config, RunsThatCannotMeasureAreRefusedBeforeTheyStart) {
+  RunConfig c = Tiny();
+  std::string why;
+  ASSERT_TRUE(c.IsValid(&why)) << why;
+  c.system.excluded_layers = 1000.0;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_EQ(why.rfind("system.excluded_layers: 1000: leaves no band", 0), 0u) << why;
+  c.control.mode = ControlMode::kVolume;
+  c.control.phi = 0.8;
+  c.control.rate = 0.1;
+  c.system.excluded_layers = 12.0;  // the gap at phi 0.8 is ~11 d, at most 22 d
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("control.phi"), std::string::npos) << why;
+  c.system.excluded_layers = 2.0;
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+
+  c = Tiny();  // J = 0.02, run.transient = 0.2
+  c.run.max_time = 5.0;  // 0.1 strain
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_EQ(why.rfind("run.max_time: 5: ends the run at strain 0.1", 0), 0u) << why;
+  EXPECT_NE(why.find("raise run.max_time above 10"), std::string::npos) << why;
+  c.run.max_time = 20.0;  // 0.4 strain: past the transient
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+}
+
+// A run that reached its end without measuring is not complete: it ends in
+// no_measurement, names the limit and the key, reports NaN, writes no run.h5.
+TEST(Simulation, TooFewSamplesAfterTheTransientIsNoMeasurement) {
+  RunConfig c = Tiny();
+  c.run.transient = 0.95;  // samples every 0.02 to strain 1: two after the transient
+  const std::string dir = testing::TempDir("few_samples");
+  RunOptions o;
+  o.output_dir = dir;
+  const RunSummary s = RunSimulation(c, Prov("few_samples"), o);
+  ASSERT_EQ(s.termination, Termination::kNoMeasurement) << s.message;
+  EXPECT_STREQ(ToString(s.termination), "no_measurement");
+  EXPECT_NE(s.message.find("run.strain = 1"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("run.transient = 0.95"), std::string::npos) << s.message;
+  EXPECT_TRUE(std::isnan(s.phi.value));
+  EXPECT_TRUE(std::isnan(s.eta.value));
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::path(dir) / "run.h5"));
+}
+
+TEST(Simulation, AnEmptyCentralBandIsNoMeasurement) {
+  RunConfig c = Tiny();
+  // The gap under P is ~11 d: 2 x 8 excluded layers leave no band, which the
+  // configuration alone cannot tell (the bound before the run is the lift-off gap).
+  c.system.excluded_layers = 8.0;
+  std::string why;
+  ASSERT_TRUE(c.IsValid(&why)) << why;
+  const RunSummary s = RunFresh(c, "empty_band");
+  ASSERT_EQ(s.termination, Termination::kNoMeasurement) << s.message;
+  EXPECT_NE(s.message.find("central band was empty"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("lower system.excluded_layers below"), std::string::npos) << s.message;
+  EXPECT_TRUE(std::isnan(s.phi.value));
+  EXPECT_TRUE(std::isnan(s.z.value));
+  // The measurement itself is untouched by the check: a run with a band still measures.
+  c.system.excluded_layers = 2.0;
+  EXPECT_EQ(RunFresh(c, "band").termination, Termination::kCompleted);
+}
+
 }  // namespace
 }  // namespace dst
 

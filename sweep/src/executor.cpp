@@ -97,7 +97,8 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
   }
   if (exit_code == kRunOk && problem.empty()) {
     std::string termination = summary["termination"].get<std::string>();
-    if (IsSuccessfulTermination(termination)) {
+    const std::string unmeasured = MeasurementProblem(summary);
+    if (IsSuccessfulTermination(termination) && unmeasured.empty()) {
       RecordInput record;
       record.id = task.run.id;
       record.families = task.families;
@@ -116,7 +117,7 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
       finished.outcome = RunOutcome::kDone;
       return finished;
     }
-    problem = "termination " + termination;
+    problem = unmeasured.empty() ? "termination " + termination : "termination " + termination + ", " + unmeasured;
   }
   finished.outcome = RunOutcome::kFailed;
   if (exit_code == kRunFailed && problem.empty()) {

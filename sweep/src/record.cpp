@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "dst/engine/config.hpp"
+#include "dst/engine/summary.hpp"
 #include "dst/sweep/claim.hpp"
 #include "dst/sweep/files.hpp"
 
@@ -63,6 +64,21 @@ std::string SummaryProblem(const nlohmann::json& summary) {
   return "";
 }
 
+std::string MeasurementProblem(const nlohmann::json& summary) {
+  if (summary.value("termination", "") == ToString(Termination::kNoMeasurement))
+    return summary.value("message", "no measurement");
+  // Older engines ended such runs "completed": fewer samples than an error bar
+  // needs, or a band with no disk area in it (phi exactly 0, or NaN).
+  if (summary.contains("samples") && summary["samples"].is_number() &&
+      summary["samples"].get<double>() < static_cast<double>(kMinMeasuredSamples))
+    return fmt::format("measured nothing: {} sample(s) after the transient, fewer than {}",
+                       summary["samples"].dump(), kMinMeasuredSamples);
+  if (!summary.contains("phi") || !summary["phi"].is_number() || !(summary["phi"].get<double>() > 0.0))
+    return fmt::format("measured nothing: phi is {} (an empty band; lower system.excluded_layers)",
+                       summary.contains("phi") ? summary["phi"].dump() : "missing");
+  return "";
+}
+
 namespace {
 
 RunStatus InspectRecord(const std::string& path, const std::string& run_id) {
@@ -85,6 +101,8 @@ RunStatus InspectRecord(const std::string& path, const std::string& run_id) {
   }
   std::string termination = record["summary"]["termination"].get<std::string>();
   if (!IsSuccessfulTermination(termination)) return {RunState::kInvalid, "record.json termination " + termination};
+  if (std::string why = MeasurementProblem(record["summary"]); !why.empty())
+    return {RunState::kInvalid, "record.json " + why};
   return {RunState::kDone, "record.json valid"};
 }
 

@@ -151,6 +151,10 @@ std::string BuildFamilyTable(const std::string& results_dir, const Family& famil
     if (!record.is_object() || !record.contains("summary")) {
       throw std::runtime_error(fmt::format("run {} has no readable record ({})", run.id, paths.record));
     }
+    // Never a number for a run that measured nothing (InspectRun keeps it out of
+    // --no-runs tables; this holds for any caller).
+    if (std::string why = MeasurementProblem(record["summary"]); !why.empty())
+      throw std::runtime_error(fmt::format("run {} is in no table: {}", run.id, why));
     const std::string key = ReplicaKey(run);
     auto [it, inserted] = groups.try_emplace(key);
     if (inserted) order.push_back(key);

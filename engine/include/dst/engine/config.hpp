@@ -14,6 +14,11 @@ namespace dst {
 //    mu = <sigma_xy>/<sigma_yy>; the transient is also detected on the pressure.
 inline constexpr int kPhysicsVersion = 4;
 
+// Below this global area fraction the top wall has lifted off (a blow-up): the
+// gap can never grow past free area / (lx x this), which bounds the band a run
+// can measure in before it starts (RunConfig::IsValid).
+inline constexpr double kLiftoffAreaFraction = 0.15;
+
 enum class FrictionModel {
   kFrictionless,  // mu_ij = 0 for every contact
   kConstant,      // mu_ij = mu for every contact

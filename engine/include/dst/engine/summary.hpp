@@ -11,7 +11,16 @@ enum class Termination {
   kTargetErrorReached,  // run.target_rel_error met before run.strain
   kInterrupted,         // SIGINT/SIGTERM: a final checkpoint was written
   kBlowUp,              // numerical fault: NaN, overlap beyond bound, wall escape
+  // Reached run.strain or run.max_time without measuring: no sample after the
+  // transient (or too few for an error bar), or a central band that was empty.
+  // Its estimates are NaN and it never counts as done; the message names the
+  // limit and the key to change.
+  kNoMeasurement,
 };
+
+// The fewest samples after the transient that make a measurement: block
+// averaging gives no error bar from fewer (BlockAverage, statistics.cpp).
+inline constexpr long kMinMeasuredSamples = 4;
 
 const char* ToString(Termination t);
 

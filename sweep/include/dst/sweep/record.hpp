@@ -50,6 +50,9 @@ RunStatus InspectRun(const std::string& results_dir, const std::string& run_id);
 // Checks summary.json against the engine contract; empty string when valid.
 std::string SummaryProblem(const nlohmann::json& summary);
 bool IsSuccessfulTermination(const std::string& termination);
+// Why a summary measured nothing (termination no_measurement, too few samples,
+// an empty band), or empty: such a run never counts as done.
+std::string MeasurementProblem(const nlohmann::json& summary);
 
 struct RecordInput {
   std::string id;

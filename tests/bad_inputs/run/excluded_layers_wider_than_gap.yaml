@@ -1,0 +1,2 @@
+system:
+  excluded_layers: 1000
