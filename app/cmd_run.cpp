@@ -148,6 +148,8 @@ int RunCommand(const RunArgs& args) {
   if (!args.quiet) opt.on_progress = MakeProgressPrinter(isatty(STDERR_FILENO));
   std::signal(SIGINT, HandleStopSignal);
   std::signal(SIGTERM, HandleStopSignal);
+  // A closed terminal checkpoints and stops like SIGTERM, unless nohup ignores it.
+  if (std::signal(SIGHUP, HandleStopSignal) == SIG_IGN) std::signal(SIGHUP, SIG_IGN);
 
   RunSummary summary;
   try {

@@ -84,7 +84,8 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
   const RunPaths paths = PathsFor(results_dir, task.run.id);
   FinishedRun finished;
   finished.wall_seconds = wall_seconds;
-  if (exit_code == kRunInterrupted || exit_code == 128 + SIGTERM || exit_code == 128 + SIGINT) {
+  if (exit_code == kRunInterrupted || exit_code == 128 + SIGTERM || exit_code == 128 + SIGINT ||
+      exit_code == 128 + SIGHUP) {
     finished.outcome = RunOutcome::kInterrupted;
     finished.reason = "interrupted; the next dst make resumes it from its checkpoint";
     return finished;
@@ -137,7 +138,11 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
 
 FinishedRun ExecuteOne(const std::string& results_dir, const RunTask& task, const std::string& runner) {
   const RunPaths paths = PathsFor(results_dir, task.run.id);
-  if (!TryClaim(paths.claim)) return {RunOutcome::kClaimedElsewhere, "claimed by " + ReadClaimHolder(paths.claim), 0};
+  try {
+    if (!TryClaim(paths.claim)) return {RunOutcome::kClaimedElsewhere, "claimed by " + ReadClaimHolder(paths.claim), 0};
+  } catch (const std::exception& e) {
+    return {RunOutcome::kFailed, e.what(), 0};
+  }
   if (InspectRun(results_dir, task.run.id).state == RunState::kDone) {
     ReleaseClaim(paths.claim);  // finished by someone else since it was planned
     return {RunOutcome::kDone, "done by another process", 0};

@@ -76,6 +76,12 @@ class LocalPool {
     struct sigaction old_int {}, old_term {};
     sigaction(SIGINT, &action, &old_int);
     sigaction(SIGTERM, &action, &old_term);
+    // A closed terminal (SIGHUP) stops the sweep like SIGTERM: engines stopped,
+    // claims released. Under nohup SIGHUP is ignored, and stays so.
+    struct sigaction old_hup {};
+    sigaction(SIGHUP, nullptr, &old_hup);
+    const bool hup_ignored = old_hup.sa_handler == SIG_IGN;
+    if (!hup_ignored) sigaction(SIGHUP, &action, nullptr);
     g_stop_requested = 0;
     while (!pending_.empty() || !running_.empty() || !waiting_.empty()) {
       if (g_stop_requested) {
@@ -94,6 +100,7 @@ class LocalPool {
     }
     sigaction(SIGINT, &old_int, nullptr);
     sigaction(SIGTERM, &old_term, nullptr);
+    if (!hup_ignored) sigaction(SIGHUP, &old_hup, nullptr);
     return report_;
   }
 
@@ -139,7 +146,15 @@ class LocalPool {
   void Start(std::size_t index) {
     const RunTask& task = tasks_[index];
     const RunPaths paths = PathsFor(options_.results_dir, task.run.id);
-    if (!TryClaim(paths.claim)) {
+    bool claimed = false;
+    try {
+      claimed = TryClaim(paths.claim);
+    } catch (const std::exception& e) {
+      // The claim could not be written (a full disk): nothing of the run was touched.
+      RecordFailure(index, e.what());
+      return;
+    }
+    if (!claimed) {
       Print(fmt::format("wait {} ({} {}): {} is running it", task.run.id, task.run.family, task.run.label,
                         ReadClaimHolder(paths.claim)));
       waiting_.insert(index);

@@ -114,15 +114,17 @@ RunStatus InspectRun(const std::string& results_dir, const std::string& run_id) 
   if (record.state == RunState::kDone || record.state == RunState::kInvalid) return record;
   if (!fs::exists(p.dir)) return {RunState::kMissing, "never run (no results/runs/<id>/)"};
   if (ClaimHolderAlive(p.claim)) return {RunState::kRunning, "claimed by " + ReadClaimHolder(p.claim)};
+  // A claim left by a holder believed gone: the next dst make takes it over.
+  const std::string stale_claim = fs::exists(p.claim) ? "; claim.lock " + ReadClaimHolder(p.claim) : "";
   if (fs::exists(p.failed)) {
     auto failed = nlohmann::json::parse(ReadFileText(p.failed).value_or("{}"), nullptr, false);
     std::string why = failed.is_object() ? failed.value("reason", "failed") : "failed";
-    return {RunState::kFailed, "last attempt failed: " + why};
+    return {RunState::kFailed, "last attempt failed: " + why + stale_claim};
   }
   if (fs::exists(p.checkpoint) || fs::exists(p.summary) || fs::exists(p.log)) {
-    return {RunState::kPartial, "an earlier attempt stopped before its record was written"};
+    return {RunState::kPartial, "an earlier attempt stopped before its record was written" + stale_claim};
   }
-  return {RunState::kMissing, "record.json missing"};
+  return {RunState::kMissing, "record.json missing" + stale_claim};
 }
 
 void WriteRecord(const std::string& results_dir, const RecordInput& input) {

@@ -1,7 +1,13 @@
 #include "dst/sweep/record.hpp"
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "dst/sweep/claim.hpp"
@@ -173,6 +179,103 @@ TEST(Claim, HolderOnAnotherHostIsRespected) {
   std::string claim = dir.Write("claim.lock", "1 some-other-node\n");
   EXPECT_TRUE(ClaimHolderAlive(claim));
   EXPECT_FALSE(TryClaim(claim));
+}
+
+std::string FirstLine(const std::string& path) {
+  const std::string text = ReadFileText(path).value_or("");
+  return text.substr(0, text.find('\n'));
+}
+
+void Age(const std::string& path, int seconds) {
+  std::filesystem::last_write_time(path, std::filesystem::last_write_time(path) - std::chrono::seconds(seconds));
+}
+
+TEST(Claim, RecordsPidHostBootIdAndStartTime) {
+  ScratchDir dir;
+  const std::string claim = (dir.path() / "runs/x/claim.lock").string();
+  ASSERT_TRUE(TryClaim(claim));
+  const long long start = ProcessStartTicks(::getpid());
+  ASSERT_GT(start, 0);
+  ASSERT_FALSE(BootId().empty());
+  EXPECT_EQ(FirstLine(claim), fmt::format("{} {} {} {}", ::getpid(), HostName(), BootId(), start));
+  const ClaimLiveness alive = InspectClaim(claim);
+  EXPECT_TRUE(alive.alive);
+  EXPECT_NE(alive.why.find("started at tick " + std::to_string(start) + " as the claim records"), std::string::npos)
+      << alive.why;
+  EXPECT_NE(ReadClaimHolder(claim).find("believed alive"), std::string::npos) << ReadClaimHolder(claim);
+}
+
+// A claim naming a live pid that started at another time (the pid was reused:
+// a container restart), or written before this host last booted, is stale.
+TEST(Claim, ReusedPidAndEarlierBootAreStale) {
+  ScratchDir dir;
+  const long long start = ProcessStartTicks(::getpid());
+  const std::string reused =
+      dir.Write("a.lock", fmt::format("{} {} {} {}\n", ::getpid(), HostName(), BootId(), start + 1));
+  EXPECT_FALSE(ClaimHolderAlive(reused));
+  EXPECT_NE(InspectClaim(reused).why.find("now belongs to another process"), std::string::npos);
+  ::testing::internal::CaptureStderr();
+  EXPECT_TRUE(TryClaim(reused));
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find("warning: taking over the stale claim"), std::string::npos);
+  const std::string rebooted =
+      dir.Write("b.lock", fmt::format("{} {} 00000000-0000-0000-0000-000000000000 {}\n", ::getpid(), HostName(), start));
+  EXPECT_FALSE(ClaimHolderAlive(rebooted));
+  EXPECT_NE(InspectClaim(rebooted).why.find("rebooted"), std::string::npos);
+  // The engine keeps a claim alive after its dst make died, checked the same way.
+  const std::string orphan = dir.Write(
+      "c.lock", fmt::format("999999 {} {} 5\nworker {} {}\n", HostName(), BootId(), ::getpid(), start));
+  EXPECT_TRUE(ClaimHolderAlive(orphan));
+  EXPECT_NE(InspectClaim(orphan).why.find("but its engine pid"), std::string::npos) << InspectClaim(orphan).why;
+  const std::string orphan_reused = dir.Write(
+      "d.lock", fmt::format("999999 {} {} 5\nworker {} {}\n", HostName(), BootId(), ::getpid(), start + 1));
+  EXPECT_FALSE(ClaimHolderAlive(orphan_reused));
+}
+
+// An empty or unparseable claim is being written for a moment; older than a few
+// seconds it is what a failed write left, and it is taken over with a warning.
+TEST(Claim, EmptyOrGarbledClaimIsStaleAfterAFewSeconds) {
+  ScratchDir dir;
+  for (const char* text : {"", "garbage\n", "12x host\n", "12 host boot\n"}) {
+    const std::string claim = dir.Write("claim.lock", text);
+    EXPECT_TRUE(ClaimHolderAlive(claim)) << "fresh: " << text;
+    EXPECT_FALSE(TryClaim(claim)) << text;
+    Age(claim, 60);
+    EXPECT_FALSE(ClaimHolderAlive(claim)) << text;
+    EXPECT_NE(ReadClaimHolder(claim).find("stale: empty or unreadable for"), std::string::npos)
+        << ReadClaimHolder(claim);
+    ::testing::internal::CaptureStderr();
+    EXPECT_TRUE(TryClaim(claim)) << text;
+    EXPECT_NE(::testing::internal::GetCapturedStderr().find("taking over the stale claim"), std::string::npos);
+    EXPECT_NE(FirstLine(claim).find(std::to_string(::getpid())), std::string::npos);
+    ReleaseClaim(claim);
+  }
+}
+
+// A claim write that fails (here: a file size limit of 0, as a full disk) leaves
+// no file behind and says why. In a child process, so the limit stays there.
+TEST(Claim, FailedClaimWriteRemovesItsFile) {
+  ScratchDir dir;
+  const std::string claim = (dir.path() / "claim.lock").string();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit none{0, 0};
+    ::setrlimit(RLIMIT_FSIZE, &none);
+    int code = 1;
+    try {
+      TryClaim(claim);
+      code = 2;  // claimed despite the failed write
+    } catch (const std::runtime_error& e) {
+      code = std::string(e.what()).find("cannot write the claim " + claim) == 0 ? 0 : 3;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_FALSE(std::filesystem::exists(claim));
 }
 
 }  // namespace

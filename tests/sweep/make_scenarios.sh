@@ -108,6 +108,60 @@ stale_claim)
   "$DST" make fam.yaml --results res >/dev/null || fail "stale claim not taken over"
   expect_calls 1
   ;;
+empty_claim)
+  # An empty claim (a full disk during the claim write, a crash between open and
+  # write) older than a few seconds is stale: taken over with a warning, never
+  # waited on forever. So is a claim naming a pid that now belongs to another
+  # process (a container restart: the start time differs), and one from before a reboot.
+  write_family fam "[0.01, 0.02, 0.03]"
+  ids=$("$DST" make fam.yaml --results res -n | awk '/would run/{print $3}')
+  set -- $ids
+  mkdir -p res/runs/$1 res/runs/$2 res/runs/$3
+  : > res/runs/$1/claim.lock
+  touch -d '1 minute ago' res/runs/$1/claim.lock
+  echo "$$ $(hostname) $(cat /proc/sys/kernel/random/boot_id) 1" > res/runs/$2/claim.lock   # a live pid, another start
+  echo "$$ $(hostname) 00000000-0000-0000-0000-000000000000 1" > res/runs/$3/claim.lock    # another boot
+  out=$(timeout 120 "$DST" status fam.yaml --results res --explain 2>&1)
+  expect_in "stale: empty or unreadable" "$out"
+  expect_in "now belongs to another process" "$out"
+  expect_in "this host rebooted since the claim" "$out"
+  out=$(timeout 120 "$DST" make fam.yaml --results res 2>&1); code=$?
+  [ $code -eq 0 ] || fail "make over stale claims: exit $code: $out"
+  expect_in "warning: taking over the stale claim" "$out"
+  expect_calls 3
+  ls res/runs/*/claim.lock* >/dev/null 2>&1 && fail "claims left behind"
+  ;;
+live_claim_status)
+  # dst status names the holder of a live claim and why it is believed alive.
+  write_family fam "[0.01]"
+  id=$("$DST" make fam.yaml --results res -n | awk '/would run/{print $3}')
+  mkdir -p res/runs/$id
+  start=$(awk '{sub(/.*\) /, ""); print $20}' /proc/$$/stat)
+  echo "$$ $(hostname) $(cat /proc/sys/kernel/random/boot_id) $start" > res/runs/$id/claim.lock
+  out=$("$DST" status fam.yaml --results res --explain 2>&1)
+  expect_in "running" "$out"
+  expect_in "claimed by pid $$ on $(hostname) (believed alive: dst make pid $$ runs, started at tick $start as the claim records)" "$out"
+  echo "1 some-other-node" > res/runs/$id/claim.lock
+  out=$("$DST" status fam.yaml --results res --explain 2>&1)
+  expect_in "held on another host, some-other-node" "$out"
+  ;;
+hangup)
+  # SIGHUP (a closed terminal) stops the sweep like SIGTERM: runs stopped with
+  # their checkpoints, claims released, nothing done; the next make redoes them.
+  write_family fam "[0.01, 0.02]"
+  FAKE_RUNNER_SLEEP=5 "$DST" make fam.yaml --results res -j 2 > a.log 2>&1 &
+  pid=$!
+  for _ in $(seq 100); do [ "$(calls)" -ge 2 ] && break; sleep 0.05; done
+  sleep 0.3
+  kill -HUP $pid
+  wait $pid && fail "a hung-up make must exit non-zero"
+  grep -q "stopping: sending SIGTERM" a.log || fail "the runs were not stopped: $(cat a.log)"
+  ls res/runs/*/record.json >/dev/null 2>&1 && fail "records written by stopped runs"
+  ls res/runs/*/claim.lock >/dev/null 2>&1 && fail "claims left behind"
+  expect_calls 2
+  "$DST" make fam.yaml --results res >/dev/null || fail "resume failed"
+  expect_calls 2
+  ;;
 bad_input)
   cat > bad.yaml <<'YAML'
 family: bad
