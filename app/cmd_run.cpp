@@ -148,6 +148,8 @@ int RunCommand(const RunArgs& args) {
   if (!args.quiet) opt.on_progress = MakeProgressPrinter(isatty(STDERR_FILENO));
   std::signal(SIGINT, HandleStopSignal);
   std::signal(SIGTERM, HandleStopSignal);
+  // A closed terminal checkpoints and stops like SIGTERM, unless nohup ignores it.
+  if (std::signal(SIGHUP, HandleStopSignal) == SIG_IGN) std::signal(SIGHUP, SIG_IGN);
 
   RunSummary summary;
   try {
@@ -175,6 +177,7 @@ int RunCommand(const RunArgs& args) {
       return kExitOk;
     case Termination::kInterrupted: return 3;
     case Termination::kBlowUp:
+    case Termination::kNoMeasurement:
       std::fprintf(stderr, "dst run: the run failed: %s\n", summary.message.c_str());
       return kExitFailure;
   }

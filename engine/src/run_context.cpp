@@ -47,7 +47,7 @@ void RunContext::DeriveStateBounds() {
   for (int k = 0; k < a.state.n_free; ++k) min_zeta = std::min(min_zeta, a.state.p.zeta[k]);
   // Walls lift off when the global area fraction falls below 0.15: no dense
   // suspension is left to measure.
-  liftoff_gap = a.state.free_area / (a.state.lx * 0.15) + a.state.wall_radius_bottom + a.state.wall_radius_top;
+  liftoff_gap = a.state.free_area / (a.state.lx * kLiftoffAreaFraction) + a.state.wall_radius_bottom + a.state.wall_radius_top;
 }
 
 void RunContext::StartPhaseClock(double strain) {

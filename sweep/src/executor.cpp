@@ -84,7 +84,8 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
   const RunPaths paths = PathsFor(results_dir, task.run.id);
   FinishedRun finished;
   finished.wall_seconds = wall_seconds;
-  if (exit_code == kRunInterrupted || exit_code == 128 + SIGTERM || exit_code == 128 + SIGINT) {
+  if (exit_code == kRunInterrupted || exit_code == 128 + SIGTERM || exit_code == 128 + SIGINT ||
+      exit_code == 128 + SIGHUP) {
     finished.outcome = RunOutcome::kInterrupted;
     finished.reason = "interrupted; the next dst make resumes it from its checkpoint";
     return finished;
@@ -97,7 +98,8 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
   }
   if (exit_code == kRunOk && problem.empty()) {
     std::string termination = summary["termination"].get<std::string>();
-    if (IsSuccessfulTermination(termination)) {
+    const std::string unmeasured = MeasurementProblem(summary);
+    if (IsSuccessfulTermination(termination) && unmeasured.empty()) {
       RecordInput record;
       record.id = task.run.id;
       record.families = task.families;
@@ -116,7 +118,7 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
       finished.outcome = RunOutcome::kDone;
       return finished;
     }
-    problem = "termination " + termination;
+    problem = unmeasured.empty() ? "termination " + termination : "termination " + termination + ", " + unmeasured;
   }
   finished.outcome = RunOutcome::kFailed;
   if (exit_code == kRunFailed && problem.empty()) {
@@ -136,7 +138,11 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
 
 FinishedRun ExecuteOne(const std::string& results_dir, const RunTask& task, const std::string& runner) {
   const RunPaths paths = PathsFor(results_dir, task.run.id);
-  if (!TryClaim(paths.claim)) return {RunOutcome::kClaimedElsewhere, "claimed by " + ReadClaimHolder(paths.claim), 0};
+  try {
+    if (!TryClaim(paths.claim)) return {RunOutcome::kClaimedElsewhere, "claimed by " + ReadClaimHolder(paths.claim), 0};
+  } catch (const std::exception& e) {
+    return {RunOutcome::kFailed, e.what(), 0};
+  }
   if (InspectRun(results_dir, task.run.id).state == RunState::kDone) {
     ReleaseClaim(paths.claim);  // finished by someone else since it was planned
     return {RunOutcome::kDone, "done by another process", 0};
