@@ -21,7 +21,7 @@ FIT = os.path.join(SOURCE, "results", "fits", "binary.json")
 HAVE_PANDAS = importlib.util.find_spec("pandas") is not None
 
 TINY_RUN = """\
-system: {n: 40, lx: 8, seed: 3}
+system: {n: 40, lx: 8, seed: 3, excluded_layers: 1}  # a band between the walls: the gap is ~6 d
 friction: {model: binary, frictional_fraction: 0.5}
 control: {mode: pressure, J: 1.0e-2}
 run: {strain: 0.3, settle_time: 0, undrained_settle_time: 0, sample_every: 0.01}

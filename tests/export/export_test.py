@@ -14,7 +14,7 @@ import numpy as np
 DST = sys.argv[1]
 N = 40
 RUN = f"""\
-system: {{n: {N}, lx: 8, seed: 7}}
+system: {{n: {N}, lx: 8, seed: 7, excluded_layers: 1}}
 friction: {{model: binary, frictional_fraction: 0.5}}
 control: {{mode: pressure, J: 1.0e-2}}
 run: {{strain: 0.3, settle_time: 0, undrained_settle_time: 0, sample_every: 0.01}}

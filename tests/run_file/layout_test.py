@@ -15,7 +15,7 @@ DST, SOURCE = sys.argv[1], sys.argv[2]
 DOC = os.path.join(SOURCE, "docs", "run-file.md")
 N = 40
 RUN = f"""\
-system: {{n: {N}, lx: 8, seed: 5}}
+system: {{n: {N}, lx: 8, seed: 5, excluded_layers: 1}}
 friction: {{model: binary, frictional_fraction: 0.5}}
 control: {{mode: pressure, J: 1.0e-2}}
 run: {{strain: 0.3, settle_time: 0, undrained_settle_time: 0, sample_every: 0.01}}
