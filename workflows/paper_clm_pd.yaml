@@ -14,13 +14,15 @@ values:
   # Two seeds per state point, as paper_binary; seed 2 is paper_state_variable_clm
   # (the same runs).
   system.seed: [1, 2]
-# Near jamming: the rkc integrator, which at J = 1e-3 and 1e-4 agrees with explicit
-# Euler within the accuracy chart's resolution for 7.7x fewer force evaluations
-# (results/accuracy_rkc/, summarised in results/README.md). The paper's regime
-# (J <= 3e-5): 20000 eta0/P is 0.2 strain at J = 1e-5, so allow 2e5 (2 strain) and
-# average at least 5e4, and settle by time, not by half a strain of Euler.
+# At J = 1e-4 the rkc integrator, which there agrees with explicit Euler within the
+# accuracy chart's resolution for 7.7x fewer force evaluations (results/accuracy_rkc/,
+# summarised in results/README.md). Not below: at J = 1e-5 the chart finds the CLM
+# f_cl/(P d) = 1 eta 10 % and mu 8 % below Euler's (results/accuracy_rkc_low/; the
+# CLM switch is where rkc's stresses move first), so the paper's regime stays on
+# Euler. There 20000 eta0/P is 0.2 strain at J = 1e-5: allow 2e5 (2 strain), average
+# at least 5e4, and settle by time, not by half a strain of Euler.
 overrides:
-  - when: {J: {max: 1.0e-4}}
+  - when: {J: {min: 5.0e-5, max: 1.0e-4}}
     set: {run.integrator: rkc}
   - when: {J: {max: 4.0e-5}}
     set: {run.max_time: 200000, run.min_measure_time: 50000, run.settle_strain: 0.02}
