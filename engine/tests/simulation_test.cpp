@@ -125,14 +125,17 @@ TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
 // `dst run` (the same configuration from YAML), read back from /summary in hex:
 // the split must not change one bit. A change of physics changes them on
 // purpose (bump kPhysicsVersion and capture again).
+// The error bars are compared to 1e-12 relative, the values bit for bit: the
+// blocking sums are rounded differently by other builds (the sanitizer build's
+// optimisation level changed the last bits of rkc's phi error, not its value).
 TEST(Simulation, SummaryEqualsTheOneCapturedBeforeTheSplit) {
   RunConfig c = Tiny();
   RunSummary euler = RunFresh(c, "captured_euler");
   ASSERT_EQ(euler.termination, Termination::kCompleted) << euler.message;
   EXPECT_EQ(euler.phi.value, 0x1.47ed3a45621b3p-1);
-  EXPECT_EQ(euler.phi.err, 0x1.0d77ee0909598p-10);
+  EXPECT_NEAR(euler.phi.err, 0x1.0d77ee0909598p-10, 1e-12 * 0x1.0d77ee0909598p-10);
   EXPECT_EQ(euler.eta.value, 0x1.2f03e3fc1727ep+5);
-  EXPECT_EQ(euler.eta.err, 0x1.0c163d7270e9ep+2);
+  EXPECT_NEAR(euler.eta.err, 0x1.0c163d7270e9ep+2, 1e-12 * 0x1.0c163d7270e9ep+2);
   EXPECT_EQ(euler.mu.value, 0x1.7709acdf25a1fp-1);
   EXPECT_EQ(euler.chi_f.value, 0x1.e84ceeab453aep-1);
   EXPECT_EQ(euler.chi_f_force.value, 0x1.ff71ca98469b6p-1);
@@ -151,9 +154,9 @@ TEST(Simulation, SummaryEqualsTheOneCapturedBeforeTheSplit) {
   RunSummary rkc = RunFresh(c, "captured_rkc");
   ASSERT_EQ(rkc.termination, Termination::kCompleted) << rkc.message;
   EXPECT_EQ(rkc.phi.value, 0x1.47ebfa2ee5adbp-1);
-  EXPECT_EQ(rkc.phi.err, 0x1.0f73a2d91a2d1p-10);
+  EXPECT_NEAR(rkc.phi.err, 0x1.0f73a2d91a2d1p-10, 1e-12 * 0x1.0f73a2d91a2d1p-10);
   EXPECT_EQ(rkc.eta.value, 0x1.2f8745e1a1376p+5);
-  EXPECT_EQ(rkc.eta.err, 0x1.0ca6626c25597p+2);
+  EXPECT_NEAR(rkc.eta.err, 0x1.0ca6626c25597p+2, 1e-12 * 0x1.0ca6626c25597p+2);
   EXPECT_EQ(rkc.mu.value, 0x1.77cd693995ed7p-1);
   EXPECT_EQ(rkc.chi_f.value, 0x1.e93f5173a02bbp-1);
   EXPECT_EQ(rkc.chi_f_force.value, 0x1.ff7a382aff035p-1);
