@@ -1,7 +1,12 @@
 // dst bench [--json] [--sizes 256,948,...] [--repeats R] [--threads T]
 // Times the hot loop on the reference scene (docs/performance.md): ns per particle
 // per step, steps and seconds per unit strain, for several system sizes.
+// dst bench --plan N: times planning instead (expanding a two-axis grid family of
+// about N runs, as `dst check` and `dst make -n` do), with the peak memory.
+#include <sys/resource.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -13,6 +18,8 @@
 
 #include "commands.hpp"
 #include "dst/engine/step_benchmark.hpp"
+#include "dst/sweep/family.hpp"
+#include "dst/sweep/files.hpp"
 #include "dst/version.hpp"
 
 namespace dst::app {
@@ -28,7 +35,51 @@ struct BenchArgs {
   std::string work_dir;
   int tile_from = 4096;  // sizes above this (multiples of it) are tiled in x
   bool per_strain = false;  // also: CPU per unit strain, euler against rkc, near jamming
+  long plan = 0;            // > 0: time planning a family of about this many runs instead
 };
+
+double PeakResidentMegabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in kB on Linux
+}
+
+// Planning must scale linearly in the run count (docs/performance.md): a grid of
+// k x k runs (system.seed x control.J), expanded as `dst check` expands it.
+int PlanBench(const BenchArgs& a) {
+  const long side = std::max(1L, std::lround(std::ceil(std::sqrt(static_cast<double>(a.plan)))));
+  std::string seeds, js;
+  for (long i = 0; i < side; ++i) {
+    seeds += fmt::format("{}{}", i ? ", " : "", i + 1);
+    js += fmt::format("{}{:.6g}", i ? ", " : "", 1e-3 * std::pow(100.0, side > 1 ? double(i) / double(side - 1) : 0.0));
+  }
+  const std::string work = a.work_dir.empty()
+                               ? (std::filesystem::temp_directory_path() / "dst-bench-plan").string()
+                               : a.work_dir;
+  std::filesystem::create_directories(work);
+  const std::string path = (std::filesystem::path(work) / "plan_grid.yaml").string();
+  sweep::WriteFileAtomically(path, fmt::format("family: plan_grid\nprotocol: grid\nmax_runs: {}\n"
+                                               "base:\n  system: {{n: 200, lx: 16}}\n  run: {{strain: 3}}\n"
+                                               "values:\n  system.seed: [{}]\n  control.J: [{}]\n",
+                                               side * side, seeds, js));
+  const double rss_before = PeakResidentMegabytes();
+  const auto start = std::chrono::steady_clock::now();
+  const sweep::Family family = sweep::LoadFamilyFile(path);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json out = {{"git_describe", kGitDescribe},
+                        {"runs", family.runs.size()},
+                        {"seconds", seconds},
+                        {"microseconds_per_run", 1e6 * seconds / static_cast<double>(family.runs.size())},
+                        {"peak_rss_mb", PeakResidentMegabytes()},
+                        {"peak_rss_mb_before", rss_before}};
+  if (a.json)
+    fmt::print("{}\n", out.dump(2));
+  else
+    fmt::print("planned {} runs ({} x {} grid) in {:.3f} s ({:.1f} us a run), peak RSS {:.0f} MB\n",
+               family.runs.size(), side, side, seconds, 1e6 * seconds / static_cast<double>(family.runs.size()),
+               PeakResidentMegabytes());
+  return kExitOk;
+}
 
 // CPU per unit strain of explicit Euler and of rkc (default stages and damping),
 // both at the production dt_factor 0.4, on the 948-disk scene at J = 1e-3 and 1e-4,
@@ -75,6 +126,7 @@ double Median(std::vector<double> v) {
 }
 
 int BenchCommand(const BenchArgs& a) {
+  if (a.plan > 0) return PlanBench(a);
   const std::string work = a.work_dir.empty()
                                ? (std::filesystem::temp_directory_path() / "dst-bench").string()
                                : a.work_dir;
@@ -159,6 +211,10 @@ void register_bench_commands(CLI::App& app) {
                   "prepare a size N > this that is a multiple of it as N/this copies of this size's scene "
                   "side by side in x (default 4096; 0: compact every size itself)");
   cmd->add_flag("--json", a->json, "one JSON object");
+  cmd->add_option("--plan", a->plan,
+                  "time planning instead: expand a two-axis grid family of about N runs (as dst check does), "
+                  "with the peak memory")
+      ->check(CLI::Range(1L, static_cast<long>(sweep::kHardMaxRunsPerFamily)));
   cmd->add_flag("--per-strain", a->per_strain,
                 "also time CPU per unit strain of euler and rkc on the 948-disk scene at J = 1e-3 and 1e-4");
   cmd->callback([a] { exit_code() = BenchCommand(*a); });

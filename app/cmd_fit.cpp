@@ -1,6 +1,7 @@
 // dst fit binary | dst fit clm | dst fit synth-binary | dst predict.
 // Only option parsing, provenance and exit codes live here; the fits are in
 // the dst_fitter library.
+#include <cmath>
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -309,9 +310,11 @@ double parse_D(const std::string& text) {
   return D;
 }
 
+constexpr int kMaxPredictPoints = 100'000;
+constexpr int kMaxPredictSamples = 100'000;
+
 int run_predict(const PredictArgs& a) {
   const auto protocol = fitter::parse_protocol(a.protocol);
-  const auto J = fitter::log_spaced(a.J_min, a.J_max, a.points);
   const std::vector<double>& params = protocol == fitter::Protocol::const_fcl_pd   ? a.fcl
                                       : protocol == fitter::Protocol::const_fcl_gd ? a.fcl_gd
                                                                                    : a.alpha;
@@ -319,12 +322,24 @@ int run_predict(const PredictArgs& a) {
                        : protocol == fitter::Protocol::const_fcl_gd ? "--fcl-gd"
                                                                     : "--alpha";
   if (params.empty()) throw std::invalid_argument(fmt::format("{}: required by --protocol {}", option, a.protocol));
-  for (double p : params)
+  for (double p : params) {
+    if (std::isnan(p)) throw std::invalid_argument(fmt::format("{}: {} is not a number", option, p));
+    if (protocol == fitter::Protocol::d_family && !std::isfinite(p))
+      throw std::invalid_argument(fmt::format("{}: {} must be finite", option, p));
     if (protocol != fitter::Protocol::d_family && !(p >= 0))
       throw std::invalid_argument(fmt::format("{}: {} must be >= 0", option, p));
-  if (!(a.J0 > 0)) throw std::invalid_argument(fmt::format("--J0: {} must be > 0", a.J0));
+  }
+  if (!(a.J0 > 0) || !std::isfinite(a.J0)) throw std::invalid_argument(fmt::format("--J0: {} must be finite and > 0", a.J0));
+  for (const auto& [name, J] : {std::pair{"--J-min", a.J_min}, std::pair{"--J-max", a.J_max}})
+    if (!std::isfinite(J)) throw std::invalid_argument(fmt::format("{}: {} must be finite", name, J));
   if (a.samples < 0 || a.samples == 1)
     throw std::invalid_argument(fmt::format("--samples: {} must be 0 (no bands) or at least 2", a.samples));
+  // Bounded so that a typo cannot ask for gigabytes of curves or hours of draws.
+  if (a.samples > kMaxPredictSamples)
+    throw std::invalid_argument(fmt::format("--samples: {} must be at most {}", a.samples, kMaxPredictSamples));
+  if (a.points < 2 || a.points > kMaxPredictPoints)
+    throw std::invalid_argument(fmt::format("--points: {} must be in [2, {}]", a.points, kMaxPredictPoints));
+  const auto J = fitter::log_spaced(a.J_min, a.J_max, a.points);
   const double D = parse_D(a.D);
   // Options first, then the file: a usage error should not wait on a bad fit.
   const auto model = fitter::load_prediction_model(read_json_file(a.fit), a.fit);

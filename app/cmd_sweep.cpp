@@ -78,7 +78,8 @@ void register_make_command(CLI::App& app) {
   auto args = std::make_shared<MakeArgs>();
   auto* cmd = app.add_subcommand("make", "Run what is missing or stale in a workflow, then build its tables and targets");
   add_common_options(cmd, *args);
-  cmd->add_option("-j,--jobs", args->options.jobs, "parallel runs (default: the number of cores)");
+  cmd->add_option("-j,--jobs", args->options.jobs, "parallel runs, 1 to 4096 (default: the number of cores)")
+      ->check(CLI::Range(1, 4096));
   cmd->add_flag("-n,--dry-run", args->options.dry_run, "say what would run, run nothing");
   cmd->add_flag("-k,--keep-going", args->options.keep_going, "keep starting runs after one failed");
   cmd->add_flag("--no-runs", args->options.no_runs,

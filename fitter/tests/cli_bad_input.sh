@@ -43,4 +43,14 @@ tr -d ' \n' < ONE.json | grep -q '"phic_f":{"determined":false,"err":null,"value
 expect 2 "B.json: key 'phi_model.kprime_f': missing" -- "$dst" predict B.json --alpha 1 -o C.csv
 expect 2 "--alpha: required by --protocol d_family" -- "$dst" predict B.json -o C.csv
 expect 2 "--samples: 1 must be 0 (no bands) or at least 2" -- "$dst" predict B.json --alpha 1 --samples 1 -o C.csv
+# NaN parameters and unbounded sizes are refused before anything is computed.
+expect 2 "--alpha: nan is not a number" -- "$dst" predict B.json --alpha nan -o C.csv
+expect 2 "--alpha: inf must be finite" -- "$dst" predict B.json --alpha inf -o C.csv
+expect 2 "--fcl: nan is not a number" -- "$dst" predict B.json --protocol const_fcl_pd --fcl nan -o C.csv
+expect 2 "--J0: nan must be finite and > 0" -- "$dst" predict B.json --alpha 1 --J0 nan -o C.csv
+expect 2 "--J-max: inf must be finite" -- "$dst" predict B.json --alpha 1 --J-max inf -o C.csv
+expect 2 "--points: 2000000000 must be in [2, 100000]" -- "$dst" predict B.json --alpha 1 --points 2000000000 -o C.csv
+expect 2 "--points: 1 must be in [2, 100000]" -- "$dst" predict B.json --alpha 1 --points 1 -o C.csv
+expect 2 "--samples: 1000000 must be at most 100000" -- "$dst" predict B.json --alpha 1 --samples 1000000 -o C.csv
+[ -e C.csv ] && fail "C.csv written for rejected options"
 echo "ok"

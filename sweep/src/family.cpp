@@ -95,7 +95,6 @@ class FamilyExpander {
     protocol_location_ = At(file_, root_["protocol"]);
     family.warm_start = ReadWarmStart();
     ReadAxes(family.protocol);
-    CheckLimit();
     ExpandProduct(family);
     AssignIdentities(family);
     return family;
@@ -119,6 +118,12 @@ class FamilyExpander {
     std::vector<std::string> candidates = params.allowed;
     candidates.insert(candidates.end(), RunKeyPaths().begin(), RunKeyPaths().end());
     std::set<std::string> seen;
+    struct PendingAxis {
+      std::string name;
+      YAML::Node node;
+      SourceLocation where;
+    };
+    std::vector<PendingAxis> pending;
     for (auto it = values.begin(); it != values.end(); ++it) {
       const std::string name = it->first.Scalar();
       const SourceLocation where = At(file_, it->first);
@@ -136,8 +141,13 @@ class FamilyExpander {
         throw ConfigError(where, "values." + name, message);
       }
       seen.insert(name);
-      axes_.push_back(ReadAxis(file_, name, it->second, where));
+      pending.push_back({name, it->second, where});
     }
+    // Counted before any value is built: long ranges must fail here, not in bad_alloc.
+    std::vector<std::size_t> sizes;
+    for (const PendingAxis& axis : pending) sizes.push_back(AxisSize(axis.node));
+    CheckLimit(sizes);
+    for (const PendingAxis& axis : pending) axes_.push_back(ReadAxis(file_, axis.name, axis.node, axis.where, Limit()));
     for (const std::string& required : params.required) {
       if (!seen.count(required)) {
         throw ConfigError(values_location_, "values." + required,
@@ -150,14 +160,37 @@ class FamilyExpander {
     }
   }
 
-  void CheckLimit() {
+  // The family's max_runs (or --max-runs), or with --force the hard limit that
+  // keeps one family's plan in memory.
+  RunLimit Limit() const {
+    constexpr const char* kHard = "the most one family may hold, even with --force: split the family";
+    if (limits_.force) return {kHardMaxRunsPerFamily, kHard};
+    const std::int64_t from_file = root_["max_runs"] ? *ReadInt64(root_["max_runs"]) : 0;
+    const std::size_t asked = from_file > 0 ? static_cast<std::size_t>(from_file) : limits_.max_runs;
+    if (asked > kHardMaxRunsPerFamily) return {kHardMaxRunsPerFamily, kHard};
+    return {asked, "raise max_runs or pass --force"};
+  }
+
+  // Values of one axis, from its node alone (a range's points, a list's length).
+  static std::size_t AxisSize(const YAML::Node& node) {
+    if (node.IsScalar()) return 1;
+    if (node.IsSequence()) return node.size();
+    const std::int64_t points = node["points"] ? ReadInt64(node["points"]).value_or(0) : 0;
+    return points > 0 ? static_cast<std::size_t>(points) : 0;
+  }
+
+  // The product of the value counts, with overflow checks: long ranges and a few
+  // long lists must fail here, before a single value or run is built.
+  void CheckLimit(const std::vector<std::size_t>& sizes) {
+    const RunLimit limit = Limit();
     std::size_t count = 1;
-    for (const Axis& a : axes_) count *= a.values.size();
-    std::size_t limit = root_["max_runs"] ? static_cast<std::size_t>(*ReadInt64(root_["max_runs"])) : limits_.max_runs;
-    if (count > limit && !limits_.force) {
+    bool overflow = false;
+    for (std::size_t size : sizes) overflow = overflow || __builtin_mul_overflow(count, size, &count);
+    if (overflow || count > limit.runs) {
       throw ConfigError(values_location_, "values",
-                        fmt::format("expands to {} runs, more than the limit of {} (raise max_runs or pass --force)",
-                                    count, limit));
+                        fmt::format("expands to {} runs, more than the limit of {} ({})",
+                                    overflow ? "more than 2^64" : std::to_string(count), limit.runs,
+                                    limit.how_to_raise));
     }
   }
 
@@ -229,19 +262,28 @@ class FamilyExpander {
   }
 
   YAML::Node MergedTree(const std::vector<Assignment>& assignments, RunTreeSource& source) {
-    // Fresh maps whose leaves share the family file's nodes, so marks survive.
+    // Fresh maps of cloned leaves, each leaf's place in the family file kept in
+    // key_origins. Sharing the file's nodes instead made yaml-cpp merge every
+    // earlier run's node pool into each new tree (memory::merge): planning grew as
+    // the square of the run count (10^4 runs: minutes and gigabytes).
     YAML::Node tree(YAML::NodeType::Map);
     const YAML::Node base = root_["base"];
     if (base && base.IsMap()) {
       for (auto s = base.begin(); s != base.end(); ++s) {
         YAML::Node section(YAML::NodeType::Map);
-        for (auto k = s->second.begin(); k != s->second.end(); ++k) section[k->first.Scalar()] = k->second;
+        if (s->second.IsMap()) {
+          for (auto k = s->second.begin(); k != s->second.end(); ++k) {
+            const std::string key = k->first.Scalar();
+            section[key] = YAML::Clone(k->second);
+            source.key_origins[s->first.Scalar() + "." + key] = At(file_, k->second);
+          }
+        }
         tree[s->first.Scalar()] = section;
       }
     }
     for (const Assignment& a : assignments) {
-      SetRunKey(tree, a.run_key, a.value);
-      if (a.generated || a.value.Mark().is_null()) source.key_origins[a.run_key] = a.location;
+      SetRunKey(tree, a.run_key, YAML::Clone(a.value));
+      source.key_origins[a.run_key] = a.generated || a.value.Mark().is_null() ? a.location : At(file_, a.value);
     }
     return tree;
   }

@@ -239,11 +239,34 @@ void SetRunKey(YAML::Node& root, const std::string& key_path, const YAML::Node& 
 }
 
 YAML::Node ParseYamlText(const std::string& text, const std::string& origin_file) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError({origin_file, e.mark.line + 1, e.mark.column + 1}, "yaml", e.msg);
   }
+  if (documents.empty()) return YAML::Node();
+  if (documents.size() > 1) {
+    // Reading only the first document would silently drop the rest of the file.
+    const YAML::Mark m = documents[1].Mark();
+    SourceLocation where{origin_file, 1, 1};
+    if (!m.is_null()) {
+      where = {origin_file, m.line + 1, m.column + 1};
+    } else {
+      // An empty document has no mark: point at the last '---' line.
+      int line = 0;
+      for (std::size_t begin = 0; begin < text.size(); ++line) {
+        const std::size_t end = std::min(text.find('\n', begin), text.size());
+        if (text.compare(begin, 3, "---") == 0) where = {origin_file, line + 1, 1};
+        begin = end + 1;
+      }
+    }
+    throw ConfigError(where, "yaml",
+                      fmt::format("the file holds {} YAML documents (separated by '---'); dst reads exactly one: "
+                                  "merge them or split the file",
+                                  documents.size()));
+  }
+  return documents.front();
 }
 
 YAML::Node ParseYamlFile(const std::string& path) { return ParseYamlText(ReadWholeFile(path), path); }

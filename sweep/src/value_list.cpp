@@ -33,7 +33,8 @@ YAML::Node NumberNode(double v) {
   return YAML::Node(std::string(buffer, end));
 }
 
-Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node& node, SourceLocation where) {
+Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node& node, SourceLocation where,
+              const RunLimit& limit) {
   Axis axis{name, {}, where};
   const std::string path = "values." + name;
   if (node.IsScalar()) {
@@ -56,6 +57,12 @@ Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node
     if (points > 1 && from == to) {
       throw ConfigError(At(file, node["points"]), path + ".points",
                         fmt::format("{} points between equal bounds would all be the same run", points));
+    }
+    // Checked before a single value is built: a range of 1e12 points must not allocate.
+    if (points > 0 && static_cast<unsigned long>(points) > limit.runs) {
+      throw ConfigError(At(file, node["points"]), path + ".points",
+                        fmt::format("{} points, more than the limit of {} runs ({})", points, limit.runs,
+                                    limit.how_to_raise));
     }
     for (long i = 0; i < points; ++i) {
       double t = points == 1 ? 0.0 : double(i) / double(points - 1);

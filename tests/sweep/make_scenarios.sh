@@ -174,6 +174,13 @@ YAML
   [ $code -eq 2 ] || fail "exit $code, expected 2"
   expect_in "bad.yaml:5:13: values.J.from: 0.1 must not exceed to (0.01)" "$out"
   [ ! -e res ] || fail "bad input touched results/"
+  write_family fam "[0.01]"
+  for j in 0 -1; do
+    out=$("$DST" make fam.yaml --results res -j $j 2>&1); code=$?
+    [ $code -eq 2 ] || fail "-j $j: exit $code, expected 2: $out"
+    expect_in "--jobs: Value $j not in range" "$out"
+  done
+  [ ! -e res ] || fail "a bad -j touched results/"
   ;;
 figure_target)
   write_family fam "[0.01, 0.02]"

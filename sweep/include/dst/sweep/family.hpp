@@ -2,6 +2,8 @@
 // runs of one curve or grid in the (J, f_cl/Pd) or (phi, rate) plane.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -65,6 +67,10 @@ struct Family {
   WarmStart warm_start = WarmStart::kNone;
   std::vector<PlannedRun> runs;  // in dependency order: a warm start's source first
 };
+
+// The most runs one family may expand to, even with --force or a larger
+// max_runs: its plan (a few kB a run) must fit in memory.
+inline constexpr std::size_t kHardMaxRunsPerFamily = 1'000'000;
 
 struct ExpansionLimits {
   std::size_t max_runs = 1000;  // per family; the family file's max_runs overrides

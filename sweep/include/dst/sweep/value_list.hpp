@@ -2,6 +2,7 @@
 // {from, to, points, spacing: linear|log}, read into one axis of the product.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,17 @@ struct Axis {
   SourceLocation location;         // the values.NAME key
 };
 
+// The most runs a family may expand to, and what to say to raise it.
+struct RunLimit {
+  std::size_t runs = 0;
+  std::string how_to_raise;  // "raise max_runs or pass --force", ...
+};
+
 // Reads values.NAME (already checked against the family schema); range errors
-// (from > to, log spacing from <= 0, several points between equal bounds) are
-// ConfigErrors at the offending key.
-Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node& node, SourceLocation where);
+// (from > to, log spacing from <= 0, several points between equal bounds, more
+// points than limit.runs, checked before any is built) are ConfigErrors at the offending key.
+Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node& node, SourceLocation where,
+              const RunLimit& limit);
 
 // A generated number as a scalar node, rounded to 12 significant digits so a
 // log range prints as 0.001, not 0.0010000000000000002.

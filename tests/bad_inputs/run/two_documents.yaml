@@ -1,0 +1,5 @@
+control:
+  J: 0.01
+---
+control:
+  J: 0.1
