@@ -41,6 +41,33 @@ TEST(RkcCoefficients, StablePolynomialOnItsIntervalAndConsistentAtTheOrigin) {
   }
 }
 
+// Two free disks of radii ri, rj overlapping by delta0 along x, in a cell so wide
+// that nothing wraps, and force parameters for them (k_n = 2000, k_t = 1000, the
+// normals stored for rkc's spring rates).
+struct PressedPair {
+  SystemState s;
+  ForceParams fp;
+};
+PressedPair MakePressedPair(double ri, double rj, double delta0, FrictionModel model) {
+  PressedPair pp;
+  SystemState& s = pp.s;
+  s.n_free = 2;
+  s.lx = 1000.0;
+  s.y_bottom = -500.0;
+  s.y_top = 500.0;
+  s.p.resize(2);
+  s.p.x = {500.0, 500.0 + ri + rj - delta0};
+  s.p.radius = {ri, rj};
+  s.p.mu = {1.0, 1.0};
+  AssignDrag(s);
+  pp.fp.kn = 2000.0;
+  pp.fp.kt = 1000.0;
+  pp.fp.model = model;
+  pp.fp.dt = 0.0;
+  pp.fp.store_normals = true;
+  return pp;
+}
+
 // Two frictionless free disks pressed together and no flow: the overlap obeys
 // d(delta)/dt = -lambda delta, linear while they touch, so one RKC step multiplies
 // it by R(-lambda dt) exactly. Only while every stage keeps the pair touching: the
@@ -50,22 +77,9 @@ TEST(RkcCoefficients, StablePolynomialOnItsIntervalAndConsistentAtTheOrigin) {
 TEST(RkcStepper, OneStepOnALinearPairIsTheStabilityPolynomial) {
   for (double z : {0.3, 1.2}) {
     const double ri = 0.5, rj = 0.7, delta0 = 0.01;
-    SystemState s;
-    s.n_free = 2;
-    s.lx = 1000.0;
-    s.y_bottom = -500.0;
-    s.y_top = 500.0;
-    s.p.resize(2);
-    s.p.x = {500.0, 500.0 + ri + rj - delta0};
-    s.p.radius = {ri, rj};
-    s.p.mu = {1.0, 1.0};
-    AssignDrag(s);
-    ForceParams fp;
-    fp.kn = 2000.0;
-    fp.kt = 1000.0;
-    fp.model = FrictionModel::kFrictionless;
-    fp.dt = 0.0;
-    fp.store_normals = true;
+    PressedPair pp = MakePressedPair(ri, rj, delta0, FrictionModel::kFrictionless);
+    SystemState& s = pp.s;
+    const ForceParams& fp = pp.fp;
     const double lambda = fp.kn * (1.0 / s.p.zeta[0] + 1.0 / s.p.zeta[1]);
     NeighborList list(0.3);
     list.Build(s);
@@ -87,22 +101,10 @@ TEST(RkcStepper, OneStepOnALinearPairIsTheStabilityPolynomial) {
 // each evaluation keeps it on the Coulomb cap, as the Euler kernel does.
 TEST(RkcStepper, SpringOfASlidingContactStaysOnTheCoulombCap) {
   const double ri = 0.5, rj = 0.5, delta0 = 0.01;
-  SystemState s;
-  s.n_free = 2;
-  s.lx = 1000.0;
-  s.y_bottom = -500.0;
-  s.y_top = 500.0;
-  s.p.resize(2);
-  s.p.x = {500.0, 500.0 + ri + rj - delta0};
-  s.p.radius = {ri, rj};
-  s.p.mu = {1.0, 1.0};
-  AssignDrag(s);
-  ForceParams fp;
-  fp.kn = 2000.0;
-  fp.kt = 1000.0;
-  fp.model = FrictionModel::kConstant;
+  PressedPair pp = MakePressedPair(ri, rj, delta0, FrictionModel::kConstant);
+  SystemState& s = pp.s;
+  ForceParams& fp = pp.fp;
   fp.mu = 0.5;
-  fp.store_normals = true;
   NeighborList list(0.3);
   list.Build(s);
   ASSERT_EQ(list.size(), 1u);
