@@ -55,7 +55,7 @@ namespace {
 // itself.
 bool CompactUnderLoad(RunContext& run, MotionParams mp, double dt) {
   SystemState& s = run.a.state;
-  const double zeta_wall = run.ZetaWall();
+  const double zeta_wall = run.a.state.top_wall_drag();
   mp.wall = WallMotion::kPressureLoad;
   mp.zeta_wall = zeta_wall;
   for (const double load_factor : {10.0, 1.0}) {

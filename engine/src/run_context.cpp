@@ -27,12 +27,6 @@ std::string RunContext::Path(const char* name) const {
   return (std::filesystem::path(opt.output_dir) / name).string();
 }
 
-double RunContext::ZetaWall() const {
-  double z = 0.0;
-  for (int k = a.state.first_top(); k < a.state.total(); ++k) z += a.state.p.zeta[k];
-  return z;
-}
-
 MotionParams RunContext::DrainedSettleMotion() const {
   // A preparation device only: the fluid dilates with the gap, V^a_y =
   // (dh/dt)(y - y_bottom)/h, so the gap relaxes from the compacted to the sheared

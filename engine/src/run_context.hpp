@@ -63,7 +63,6 @@ struct RunContext {
   // The measured shear (the paper's model) and, drained, the settling device.
   MotionParams MeasuredMotion() const { return MeasuredShearMotion(cfg, a.state); }
   MotionParams DrainedSettleMotion() const;
-  double ZetaWall() const;
 
   const RunConfig cfg;
   const RunOptions opt;

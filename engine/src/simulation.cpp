@@ -59,9 +59,7 @@ MotionParams MeasuredShearMotion(const RunConfig& config, const SystemState& s) 
   if (config.control.mode == ControlMode::kPressure) {
     mp.wall = WallMotion::kPressureLoad;
     mp.load = units.pressure * s.lx;
-    double zeta_wall = 0.0;
-    for (int k = s.first_top(); k < s.total(); ++k) zeta_wall += s.p.zeta[k];
-    mp.zeta_wall = zeta_wall;
+    mp.zeta_wall = s.top_wall_drag();
   } else {
     mp.wall = WallMotion::kFixedGap;
   }

@@ -138,11 +138,7 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   fp.store_normals = rkc;
   std::optional<RkcStepper> stepper;
   if (rkc) stepper.emplace(MakeRkc1(config.run.rkc_stages, config.run.rkc_damping));
-  MotionParams mp;
-  mp.gammadot = u.gammadot;
-  mp.wall = WallMotion::kPressureLoad;
-  mp.load = u.pressure * s.lx;
-  for (int k = s.first_top(); k < s.total(); ++k) mp.zeta_wall += s.p.zeta[k];
+  const MotionParams mp = MeasuredShearMotion(config, s);
   const long builds_before = list.builds();
   double pairs = 0.0, contacts = 0.0;
   const auto start = std::chrono::steady_clock::now();

@@ -67,6 +67,13 @@ struct SystemState {
   int total() const { return n_free + n_bottom + n_top; }
   double gap() const { return y_top - y_bottom; }
   double y_mid() const { return 0.5 * (y_top + y_bottom); }
+  // The top wall's drag in y: the sum of its disks' Stokes drags (pressure control
+  // moves the wall at (F - P lx) / this).
+  double top_wall_drag() const {
+    double z = 0.0;
+    for (int k = first_top(); k < total(); ++k) z += p.zeta[k];
+    return z;
+  }
   // Area fraction over the accessible height between the two wall surfaces.
   double global_phi() const {
     return free_area / (lx * (gap() - wall_radius_bottom - wall_radius_top));
