@@ -71,6 +71,14 @@ class Design:
         j = stage1_jacobian(g["phic"], g["m"], phi)
         g["F"] = g["F"] + weight * np.outer(j, j) / effective_sigma2(g["m"], g["phic"], phi, phi_err, eta, eta_err)
 
+    def with_run(self, c):
+        """This design plus one more run at candidate c (the Fisher matrices copied)."""
+        trial = Design.__new__(Design)
+        trial.fit, trial.column = self.fit, self.column
+        trial.groups = {k: dict(v, F=v["F"].copy()) for k, v in self.groups.items()}
+        trial.add(c["group"], c["phi"], c["phi_err"], c["eta"], c["eta_err"], 1.0)
+        return trial
+
     def group_variances(self):
         out = {}
         for key, g in self.groups.items():
@@ -158,10 +166,7 @@ def main():
                                "replicas": 0, "cost_hours": args.new_cost_hours})
 
     def gains(design, c):
-        trial = Design.__new__(Design)
-        trial.fit, trial.column = design.fit, design.column
-        trial.groups = {k: dict(v, F=v["F"].copy()) for k, v in design.groups.items()}
-        trial.add(c["group"], c["phi"], c["phi_err"], c["eta"], c["eta_err"], 1.0)
+        trial = design.with_run(c)
         return {q: 1.0 - trial.b_variance(q) / design.b_variance(q) for q in ("m", "k")}, trial
 
     for c in candidates:
