@@ -9,7 +9,8 @@ foreach(BAD_INPUT IN LISTS DST_BAD_INPUTS)
   get_filename_component(KIND ${DIR} NAME)
   add_test(NAME bad_input.${KIND}.${NAME}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_one.sh $<TARGET_FILE:dst> ${DIR} ${NAME})
-  set_tests_properties(bad_input.${KIND}.${NAME} PROPERTIES LABELS integration)
+  # A hang is a failure too (yaml-cpp 0.7 loops on some malformed streams).
+  set_tests_properties(bad_input.${KIND}.${NAME} PROPERTIES LABELS integration TIMEOUT 60)
 endforeach()
 
 # dst make / status end to end with the fake runner (tests/fake_runner).

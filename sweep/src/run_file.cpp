@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/eventhandler.h>
 #include <fmt/ranges.h>
 
 #include "dst/engine/contact_law.hpp"
@@ -270,17 +272,61 @@ void SetRunKey(YAML::Node& root, const std::string& key_path, const YAML::Node& 
   root[section][key] = value;
 }
 
+namespace {
+
+// Records where each document of a YAML stream starts and nothing else: the
+// event-level parser lets ParseYamlText stop where YAML::LoadAll would not.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// The start of every document in `text`. yaml-cpp 0.7's LoadAll never returns on
+// some malformed streams, e.g. a stray ',' at the top level (jbeder/yaml-cpp#1040;
+// fixed upstream by #1319, after 0.7): the parser reports an empty document without
+// consuming the token, again and again, allocating each time. A document that starts
+// where the previous one started is that loop, and is reported as a syntax error.
+std::vector<YAML::Mark> DocumentStartsOf(const std::string& text, const std::string& origin_file) {
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentStarts handler;
+  while (parser.HandleNextDocument(handler)) {
+    const std::size_t n = handler.starts.size();
+    if (n >= 2 && handler.starts[n - 1].pos == handler.starts[n - 2].pos) {
+      const YAML::Mark& m = handler.starts[n - 1];
+      throw ConfigError({origin_file, m.line + 1, m.column + 1}, "yaml",
+                        "the YAML parser cannot read past this point (a stray ',', ']' or '}' outside a "
+                        "flow collection?)");
+    }
+  }
+  return handler.starts;
+}
+
+}  // namespace
+
 YAML::Node ParseYamlText(const std::string& text, const std::string& origin_file) {
-  std::vector<YAML::Node> documents;
+  std::vector<YAML::Mark> starts;
+  YAML::Node first;
   try {
-    documents = YAML::LoadAll(text);
+    starts = DocumentStartsOf(text, origin_file);
+    // One document (or none): YAML::Load builds the first one and stops there.
+    if (starts.size() <= 1) first = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError({origin_file, e.mark.line + 1, e.mark.column + 1}, "yaml", e.msg);
   }
-  if (documents.empty()) return YAML::Node();
-  if (documents.size() > 1) {
+  if (starts.empty()) return YAML::Node();
+  if (starts.size() > 1) {
     // Reading only the first document would silently drop the rest of the file.
-    const YAML::Mark m = documents[1].Mark();
+    const YAML::Mark m = starts[1];
     SourceLocation where{origin_file, 1, 1};
     if (!m.is_null()) {
       where = {origin_file, m.line + 1, m.column + 1};
@@ -296,9 +342,9 @@ YAML::Node ParseYamlText(const std::string& text, const std::string& origin_file
     throw ConfigError(where, "yaml",
                       fmt::format("the file holds {} YAML documents (separated by '---'); dst reads exactly one: "
                                   "merge them or split the file",
-                                  documents.size()));
+                                  starts.size()));
   }
-  return documents.front();
+  return first;
 }
 
 YAML::Node ParseYamlFile(const std::string& path) { return ParseYamlText(ReadWholeFile(path), path); }

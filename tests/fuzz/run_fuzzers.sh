@@ -19,12 +19,23 @@ for target in fuzz_run_text fuzz_check_file; do
   work=$(mktemp -d)
   cp "$corpus"/* "$work"/
   echo "fuzzing $target for ${seconds}s on $(ls "$work" | wc -l) seeds"
+  # libFuzzer exits non-zero on a finding (77 crash, 70 timeout, OOM): keep going so
+  # both targets run, and say what was found instead of dying on the pipe's status.
+  log=$build/$target.log
+  status=0
   (cd "$build/crashes" && "$build/tests/fuzz/$target" -max_total_time="$seconds" -max_len=4096 \
-      -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "$work" 2>&1 | tail -4)
+      -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "$work" >"$log" 2>&1) || status=$?
+  tail -4 "$log"
+  if [ "$status" -ne 0 ]; then
+    echo "$target exited with $status:"
+    grep -E "^(==[0-9]+== ERROR|SUMMARY|artifact_prefix|Base64)" "$log" || tail -20 "$log"
+  fi
   rm -rf "$work"
 done
-if ls "$build"/crashes/crash-* "$build"/crashes/leak-* "$build"/crashes/timeout-* >/dev/null 2>&1; then
-  echo "FAIL: fuzzing found inputs that crash; see $build/crashes"
+if ls "$build"/crashes/crash-* "$build"/crashes/leak-* "$build"/crashes/timeout-* "$build"/crashes/oom-* \
+     >/dev/null 2>&1; then
+  echo "FAIL: fuzzing found inputs that crash, hang or exhaust memory; see $build/crashes:"
+  for f in "$build"/crashes/*; do echo "  $(basename "$f"): $(head -c 200 "$f" | od -An -c | tr -s ' ' | head -3)"; done
   exit 1
 fi
 echo "ok: no crash"

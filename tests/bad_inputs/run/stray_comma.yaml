@@ -1,0 +1,2 @@
+,rction:
+  fcl: 1
