@@ -93,3 +93,12 @@ set_tests_properties(run_file.layout PROPERTIES LABELS integration TIMEOUT 120)
 # dst export: extended XYZ and LAMMPS dump read back frame by frame; bad input exits 2.
 add_test(NAME export.read_back COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/export/export_test.py $<TARGET_FILE:dst>)
 set_tests_properties(export.read_back PROPERTIES LABELS integration TIMEOUT 120)
+
+# The Python tests import the reader (python/dst_results: the paper's constants too)
+# and the figure helpers they test (scripts/figures) from this checkout, by
+# PYTHONPATH rather than by editing sys.path, so tests and scripts never reach into
+# each other's folders.
+set_property(TEST paper.replica_plan reliability.pressure_balance reliability.report_matches_results
+                  paper.fit_sanity paper.b_exponents paper.d_family_mapping paper.d_family_data
+                  figures.dstfig python.dst_results run_file.layout export.read_back
+             APPEND PROPERTY ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures")

@@ -13,8 +13,7 @@ import unittest
 import numpy as np
 
 DST, SOURCE = sys.argv[1], sys.argv[2]
-sys.path.insert(0, os.path.join(SOURCE, "python"))
-import dst_results  # noqa: E402
+import dst_results  # noqa: E402  (python/ is on PYTHONPATH: tests/CMakeLists.txt)
 
 TABLE = os.path.join(SOURCE, "results", "paper_binary", "table.csv")
 FIT = os.path.join(SOURCE, "results", "fits", "binary.json")
@@ -194,8 +193,7 @@ class TinyRun(unittest.TestCase):
 
 class FigureScriptsReadThroughIt(unittest.TestCase):
     def test_dstfig_read_csv_is_read_rows(self):
-        sys.path.insert(0, os.path.join(SOURCE, "scripts", "figures"))
-        import dstfig
+        import dstfig  # scripts/figures is on PYTHONPATH too
 
         rows = dstfig.read_csv(TABLE)
         self.assertEqual(repr(rows), repr(dst_results.read_rows(TABLE)))  # repr: nan == nan

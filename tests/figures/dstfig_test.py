@@ -1,11 +1,9 @@
 """Unit tests of the figure helpers that compute something (scripts/figures/dstfig.py)."""
 import math
 import os
-import sys
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "figures"))
-import dstfig  # noqa: E402
+import dstfig  # noqa: E402  (scripts/figures is on PYTHONPATH: tests/CMakeLists.txt)
 
 
 def binary_rows(J, pairs):

@@ -16,14 +16,9 @@ import subprocess
 import sys
 import tempfile
 
-PAPER = {"b_phic": 2.0, "b_k": 0.4, "b_m": 2.2}
-
-
-def b_verdict(value, err, paper):
-    """The rule of this test (scripts/report.py states the same verdicts with it):
-    (inside, informative, half-width) for a fitted b = value +- err against the paper's."""
-    half = max(2 * err, 0.25 * paper)
-    return abs(value - paper) <= half, 2 * err <= paper, half
+# The paper's values and the rule live with the reader (python/dst_results/paper.py),
+# where the report reads them too; ctest puts python/ on PYTHONPATH.
+from dst_results.paper import B_EXPONENTS as PAPER, b_verdict  # noqa: E402
 
 
 def main():

@@ -31,8 +31,7 @@ import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "figures"))
-import dstfig  # noqa: E402  (curve_at: the same interpolation the report uses)
+import dstfig  # noqa: E402  (scripts/figures is on PYTHONPATH: tests/CMakeLists.txt)  (curve_at: the same interpolation the report uses)
 
 J0 = 1e-3
 

@@ -1,0 +1,312 @@
+"""The report's sections on how far the numbers can be trusted: error bars, seed replicas, the
+physics-version change, the replica plan, the rkc integrator, the band pressure and the caveats."""
+import glob
+import json
+import math
+import os
+import statistics
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
+import dstfig  # noqa: E402
+from report_common import seeds_per_row, settings_in_use  # noqa: E402
+
+# Keys that differ between physics versions 3 and 4 by construction, not by state point:
+# v3 had control.drained, v4 has run.undrained_settle_time and the rkc keys.
+VERSION_KEYS = (("control", "drained"), ("run", "undrained_settle_time"), ("run", "rkc_stages"),
+                ("run", "rkc_damping"))
+
+
+def seed_replica_pulls(w, R):
+    """Another seed is another packing and, in a binary mix, another choice of the
+    frictional disks. Runs whose resolved configs differ only in system.seed (and in
+    the start they were warm-started from) are replicas; their pulls (seed b - seed a)
+    / sqrt(err_a^2 + err_b^2) see sample-to-sample variation, which the re-run check
+    above does not. Read from the records, so tables that already average the
+    replicas do not hide it."""
+    sets = {}
+    for path in glob.glob(os.path.join(R, "runs", "*", "record.json")):
+        rec = dstfig.read_json(path)
+        try:
+            cfg = dstfig.load_yaml(rec["resolved_yaml"])
+            seed = cfg["system"].pop("seed")
+            cfg.pop("initial", None)
+        except (KeyError, TypeError, AttributeError):
+            continue
+        sets.setdefault(json.dumps(cfg, sort_keys=True), {})[seed] = (cfg, rec["summary"])
+    rows, volume_rows = {}, {}
+    for replicas in sets.values():
+        if len(replicas) < 2:
+            continue
+        (cfg, a), (_, b) = [replicas[k] for k in sorted(replicas)[:2]]
+        model = cfg["friction"]["model"]
+        if cfg["control"]["mode"] == "pressure":
+            rows.setdefault((model, float(f"{cfg['control']['J']:.6g}")), []).append((a, b))
+        else:  # volume control: phi is imposed, the pressure is measured
+            key = (model, float(f"{cfg['control']['phi']:.6g}"), float(cfg["contact"]["kn"]))
+            volume_rows.setdefault(key, []).append((a, b))
+    if not rows and not volume_rows:
+        return
+
+    def rms(pairs, q):
+        z = [(b[q] - a[q]) / math.hypot(a[q + "_err"], b[q + "_err"]) for a, b in pairs
+             if all(isinstance(x.get(q), (int, float)) and isinstance(x.get(q + "_err"), (int, float))
+                    for x in (a, b)) and math.hypot(a[q + "_err"], b[q + "_err"]) > 0]
+        return f"{math.sqrt(sum(x * x for x in z) / len(z)):.1f}" if z else ""
+
+    pairs_total = sum(len(v) for v in rows.values()) + sum(len(v) for v in volume_rows.values())
+    w(f"**Seed replicas.** {pairs_total} state points have runs with two seeds "
+      "(their configs differ only in `system.seed`). RMS of (seed b − seed a)/√(σa² + σb²), ≈ 1 when the "
+      "errors include sample-to-sample variation:\n")
+    if rows:
+        w("| friction | J | pairs | φ | η | μ | χ_f |\n|---|---|---|---|---|---|---|")
+        for (model, J), pairs in sorted(rows.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
+            w(f"| {model} | {J:.3g} | {len(pairs)} | {rms(pairs, 'phi')} | {rms(pairs, 'eta')} | "
+              f"{rms(pairs, 'mu')} | {rms(pairs, 'chi_f')} |")
+        w("")
+    if volume_rows:
+        w("Volume control (φ imposed; pairs over every rate of the series):\n")
+        w("| friction | φ | k_n (f_cl/d) | pairs | pressure | η | μ | χ_f |\n|---|---|---|---|---|---|---|---|")
+        for (model, phi, kn), pairs in sorted(volume_rows.items()):
+            w(f"| {model} | {phi:.3g} | {kn:g} | {len(pairs)} | {rms(pairs, 'pressure')} | {rms(pairs, 'eta')} | "
+              f"{rms(pairs, 'mu')} | {rms(pairs, 'chi_f')} |")
+        w("")
+
+
+def version_change_section(w, R, brief):
+    """Physics version 4 (undrained measured shear, mu as a ratio of means) against
+    version 3, state point by state point: the records whose resolved configs agree
+    except for the version's own keys are the same run made twice. Pulls are
+    (new - old)/sqrt(err_new^2 + err_old^2); mu's also contains the change of
+    estimator (a ratio of means replaced the mean of ratios)."""
+    by_version = {}
+    for path in glob.glob(os.path.join(R, "runs", "*", "record.json")):
+        rec = dstfig.read_json(path)
+        if not rec or rec.get("summary", {}).get("termination") not in ("completed", "target_error_reached"):
+            continue
+        fams = [f for f in rec.get("families", []) if f.startswith("paper_")]
+        if not fams:
+            continue
+        cfg = dstfig.load_yaml(rec["resolved_yaml"])
+        if cfg["control"]["mode"] != "pressure":
+            continue
+        for section, key in VERSION_KEYS:
+            cfg.get(section, {}).pop(key, None)
+        cfg.pop("initial", None)
+        by_version.setdefault(rec.get("physics_version"), {})[json.dumps(cfg, sort_keys=True)] = (fams[0], cfg, rec)
+    new, old = by_version.get(4, {}), by_version.get(3, {})
+    w("## Physics version 4: the undrained measured shear, against version 3\n")
+    if not new:
+        w("No run of physics version 4 is committed yet.\n")
+        return
+    pairs = [(new[k], old[k]) for k in sorted(new) if k in old]
+    undrained = sorted({dstfig.load_yaml(rec["resolved_yaml"])["run"].get("undrained_settle_time")
+                        for _, _, rec in new.values()} - {None})
+    w(f"{len(new)} pressure-controlled paper runs of version 4 are committed so far, {len(pairs)} of them "
+      "at a state point with a version-3 run. Version 4 shears the measured run undrained (the paper's "
+      "model: the fluid does not follow the moving wall), settles undrained "
+      f"{' or '.join(f'{t:g}' for t in undrained)} η0/P first (`run.undrained_settle_time`), and reports "
+      "μ = ⟨σ_xy⟩/⟨σ_yy⟩ (docs/physics.md). Old → new per state point, pull = Δ/σ; the tables, fits and "
+      "figures stay on version 3 until every family is re-run (docs/workflows.md).\n")
+    if not pairs:
+        return
+    w("| family | model | N_f or f_cl/(P d) | J | seed | φ old → new (pull) | η old → new (pull) | "
+      "μ old → new (pull) | χ_f old → new (pull) |\n|---|---|---|---|---|---|---|---|---|")
+    pulls = {q: [] for q in ("phi", "eta", "mu", "chi_f")}
+    for (fam, cfg, a), (_, _, b) in sorted(pairs, key=lambda p: (p[0][0], p[0][1]["friction"]["model"],
+                                                                -p[0][1]["control"]["J"], p[0][1]["system"]["seed"])):
+        sa, sb = a["summary"], b["summary"]
+        model = cfg["friction"]["model"]
+        param = (cfg["friction"]["frictional_fraction"] if model == "binary"
+                 else cfg["friction"]["fcl"] if model == "clm" else "")
+        cells = []
+        for q, digits in (("phi", 4), ("eta", 3), ("mu", 3), ("chi_f", 3)):
+            sig = math.hypot(sa[q + "_err"], sb[q + "_err"])
+            pull = (sa[q] - sb[q]) / sig if sig > 0 else float("nan")
+            if model == "frictionless" and q == "chi_f":
+                cells.append("–")
+                continue
+            if math.isfinite(pull):
+                pulls[q].append(pull)
+            fmt_ = (lambda v: f"{v:.{digits}f}") if q != "eta" else (lambda v: f"{v:.4g}")
+            cells.append(f"{fmt_(sb[q])} → {fmt_(sa[q])} ({pull:+.1f})")
+        w(f"| {fam} | {model} | {param} | {cfg['control']['J']:.3g} | {cfg['system']['seed']} | " + " | ".join(cells) + " |")
+    w("")
+    parts = []
+    for q, v in pulls.items():
+        if v:
+            parts.append(f"{q} median pull {statistics.median(v):+.1f} (RMS {math.sqrt(sum(x * x for x in v) / len(v)):.1f}, {len(v)} points)")
+    w("Over these points: " + "; ".join(parts) + ".\n")
+    brief.append(f"**Physics version 4:** {len(new)} undrained runs committed, {len(pairs)} compared with version 3 "
+                 "(see Physics version 4).")
+
+
+def replica_plan_section(w, R):
+    """Where more seed replicas narrow the b_m and b_k intervals most
+    (scripts/replica_plan.py, a Fisher estimate from the committed fit)."""
+    plan = dstfig.read_json(os.path.join(R, "replica_plan", "plan.json"))
+    w("## Where more replicas help: a Fisher estimate from the binary fit\n")
+    if not plan:
+        w("No plan yet (`scripts/replica_plan.py`).\n")
+        return
+    w(f"`{plan['command']}` (at {plan['git_describe']}) rebuilds the two stages of the binary fit's "
+      "information matrix from the table and asks, for every state point and for new points at J = "
+      "3e-5 and 1e-5 (φ from each group's law, the errors the paper issue asks for), how much one more "
+      "run would shrink the variances of b_m and b_k, per CPU hour. Its errors before any new run "
+      f"reproduce the fit's (b_m ± {plan['b_m']['err_now']:.3g} against ± {plan['b_m']['err_fit']:.3g}, "
+      f"b_k ± {plan['b_k']['err_now']:.3g} against ± {plan['b_k']['err_fit']:.3g}; test `paper.replica_plan`). "
+      f"A greedy plan within {plan['budget_hours']:g} CPU hours (at most {plan['max_per_point']} new runs "
+      f"per point) picks {len(plan['picks'])} runs ({plan['spent_hours']:.1f} h, "
+      f"{sum(1 for p in plan['picks'] if p['new'])} of them at the new J) and would bring b_m to "
+      f"± {plan['b_m']['err_after_plan']:.3g} and b_k to ± {plan['b_k']['err_after_plan']:.3g}, if the fit's "
+      "misfit scale (its reduced χ²) stayed as it is: replicas narrow the statistical part only, and "
+      "b_m stays undetermined by replicas alone. The most informative single runs per CPU hour:\n")
+    w("| N_f | J | new point | replicas now | gain in var(b_m) | gain in var(b_k) | CPU h per run |\n|---|---|---|---|---|---|---|")
+    for c in plan["candidates"][:10]:
+        w(f"| {c['group']} | {c['J']:.2g} | {'yes' if c['new'] else 'no'} | {c['replicas']} | "
+          f"{100 * c['gain_b_m']:.1f} % | {100 * c['gain_b_k']:.1f} % | {c['cost_hours']:.2f} |")
+    w("\nThe plan is made on the version-3 table; it is remade once the version-4 binary table is complete.\n")
+
+
+def rkc_section(w, R, brief):
+    """The rkc accuracy charts (workflows/accuracy_rkc*.yaml): per chart and rkc
+    variant, the verdicts per observable and the largest differences from Euler."""
+    charts = sorted(glob.glob(os.path.join(R, "accuracy_rkc*", "summary.json")))
+    w("## The rkc integrator against explicit Euler\n")
+    if not charts:
+        w("No rkc chart yet (`dst make workflows/accuracy_rkc.yaml`).\n")
+        return
+    w("Each chart runs the same scenes (400 disks, Lx = 16, undrained, two seeds) with explicit Euler and "
+      "with rkc variants; per (friction rule, J) the seeds are averaged and each observable is within "
+      "(|Δ| + 2σ ≤ tol), outside (|Δ| − 2σ > tol) or unresolved, at tol = 0.002 in φ, 5 % in η and μ, "
+      "0.02 in χ_f, 1 % in z. σ combines the runs' blocking errors, lower bounds where they have not "
+      "converged. \"fewer\" is Euler's force evaluations per unit strain over the variant's.\n")
+    w("| chart | variant | J | fewer | within / unresolved / outside | max abs Δφ | max abs Δη/η | max abs Δz/z | stopped |\n"
+      "|---|---|---|---|---|---|---|---|---|")
+    worst_phi = {}
+    for path in charts:
+        summary = dstfig.read_json(path)
+        chart = os.path.basename(os.path.dirname(path))
+        stopped = summary.get("stopped", [])
+        variants = sorted({(p["family"], p["J"]) for p in summary["points"]}, key=lambda t: (t[0], -t[1]))
+        for fam, J in variants:
+            pts = [p for p in summary["points"] if p["family"] == fam and p["J"] == J]
+            counts = {"within": 0, "unresolved": 0, "outside": 0}
+            dphi = deta = dz = 0.0
+            for p in pts:
+                for q, o in p["observables"].items():
+                    counts[o["verdict"]] += 1
+                o = p["observables"]
+                dphi = max(dphi, abs(o["phi"]["delta"]))
+                deta = max(deta, abs(o["eta"]["delta"]) / abs(o["eta"]["euler"]))
+                dz = max(dz, abs(o["z"]["delta"]) / abs(o["z"]["euler"]))
+            n_stopped = sum(1 for x in stopped if x.get("family") == fam)
+            variant = fam.rsplit("_", 1)[1]
+            worst_phi[(variant, J)] = max(worst_phi.get((variant, J), 0.0), dphi)
+            w(f"| {chart} | {variant} | {J:.0e} | {pts[0]['fewer_evaluations']:.1f} | "
+              f"{counts['within']} / {counts['unresolved']} / {counts['outside']} | {dphi:.4f} | "
+              f"{100 * deta:.1f} % | {100 * dz:.1f} % | {n_stopped} |")
+        for fam in sorted({x["family"] for x in stopped} - {f for f, _ in variants}):
+            for J in sorted({x["J"] for x in stopped if x["family"] == fam}, reverse=True):
+                n_stopped = sum(1 for x in stopped if x["family"] == fam and x["J"] == J)
+                w(f"| {chart} | {fam.rsplit('_', 1)[1]} | {J:.0e} | – | every run stopped | – | – | – | {n_stopped} |")
+    w("")
+    s16 = {J: v for (variant, J), v in worst_phi.items() if variant == "s16"}
+    if s16:
+        brief.append("**rkc (s = 16):** largest |Δφ| against Euler " + ", ".join(
+            f"{v:.4f} at J = {J:.0e}" for J, v in sorted(s16.items(), reverse=True)) + " (see The rkc integrator).")
+
+
+def error_bar_section(w, R):
+    w("## Are the error bars honest?\n")
+    eb = dstfig.read_json(os.path.join(R, "error_bars", "summary.json"))
+    if eb:
+        w(f"`{eb['command_line']}` re-ran the {eb['family']} runs at J ≥ {eb['min_J']:g} with a dst whose "
+          f"arithmetic or time step differs in the last bits ({eb['perturbed_dst']}" + (", " + ", ".join("`--set " + o + "`" for o in eb.get("overrides", [])) if eb.get("overrides") else "") + "): the same start, a different "
+          "trajectory. If the standard errors describe run-to-run variation, the pulls "
+          "(new − committed)/σ scatter with RMS ≈ 1.\n")
+        # The check compares with the records committed when it ran; say if some were recomputed since.
+        stale = []
+        for r in eb.get("runs", []):
+            rec = dstfig.read_json(os.path.join(R, "runs", r["run_id"], "record.json"))
+            now = (rec or {}).get("summary", {}).get("phi")
+            if now is None or abs(now - r["phi"]["committed"]) > 1e-12:
+                stale.append(r["run_id"])
+        if stale:
+            w(f"**{len(stale)} of its {len(eb.get('runs', []))} baselines are no longer the committed records** "
+              "(recomputed or removed since the check ran); re-run the check for numbers that describe "
+              "the records here.\n")
+        w("| J | runs | measured time η0/P (median) | RMS pull φ | η | μ | χ_f |\n|---|---|---|---|---|---|---|")
+        for e in eb["per_J"]:
+            f = lambda q: f"{e[q + '_rms_pull']:.1f}" if e.get(q + "_rms_pull") is not None else ""  # noqa: E731
+            t = e.get("median_measured_time")
+            t = f"{t:.0f}" if t is not None else f"{e['median_measured_strain'] / e['J']:.0f}"
+            w(f"| {e['J']:g} | {e['runs']} | {t} | {f('phi')} | {f('eta')} | {f('mu')} | {f('chi_f')} |")
+        # With ~6 runs per J an RMS pull has a relative spread of ~30 %: up to ~1.7 is consistent with 1.
+        worst = {q: max((e.get(q + "_rms_pull") or 0) for e in eb["per_J"]) for q in ("phi", "eta", "mu", "chi_f")}
+        ok = [q for q, v in worst.items() if v <= 1.7]
+        off = [q for q, v in worst.items() if v > 1.7]
+        w("")
+        if ok:
+            w(f"Consistent with honest errors (worst RMS pull ≤ 1.7 with ~6 runs per J): {', '.join(ok)}.")
+        if off:
+            w("Too small somewhere (worst RMS pull): " + ", ".join(f"{q} {worst[q]:.1f}" for q in off)
+              + ". docs/physics.md (Measurement) says what these errors leave out.")
+        w("")
+    else:
+        w("Not checked yet (`scripts/error_bar_check.py`).\n")
+
+
+def pressure_balance_section(w, tables):
+    w("## Steady state: is the band pressure the imposed P?\n")
+    w("Force balance requires the central band's σ_yy to equal P on average in steady "
+      "state. Runs where it differs by more than max(5 %, 3σ):\n")
+    w("| family | J | runs | off by > max(5 %, 3σ) |\n|---|---|---|---|")
+    for name in ("binary", "clm_pd", "clm_gd", "references", "d_family"):
+        byJ = {}
+        for r in tables[name]:
+            byJ.setdefault(r["J"], []).append(r)
+        for J, rs in sorted(byJ.items()):
+            off = [r for r in rs if abs(r["pressure"] - 1) > max(0.05, 3 * r["pressure_err"])]
+            w(f"| paper_{name} | {J:.3g} | {len(rs)} | {len(off)}"
+              + (f" (P from {min(r['pressure'] for r in off):.2f} to {max(r['pressure'] for r in off):.2f})" if off else "")
+              + " |")
+    w("")
+
+
+def caveats_section(w, records, tables):
+    pressure = [r for r in records if r["config"]["control"].get("mode") == "pressure"]
+    w("## Caveats we know of\n")
+    w(f"- A run stops early (`run.target_rel_error`: {settings_in_use(records, 'run', 'target_rel_error')}) "
+      "only when η's error is below that fraction of η and φ's below `run.target_phi_error` "
+      f"({settings_in_use(records, 'run', 'target_phi_error')}), both blocking estimates have converged, at least "
+      f"`run.min_measure_time` ({settings_in_use(records, 'run', 'min_measure_time', ' η0/P')}) has been averaged "
+      "and the two halves of the average agree within 2σ (physics version 3 on); `run.max_time` "
+      f"({settings_in_use(records, 'run', 'max_time', ' η0/P', unset=0)}, where set) ends the others, whose errors "
+      "are then lower bounds (counted under Compute). Version 2 stopped high-J runs after 1–2 "
+      "strain, and their φ was both biased (the gap still compacting) and given errors up to "
+      "20× too small (`scripts/error_bar_check.py`, docs/physics.md).")
+    single = [f"paper_{n}" for n, rows in tables.items() if rows and seeds_per_row(rows) != "2"
+              and not n.startswith("state_variable")]
+    w("- The errors are those of one sample's time average: another seed (another packing and, "
+      "in a binary mix, another set of frictional disks) differs by more in χ_f. The tables "
+      "combine seed replicas (their spread enters the error; \"seeds per row\" under Families): "
+      + (f"{', '.join(single)} still have rows of one seed" if single else
+         "every family runs two seeds per state point (the state-variable tables are the seed-2 "
+         "halves of paper_binary and paper_clm_pd)")
+      + " (\"Seed replicas\" above says how much that matters); the fits widen their errors by the "
+      "Birge ratio where the points scatter more than their errors allow.")
+    w(f"- Under pressure control the top wall settles for `run.settle_time` "
+      f"({settings_in_use(pressure, 'run', 'settle_time', ' η0/P')}) with the drained fluid"
+      + (f", then for `run.undrained_settle_time` ({settings_in_use([r for r in pressure if r['physics_version'] >= 4], 'run', 'undrained_settle_time', ' η0/P')}) "
+         "with the measured, undrained one (physics version 4)" if any(r["physics_version"] >= 4 for r in pressure) else "")
+      + ", before measuring; MSER then discards what is left of the transient. The table above checks the band "
+      "pressure of every run.")
+    w("- The principal binary fit uses every J (`fits/binary.json`), the variant J ≤ 0.01 is "
+      "kept beside it (`fits/binary_low_J.json`). Eq. 2 is an asymptotic law near jamming, and "
+      "the per-group reduced χ² well above 1 says it does not describe all of "
+      + (f"{min(r['J'] for r in tables['binary']):.2g} ≤ J ≤ {max(r['J'] for r in tables['binary']):.2g} "
+         if tables["binary"] else "the J range ")
+      + "within our error bars.")
+    w("- CPU hours are the runs' own CPU time (getrusage) where recorded, else their wall "
+      "seconds (an upper bound: the runs shared 2 cores with builds and tests).")
