@@ -52,7 +52,8 @@ change_one_value)
   expect_calls 3
   write_family fam "[0.01, 0.02, 0.05]"
   out=$("$DST" make fam.yaml --results res -n --explain)
-  expect_in "1 up to date" "${out/2 up to date/1 up to date}"
+  # J = 0.01 and 0.02 are unchanged, 0.05 replaces 0.03: two up to date, one to run.
+  expect_in "2 up to date" "$out"
   expect_in "would run" "$out"
   [ "$(grep -c 'would run' <<<"$out")" -eq 1 ] || fail "dry run should list one run: $out"
   expect_in "J=0.05): never run" "$out"
