@@ -154,3 +154,55 @@ TEST(BinaryFit, LawCovarianceBlocksAreTheLawsOwnAndCorrelateThem) {
     EXPECT_GT(std::abs(c), 0.3) << "correlation phic_nf - m_nf = " << c;
   }
 }
+
+// As DivergenceRecovery.ErrorsCoverTheTruthOverManyDraws: over many noise draws the
+// pulls of honest errors fall inside 1 sigma 68.3 % and inside 2 sigma 95.4 % of the
+// time; the bounds are binomial 0.1 % quantiles, for the joint fit (the method the
+// workflow reports) and for the paper's two-stage procedure. The two-stage errors are
+// scaled by the Birge ratio sqrt(max(1, chi2_red)) of a fit of 6 group values to 3
+// parameters: with 3 degrees of freedom chi2_red often exceeds 1 by chance, and the
+// max(1, .) never shrinks an error, so those intervals over-cover by design (about
+// 79 % inside 1 sigma here). For them the upper bound is 90 % (errors at most ~1.6
+// times too large), not the binomial one.
+TEST_P(BinaryRecovery, ErrorsCoverTheTruthOverManyDraws) {
+  const auto truth = GetParam();
+  constexpr int kDraws = 200;
+  struct Coverage {
+    std::string name;
+    bool birge_scaled = false;
+    int within1 = 0, within2 = 0;
+  };
+  std::vector<Coverage> coverage;
+  const auto count = [&](std::size_t slot, const std::string& name, bool birge_scaled, const Estimate& e,
+                         double exact) {
+    if (coverage.size() <= slot) coverage.resize(slot + 1);
+    coverage[slot].name = name;
+    coverage[slot].birge_scaled = birge_scaled;
+    const double pull = std::abs(e.value - exact) / e.err;
+    coverage[slot].within1 += pull < 1;
+    coverage[slot].within2 += pull < 2;
+  };
+  for (std::uint64_t seed = 1; seed <= kDraws; ++seed) {
+    std::mt19937_64 rng(5000 + seed);
+    const auto fit = fit_binary(synthesize_binary(truth, {}, rng), {});
+    ASSERT_EQ(fit.method, "joint") << "seed " << seed << ": " << fit.joint.reason;
+    std::size_t slot = 0;
+    for (const auto& [set_name, set] : {std::pair{"joint", &fit.joint.laws}, std::pair{"two-stage", &fit.two_stage}}) {
+      for (const auto& [law, exact] : {std::pair{&set->phic, truth.phic}, std::pair{&set->k, truth.k},
+                                       std::pair{&set->m, truth.m}}) {
+        ASSERT_TRUE(law->determined) << set_name << " " << law->quantity << ", seed " << seed << ": " << law->reason;
+        const std::string name = std::string(set_name) + " " + law->quantity;
+        const bool birge_scaled = set == &fit.two_stage;
+        count(slot++, name + "_f", birge_scaled, law->frictional, exact.frictional);
+        count(slot++, name + "_nf", birge_scaled, law->frictionless, exact.frictionless);
+        count(slot++, "b_" + name, birge_scaled, law->b, exact.b);
+      }
+    }
+  }
+  // Binomial(200, 0.683): 0.1 % and 99.9 % quantiles 116 and 156; Binomial(200, 0.954): 0.1 % quantile 181.
+  for (const auto& c : coverage) {
+    EXPECT_GE(c.within1, 116) << c.name << ": " << c.within1 << "/" << kDraws << " pulls inside 1 sigma (errors too small)";
+    EXPECT_LE(c.within1, c.birge_scaled ? 180 : 156) << c.name << ": " << c.within1 << "/" << kDraws << " pulls inside 1 sigma (errors too large)";
+    EXPECT_GE(c.within2, 181) << c.name << ": " << c.within2 << "/" << kDraws << " pulls inside 2 sigma";
+  }
+}

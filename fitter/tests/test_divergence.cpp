@@ -92,3 +92,38 @@ TEST(DivergenceFit, RobustLossResistsOutlier) {
   EXPECT_LT(std::abs(b.m.value - 2.0), std::abs(a.m.value - 2.0));
   EXPECT_LT(std::abs(b.m.value - 2.0), 3 * b.m.err);
 }
+
+// One draw inside 3 sigma proves little: a fit whose errors are ten times too large
+// passes it, and one that is right passes it by luck. Over many noise draws the pulls
+// (estimate - truth)/err of honest errors fall inside 1 sigma 68.3 % of the time and
+// inside 2 sigma 95.4 %; the bounds below are the binomial 0.1 % quantiles of those
+// counts for the number of draws, so a correct fitter fails one of these checks about
+// once in a thousand runs of the suite (fixed seeds: never flaky), and errors off by
+// a factor 1.5 either way fail it.
+TEST_P(DivergenceRecovery, ErrorsCoverTheTruthOverManyDraws) {
+  const auto truth = GetParam();
+  constexpr int kDraws = 200;
+  struct Coverage {
+    const char* name;
+    int within1 = 0, within2 = 0;
+  };
+  Coverage phic{"phic"}, m{"m"}, log_k{"log_k"};
+  for (std::uint64_t seed = 1; seed <= kDraws; ++seed) {
+    const auto fit = fit_divergence("g", 0.5, 0.0, one_group(truth.phic, truth.k, truth.m, 0.03, 1000 + seed), {});
+    ASSERT_TRUE(fit.determined) << "seed " << seed << ": " << fit.reason;
+    const auto count = [](Coverage& c, double value, double exact, double err) {
+      const double pull = std::abs(value - exact) / err;
+      c.within1 += pull < 1;
+      c.within2 += pull < 2;
+    };
+    count(phic, fit.phic.value, truth.phic, fit.phic.err);
+    count(m, fit.m.value, truth.m, fit.m.err);
+    count(log_k, fit.log_k.value, std::log(truth.k), fit.log_k.err);
+  }
+  // Binomial(200, 0.683): 0.1 % and 99.9 % quantiles 116 and 156; Binomial(200, 0.954): 0.1 % quantile 181.
+  for (const Coverage* c : {&phic, &m, &log_k}) {
+    EXPECT_GE(c->within1, 116) << c->name << ": " << c->within1 << "/" << kDraws << " pulls inside 1 sigma (errors too small)";
+    EXPECT_LE(c->within1, 156) << c->name << ": " << c->within1 << "/" << kDraws << " pulls inside 1 sigma (errors too large)";
+    EXPECT_GE(c->within2, 181) << c->name << ": " << c->within2 << "/" << kDraws << " pulls inside 2 sigma";
+  }
+}
