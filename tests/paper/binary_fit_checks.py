@@ -1,8 +1,11 @@
 """Checks of the fitter run on the committed binary table (issue 6).
 
-    binary_fit_checks.py DST RESULTS_DIR sanity|exponents
+    PYTHONPATH=python binary_fit_checks.py DST RESULTS_DIR sanity|exponents   (ctest sets PYTHONPATH)
 
-sanity:    phic_f < phic_nf and every fitted m > 0 (holds for our data)
+sanity:    the committed fits/binary.json is what the fitter makes of the committed
+           table (every parameter equal to 1e-9 relative: no stale or hand-edited fit);
+           phic_f < phic_nf by more than twice their combined error; every fitted
+           m > 0 by more than twice its error (holds for our data)
 exponents: b_phic, b_k, b_m within value +- 2 err (or +- 25 %) of the paper's 2, 0.4, 2.2
 The tolerance is fixed here, before looking at any fit, and is never tuned to data.
 An interval that cannot exclude 0 or twice the paper's value (2 err > the paper's
@@ -11,6 +14,7 @@ fail is no test. (Added when the fitter's errors began to include the Birge rati
 and b_m's interval became +- 14 wide; it makes the test stricter, never looser.)
 """
 import json
+import math
 import os
 import subprocess
 import sys
@@ -34,22 +38,37 @@ def main():
         fit = json.load(open(out))
     ok = True
     if mode == "sanity":
+        committed_path = os.path.join(results, "fits", "binary.json")
+        committed = json.load(open(committed_path)) if os.path.exists(committed_path) else None
+        if committed is None:
+            print(f"FAIL: {committed_path} is missing while the table is committed")
+            return 1
+        for key in ("b_phic", "b_k", "b_m", "phic_f", "phic_nf", "k_f", "k_nf", "m_f", "m_nf"):
+            a, b = (committed.get(key) or {}).get("value"), (fit.get(key) or {}).get("value")
+            same = a == b or (a is not None and b is not None and abs(a - b) <= 1e-9 * max(abs(a), abs(b)))
+            if not same:
+                print(f"FAIL: {key}: committed {a}, the fitter now gives {b} (re-run the binary_fit target)")
+                ok = False
         # phic^f < phic^nf: from the combination fit when determined, else from the
         # fully frictional (chi = 1) and frictionless (chi = 0) groups themselves
         groups = {g["chi"]["value"]: g for g in fit["groups"] if g.get("determined")}
         if fit.get("determined"):
-            pf, pnf = fit["phic_f"]["value"], fit["phic_nf"]["value"]
-            ok &= fit["m_f"]["value"] > 0 and fit["m_nf"]["value"] > 0
+            pf, pnf = fit["phic_f"], fit["phic_nf"]
+            for key in ("m_f", "m_nf"):
+                m = fit[key]
+                print(f"{key} = {m['value']:.3f} ± {m['err']:.3f}")
+                ok &= m["value"] > 2 * m["err"]
         elif 0.0 in groups and 1.0 in groups:
-            pf, pnf = groups[1.0]["phic"]["value"], groups[0.0]["phic"]["value"]
+            pf, pnf = groups[1.0]["phic"], groups[0.0]["phic"]
         else:
             print("FAIL: neither the combination nor the chi = 0 and chi = 1 groups are determined")
             return 1
-        print(f"phic_f = {pf:.4f}, phic_nf = {pnf:.4f}")
-        ok &= pf < pnf
+        gap_err = math.hypot(pf["err"], pnf["err"])
+        print(f"phic_f = {pf['value']:.4f} ± {pf['err']:.4f}, phic_nf = {pnf['value']:.4f} ± {pnf['err']:.4f}")
+        ok &= pnf["value"] - pf["value"] > 2 * gap_err
         for g in groups.values():
-            print(f"group {g['group']}: m = {g['m']['value']:.3f}")
-            ok &= g["m"]["value"] > 0
+            print(f"group {g['group']}: m = {g['m']['value']:.3f} ± {g['m']['err']:.3f}")
+            ok &= g["m"]["value"] > 2 * g["m"]["err"]
     else:
         if not fit.get("determined"):
             print(f"FAIL: the binary combination fit is not determined: {fit.get('reason')}")
