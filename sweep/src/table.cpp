@@ -66,6 +66,30 @@ std::string ReplicaKey(const PlannedRun& run) {
   return CanonicalYaml(c);
 }
 
+// The control values of a row come from the family (PlannedRun::controls: the exact
+// values of the family file, fcl_gd, D, alpha and J0 included, which no run config
+// holds); the runs' summaries say what each run imposed. They must agree: a record at
+// a run's id was made from that run's config, so a disagreement is a bug in planning
+// or in the engine, never data to tabulate.
+void CheckControlsAgreeWithSummaries(const PlannedRun& run, const std::vector<nlohmann::json>& summaries) {
+  const auto agree = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
+  const dst::RunConfig& config = run.resolved.config;
+  if (config.control.mode != ControlMode::kPressure) return;  // J and fcl_pd are measured there
+  for (const auto& summary : summaries) {
+    const double J = SummaryNumber(summary, "J");
+    if (!agree(J, run.controls.J)) {
+      throw std::logic_error(fmt::format("run {}: its summary says J = {}, its family {}", run.id, J, run.controls.J));
+    }
+    if (config.friction.model == FrictionModel::kCriticalLoad) {
+      const double fcl = SummaryNumber(summary, "fcl_pd");
+      if (!agree(fcl, run.controls.fcl)) {
+        throw std::logic_error(
+            fmt::format("run {}: its summary says f_cl/(P d) = {}, its family {}", run.id, fcl, run.controls.fcl));
+      }
+    }
+  }
+}
+
 // One row of the table per replica group (docs/workflows.md, "Tables"). With n >= 2
 // replicas the value is their mean and the error the larger of the time-average
 // errors' mean (sqrt(mean err^2 / n)) and the replicas' spread (s / sqrt(n)): single
@@ -80,6 +104,7 @@ std::vector<std::string> ReplicaRow(const std::vector<const PlannedRun*>& runs,
     for (const auto& s : summaries) sum += SummaryNumber(s, key);
     return sum / static_cast<double>(n);
   };
+  CheckControlsAgreeWithSummaries(run, summaries);
   const ControlValues& c = run.controls;
   const bool volume = run.resolved.config.control.mode == ControlMode::kVolume;
   // Volume control imposes phi and rate; J and f_cl/(Pd) follow from the measured pressure.

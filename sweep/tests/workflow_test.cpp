@@ -57,6 +57,31 @@ TEST(Workflow, TwoTargetsMayNotShareAFamily) {
   }
 }
 
+TEST(Table, ARecordWhoseImposedJDisagreesWithItsFamilyIsABugNotARow) {
+  ScratchDir dir;
+  Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
+  const Family& family = *w.targets[0].family;
+  const std::string results = (dir.path() / "results").string();
+  for (const PlannedRun& run : family.runs) {
+    RecordInput r;
+    r.id = run.id;
+    r.summary = {{"schema", "dst.run_summary"}, {"schema_version", 1}, {"termination", "completed"}};
+    for (const char* k : {"phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "z", "z_err",
+                          "pressure", "pressure_err", "fcl_pd", "rate", "strain", "steps", "wall_seconds",
+                          "transient_strain"}) {
+      r.summary[k] = 0.5;
+    }
+    r.summary["J"] = 0.02;  // the family imposes 0.01
+    WriteRecord(results, r);
+  }
+  try {
+    BuildFamilyTable(results, family);
+    FAIL() << "a table was built from records that contradict their family";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("J = 0.02"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Table, HeaderNamesUnitsAndColumnsThenOneRowPerRun) {
   ScratchDir dir;
   Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
@@ -71,6 +96,7 @@ TEST(Table, HeaderNamesUnitsAndColumnsThenOneRowPerRun) {
                           "transient_strain"}) {
       r.summary[k] = 0.5;
     }
+    r.summary["J"] = 0.01;  // what the run imposed: the family's J
     WriteRecord(results, r);
   }
   std::string table = BuildFamilyTable(results, family);
