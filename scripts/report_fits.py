@@ -17,6 +17,29 @@ from dst_results import paper  # noqa: E402
 from report_common import PAPER_B, fmt  # noqa: E402
 
 
+def b_verdicts(fit):
+    """Each b of the two-stage fit (the paper's estimator) against the paper's, by the
+    rule of the test paper.b_exponents (python/dst_results/paper.py)."""
+    out = []
+    for key, paper_b in PAPER_B.items():
+        law = fit.get("two_stage", {}).get(key[2:], {})
+        if not law.get("determined"):
+            out.append(f"{key} not determined by the two-stage fit ({law.get('reason', '?')}): cannot tell")
+            continue
+        e = law["b"]
+        verdict, low, high = paper.b_verdict(e["value"], e["err"], paper_b)
+        out.append(f"{key} = {e['value']:.2f} ± {e['err']:.2g}, 95 % [{low:.2f}, {high:.2f}]: "
+                   + {"agrees": f"agrees with {paper_b}", "differs": f"differs from {paper_b}",
+                      "cannot tell": f"cannot tell (the interval is wider than ±{paper.MAX_HALF_WIDTH:.0%} "
+                                     f"of {paper_b})"}[verdict])
+    return out
+
+
+def joint_bs(fit):
+    """The b exponents of the joint fit, as text."""
+    return ", ".join(f"{key} = {fmt(fit.get(key), 2)}" for key in PAPER_B)
+
+
 def two_stage_bs(fit):
     """The b exponents of a FIT.json's two-stage fits, as text."""
     stages = fit.get("two_stage", {})
@@ -95,20 +118,7 @@ def binary_fit_section(w, R, brief):
             else:
                 w(f"| {g['group']} | | {g.get('points')} | not determined: {g.get('reason')} | | |")
         w("")
-        verdict = []
-        for key, paper_b in PAPER_B.items():
-            e = fit.get(key)
-            if isinstance(e, dict) and e.get("value") is not None:
-                # the rule of the test paper.b_exponents: within max(2 err, 25 %), and an interval
-                # no wider than the paper's value (else it cannot tell b from 0 or 2b)
-                inside, informative, _ = paper.b_verdict(e["value"], e["err"], paper_b)
-                state = (f"does not test {paper_b}: 2σ exceeds the value itself" if not informative
-                         else f"agrees with {paper_b}" if inside else f"differs from {paper_b}")
-                verdict.append(f"{key} = {e['value']:.2f} ± {e['err']:.2g} ({state})")
-        if not verdict:
-            verdict.append("the combination laws are not determined, so b_φc, b_k and b_m cannot be "
-                           "compared as the paper states them; the two-stage values above, where "
-                           "determined, differ from the paper's")
+        verdict = b_verdicts(fit)
         if fit.get("method") == "joint" and fit.get("two_stage"):
             # Both estimates of the same table: where they differ by more than their
             # errors, Eq. 2 with the combination laws does not describe every group.
@@ -116,9 +126,8 @@ def binary_fit_section(w, R, brief):
               f"χ_f): {two_stage_bs(fit)}. Where the two estimates differ by more than their errors, Eq. 2 "
               "with the combination laws does not describe every group at once (the joint fit's reduced "
               f"χ² is {fit.get('reduced_chi2'):.1f}).\n")
-        brief.append(f"**b exponents** ({fit.get('method')} fit of the binary series): " + "; ".join(verdict)
-                     + (f". The paper's two-stage procedure gives {two_stage_bs(fit)}"
-                        if fit.get("method") == "joint" and fit.get("two_stage") else "") + ".")
+        brief.append("**b exponents** (the paper's estimator, the two-stage fit of the binary series, 95 % "
+                     "intervals): " + "; ".join(verdict) + f". Our joint fit, beside it: {joint_bs(fit)}.")
         lit_brief = []
         for key, lit_text in paper.LITERATURE.items():
             e = fit.get(key)
@@ -126,10 +135,13 @@ def binary_fit_section(w, R, brief):
                 lit_brief.append(f"{key} = {e['value']:.3f} ± {e['err']:.3f} (2D literature {lit_text})")
         if lit_brief:
             brief.append("**Jamming points:** " + "; ".join(lit_brief) + ".")
-        w("**Agreement with the paper:** " + "; ".join(verdict) + ". The test `paper.b_exponents` "
-          "(label `paper`, `make test-paper`) checks this with a tolerance fixed beforehand "
-          "(±2σ or ±25 %, and an interval no wider than the paper's value) and fails where we differ or cannot tell; it is kept out of `make test` and CI for "
-          "that reason, and the tests are not tuned to the data.\n")
+        w("**Agreement with the paper** (its own procedure: Eq. 2 per χ_f group, then Eq. 3 for φc, k and m, "
+          "i.e. our two-stage fit; 95 % intervals): " + "; ".join(verdict) + f". Our joint fit, beside it: "
+          f"{joint_bs(fit)} (reduced χ² {fit.get('reduced_chi2') or float('nan'):.1f}). The test "
+          "`paper.b_exponents` (label `paper`, `make test-paper`) applies the same rule, fixed before the "
+          f"low-J data: each 95 % interval must contain the paper's value and be at most "
+          f"{100 * paper.MAX_HALF_WIDTH:.0f} % of it wide on each side, a wider one \"cannot tell\" and fails; "
+          "it is kept out of `make test` and CI for that reason, and the tests are not tuned to the data.\n")
     return fit
 
 

@@ -24,11 +24,21 @@ LITERATURE = {"phic_nf": "≈ 0.84", "phic_f": "≈ 0.77–0.81"}
 LITERATURE_DETAIL = {"phic_nf": "≈ 0.84 (frictionless)", "phic_f": "≈ 0.77–0.81 (μ ≈ 0.4–1)"}
 
 
+# How our b is compared with the paper's, fixed before the low-J data exist (issue 20):
+# the paper's own estimator (Eq. 2 per chi_f group, then phic, k and m each fitted to
+# Eq. 3: our two-stage fit), its 95 % interval, and an interval no wider than half
+# the paper's value on each side, else the comparison "cannot tell".
+INTERVAL_SIGMAS = 1.959964  # two-sided 95 % of a normal distribution
+MAX_HALF_WIDTH = 0.5  # of the paper's value
+
+
 def b_verdict(value, err, paper):
-    """The rule comparing a fitted b = value ± err with the paper's, fixed before any
-    fit was looked at (test paper.b_exponents; the report states its verdicts):
-    returns (inside, informative, half_width). Inside: within max(2 err, 25 % of the
-    paper's value). Informative: 2 err no wider than the paper's value, else the
-    interval cannot tell b from 0 or from twice the paper's b."""
-    half = max(2 * err, 0.25 * paper)
-    return abs(value - paper) <= half, 2 * err <= paper, half
+    """(verdict, low, high) for a fitted b = value ± err against the paper's b:
+    "cannot tell" when the 95 % interval's half-width exceeds 50 % of the paper's
+    value (it could not tell b from half or 1.5 times the paper's), else "agrees"
+    when the interval contains the paper's value and "differs" when it does not."""
+    half = INTERVAL_SIGMAS * err
+    low, high = value - half, value + half
+    if half > MAX_HALF_WIDTH * paper:
+        return "cannot tell", low, high
+    return ("agrees" if low <= paper <= high else "differs"), low, high

@@ -6,12 +6,12 @@ sanity:    the committed fits/binary.json is what the fitter makes of the commit
            table (every parameter equal to 1e-9 relative: no stale or hand-edited fit);
            phic_f < phic_nf by more than twice their combined error; every fitted
            m > 0 by more than twice its error (holds for our data)
-exponents: b_phic, b_k, b_m within value +- 2 err (or +- 25 %) of the paper's 2, 0.4, 2.2
-The tolerance is fixed here, before looking at any fit, and is never tuned to data.
-An interval that cannot exclude 0 or twice the paper's value (2 err > the paper's
-value) does not test the claim and fails as "not informative": a test that cannot
-fail is no test. (Added when the fitter's errors began to include the Birge ratio
-and b_m's interval became +- 14 wide; it makes the test stricter, never looser.)
+exponents: the paper's estimator (the two-stage fit: Eq. 2 per chi_f group, then
+           Eq. 3 for phic, k and m) gives b_phic, b_k and b_m whose 95 % intervals
+           contain the paper's 2, 0.4 and 2.2 and are at most 50 % of that value wide
+           on each side; a wider interval fails as "cannot tell", never passes.
+The rule (python/dst_results/paper.py, b_verdict) was fixed before the low-J data
+existed (issue 20) and is never tuned to data; the report states its verdicts.
 """
 import json
 import math
@@ -70,15 +70,20 @@ def main():
             print(f"group {g['group']}: m = {g['m']['value']:.3f} ± {g['m']['err']:.3f}")
             ok &= g["m"]["value"] > 2 * g["m"]["err"]
     else:
-        if not fit.get("determined"):
-            print(f"FAIL: the binary combination fit is not determined: {fit.get('reason')}")
-            return 1
+        two_stage = fit.get("two_stage", {})
         for key, paper in PAPER.items():
-            v, e = fit[key]["value"], fit[key]["err"]
-            inside, informative, half = b_verdict(v, e, paper)
-            ok &= inside and informative
-            verdict = ("inside" if inside else "OUTSIDE") + ("" if informative else ", NOT INFORMATIVE (2 err > paper)")
-            print(f"{key}: {v:.3f} +- {e:.3f} (method {fit['method']}); paper {paper}: {verdict} +-{half:.3f}")
+            law = two_stage.get(key[2:], {})
+            if not law.get("determined"):
+                print(f"{key}: the two-stage fit of {key[2:]} is not determined: {law.get('reason')}")
+                ok = False
+                continue
+            v, e = law["b"]["value"], law["b"]["err"]
+            verdict, low, high = b_verdict(v, e, paper)
+            ok &= verdict == "agrees"
+            joint = fit.get(key) or {}
+            print(f"{key}: two-stage {v:.3f} ± {e:.3f}, 95 % [{low:.3f}, {high:.3f}]; paper {paper}: {verdict}"
+                  + (f" (joint fit, beside it: {joint['value']:.3f} ± {joint['err']:.3f})"
+                     if joint.get("value") is not None else ""))
     print("ok" if ok else "FAIL")
     return 0 if ok else 1
 
