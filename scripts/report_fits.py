@@ -19,19 +19,22 @@ from report_common import PAPER_B, fmt  # noqa: E402
 
 def b_verdicts(fit):
     """Each b of the two-stage fit (the paper's estimator) against the paper's, by the
-    rule of the test paper.b_exponents (python/dst_results/paper.py)."""
+    rule of the test paper.b_exponents (python/dst_results/paper.py): a list of
+    (key, our value as text, verdict, sentence)."""
     out = []
     for key, paper_b in PAPER_B.items():
         law = fit.get("two_stage", {}).get(key[2:], {})
         if not law.get("determined"):
-            out.append(f"{key} not determined by the two-stage fit ({law.get('reason', '?')}): cannot tell")
+            out.append((key, "not determined", "cannot tell",
+                        f"{key} not determined by the two-stage fit ({law.get('reason', '?')}): cannot tell"))
             continue
         e = law["b"]
         verdict, low, high = paper.b_verdict(e["value"], e["err"], paper_b)
-        out.append(f"{key} = {e['value']:.2f} ± {e['err']:.2g}, 95 % [{low:.2f}, {high:.2f}]: "
-                   + {"agrees": f"agrees with {paper_b}", "differs": f"differs from {paper_b}",
-                      "cannot tell": f"cannot tell (the interval is wider than ±{paper.MAX_HALF_WIDTH:.0%} "
-                                     f"of {paper_b})"}[verdict])
+        ours = f"{e['value']:.2f} ± {e['err']:.2g}, 95 % [{low:.2f}, {high:.2f}]"
+        out.append((key, ours, verdict, f"{key} = {ours}: "
+                     + {"agrees": f"agrees with {paper_b}", "differs": f"differs from {paper_b}",
+                        "cannot tell": f"cannot tell (the interval is wider than ±{paper.MAX_HALF_WIDTH:.0%} "
+                                       f"of {paper_b})"}[verdict]))
     return out
 
 
@@ -69,7 +72,7 @@ def constant_m_test(fit):
     return mean, 1 / math.sqrt(sum(wts)), chi2, dof, max(p, 0.0)
 
 
-def binary_fit_section(w, R, brief):
+def binary_fit_section(w, R, brief, claims):
     fit = dstfig.read_json(os.path.join(R, "fits", "binary.json"))
     w("## Binary fits (paper Eqs. 2–4)\n")
     if not fit:
@@ -118,7 +121,10 @@ def binary_fit_section(w, R, brief):
             else:
                 w(f"| {g['group']} | | {g.get('points')} | not determined: {g.get('reason')} | | |")
         w("")
-        verdict = b_verdicts(fit)
+        verdicts = b_verdicts(fit)
+        verdict = [sentence for _, _, _, sentence in verdicts]
+        for key, ours, state, _ in verdicts:
+            claims.append((f"{key} ≈ {PAPER_B[key]:g} (Eq. 3; the two-stage fit, as the paper fits)", ours, state))
         if fit.get("method") == "joint" and fit.get("two_stage"):
             # Both estimates of the same table: where they differ by more than their
             # errors, Eq. 2 with the combination laws does not describe every group.
@@ -169,7 +175,7 @@ def binary_fit_variants_section(w, R, fit):
                                     for label, t in tests) + ".\n")
 
 
-def clm_vs_binary_section(w, tables, fit, brief):
+def clm_vs_binary_section(w, tables, fit, brief, claims):
     # CLM data against the binary fit's Eq. 4 at the measured phi and chi_f
     w("## CLM runs against the binary-fit prediction\n")
     clm_rows = tables["clm_pd"] + tables["clm_gd"]
@@ -202,6 +208,12 @@ def clm_vs_binary_section(w, tables, fit, brief):
                                                          " between the groups' values")
                           for q in ("phic", "k", "m") if isinstance(laws.get(q), dict)) + ".\n")
         if d:
+            counted, agreeing = (len(d) - laws_unbounded, within_laws) if draws else (len(d), within)
+            claims.append(("CLM runs fall on the binary law η(φ, χ_f) at their measured χ_f (Eq. 4; "
+                           "'astonishing' agreement)",
+                           f"median |Δ ln η| = {statistics.median(d):.2f}; {agreeing} of {counted} within 2σ"
+                           + (" (laws' errors included)" if draws else ""),
+                           paper.within_errors_verdict(agreeing, counted)))
             big = sum(1 for x in d if x > math.log(1.25))
             brief.append(f"**CLM against the binary law at the measured χ_f** (Eq. 4): median |Δ ln η| = "
                          f"{statistics.median(d):.2f}, worst {max(d):.2f} ({len(d)} runs; the CLM is the more "
@@ -224,7 +236,7 @@ def clm_vs_binary_section(w, tables, fit, brief):
         w("Not available yet: the CLM families are still being computed (see Families).\n")
 
 
-def clm_prediction_section(w, R, tables, fit, brief):
+def clm_prediction_section(w, R, tables, fit, brief, claims):
     # The paper's claim proper: chi_f(f_cl/Pd, J) and phi(chi_f, J) of the CLM fit with
     # Eq. 4 of the binary fit predict each protocol's flow curve (dst predict, with bands).
     w("## CLM runs against the full prediction (`dst predict`)\n")
@@ -253,6 +265,10 @@ def clm_prediction_section(w, R, tables, fit, brief):
                              d_chi, d_chi <= 2 * math.hypot(r["chi_f_err"], s_chi), s_chi))
     if compared:
         n = len(compared)
+        claims.append(("χ_f(f_cl/(P d), J), Eq. phi and Eq. 4 predict every CLM protocol's flow curve",
+                       f"median |Δ ln η| = {statistics.median(c[0] for c in compared):.2f}; "
+                       f"{sum(c[1] for c in compared)} of {n} runs within 2σ (bands included)",
+                       paper.within_errors_verdict(sum(c[1] for c in compared), n)))
         brief.append(f"**CLM against the full prediction** (`dst predict`, the test `paper.d_family_data`): "
                      f"median |Δ ln η| = {statistics.median(c[0] for c in compared):.2f}, "
                      f"{sum(c[1] for c in compared)} of {n} runs within 2σ.")
@@ -355,7 +371,7 @@ def state_variable_section(w, tables, fit):
       "\"Are the error bars honest?\").\n")
 
 
-def compressibility_section(w, R, tables, brief):
+def compressibility_section(w, R, tables, brief, claims):
     w("## Cusps and negative dynamic compressibility\n")
     w("From the data. Along a constant f_cl/(γ̇η0 d) series γ̇ and f_cl are fixed and P "
       f"grows as J falls. The paper finds, for f_cl/(γ̇η0 d) ≳ {paper.NEGATIVE_COMPRESSIBILITY_FCL_GD:g}, φ *falling* while P rises "
@@ -387,6 +403,11 @@ def compressibility_section(w, R, tables, brief):
             w(f"- paper_{name}, {label} = {value:g} ({len(g)} runs, φ {min(phis):.3f}–{max(phis):.3f}): {state}")
     w("")
     if falling:
+        agree = [a for _, _, flags in falling.values() for a in flags]
+        claims.append((f"φ falls as P rises (negative dynamic compressibility, cusps) for f_cl/(γ̇η0 d) ≳ "
+                       f"{paper.NEGATIVE_COMPRESSIBILITY_FCL_GD:g}, never at constant f_cl/(P d)",
+                       "; ".join(f"constant {label}: at {', '.join(yes) or 'none'}" for label, (yes, _, _) in falling.items()),
+                       "agrees" if all(agree) else "differs"))
         brief.append("**Negative dynamic compressibility** (φ falling as P rises, the paper's cusp; data): "
                      + "; ".join(f"constant {label}: at {', '.join(yes) or 'none'}"
                                  + (f" (not at {', '.join(no)})" if no else "")
@@ -420,7 +441,7 @@ def contact_kn_of(records, family):
     return values.pop() if values else None
 
 
-def constant_phi_section(w, records, tables, brief):
+def constant_phi_section(w, records, tables, brief, claims):
     w("## DST at constant φ\n")
     if tables["const_phi"]:
         w("η/η0 against rate = γ̇η0 d/f_cl (volume control, CLM). Runs that failed (listed "
@@ -446,6 +467,9 @@ def constant_phi_section(w, records, tables, brief):
                   if jumps else f"- φ = {phi:g} ({kn}): one rate, η/η0 = {g[0]['eta']:.3g}")
         if dst_jumps:
             grows = all(a < b for a, b in zip(dst_jump_values, dst_jump_values[1:]))
+            claims.append(("At constant φ, η jumps with the rate (DST), more the denser the suspension",
+                           f"largest jumps {', '.join(dst_jumps)} (k_n = {kn_reference:g} f_cl/d)",
+                           "agrees" if grows else "differs"))
             brief.append(f"**DST at constant φ** (largest η jump between neighbouring rates, k_n = {kn_reference:g} f_cl/d): "
                          + ", ".join(dst_jumps) + ("; the jump grows with φ, as in the paper" if grows else
                                                    "; the jump does not grow steadily with φ (in the paper it does)")

@@ -24,6 +24,8 @@ LITERATURE = {"phic_nf": "≈ 0.84", "phic_f": "≈ 0.77–0.81"}
 LITERATURE_DETAIL = {"phic_nf": "≈ 0.84 (frictionless)", "phic_f": "≈ 0.77–0.81 (μ ≈ 0.4–1)"}
 
 
+import math
+
 # How our b is compared with the paper's, fixed before the low-J data exist (issue 20):
 # the paper's own estimator (Eq. 2 per chi_f group, then phic, k and m each fitted to
 # Eq. 3: our two-stage fit), its 95 % interval, and an interval no wider than half
@@ -42,3 +44,28 @@ def b_verdict(value, err, paper):
     if half > MAX_HALF_WIDTH * paper:
         return "cannot tell", low, high
     return ("agrees" if low <= paper <= high else "differs"), low, high
+
+
+def binomial_quantile(n, p, q):
+    """Smallest k with P(X <= k) >= q for X ~ Binomial(n, p)."""
+    cdf = 0.0
+    for k in range(n + 1):
+        cdf += math.comb(n, k) * p**k * (1 - p) ** (n - k)
+        if cdf >= q:
+            return k
+    return n
+
+
+# Data against a model with honest errors: about 95.45 % of points within 2 sigma. The
+# count of n that are is compared with the 1 % quantile of Binomial(n, 0.9545) (the
+# rule of the test paper.d_family_data; the report's claims table uses it too).
+WITHIN_2SIGMA = 0.9545
+WITHIN_QUANTILE = 0.01
+
+
+def within_errors_verdict(within, n):
+    """"agrees" when `within` of `n` points within 2 sigma is no fewer than honest errors
+    would give in 99 % of cases, "differs" otherwise, "cannot tell" without points."""
+    if n <= 0:
+        return "cannot tell"
+    return "agrees" if within >= binomial_quantile(n, WITHIN_2SIGMA, WITHIN_QUANTILE) else "differs"

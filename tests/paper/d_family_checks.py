@@ -31,7 +31,8 @@ import subprocess
 import sys
 import tempfile
 
-import dstfig  # noqa: E402  (scripts/figures is on PYTHONPATH: tests/CMakeLists.txt)  (curve_at: the same interpolation the report uses)
+import dstfig  # noqa: E402  (scripts/figures is on PYTHONPATH: tests/CMakeLists.txt)
+from dst_results.paper import WITHIN_2SIGMA, WITHIN_QUANTILE, binomial_quantile  # noqa: E402  (curve_at: the same interpolation the report uses)
 
 J0 = 1e-3
 
@@ -44,16 +45,6 @@ def read_rows(path):
 def predict(dst, fit, out, *args):
     subprocess.run([dst, "predict", fit, "-o", out, *args], check=True, stdout=subprocess.DEVNULL)
     return [{k: float(v) if k != "curve" else v for k, v in r.items()} for r in read_rows(out)]
-
-
-def binomial_quantile(n, p, q):
-    """Smallest k with P(X <= k) >= q for X ~ Binomial(n, p)."""
-    cdf = 0.0
-    for k in range(n + 1):
-        cdf += math.comb(n, k) * p**k * (1 - p) ** (n - k)
-        if cdf >= q:
-            return k
-    return n
 
 
 def main():
@@ -105,7 +96,7 @@ def main():
                         worst = max(worst, d)
                         if d > tol:
                             print(f"{family} {column} = {value:g}, J = {float(r['J']):.3g}: |d ln eta| = {d:.3f} > {tol:.3f}")
-            need = binomial_quantile(checked, 0.9545, 0.01)
+            need = binomial_quantile(checked, WITHIN_2SIGMA, WITHIN_QUANTILE)
             print(f"{agreed}/{checked} CLM points agree with the D-family prediction within 2 sigma (data and "
                   f"prediction band; need {need}; worst |d ln eta| = {worst:.3f}); {untestable} more where the "
                   "band is unbounded (drawn models jam) are not counted")
