@@ -63,6 +63,11 @@ set_tests_properties(paper.fit_sanity PROPERTIES LABELS integration SKIP_RETURN_
 add_test(NAME paper.b_exponents COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/binary_fit_checks.py
          $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR}/results exponents)
 set_tests_properties(paper.b_exponents PROPERTIES LABELS paper SKIP_RETURN_CODE 77)
+# The lowest-J rows of the binary table: phi to 0.002 (replica spread included) and
+# converged errors (issue 20; label paper: it fails until the low-J runs exist).
+add_test(NAME paper.lowest_j_precision COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/lowest_j_precision.py
+         ${CMAKE_SOURCE_DIR}/results)
+set_tests_properties(paper.lowest_j_precision PROPERTIES LABELS paper SKIP_RETURN_CODE 77)
 # The D-family at alpha = 0 and -1 is the two CLM protocols: exactly as curves
 # (`mapping`, default suite) and against the committed CLM data (`data`, label paper).
 # Both skip (77) while no determined CLM fit is committed.
@@ -99,6 +104,6 @@ set_tests_properties(export.read_back PROPERTIES LABELS integration TIMEOUT 120)
 # PYTHONPATH rather than by editing sys.path, so tests and scripts never reach into
 # each other's folders.
 set_property(TEST paper.replica_plan reliability.pressure_balance reliability.report_matches_results
-                  paper.fit_sanity paper.b_exponents paper.d_family_mapping paper.d_family_data
+                  paper.fit_sanity paper.b_exponents paper.d_family_mapping paper.d_family_data paper.lowest_j_precision
                   figures.dstfig python.dst_results run_file.layout export.read_back
              APPEND PROPERTY ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures")
