@@ -379,6 +379,7 @@ def compressibility_section(w, R, tables, brief, claims):
       "f_cl/(P d) it finds η and φ both monotonic. A step counts as significant when "
       "|Δφ| > 2 σ (σ combining both runs' errors).\n")
     falling = {}  # protocol label -> (values with a significant fall, values without, agrees with the paper)
+    series = {}  # (prediction file, curve value) -> (the data fall?, lowest J, highest J)
     for name, col, label in (("clm_gd", "fcl_gd", "f_cl/(γ̇η0 d)"), ("clm_pd", "fcl", "f_cl/(P d)")):
         rows = tables[name]
         if not rows:
@@ -394,6 +395,7 @@ def compressibility_section(w, R, tables, brief, claims):
                 if dphi < -2 * sig:
                     falls.append(f"J {a['J']:.2g}→{b['J']:.2g}: φ {a['phi']:.4f}→{b['phi']:.4f}")
             phis = [r["phi"] for r in g]
+            series[(f"const_{'fcl_gd' if name == 'clm_gd' else 'fcl_pd'}", value)] = (bool(falls), g[-1]["J"], g[0]["J"])
             falling[label][0 if falls else 1].append(f"{value:g}")
             # the paper: falls (cusps) for f_cl/(gammadot eta0 d) >~ 300, none at constant f_cl/(P d)
             expected = name == "clm_gd" and value >= paper.NEGATIVE_COMPRESSIBILITY_FCL_GD * (1 - 1e-9)
@@ -402,6 +404,24 @@ def compressibility_section(w, R, tables, brief, claims):
                      if falls else "φ never falls significantly as J falls")
             w(f"- paper_{name}, {label} = {value:g} ({len(g)} runs, φ {min(phis):.3f}–{max(phis):.3f}): {state}")
     w("")
+    along = prediction_falls_along_curves(R, series)
+    if along:
+        same = [key for key, (data_falls, _, _) in series.items() if key in along and along[key] == data_falls]
+        other = [key for key in series if key in along and key not in same]
+        w("The prediction of the same statement: along each curve in the (J, f_cl/(P d)) plane φ falls as J "
+          "falls wherever `phi_falls_as_P_rises` is 1 in `predictions/const_fcl_*.csv` (the curve's own "
+          "derivative, for either protocol: the state depends only on J and f_cl/(P d)). Within each data "
+          f"series' J range the prediction and the data agree on whether φ falls in {len(same)} of "
+          f"{len(same) + len(other)} series"
+          + (" (not at " + ", ".join(f"{k[0][6:]} = {k[1]:g}: data {'fall' if series[k][0] else 'none'}, "
+                                     f"prediction {'falls' if along[k] else 'none'}" for k in other) + ")"
+             if other else "")
+          + ". The table's last column is another derivative: dφ/d log P at fixed γ̇ *and fixed f_cl*, "
+          "which crosses from one f_cl/(P d) curve to the next. Along a constant-f_cl/(γ̇η0 d) curve γ̇ and "
+          "f_cl are fixed, so there the two coincide; along a constant-f_cl/(P d) curve f_cl moves with P, "
+          "and a negative fixed-f_cl compressibility at its state points (the table's entries for "
+          "`const_fcl_pd.csv.json`) does not make φ fall along it: the paper's \"monotonic at constant f_cl/(P d)\" and "
+          "those entries are statements about different derivatives, and both hold.\n")
     if falling:
         agree = [a for _, _, flags in falling.values() for a in flags]
         claims.append((f"φ falls as P rises (negative dynamic compressibility, cusps) for f_cl/(γ̇η0 d) ≳ "
@@ -414,12 +434,15 @@ def compressibility_section(w, R, tables, brief, claims):
                                  for label, (yes, no, _) in falling.items())
                      + f". The paper: for f_cl/(γ̇η0 d) ≳ {paper.NEGATIVE_COMPRESSIBILITY_FCL_GD:g}, and not at constant f_cl/(P d); "
                      + (f"{sum(sum(a) for _, _, a in falling.values())} of "
-                        f"{sum(len(a) for _, _, a in falling.values())} series agree with that."))
+                        f"{sum(len(a) for _, _, a in falling.values())} series agree with that")
+                     + (f"; the prediction says the same along {sum(along.get(k) == v[0] for k, v in series.items())} "
+                        f"of {sum(k in along for k in series)} series (the table's fixed-f_cl compressibility "
+                        "at constant f_cl/(P d) is a different derivative, see below)." if along else "."))
     side = sorted(glob.glob(os.path.join(R, "predictions", "*.csv.json")))
     if side:
         w("The same statements from the predictions of the CLM fit (`dst predict`; the fixed-γ̇ "
           "dynamic compressibility dφ/d log P < 0, and cusps where φ(J) turns back):\n")
-        w("| prediction | curve | cusps (J) | negative compressibility (J range) |\n|---|---|---|---|")
+        w("| prediction | curve | cusps (J) | negative compressibility at fixed γ̇ and f_cl (J range) |\n|---|---|---|---|")
         for path in side:
             s = json.load(open(path))
             for c in s.get("curves", []):
@@ -432,6 +455,26 @@ def compressibility_section(w, R, tables, brief, claims):
         w("")
     else:
         w("Not available yet: the predictions need the CLM fit (`fits/clm.json`).\n")
+
+
+def prediction_falls_along_curves(R, series):
+    """For each (prediction, curve value) of `series`: does the predicted φ fall as J falls
+    somewhere inside that data series' J range (phi_falls_as_P_rises = 1 at a valid
+    point of the curve)? Series without a predicted curve are left out."""
+    out = {}
+    for pred in {key[0] for key in series}:
+        rows = dstfig.read_csv(os.path.join(R, "predictions", pred + ".csv")) or []
+        if not rows or "phi_falls_as_P_rises" not in rows[0]:
+            continue
+        param = next(iter(rows[0]))  # the first column names the curve
+        for (p, value), (_, j_low, j_high) in series.items():
+            if p != pred:
+                continue
+            curve = [r for r in rows if abs(r[param] - value) <= 1e-9 * abs(value) and r.get("valid", 1) == 1]
+            if curve:
+                out[(p, value)] = any(r["phi_falls_as_P_rises"] == 1 for r in curve
+                                      if j_low * (1 - 1e-9) <= r["J"] <= j_high * (1 + 1e-9))
+    return out
 
 
 def contact_kn_of(records, family):
