@@ -190,6 +190,15 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
     if (t->kind == TargetKind::kFamily) {
       if (!FamilyComplete(results, *t->family) && options.no_runs) {
         const std::string path = FamilyTablePath(results, *t->family);
+        if (const int older = OlderPhysicsVersionOfTable(results, path); older != 0) {
+          // Nothing already computed is lost: the table stays the older version's
+          // until its runs are re-run at this one (then a full make rebuilds it).
+          fmt::print("kept {}: it holds runs of physics version {}, this dst is version {}; a table of the "
+                     "runs done at version {} would drop them (re-run the family to rebuild it)\n",
+                     path, older, dst::kPhysicsVersion, dst::kPhysicsVersion);
+          built.insert(t->name);
+          continue;
+        }
         if (UpdateFileAtomically(path, BuildFamilyTable(results, *t->family, /*only_done=*/true)))
           fmt::print("wrote {} (partial: only the runs that are done)\n", path);
         built.insert(t->name);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -49,6 +50,28 @@ const std::vector<std::string>& TableColumns() {
       "chi_f_force_err", "z", "z_err", "pressure", "pressure_err", "strain", "transient_strain", "measured_time", "phi_err_converged",
       "eta_err_converged", "replicas", "termination"};
   return columns;
+}
+
+int OlderPhysicsVersionOfTable(const std::string& results_dir, const std::string& table_path) {
+  const auto text = ReadFileText(table_path);
+  if (!text) return 0;
+  std::istringstream lines(*text);
+  bool header_seen = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header_seen) {  // the column names; run_id is the first column
+      header_seen = true;
+      continue;
+    }
+    const std::string run_id = line.substr(0, line.find(','));
+    const auto record_text = ReadFileText(PathsFor(results_dir, run_id).record);
+    if (!record_text) continue;
+    const nlohmann::json record = nlohmann::json::parse(*record_text, nullptr, false);
+    if (!record.is_object()) continue;
+    const int version = record.value("physics_version", 0);
+    if (version != 0 && version != dst::kPhysicsVersion) return version;
+  }
+  return 0;
 }
 
 std::string FamilyTablePath(const std::string& results_dir, const Family& family) {

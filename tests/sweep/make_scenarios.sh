@@ -320,6 +320,29 @@ labels = sorted(tuple(json.load(open(f))["families"]) for f in glob.glob(sys.arg
 assert labels == [("one",), ("one", "two")], labels
 PY
   ;;
+older_physics_table)
+  # After a physics version bump every run is a new id. `--no-runs` must not replace a
+  # table of the older version's runs by a table of the few done at the new one: the
+  # table is kept (and says why) until the family is re-run, then rebuilt.
+  write_family fam "[0.01, 0.02]"
+  "$DST" make fam.yaml --results res >/dev/null 2>&1 || fail "first make"
+  expect_calls 2
+  cp res/fam/table.csv old_table.csv
+  python3 - res/runs <<'PY' || fail "could not age the records"
+import glob, json, sys
+for f in glob.glob(sys.argv[1] + "/*/record.json"):
+    r = json.load(open(f))
+    r["physics_version"] -= 1  # as if made by the previous version
+    json.dump(r, open(f, "w"))
+PY
+  out=$("$DST" make fam.yaml --results res --no-runs 2>&1) || fail "--no-runs failed: $out"
+  expect_in "kept res/fam/table.csv: it holds runs of physics version" "$out"
+  cmp -s res/fam/table.csv old_table.csv || fail "--no-runs rewrote the older version's table"
+  expect_calls 0
+  "$DST" make fam.yaml --results res >/dev/null 2>&1 || fail "re-run make"
+  expect_calls 2
+  ! grep -q '^# partial' res/fam/table.csv || fail "the re-run family's table is partial"
+  ;;
 *) fail "unknown scenario" ;;
 esac
 echo "ok [$SCENARIO]"

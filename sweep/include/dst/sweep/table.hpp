@@ -18,6 +18,13 @@ const std::vector<std::string>& TableColumns();
 // comment line ("# partial: n of m runs done"); otherwise every run must be done.
 std::string BuildFamilyTable(const std::string& results_dir, const Family& family, bool only_done = false);
 
+// The physics version of the records an existing table was built from, when it is
+// another than this dst's (0 when the table is missing, lists no run, or every run it
+// lists has a record of this version or none). Run ids include the physics version,
+// so after a version bump a family's runs are new ids and a --no-runs table of the
+// runs done at the new version would drop every row of the old one.
+int OlderPhysicsVersionOfTable(const std::string& results_dir, const std::string& table_path);
+
 // Path of the family's table below results_dir.
 std::string FamilyTablePath(const std::string& results_dir, const Family& family);
 
