@@ -107,3 +107,8 @@ set_property(TEST paper.replica_plan reliability.pressure_balance reliability.re
                   paper.fit_sanity paper.b_exponents paper.d_family_mapping paper.d_family_data paper.lowest_j_precision
                   figures.dstfig python.dst_results run_file.layout export.read_back
              APPEND PROPERTY ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures")
+# Every committed figure re-rendered in a temporary folder: non-empty, all text inside
+# the canvas (issue 22, "Figures a referee accepts").
+add_test(NAME figures.text_fits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures/text_fits.sh /usr/bin/python3 ${CMAKE_SOURCE_DIR})
+set_tests_properties(figures.text_fits PROPERTIES LABELS integration TIMEOUT 300
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures")

@@ -154,6 +154,7 @@ def main():
     if within:
         cheapest = min(within, key=lambda p: p["cpu_seconds"])
         summary["cheapest_within_tolerance"] = cheapest
+    dstfig.check_text_fits(fig, "accuracy")
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(args.output, f"accuracy.{ext}"))
     json.dump(summary, open(os.path.join(args.output, "summary.json"), "w"), indent=1)

@@ -197,6 +197,7 @@ def main():
     fig.suptitle("rkc vs Euler: " + ", ".join(v.rsplit("_", 1)[1] for v in variants)
                  + " (offset in that order; green within, red outside, grey unresolved)", fontsize=7)
     fig.tight_layout()
+    dstfig.check_text_fits(fig, "accuracy_rkc")
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(args.output, f"accuracy_rkc.{ext}"))
     # Error against cost: per observable, |delta|/tol (with its 2 sigma bar) against
@@ -219,6 +220,7 @@ def main():
     axes2[0].set_ylabel("|rkc - euler| / tol", fontsize=7)
     fig2.suptitle("error against cost; Euler: black squares", fontsize=7)
     fig2.tight_layout()
+    dstfig.check_text_fits(fig2, "accuracy_rkc_cost")
     for ext in ("png", "pdf"):
         fig2.savefig(os.path.join(args.output, f"accuracy_rkc_cost.{ext}"))
     print(f"accuracy_rkc: {len(summary['points'])} points, {len(summary['stopped'])} stopped runs")

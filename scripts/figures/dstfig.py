@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.text  # noqa: E402
 import numpy as np  # noqa: E402
 
 # The Python reader of dst results (python/dst_results), from this checkout.
@@ -310,8 +311,54 @@ def portable_path(path):
     return path if rel.startswith("..") else rel
 
 
+def drawn_texts(fig):
+    """The text artists `fig` draws: figure texts, and per axes its titles, axis labels,
+    notes, legend entries and the tick labels of ticks inside the view (matplotlib keeps
+    label objects for ticks outside it, which it does not draw)."""
+    texts = list(fig.texts)
+    for ax in fig.axes:
+        texts += [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label] + list(ax.texts)
+        legend = ax.get_legend()
+        if legend is not None:
+            texts += list(legend.get_texts()) + [legend.get_title()]
+        for axis in (ax.xaxis, ax.yaxis):
+            low, high = sorted(axis.get_view_interval())
+            for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+                if low <= tick.get_loc() <= high:
+                    texts += [tick.label1, tick.label2]
+    return [t for t in texts if t.get_visible() and t.get_text().strip()]
+
+
+def text_outside_canvas(fig, tolerance_px=1.0):
+    """The drawn text of `fig` whose extent reaches past the canvas, as (text, how far
+    in pixels): a title cut off at the edge is a figure no referee accepts."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    canvas = fig.bbox
+    out = []
+    for text in drawn_texts(fig):
+        box = text.get_window_extent(renderer)
+        past = max(canvas.x0 - box.x0, box.x1 - canvas.x1, canvas.y0 - box.y0, box.y1 - canvas.y1)
+        if past > tolerance_px:
+            out.append((text.get_text(), past))
+    return out
+
+
+def check_text_fits(fig, name):
+    """Says on stderr which text of figure `name` runs past its canvas, and stops with
+    an error when DST_FIGURE_STRICT=1 (the test figures.text_fits); returns the list."""
+    outside = text_outside_canvas(fig)
+    for text, past in outside:
+        print(f"figure {name}: text {text!r} runs {past:.0f} px past the canvas", file=sys.stderr)
+    if outside and os.environ.get("DST_FIGURE_STRICT") == "1":
+        raise SystemExit(f"figure {name}: {len(outside)} text(s) do not fit inside the canvas")
+    return outside
+
+
 class FigureWriter:
-    """Saves each figure as PNG and PDF and records the command that made it."""
+    """Saves each figure as PNG and PDF and records the command that made it. Text that
+    does not fit inside the canvas is listed in the manifest (`text_outside`) and on
+    stderr; with DST_FIGURE_STRICT=1 (the test figures.paper_text_fits) it is an error."""
 
     def __init__(self, output_dir):
         self.output_dir = output_dir
@@ -321,6 +368,7 @@ class FigureWriter:
         self.command = " ".join([os.path.basename(sys.executable), portable_path(sys.argv[0])] + sys.argv[1:])
 
     def save(self, fig, name, inputs):
+        outside = check_text_fits(fig, name)
         meta_png = {"Software": "dst " + git_describe(), "Description": self.command}
         # no CreationDate: the same inputs and code give the same bytes
         meta_pdf = {"Creator": "dst " + git_describe(), "Subject": self.command, "CreationDate": None}
@@ -329,7 +377,10 @@ class FigureWriter:
             fig.savefig(path + ".part", format=ext, metadata=meta)
             os.replace(path + ".part", path)
         plt.close(fig)
-        self.made.append({"figure": name, "inputs": sorted(set(inputs))})
+        entry = {"figure": name, "inputs": sorted(set(inputs))}
+        if outside:
+            entry["text_outside"] = [text for text, _ in outside]
+        self.made.append(entry)
 
     def skip(self, name, why):
         self.skipped.append({"figure": name, "why": why})

@@ -145,7 +145,8 @@ def fig_clm_residual(w, tables, fit, fit_path):
     ax.set_xlabel(r"$\chi_f$")
     ax.set_ylabel(r"$\ln(\eta / \eta_{\mathrm{Eq.\,4}})$ at the measured $\phi$, $\chi_f$")
     ax.legend(frameon=False)
-    ax.set_title("CLM runs vs the binary law (bars: run error; shade: laws' 1σ)", fontsize=7)
+    ax.set_title("CLM runs against the binary law at their measured $\\chi_f$\n"
+                 "(bars: run error; shade: the laws' 1σ)", fontsize=7)
     w.save(fig, "s7_clm_vs_binary_law", [tables["_paths"]["clm_pd"], tables["_paths"]["clm_gd"], fit_path])
 
 
@@ -230,12 +231,16 @@ def fig_state_variable(w, tables, fit, fit_path):
                                       tables["_paths"]["state_variable_clm"], fit_path])
 
 
-def fig_d_family(w, results):
+def fig_d_family(w, results, tables):
     paths = sorted(glob.glob(os.path.join(results, "predictions", "*d_family*.csv")))
     if not paths:
         return w.skip("fig3_d_family", "no d_family predictions")
     fig, ax = plt.subplots()
     bands = False
+    # The paper_d_family runs on their predicted curves: one colour per alpha, the
+    # same as the curve's (both sorted by alpha).
+    runs = groups(tables.get("d_family", []), "alpha")
+    run_colors = {}
     for path in paths:
         rows = dstfig.read_csv(path)
         by = groups(rows, "alpha") if rows and "alpha" in rows[0] else {"": rows}
@@ -251,6 +256,8 @@ def fig_d_family(w, results):
             elif "frictionless" in base:
                 lab, color, style = r"D = $\infty$ (frictionless)", "grey", ":"
             ax.plot([r["phi"] for r in g], [r["eta"] for r in g], style, color=color, label=lab, lw=1)
+            if a != "" and "frictional" not in base:
+                run_colors[a] = color
             # one-sigma band of eta at the predicted phi (dst predict's drawn models);
             # thin lines, as phi need not be monotonic along a curve
             if "eta_lo" in g[0]:
@@ -258,13 +265,21 @@ def fig_d_family(w, results):
                     ax.plot([r["phi"] for r in g], [r[edge] if math.isfinite(r[edge]) else float("nan") for r in g],
                             "-", color=color, lw=0.4, alpha=0.5)
             bands = bands or "eta_lo" in g[0]
+    drawn_runs = 0
+    for a, g in runs.items():
+        color = next((c for value, c in run_colors.items() if abs(value - a) <= 1e-9 * max(1.0, abs(a))), "k")
+        errorbar(ax, sorted(g, key=lambda r: r["J"]), "phi", "eta", color=color, fmt="o", ms=2.5)
+        drawn_runs += len(g)
     ax.set_yscale("log")
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$\eta/\eta_0$")
     ax.legend(frameon=False)
-    ax.set_title(r"D-family, $J_0$ = 0.001, D = 1 (Eq. 6)" + (r"; thin: 1$\sigma$ band of $\eta$" if bands else ""),
-                 fontsize=7)
-    w.save(fig, "fig3_d_family", paths)
+    lines = [r"D-family $f_{cl}/(Pd) = D\,(J/J_0)^{\alpha}$ (Eq. 6), $J_0$ = 0.001, D = 1",
+             "lines: dst predict" + (r" (thin: 1$\sigma$ band of $\eta$)" if bands else "")]
+    if drawn_runs:
+        lines.append(f"points: the {drawn_runs} paper_d_family runs")
+    ax.set_title("\n".join(lines), fontsize=7)
+    w.save(fig, "fig3_d_family", paths + ([tables["_paths"]["d_family"]] if drawn_runs else []))
 
 
 def fig_const_phi(w, tables):
@@ -424,7 +439,7 @@ def main():
     fig_clm(w, tables, fit, fit_path, "clm_pd", "fcl", r"$f_{cl}/(Pd)$", os.path.join(predictions, "const_fcl_pd.csv"))
     fig_clm(w, tables, fit, fit_path, "clm_gd", "fcl_gd", r"$f_{cl}/(\dot\gamma\eta_0 d)$",
             os.path.join(predictions, "const_fcl_gd.csv"))
-    fig_d_family(w, args.results)
+    fig_d_family(w, args.results, tables)
     fig_clm_residual(w, tables, fit, fit_path)
     fig_state_variable(w, tables, fit, fit_path)
     fig_const_phi(w, tables)
