@@ -230,10 +230,37 @@ def clm_vs_binary_section(w, tables, fit, brief, claims):
                  "; the fitted laws' errors are not included (the FIT.json has no `laws.covariance`)")
               + ". The paper calls its agreement 'astonishing'. `figures/paper/s7_clm_vs_binary_law` draws "
               "ln(η/η_Eq.4) of every run against its χ_f.\n")
+            excess_lines(w, clm_rows, tables["binary"], fit)
         else:
             w("No CLM run falls below the fitted φc(χ_f).\n")
     else:
         w("Not available yet: the CLM families are still being computed (see Families).\n")
+
+
+def excess_lines(w, clm_rows, binary_rows, fit):
+    """The same excess as Δφ at equal η and χ_f, and as Δμ at equal J and χ_f (issue 20;
+    figure s9_clm_excess): a log η–φ plot such as the paper's Fig. 2 shows a Δ ln η of
+    0.3 as a small sideways step near jamming."""
+    dphi = [(r["J"], *dstfig.clm_excess_at_equal_eta(fit, r)) for r in clm_rows]
+    dphi = [p for p in dphi if math.isfinite(p[1])]
+    dmu = []
+    for r in clm_rows:
+        mu_bin, mu_bin_err = dstfig.binary_mu_at(binary_rows, r["J"], r["chi_f"])
+        if math.isfinite(mu_bin):
+            dmu.append((r["J"], r["mu"] - mu_bin, math.hypot(r["mu_err"], mu_bin_err)))
+    if not dphi and not dmu:
+        return
+    low_J = min(r["J"] for r in clm_rows) * 10 ** 0.51  # the lowest two J of the series
+
+    def summary(points, digits):
+        near = [p[1] for p in points if p[0] <= low_J]
+        return (f"median {statistics.median(p[1] for p in points):+.{digits}f} over {len(points)} runs, "
+                f"{sum(abs(p[1]) > 2 * p[2] for p in points)} of them beyond 2σ"
+                + (f"; {statistics.median(near):+.{digits}f} at the lowest two J ({len(near)} runs)" if near else ""))
+    w("The same excess in the paper's variables (`figures/paper/s9_clm_excess`): at equal η and χ_f the "
+      "CLM run sits at Δφ = φ − φ_law(η) " + (summary(dphi, 4) if dphi else "(none)")
+      + "; at equal J and χ_f its μ exceeds the binary runs' (linear in χ_f between them) by Δμ "
+      + (summary(dmu, 3) if dmu else "(none)") + ".\n")
 
 
 def clm_prediction_section(w, R, tables, fit, brief, claims):

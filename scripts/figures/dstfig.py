@@ -267,6 +267,38 @@ def eta_model(fit, phi, chi):
     return k(chi) * (phic(chi) - phi) ** (-m(chi))
 
 
+def phi_model_at_eta(fit, eta, chi):
+    """The φ at which the binary law (Eq. eta-chi) gives η/η0 = eta at χ_f = chi:
+    φc(χ) − (η/k(χ))^(−1/m(χ)); with d φ/d ln η = (1/m)(η/k)^(−1/m) for the error."""
+    phic, k, m = law(fit, "phic"), law(fit, "k"), law(fit, "m")
+    if None in (phic, k, m) or not eta > 0:
+        return float("nan"), float("nan")
+    gap = (eta / k(chi)) ** (-1.0 / m(chi))
+    return phic(chi) - gap, gap / m(chi)
+
+
+def clm_excess_at_equal_eta(fit, row):
+    """Δφ = φ_run − φ_law(η_run, χ_f): how much looser the CLM run is than the binary
+    law at the same η and χ_f (negative: the CLM reaches that η at lower φ), with its
+    error (the run's φ error and its η error carried through the law)."""
+    phi_law, slope = phi_model_at_eta(fit, row["eta"], row["chi_f"])
+    delta = row["phi"] - phi_law
+    err = math.hypot(row["phi_err"], slope * row["eta_err"] / row["eta"])
+    return delta, err
+
+
+def binary_mu_at(binary_rows, J, chi):
+    """μ (and its error) of the binary series at J and χ_f = chi: linear in χ_f between
+    the binary rows at that J (their measured χ_f), NaN outside their range."""
+    at_J = sorted((r for r in binary_rows if abs(r["J"] - J) <= 1e-9 * J and math.isfinite(r["mu"])),
+                  key=lambda r: r["chi_f"])
+    for a, b in zip(at_J, at_J[1:]):
+        if a["chi_f"] <= chi <= b["chi_f"] and b["chi_f"] > a["chi_f"]:
+            t = (chi - a["chi_f"]) / (b["chi_f"] - a["chi_f"])
+            return (1 - t) * a["mu"] + t * b["mu"], math.hypot((1 - t) * a["mu_err"], t * b["mu_err"])
+    return float("nan"), float("nan")
+
+
 def chi_model(clm_fit, fcl, J):
     """chi_f(f_cl/Pd, J) of the CLM fit (paper Eq. chi_f with the laws of docs/fitting.md)."""
     model = (clm_fit or {}).get("chi_f_model", {}).get("model")

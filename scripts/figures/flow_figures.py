@@ -150,6 +150,46 @@ def fig_clm_residual(w, tables, fit, fit_path):
     w.save(fig, "s7_clm_vs_binary_law", [tables["_paths"]["clm_pd"], tables["_paths"]["clm_gd"], fit_path])
 
 
+def fig_clm_excess(w, tables, fit, fit_path):
+    """The CLM excess over the binary law in the two forms a log eta-phi plot hides
+    (issue 20): left, delta phi = phi_run - phi_law(eta_run, chi_f), the shift at equal
+    eta and chi_f (dstfig.clm_excess_at_equal_eta); right, delta mu = mu_run -
+    mu_binary(J, chi_f), the binary runs at the same J interpolated in chi_f."""
+    clm = [("clm_pd", r) for r in tables.get("clm_pd", [])] + [("clm_gd", r) for r in tables.get("clm_gd", [])]
+    if not clm or not dstfig.laws_complete(fit) or not tables.get("binary"):
+        return w.skip("s9_clm_excess", "needs the CLM and binary tables and complete binary laws")
+    fig, (left, right) = plt.subplots(1, 2, figsize=(6.8, 2.7))
+    styles = {"clm_pd": ("o", "C0", r"constant $f_{cl}/(Pd)$"), "clm_gd": ("s", "C3", r"constant $f_{cl}/(\dot\gamma\eta_0 d)$")}
+    for name, (marker, color, label) in styles.items():
+        rows = [r for n, r in clm if n == name]
+        dphi = [(r["chi_f"], *dstfig.clm_excess_at_equal_eta(fit, r)) for r in rows]
+        dphi = [p for p in dphi if math.isfinite(p[1])]
+        if dphi:
+            left.errorbar([p[0] for p in dphi], [p[1] for p in dphi], yerr=[p[2] for p in dphi], fmt=marker,
+                          mfc="none", color=color, label=label, ms=3)
+        dmu = []
+        for r in rows:
+            mu_bin, mu_bin_err = dstfig.binary_mu_at(tables["binary"], r["J"], r["chi_f"])
+            if math.isfinite(mu_bin):
+                dmu.append((r["J"], r["mu"] - mu_bin, math.hypot(r["mu_err"], mu_bin_err)))
+        if dmu:
+            right.errorbar([p[0] for p in dmu], [p[1] for p in dmu], yerr=[p[2] for p in dmu], fmt=marker,
+                           mfc="none", color=color, label=label, ms=3)
+    for ax in (left, right):
+        ax.axhline(0, color="k", lw=0.6)
+    left.set_xlabel(r"$\chi_f$")
+    left.set_ylabel(r"$\Delta\phi$ at equal $\eta$, $\chi_f$")
+    left.set_title(r"$\phi - \phi_{\mathrm{law}}$, $\eta = k(\chi)(\phi_c(\chi)-\phi_{\mathrm{law}})^{-m(\chi)}$",
+                   fontsize=7)
+    right.set_xscale("log")
+    right.set_xlabel(r"$J$")
+    right.set_ylabel(r"$\Delta\mu$ at equal $J$, $\chi_f$")
+    right.set_title(r"$\mu - \mu_{\mathrm{binary}}(J, \chi_f)$ (binary runs, linear in $\chi_f$)", fontsize=7)
+    left.legend(frameon=False)
+    w.save(fig, "s9_clm_excess", [tables["_paths"]["clm_pd"], tables["_paths"]["clm_gd"],
+                                  tables["_paths"]["binary"], fit_path])
+
+
 def state_variable_points(tables, fit):
     """The state-variable comparison of the report and figure s8: for every CLM run
     of the state-variable family, ln(eta / Eq. 4) at its measured chi_f and at the
@@ -441,6 +481,7 @@ def main():
             os.path.join(predictions, "const_fcl_gd.csv"))
     fig_d_family(w, args.results, tables)
     fig_clm_residual(w, tables, fit, fit_path)
+    fig_clm_excess(w, tables, fit, fit_path)
     fig_state_variable(w, tables, fit, fit_path)
     fig_const_phi(w, tables)
     fig_coefficients(w, fit, fit_path)
