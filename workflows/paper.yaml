@@ -13,6 +13,8 @@ targets:
   binary: {family: paper_binary.yaml}
   references: {family: paper_references.yaml}
   clm_pd: {family: paper_clm_pd.yaml}
+  # The CLM with LF_DEM's cap mu (f_n - f_cl), at some of clm_pd's state points.
+  clm_shifted: {family: paper_clm_shifted.yaml}
   clm_gd: {family: paper_clm_gd.yaml}
   d_family: {family: paper_d_family.yaml}
   # Is chi_f the state variable that makes a CLM suspension comparable to a binary

@@ -47,6 +47,7 @@ void AssignFriction(SystemState& s, const RunConfig& config) {
       break;
     case FrictionModel::kConstant:
     case FrictionModel::kCriticalLoad:
+    case FrictionModel::kCriticalLoadShifted:
       // The rule, not mu_i, decides; mu_i is kept for the record.
       std::fill(s.p.mu.begin(), s.p.mu.begin() + s.n_free, mu);
       break;

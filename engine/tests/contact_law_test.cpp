@@ -56,6 +56,17 @@ TEST(FrictionRules, CriticalLoadSwitchesAtFcl) {
   EXPECT_EQ(clm(0.51, 0, 0), 1.0);
 }
 
+TEST(FrictionRules, ShiftedCriticalLoadCapsAtMuTimesTheLoadAboveFcl) {
+  // LF_DEM's cap |f_t| <= mu (f_n - f_cl): mu_ij f_n must equal mu (f_n - f_cl).
+  const CriticalLoadShiftedRule shifted{0.8, 0.5};
+  EXPECT_EQ(shifted(0.5, 0, 0), 0.0);  // no friction at or below the switch
+  EXPECT_EQ(shifted(0.3, 0, 0), 0.0);
+  for (double fn : {0.51, 0.75, 2.0, 50.0}) {
+    EXPECT_NEAR(shifted(fn, 0, 0) * fn, 0.8 * (fn - 0.5), 1e-14) << fn;
+  }
+  EXPECT_NEAR(shifted(1e9, 0, 0), 0.8, 1e-9);  // the paper's CLM far above f_cl
+}
+
 TEST(FrictionRules, BinaryNeedsTwoFrictionalDisks) {
   const BinaryRule b;
   EXPECT_EQ(b(1.0, 1.0, 1.0), 1.0);

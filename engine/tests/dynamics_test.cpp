@@ -221,6 +221,8 @@ TEST(WallContacts, FrictionFollowsTheRuleOfTheFreeDisk) {
                         {FrictionModel::kBinary, 0.0, 0.0, false},
                         {FrictionModel::kCriticalLoad, 1.0, 0.1, true},
                         {FrictionModel::kCriticalLoad, 1.0, 1e3, false},
+                        {FrictionModel::kCriticalLoadShifted, 1.0, 0.1, true},
+                        {FrictionModel::kCriticalLoadShifted, 1.0, 1e3, false},
                         {FrictionModel::kFrictionless, 1.0, 0.0, false},
                         {FrictionModel::kConstant, 1.0, 0.0, true}};
   for (const Case& cs : cases) {

@@ -354,7 +354,7 @@ class FamilyExpander {
   static void FillControls(const RunConfig& c, ControlValues& controls) {
     if (c.control.mode == ControlMode::kPressure) {
       controls.J = c.control.J;
-      if (c.friction.model == FrictionModel::kCriticalLoad) {
+      if (HasCriticalLoad(c.friction.model)) {
         controls.fcl = c.friction.fcl;
         controls.fcl_gd = c.friction.fcl / c.control.J;
         controls.rate = c.control.J / c.friction.fcl;

@@ -103,7 +103,7 @@ void CheckControlsAgreeWithSummaries(const PlannedRun& run, const std::vector<nl
     if (!agree(J, run.controls.J)) {
       throw std::logic_error(fmt::format("run {}: its summary says J = {}, its family {}", run.id, J, run.controls.J));
     }
-    if (config.friction.model == FrictionModel::kCriticalLoad) {
+    if (HasCriticalLoad(config.friction.model)) {
       const double fcl = SummaryNumber(summary, "fcl_pd");
       if (!agree(fcl, run.controls.fcl)) {
         throw std::logic_error(

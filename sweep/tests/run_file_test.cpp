@@ -101,7 +101,7 @@ TEST(RunFile, WrongTypesNameWhatWasFound) {
   ExpectError(dir.Write("c.yaml", "control:\n  J: \"0.1\"\n"), 2, 6, "control.J: expected number, got '0.1'");
   ExpectError(dir.Write("d.yaml", "control: 3\n"), 1, 10, "control: expected a mapping, got '3'");
   ExpectError(dir.Write("e.yaml", "control:\n  J:\n"), 2, 3, "control.J: expected number, got null");
-  ExpectError(dir.Write("f.yaml", "friction:\n  model: clmm\n"), 2, 10, "'clmm' must be one of frictionless, constant, clm, binary (did you mean 'clm'?)");
+  ExpectError(dir.Write("f.yaml", "friction:\n  model: clmm\n"), 2, 10, "'clmm' must be one of frictionless, constant, clm, binary, clm_shifted (did you mean 'clm'?)");
 }
 
 TEST(RunFile, NonFiniteNumbersAreRejected) {
@@ -213,7 +213,7 @@ TEST(RunFile, UnknownEnumKeywordIsAConfigErrorNotTheDefault) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
               "run.yaml:3:10: friction.model: 'coulomb' is not one of the engine's values "
-              "(frictionless, constant, clm, binary)");
+              "(frictionless, constant, clm, binary, clm_shifted)");
   }
   EXPECT_THROW(ParseEnumKeyword<ControlMode>("shear", {"run.yaml", 1, 1}, "control.mode"), ConfigError);
   EXPECT_THROW(ParseEnumKeyword<Integrator>("verlet", {"run.yaml", 1, 1}, "run.integrator"), ConfigError);

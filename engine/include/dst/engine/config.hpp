@@ -24,7 +24,13 @@ enum class FrictionModel {
   kConstant,      // mu_ij = mu for every contact
   kCriticalLoad,  // CLM: mu_ij = mu while f_n > f_cl, else 0 (paper Eq. 1)
   kBinary,        // mu_ij = sqrt(mu_i mu_j), a fraction N_f of disks has mu_i = mu
+  kCriticalLoadShifted,  // LF_DEM's CLM: |f_t| <= mu (f_n - f_cl) while f_n > f_cl, else 0
 };
+
+// The two readings of the Critical Load Model: friction.fcl is their force scale.
+inline bool HasCriticalLoad(FrictionModel m) {
+  return m == FrictionModel::kCriticalLoad || m == FrictionModel::kCriticalLoadShifted;
+}
 
 enum class ControlMode {
   kPressure,  // top wall carries a constant load P Lx; P = 1 internally

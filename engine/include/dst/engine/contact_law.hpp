@@ -33,6 +33,16 @@ struct CriticalLoadRule {
   double fcl;
   double operator()(double fn, double, double) const { return fn > fcl ? mu : 0.0; }
 };
+// LF_DEM's reading of the Critical Load Model (Mari, Seto, Morris & Denn, J. Rheol.
+// 58, 1693 (2014)): frictional above f_cl with the Coulomb cap |f_t| <= mu (f_n -
+// f_cl), i.e. mu_ij f_n = mu (f_n - f_cl): the friction grows from zero at the
+// switch instead of jumping to mu f_n. Not the paper's model; kept to test how much
+// of the CLM's excess over the binary law (results/README.md) the jump makes.
+struct CriticalLoadShiftedRule {
+  double mu;
+  double fcl;
+  double operator()(double fn, double, double) const { return fn > fcl ? mu * (1.0 - fcl / fn) : 0.0; }
+};
 // Binary mixture: mu_ij = sqrt(mu_i mu_j), so only two frictional disks (or a
 // frictional disk and a wall) make a frictional contact; chi_f ~ N_f^2.
 struct BinaryRule {
@@ -54,6 +64,8 @@ inline constexpr FrictionRuleEntry kFrictionRules[] = {
     {"clm", FrictionModel::kCriticalLoad, "mu_ij = friction.mu if f_n > friction.fcl else 0"},
     {"binary", FrictionModel::kBinary,
      "mu_ij = sqrt(mu_i mu_j); friction.frictional_fraction of the disks have mu_i = mu"},
+    {"clm_shifted", FrictionModel::kCriticalLoadShifted,
+     "mu_ij = friction.mu (1 - friction.fcl / f_n) if f_n > friction.fcl else 0 (LF_DEM's cap mu (f_n - f_cl))"},
 };
 constexpr bool FrictionRulesInEnumOrder() {
   for (std::size_t k = 0; k < std::size(kFrictionRules); ++k)
@@ -132,6 +144,7 @@ decltype(auto) WithFrictionRule(FrictionModel model, double mu, double fcl, F&& 
     case FrictionModel::kConstant: return f(ConstantRule{mu});
     case FrictionModel::kCriticalLoad: return f(CriticalLoadRule{mu, fcl});
     case FrictionModel::kBinary: return f(BinaryRule{});
+    case FrictionModel::kCriticalLoadShifted: return f(CriticalLoadShiftedRule{mu, fcl});
   }
   throw std::logic_error("WithFrictionRule: FrictionModel value outside the enum");
 }
