@@ -18,7 +18,7 @@ from report_checks import (caveats_section, error_bar_section, pressure_balance_
                            replica_plan_section, rkc_section, seed_replica_pulls, version_change_section)
 from report_common import seeds_per_row, table_info  # noqa: E402
 from report_fits import (binary_fit_section, binary_fit_variants_section, clm_prediction_section,  # noqa: E402
-                         clm_vs_binary_section, compressibility_section, constant_phi_section,
+                         clm_shifted_section, clm_vs_binary_section, compressibility_section, constant_phi_section,
                          state_variable_section)
 
 
@@ -192,6 +192,7 @@ def main():
     binary_fit_variants_section(w, R, fit)
     clm_vs_binary_section(w, tables, fit, brief, claims)
     clm_prediction_section(w, R, tables, fit, brief, claims)
+    clm_shifted_section(w, records, fit, brief)
     state_variable_section(w, tables, fit)
     compressibility_section(w, R, tables, brief, claims)
     constant_phi_section(w, records, tables, brief, claims)

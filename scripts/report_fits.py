@@ -263,6 +263,60 @@ def excess_lines(w, clm_rows, binary_rows, fit):
       + (summary(dmu, 3) if dmu else "(none)") + ".\n")
 
 
+def clm_shifted_section(w, records, fit, brief):
+    """The LF_DEM reading of the CLM (friction.model clm_shifted, cap mu (f_n - f_cl))
+    against the paper's (clm, cap mu f_n), run by run at the same state point and seed
+    (both physics version 4), and both against the binary law at their measured chi_f:
+    how much of the CLM's excess is the jump of the cap at f_cl (issue 20)."""
+    w("## The LF_DEM cap: how much of the CLM excess is the jump at f_cl?\n")
+    shifted = [r for r in records if "paper_clm_shifted" in r["families"]]
+    if not shifted:
+        w("Not run yet (`dst make workflows/paper.yaml clm_shifted`).\n")
+        return
+
+    def state_point(r):
+        c = r["config"]
+        return (round(c["friction"]["fcl"], 12), round(c["control"]["J"], 12), c["system"]["seed"],
+                r["physics_version"])
+    clm = {state_point(r): r for r in records if "paper_clm_pd" in r["families"]}
+    w("| f_cl/(P d) | J | seed | η/η0 clm_shifted | η/η0 clm | Δ ln η | χ_f shifted / clm | "
+      "ln(η/η_Eq.4) shifted / clm |\n|---|---|---|---|---|---|---|---|")
+    residuals = []  # (shifted, clm) against the binary law, where both runs exist
+    for r in sorted(shifted, key=state_point):
+        fcl, J, seed, _ = state_point(r)
+        a = r["summary"]
+        b = clm.get(state_point(r), {}).get("summary")
+        res_a = (dstfig.eq4_residual(fit, [], a, a["chi_f"])[0] if fit and dstfig.laws_complete(fit)
+                 else float("nan"))
+        if b is None:
+            w(f"| {fcl:g} | {J:.3g} | {seed} | {a['eta']:.4g} ± {a['eta_err']:.2g} | not run yet | | "
+              f"{a['chi_f']:.3f} / | {res_a:+.3f} / |")
+            continue
+        res_b = dstfig.eq4_residual(fit, [], b, b["chi_f"])[0] if fit and dstfig.laws_complete(fit) else float("nan")
+        d = math.log(a["eta"] / b["eta"])
+        d_err = math.hypot(a["eta_err"] / a["eta"], b["eta_err"] / b["eta"])
+        w(f"| {fcl:g} | {J:.3g} | {seed} | {a['eta']:.4g} ± {a['eta_err']:.2g} | {b['eta']:.4g} ± "
+          f"{b['eta_err']:.2g} | {d:+.3f} ± {d_err:.3f} | {a['chi_f']:.3f} / {b['chi_f']:.3f} | "
+          f"{res_a:+.3f} / {res_b:+.3f} |")
+        if math.isfinite(res_a) and math.isfinite(res_b):
+            residuals.append((res_a, res_b))
+    w("")
+    w("Each clm_shifted run (physics version 4) beside the paper_clm_pd run of the same state point and "
+      "seed (version 4 too, where done). ln(η/η_Eq.4) is the excess over the binary law at the run's "
+      "measured φ and χ_f (the binary fit of `fits/binary.json`, still version 3: the two columns share "
+      "that law, so their difference is the cap's).")
+    if residuals:
+        med_a = statistics.median(x for x, _ in residuals)
+        med_b = statistics.median(y for _, y in residuals)
+        removed = 1 - med_a / med_b if med_b else float("nan")
+        w(f" Over the {len(residuals)} pairs the median excess is {med_a:+.3f} with the LF_DEM cap against "
+          f"{med_b:+.3f} with the paper's: the cap removes {100 * removed:.0f} % of it.\n")
+        brief.append(f"**The LF_DEM cap** μ(f_n − f_cl): median excess over the binary law {med_a:+.2f} against "
+                     f"{med_b:+.2f} for the paper's CLM ({len(residuals)} pairs; {100 * removed:.0f} % removed).")
+    else:
+        w(" No pair yet: the paper_clm_pd runs at these state points are still being re-run on version 4.\n")
+
+
 def clm_prediction_section(w, R, tables, fit, brief, claims):
     # The paper's claim proper: chi_f(f_cl/Pd, J) and phi(chi_f, J) of the CLM fit with
     # Eq. 4 of the binary fit predict each protocol's flow curve (dst predict, with bands).
