@@ -17,6 +17,7 @@
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
 #include "dst/sweep/files.hpp"
+#include "dst/sweep/record.hpp"
 #include "dst/sweep/run_file.hpp"
 #include "dst/version.hpp"
 
@@ -163,8 +164,16 @@ int RunCommand(const RunArgs& args) {
   }
   if (opt.on_progress && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   try {
+    nlohmann::json summary_json = SummaryJson(summary, prov);
+    // A run that ended at run.strain short of its error target is usable but
+    // says so, here and in the record (dst status shows it).
+    if (std::string warning = sweep::TargetErrorWarning(summary_json, resolved.config.run.target_rel_error);
+        !warning.empty()) {
+      summary_json["warnings"] = nlohmann::json::array({warning});
+      std::fprintf(stderr, "dst run: warning: %s\n", warning.c_str());
+    }
     sweep::WriteFileAtomically((std::filesystem::path(out_dir) / "summary.json").string(),
-                               SummaryJson(summary, prov).dump(2) + "\n");
+                               summary_json.dump(2) + "\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dst run: %s\n", e.what());
     return kExitFailure;

@@ -8,6 +8,8 @@
 
 #include "commands.hpp"
 #include "dst/sweep/check.hpp"
+#include "dst/sweep/clean.hpp"
+#include "dst/sweep/find.hpp"
 #include "dst/sweep/make.hpp"
 #include "dst/sweep/slurm.hpp"
 
@@ -40,7 +42,20 @@ struct MakeArgs {
   std::string backend = "local";
   std::string partition, account, time, memory;
   int runs_per_task = 0, max_parallel = 0;
+  bool old_force = false;  // --force: refused, it meant --max-runs before and --forceall to Snakemake users
 };
+
+// `--force` lifted the expansion limit until it was renamed; to a Snakemake user it
+// reads as "redo". Neither guess is safe (one recomputes a whole sweep), so it is
+// refused with the names that say each.
+bool RefuseOldForce(const MakeArgs& a) {
+  if (!a.old_force) return false;
+  fmt::print(stderr,
+             "--force: ambiguous, so refused: use --max-runs N to raise the expansion limit (what --force did), "
+             "--forcerun TARGET... or --forceall to redo runs and targets that are up to date\n");
+  exit_code() = kExitBadInput;
+  return true;
+}
 
 // The first positional is the workflow if it names a YAML file; else the
 // default workflows/paper.yaml is used and every positional is a target.
@@ -70,7 +85,10 @@ void ApplySlurmOverrides(MakeArgs& a) {
 void add_common_options(CLI::App* cmd, MakeArgs& a) {
   cmd->add_option("workflow_and_targets", a.positional, "[WORKFLOW.yaml] [TARGET...] (a family file is a workflow of one)");
   cmd->add_option("--results", a.options.results_dir, "results folder (default results/)");
-  cmd->add_flag("--force", a.options.force, "allow families beyond their expansion limit");
+  cmd->add_option("--max-runs", a.options.command_line_max_runs,
+                  "expansion limit per family, instead of the family's max_runs (at most 10^6)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}));
+  cmd->add_flag("--force", a.old_force, "refused: use --max-runs N, --forcerun TARGET... or --forceall")->group("");
   cmd->add_flag("--explain", a.options.explain, "say why each run or target is (not) stale");
 }
 
@@ -82,6 +100,13 @@ void register_make_command(CLI::App& app) {
       ->check(CLI::Range(1, 4096));
   cmd->add_flag("-n,--dry-run", args->options.dry_run, "say what would run, run nothing");
   cmd->add_flag("-k,--keep-going", args->options.keep_going, "keep starting runs after one failed");
+  cmd->add_option("--forcerun", args->options.forcerun,
+                  "redo these targets even if up to date (a family: all its runs), and what depends on them")
+      ->expected(1, -1);
+  cmd->add_flag("--forceall", args->options.force_all, "redo every selected run and target even if up to date");
+  cmd->add_flag("--dag", args->options.dag,
+                "print the graph of families, runs, tables, fits and figures as Graphviz DOT; run nothing");
+  cmd->add_option("-o,--output", args->options.dag_output, "with --dag: render to FILE.svg, .png or .pdf with dot");
   cmd->add_flag("--no-runs", args->options.no_runs,
                 "start no run: write tables of the runs that are done (marked partial), then fits and figures");
   cmd->add_option("--backend", args->backend, "local or slurm")->check(CLI::IsMember({"local", "slurm"}));
@@ -93,6 +118,12 @@ void register_make_command(CLI::App& app) {
   cmd->add_option("--runs-per-task", args->runs_per_task, "runs bundled into one array task");
   cmd->add_option("--max-parallel", args->max_parallel, "array tasks running at once (%M)");
   cmd->callback([args] {
+    if (RefuseOldForce(*args)) return;
+    if (!args->options.dag_output.empty() && !args->options.dag) {
+      fmt::print(stderr, "-o,--output: only with --dag\n");
+      exit_code() = kExitBadInput;
+      return;
+    }
     std::string workflow = SplitWorkflow(*args);
     ApplySlurmOverrides(*args);
     exit_code() = sweep::Make(workflow, args->options);
@@ -104,9 +135,53 @@ void register_status_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("status", "Show done / running / failed / missing runs per family");
   add_common_options(cmd, *args);
   cmd->callback([args] {
+    if (RefuseOldForce(*args)) return;
     std::string workflow = SplitWorkflow(*args);
     exit_code() = sweep::Status(workflow, args->options);
   });
+}
+
+void register_find_command(CLI::App& app) {
+  auto args = std::make_shared<MakeArgs>();
+  auto* cmd = app.add_subcommand(
+      "find", "List the runs (id, state, folder) whose configuration matches KEY=VALUE... (e.g. control.J=1e-3)");
+  cmd->add_option("workflow_and_terms", args->positional,
+                  "[WORKFLOW.yaml] section.key=value...; without a workflow, every run folder of --results")
+      ->required();
+  cmd->add_option("--results", args->options.results_dir, "results folder (default results/)");
+  cmd->add_option("--max-runs", args->options.command_line_max_runs, "expansion limit per family")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}));
+  cmd->callback([args] {
+    std::string workflow;
+    std::vector<std::string> terms = args->positional;
+    const std::string& first = terms.front();
+    if (first.find('=') == std::string::npos && (first.ends_with(".yaml") || first.ends_with(".yml"))) {
+      workflow = first;
+      terms.erase(terms.begin());
+    }
+    if (terms.empty()) {
+      fmt::print(stderr, "dst find: give at least one section.key=value\n");
+      exit_code() = kExitBadInput;
+      return;
+    }
+    exit_code() = sweep::Find(workflow, terms, args->options);
+  });
+}
+
+void register_clean_command(CLI::App& app) {
+  auto options = std::make_shared<sweep::CleanOptions>();
+  auto superseded = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("clean", "Remove run folders that no workflow refers to any more");
+  cmd->add_flag("--superseded", *superseded, "run folders no workflow refers to (required: the only kind so far)")
+      ->required();
+  cmd->add_option("workflows", options->workflows, "the workflows whose runs are kept (default: workflows/*.yaml)");
+  cmd->add_option("--results", options->results_dir, "results folder (default results/)");
+  cmd->add_flag("-n,--dry-run", options->dry_run, "list what would be removed, remove nothing");
+  cmd->add_flag("--include-committed", options->include_committed,
+                "also remove folders holding git-tracked files (committed records)");
+  cmd->add_option("--max-runs", options->limits.command_line_max_runs, "expansion limit per family")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}));
+  cmd->callback([options] { exit_code() = sweep::CleanSuperseded(*options); });
 }
 
 void register_sweep_task_command(CLI::App& app) {
@@ -125,6 +200,8 @@ void register_sweep_commands(CLI::App& app) {
   register_check_command(app);
   register_make_command(app);
   register_status_command(app);
+  register_find_command(app);
+  register_clean_command(app);
   register_sweep_task_command(app);
 }
 

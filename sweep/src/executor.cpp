@@ -59,8 +59,21 @@ std::string DefaultRunner() {
   return SelfExecutable();
 }
 
+RunPaths AttemptPaths(const std::string& results_dir, const RunTask& task) {
+  RunPaths paths = PathsFor(results_dir, task.run.id);
+  if (!task.forced) return paths;
+  const fs::path dir = fs::path(paths.dir) / "forced";
+  paths.dir = dir.string();
+  paths.run_yaml = (dir / "run.yaml").string();
+  paths.summary = (dir / "summary.json").string();
+  paths.run_h5 = (dir / "run.h5").string();
+  paths.checkpoint = (dir / "checkpoint.h5").string();
+  paths.failed = (dir / "failed.json").string();
+  return paths;
+}
+
 std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTask& task, const std::string& runner) {
-  const RunPaths paths = PathsFor(results_dir, task.run.id);
+  const RunPaths paths = AttemptPaths(results_dir, task);
   fs::create_directories(paths.dir);
   RunConfig config = task.run.resolved.config;
   if (!task.run.warm_start_from_id.empty()) {
@@ -81,7 +94,8 @@ std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTas
 
 FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int exit_code, double wall_seconds,
                       const std::string& runner) {
-  const RunPaths paths = PathsFor(results_dir, task.run.id);
+  const RunPaths paths = AttemptPaths(results_dir, task);
+  const RunPaths home = PathsFor(results_dir, task.run.id);
   FinishedRun finished;
   finished.wall_seconds = wall_seconds;
   if (exit_code == kRunInterrupted || exit_code == 128 + SIGTERM || exit_code == 128 + SIGINT ||
@@ -105,6 +119,8 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
       record.families = task.families;
       record.resolved_yaml = task.run.resolved.resolved_yaml;
       record.warm_start_from = task.run.warm_start_from_id;
+      if (!task.run.warm_start_from_id.empty())
+        record.warm_start_record_sha256 = RecordHash(results_dir, task.run.warm_start_from_id);
       record.summary = summary;
       record.wall_seconds = wall_seconds;
       record.provenance = {{"git_describe", summary.value("git_describe", "unknown")},
@@ -112,9 +128,17 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
                            {"runner", runner},
                            {"host", HostName()},
                            {"finished", NowUtc()}};
-      WriteRecord(results_dir, record);
       std::error_code ec;
-      fs::remove(paths.failed, ec);
+      if (task.forced) {
+        // The forced attempt succeeded: its files replace the finished run's,
+        // the record last (until then the old record stands).
+        if (fs::exists(paths.run_h5)) fs::rename(paths.run_h5, home.run_h5);
+        fs::rename(paths.summary, home.summary);
+        fs::remove(home.checkpoint, ec);
+      }
+      WriteRecord(results_dir, record);
+      fs::remove(home.failed, ec);
+      if (task.forced) fs::remove_all(paths.dir, ec);
       finished.outcome = RunOutcome::kDone;
       return finished;
     }
@@ -143,7 +167,7 @@ FinishedRun ExecuteOne(const std::string& results_dir, const RunTask& task, cons
   } catch (const std::exception& e) {
     return {RunOutcome::kFailed, e.what(), 0};
   }
-  if (InspectRun(results_dir, task.run.id).state == RunState::kDone) {
+  if (!task.forced && InspectRun(results_dir, task.run.id).state == RunState::kDone) {
     ReleaseClaim(paths.claim);  // finished by someone else since it was planned
     return {RunOutcome::kDone, "done by another process", 0};
   }

@@ -223,15 +223,18 @@ class FamilyExpander {
     }
   }
 
-  // The family's max_runs (or --max-runs), or with --force the hard limit that
-  // keeps one family's plan in memory.
+  // --max-runs N, else the family's max_runs, else the default; never beyond the
+  // hard limit that keeps one family's plan in memory.
   RunLimit Limit() const {
-    constexpr const char* kHard = "the most one family may hold, even with --force: split the family";
-    if (limits_.force) return {kHardMaxRunsPerFamily, kHard};
+    constexpr const char* kHard = "the most one family may hold, even with --max-runs: split the family";
+    if (limits_.command_line_max_runs > 0) {
+      if (limits_.command_line_max_runs > kHardMaxRunsPerFamily) return {kHardMaxRunsPerFamily, kHard};
+      return {limits_.command_line_max_runs, "raise --max-runs"};
+    }
     const std::int64_t from_file = root_["max_runs"] ? *ReadInt64(root_["max_runs"]) : 0;
     const std::size_t asked = from_file > 0 ? static_cast<std::size_t>(from_file) : limits_.max_runs;
     if (asked > kHardMaxRunsPerFamily) return {kHardMaxRunsPerFamily, kHard};
-    return {asked, "raise max_runs or pass --force"};
+    return {asked, "raise max_runs or pass --max-runs N"};
   }
 
   // Values of one axis, from its node alone (a range's points, a list's length).

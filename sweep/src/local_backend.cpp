@@ -160,8 +160,9 @@ class LocalPool {
       waiting_.insert(index);
       return;
     }
-    // Another dst make may have finished it between our plan and our claim.
-    if (InspectRun(options_.results_dir, task.run.id).state == RunState::kDone) {
+    // Another dst make may have finished it between our plan and our claim (a
+    // forced run is done already: it runs anyway).
+    if (!task.forced && InspectRun(options_.results_dir, task.run.id).state == RunState::kDone) {
       ReleaseClaim(paths.claim);
       done_ids_.insert(task.run.id);
       ++report_.done;

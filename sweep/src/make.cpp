@@ -8,7 +8,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "dst/sweep/dag.hpp"
 #include "dst/sweep/executor.hpp"
+#include "dst/sweep/explain.hpp"
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/record.hpp"
 #include "dst/sweep/slurm.hpp"
@@ -30,7 +32,9 @@ struct Plan {
 // Every distinct run of the selected families, labelled with every family of the
 // workflow that contains it: a run shared with a family not asked for this time
 // (e.g. seed-2 halves tabled under two names) still belongs to that family too.
-std::vector<RunTask> CollectRuns(const Workflow& workflow, const std::vector<const Target*>& targets) {
+// forced: target name -> why it is forced ("--forceall", "--forcerun NAME").
+std::vector<RunTask> CollectRuns(const Workflow& workflow, const std::vector<const Target*>& targets,
+                                 const std::map<std::string, std::string>& forced) {
   std::map<std::string, std::vector<std::string>> families_of;
   for (const Target& t : workflow.targets) {
     if (t.kind != TargetKind::kFamily) continue;
@@ -43,11 +47,33 @@ std::vector<RunTask> CollectRuns(const Workflow& workflow, const std::vector<con
   std::set<std::string> seen;
   for (const Target* t : targets) {
     if (t->kind != TargetKind::kFamily) continue;
+    auto why = forced.find(t->name);
     for (const PlannedRun& run : t->family->runs) {
       if (seen.insert(run.id).second) runs.push_back({run, families_of.at(run.id), ""});
+      if (why == forced.end()) continue;
+      // A run two families share is forced when either is.
+      auto it = std::find_if(runs.begin(), runs.end(), [&](const RunTask& r) { return r.run.id == run.id; });
+      it->forced = true;
+      it->reason = "forced (" + why->second + ")";
     }
   }
   return runs;
+}
+
+// Why a run that has a valid record must run again because of its warm-start
+// source, or "": the source is not done, was redone since (its record's hash
+// differs from the one this run's record holds), or lost its run.h5 while this
+// run still has its own (a fresh clone has neither, and recomputes nothing).
+std::string WarmStartSourceProblem(const std::string& results_dir, const std::string& run_id,
+                                   const std::string& source_id, const RunStatus& source_status) {
+  if (source_status.state != RunState::kDone)
+    return fmt::format("its warm-start source {} is not done ({})", source_id, source_status.reason);
+  const std::string stored = StoredSourceRecordHash(results_dir, run_id);
+  if (!stored.empty() && stored != RecordHash(results_dir, source_id))
+    return fmt::format("its warm-start source {} was redone since it ran", source_id);
+  if (fs::exists(PathsFor(results_dir, run_id).run_h5) && !fs::exists(PathsFor(results_dir, source_id).run_h5))
+    return fmt::format("its warm-start source {} lost its run.h5", source_id);
+  return "";
 }
 
 Plan MakePlan(const std::string& results_dir, std::vector<RunTask> runs) {
@@ -57,30 +83,47 @@ Plan MakePlan(const std::string& results_dir, std::vector<RunTask> runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) by_id[runs[i].run.id] = i;
   std::vector<bool> needed(runs.size(), false);
   std::vector<RunStatus> status(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) status[i] = InspectRun(results_dir, runs[i].run.id);
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    status[i] = InspectRun(results_dir, runs[i].run.id);
     if (status[i].state != RunState::kDone) {
       needed[i] = true;
       runs[i].reason = status[i].reason;
+    } else if (runs[i].forced) {
+      needed[i] = true;  // the reason was set when it was forced
+    } else if (const std::string& source = runs[i].run.warm_start_from_id; !source.empty() && by_id.count(source)) {
+      const std::string why = WarmStartSourceProblem(results_dir, runs[i].run.id, source, status[by_id[source]]);
+      if (!why.empty()) {
+        needed[i] = true;
+        runs[i].reason = why;
+      }
     }
   }
   // A run that must execute needs its warm-start source's run.h5; a source whose
-  // record is valid but whose run.h5 is gone (a fresh clone) runs again.
+  // record is valid but whose run.h5 is gone (a fresh clone) runs again. And a
+  // run whose source runs again is stale too: it started from the old state.
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const std::string& source = runs[i].run.warm_start_from_id;
-      if (!needed[i] || source.empty() || !by_id.count(source)) continue;
+      if (source.empty() || !by_id.count(source)) continue;
       std::size_t s = by_id[source];
-      if (!needed[s] && !fs::exists(PathsFor(results_dir, source).run_h5)) {
+      if (needed[i] && !needed[s] && !fs::exists(PathsFor(results_dir, source).run_h5)) {
         needed[s] = true;
         runs[s].reason = fmt::format("its run.h5 is needed to warm-start {}", runs[i].run.id);
+        changed = true;
+      }
+      if (needed[s] && !needed[i]) {
+        needed[i] = true;
+        runs[i].reason = fmt::format("its warm-start source {} runs again", source);
         changed = true;
       }
     }
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (needed[i]) {
+      // A run that is done runs as a forced attempt beside its record, which it
+      // replaces only once it succeeded.
+      runs[i].forced = status[i].state == RunState::kDone;
       plan.to_run.push_back(runs[i]);
     } else {
       ++plan.up_to_date;
@@ -112,14 +155,76 @@ bool FamilyComplete(const std::string& results_dir, const Family& family) {
 bool LoadSelected(const std::string& workflow_path, const MakeOptions& options, Workflow* workflow,
                   std::vector<const Target*>* targets) {
   try {
-    ExpansionLimits limits{options.max_runs, options.force};
+    ExpansionLimits limits{options.max_runs, options.command_line_max_runs};
     *workflow = LoadWorkflow(workflow_path, limits);
-    *targets = SelectTargets(*workflow, options.targets);
+    // A --forcerun target is built even when it is not among the targets asked for.
+    std::vector<std::string> names = options.targets;
+    if (!options.forcerun.empty()) {
+      if (names.empty()) {
+        for (const Target* t : SelectTargets(*workflow, {})) names.push_back(t->name);
+      }
+      names.insert(names.end(), options.forcerun.begin(), options.forcerun.end());
+      SelectTargets(*workflow, options.forcerun);  // an unknown name is an error, with a suggestion
+    }
+    *targets = SelectTargets(*workflow, names);
   } catch (const ConfigError& e) {
     fmt::print(stderr, "{}\n", e.what());
     return false;
   }
   return true;
+}
+
+// Target name -> why it is forced: every selected target with --forceall, else
+// the --forcerun targets and everything downstream of them (their inputs change).
+std::map<std::string, std::string> ForcedTargets(const std::vector<const Target*>& targets, const MakeOptions& options) {
+  std::map<std::string, std::string> forced;
+  for (const Target* t : targets) {
+    if (options.force_all) {
+      forced[t->name] = "--forceall";
+      continue;
+    }
+    if (std::find(options.forcerun.begin(), options.forcerun.end(), t->name) != options.forcerun.end()) {
+      forced[t->name] = "--forcerun " + t->name;
+      continue;
+    }
+    for (const std::string& dep : t->depends) {
+      if (forced.count(dep)) {
+        forced[t->name] = fmt::format("its input {} is forced", dep);
+        break;
+      }
+    }
+  }
+  return forced;
+}
+
+TargetStaleness Staleness(const std::string& results, const Workflow& workflow, const Target& t,
+                          const std::map<std::string, std::string>& forced) {
+  if (auto it = forced.find(t.name); it != forced.end()) return {true, "forced (" + it->second + ")"};
+  return TargetIsStale(results, workflow, t);
+}
+
+// --dag: the graph on stdout, or rendered to a file; nothing runs.
+int PrintDag(const std::string& results, const Workflow& workflow, const std::vector<const Target*>& targets,
+             const Plan& plan, const std::string& output) {
+  std::set<std::string> to_run, done;
+  for (const RunTask& task : plan.to_run) to_run.insert(task.run.id);
+  for (const Target* t : targets) {
+    if (t->kind != TargetKind::kFamily) continue;
+    for (const PlannedRun& run : t->family->runs) {
+      if (InspectRun(results, run.id).state == RunState::kDone) done.insert(run.id);
+    }
+  }
+  const std::string dot = WorkflowDot(workflow, targets, to_run, done);
+  if (output.empty()) {
+    fmt::print("{}", dot);
+    return 0;
+  }
+  if (std::string problem = RenderDot(dot, output); !problem.empty()) {
+    fmt::print(stderr, "{}\n", problem);
+    return 1;
+  }
+  fmt::print("wrote {}\n", output);
+  return 0;
 }
 
 }  // namespace
@@ -130,15 +235,33 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
   std::vector<const Target*> targets;
   if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
   const std::string& results = options.results_dir;
-  Plan plan = MakePlan(results, CollectRuns(workflow, targets));
+  const std::map<std::string, std::string> forced = ForcedTargets(targets, options);
+  // --no-runs starts no run, forced or not.
+  Plan plan = MakePlan(results, CollectRuns(workflow, targets, options.no_runs ? decltype(forced){} : forced));
+  if (options.dag) return PrintDag(results, workflow, targets, plan, options.dag_output);
 
   if (options.dry_run || options.explain) {
     fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,
                targets.size(), plan.up_to_date, plan.to_run.size());
+    // A run never run before may replace a stored record its configuration differs from.
+    std::map<std::string, std::string> changes;
+    if (options.explain) {
+      std::set<std::string> current_ids;
+      for (const Target& t : workflow.targets) {
+        if (t.kind != TargetKind::kFamily) continue;
+        for (const PlannedRun& run : t.family->runs) current_ids.insert(run.id);
+      }
+      std::vector<RunTask> new_runs;
+      for (const RunTask& task : plan.to_run) {
+        if (InspectRun(results, task.run.id).state == RunState::kMissing && !task.forced) new_runs.push_back(task);
+      }
+      changes = ExplainNewRuns(results, current_ids, new_runs);
+    }
     for (const RunTask& task : plan.to_run) {
       const char* verb = options.no_runs ? "not done (--no-runs: left out)" : options.dry_run ? "would run" : "run";
-      fmt::print("{} {} ({} {}){}\n", verb, task.run.id, fmt::join(task.families, ","),
-                 task.run.label, options.explain ? ": " + task.reason : "");
+      std::string why = options.explain ? ": " + task.reason : "";
+      if (auto it = changes.find(task.run.id); it != changes.end()) why += "; " + it->second;
+      fmt::print("{} {} ({} {}){}\n", verb, task.run.id, fmt::join(task.families, ","), task.run.label, why);
     }
     if (options.explain && plan.to_run.empty()) fmt::print("every run has a valid record.json\n");
     // A target downstream of a family with runs to do will change too.
@@ -152,7 +275,7 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
         }
         continue;
       }
-      TargetStaleness s = TargetIsStale(results, workflow, *t);
+      TargetStaleness s = Staleness(results, workflow, *t, forced);
       for (const std::string& dep : t->depends) {
         if (!s.stale && changing.count(dep)) s = {true, fmt::format("its input {} will change", dep)};
       }
@@ -167,6 +290,7 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
     if (options.dry_run) return 0;
   }
 
+  bool runs_failed = false;
   if (!plan.to_run.empty() && options.no_runs) {
     fmt::print("{}: {} run(s) not done; --no-runs: building from the {} that are\n", workflow.name,
                plan.to_run.size(), plan.up_to_date);
@@ -180,11 +304,14 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
     fmt::print("runs: {} done, {} failed, {} skipped{}\n", report.done, report.failed, report.skipped,
                report.interrupted ? " (interrupted: rerun dst make to resume)" : "");
     if (report.interrupted) return 1;
+    // A forced run that failed leaves its family complete (the old record stands),
+    // but the make still failed.
+    runs_failed = report.failed > 0;
   } else if (!options.explain) {
     fmt::print("{}: all {} run(s) up to date\n", workflow.name, plan.total_runs);
   }
 
-  bool all_ok = true;
+  bool all_ok = !runs_failed;
   std::set<std::string> built;
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) {
@@ -212,7 +339,7 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
       all_ok = false;
       continue;
     }
-    TargetStaleness s = TargetIsStale(results, workflow, *t);
+    TargetStaleness s = Staleness(results, workflow, *t, forced);
     if (s.stale) {
       std::string why;
       if (!BuildTarget(results, workflow, *t, &why)) {
@@ -254,11 +381,23 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
                t->family->runs.size(), counts[RunState::kDone], counts[RunState::kRunning],
                counts[RunState::kFailed], counts[RunState::kPartial], missing);
     complete = complete && counts[RunState::kDone] == static_cast<int>(t->family->runs.size());
+    // Done runs that stopped at run.strain short of their error target.
+    std::map<std::string, std::string> warnings;
+    for (const PlannedRun& run : t->family->runs) {
+      if (std::string w = RecordTargetErrorWarning(options.results_dir, run.id); !w.empty()) warnings[run.id] = w;
+    }
     if (options.explain) {
       for (const PlannedRun& run : t->family->runs) {
         RunStatus s = InspectRun(options.results_dir, run.id);
-        fmt::print("  {} {:<8} {} — {}\n", run.id, ToString(s.state), run.label, s.reason);
+        auto w = warnings.find(run.id);
+        fmt::print("  {} {:<8} {} — {}{}\n", run.id, ToString(s.state), run.label, s.reason,
+                   w == warnings.end() ? "" : "; warning: " + w->second);
       }
+    }
+    if (!warnings.empty()) {
+      fmt::print("  warning: {} run(s) of {} missed run.target_rel_error (e.g. {}: {}){}\n", warnings.size(),
+                 t->family->name, warnings.begin()->first, warnings.begin()->second,
+                 options.explain ? "" : "; --explain lists them");
     }
   }
   for (const Target* t : targets) {

@@ -1,6 +1,10 @@
 #include "dst/sweep/record.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
+
+#include <yaml-cpp/yaml.h>
 
 #include <fmt/format.h>
 
@@ -8,6 +12,7 @@
 #include "dst/engine/summary.hpp"
 #include "dst/sweep/claim.hpp"
 #include "dst/sweep/files.hpp"
+#include "dst/sweep/sha256.hpp"
 
 namespace dst::sweep {
 
@@ -127,6 +132,46 @@ RunStatus InspectRun(const std::string& results_dir, const std::string& run_id) 
   return {RunState::kMissing, "record.json missing" + stale_claim};
 }
 
+std::string TargetErrorWarning(const nlohmann::json& summary, double target_rel_error) {
+  if (!(target_rel_error > 0) || !summary.is_object() || summary.value("termination", "") != "completed") return "";
+  const nlohmann::json eta = summary.value("eta", nlohmann::json()), err = summary.value("eta_err", nlohmann::json());
+  // nlohmann writes NaN as null: an error bar that could not be computed misses the target too.
+  const double rel = eta.is_number() && err.is_number() && eta.get<double>() != 0
+                         ? err.get<double>() / std::abs(eta.get<double>())
+                         : std::numeric_limits<double>::quiet_NaN();
+  if (rel <= target_rel_error) return "";
+  return fmt::format("run.target_rel_error {} not reached: eta relative error {:.3g}", target_rel_error, rel);
+}
+
+std::string RecordTargetErrorWarning(const std::string& results_dir, const std::string& run_id) {
+  auto text = ReadFileText(PathsFor(results_dir, run_id).record);
+  if (!text) return "";
+  nlohmann::json record = nlohmann::json::parse(*text, nullptr, false);
+  if (!record.is_object() || !record.value("resolved_yaml", nlohmann::json()).is_string()) return "";
+  try {
+    const YAML::Node run = YAML::Load(record["resolved_yaml"].get<std::string>())["run"];
+    if (!run || !run["target_rel_error"]) return "";
+    return TargetErrorWarning(record.value("summary", nlohmann::json()), run["target_rel_error"].as<double>());
+  } catch (const YAML::Exception&) {
+    return "";
+  }
+}
+
+std::string RecordHash(const std::string& results_dir, const std::string& run_id) {
+  auto text = ReadFileText(PathsFor(results_dir, run_id).record);
+  return text ? Sha256Hex(*text) : "";
+}
+
+std::string StoredSourceRecordHash(const std::string& results_dir, const std::string& run_id) {
+  auto text = ReadFileText(PathsFor(results_dir, run_id).record);
+  if (!text) return "";
+  nlohmann::json record = nlohmann::json::parse(*text, nullptr, false);
+  if (!record.is_object() || !record.contains("warm_start_record_sha256") ||
+      !record["warm_start_record_sha256"].is_string())
+    return "";
+  return record["warm_start_record_sha256"].get<std::string>();
+}
+
 void WriteRecord(const std::string& results_dir, const RecordInput& input) {
   nlohmann::ordered_json record;
   record["schema"] = kRecordSchema;
@@ -135,6 +180,7 @@ void WriteRecord(const std::string& results_dir, const RecordInput& input) {
   record["physics_version"] = dst::kPhysicsVersion;
   record["families"] = input.families;
   record["warm_start_from"] = input.warm_start_from;
+  if (!input.warm_start_record_sha256.empty()) record["warm_start_record_sha256"] = input.warm_start_record_sha256;
   record["resolved_yaml"] = input.resolved_yaml;
   record["summary"] = input.summary;
   record["provenance"] = input.provenance;

@@ -84,9 +84,11 @@ std::vector<std::vector<const RunTask*>> PackSlurmTasks(const std::vector<RunTas
 namespace {
 
 json TaskEntry(const RunTask& t) {
-  return {{"id", t.run.id},         {"family", t.run.family},     {"families", t.families},
-          {"label", t.run.label},   {"reason", t.reason},         {"warm_start_from", t.run.warm_start_from_id},
-          {"resolved_yaml", t.run.resolved.resolved_yaml}};
+  json entry = {{"id", t.run.id},         {"family", t.run.family},     {"families", t.families},
+                {"label", t.run.label},   {"reason", t.reason},         {"warm_start_from", t.run.warm_start_from_id},
+                {"resolved_yaml", t.run.resolved.resolved_yaml}};
+  if (t.forced) entry["forced"] = true;  // only when set: manifests of unforced runs keep their shape
+  return entry;
 }
 
 int MaxArraySize() {
@@ -322,6 +324,7 @@ int RunSlurmTask(const std::string& manifest_path, int task_id) {
     task.run.warm_start_from_id = entry["warm_start_from"];
     task.families = entry["families"].get<std::vector<std::string>>();
     task.reason = entry["reason"];
+    task.forced = entry.value("forced", false);
     task.run.resolved = ResolveRunNode(YAML::Load(entry["resolved_yaml"].get<std::string>()), manifest_path);
     if (RunId(task.run.resolved.config, task.run.warm_start_from_id) != task.run.id) {
       fmt::print("run {}: its resolved config no longer gives this id (another physics version?); skipped\n",

@@ -153,13 +153,21 @@ TEST(Family, ErrorsNameTheirPlace) {
                     5, 5, "base.system.nn: unknown key (did you mean 'n'?)");
 }
 
-TEST(Family, ForceLiftsTheLimit) {
+TEST(Family, CommandLineMaxRunsWinsOverTheFamilyLimit) {
   ScratchDir dir;
   std::string path = dir.Write("f.yaml", "family: x\nprotocol: const_fcl_pd\nmax_runs: 2\nvalues:\n  fcl: 1\n  J: [0.01, 0.02, 0.03]\n");
   EXPECT_THROW(LoadFamilyFile(path), ConfigError);
   ExpansionLimits limits;
-  limits.force = true;
+  limits.command_line_max_runs = 3;
   EXPECT_EQ(LoadFamilyFile(path, limits).runs.size(), 3u);
+  // --max-runs is a limit, not a switch: below the expansion it still refuses.
+  limits.command_line_max_runs = 2;
+  try {
+    LoadFamilyFile(path, limits);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than the limit of 2 (raise --max-runs)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

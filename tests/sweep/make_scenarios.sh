@@ -30,6 +30,23 @@ ${3:+  system.seed: $3}
 YAML
 }
 
+write_chain() {  # name J-list: a family warm-started along J (largest J first)
+  cat > "$1.yaml" <<YAML
+family: $1
+protocol: const_fcl_pd
+warm_start: along J
+base:
+  system: {n: 200, lx: 16}
+  run: {strain: 3}
+values:
+  fcl: 0.1
+  J: $2
+YAML
+}
+id_of() {  # results-dir J: the id of the run whose run.yaml has that J
+  grep -l "J: $2\$" "$1"/runs/*/run.yaml | head -1 | xargs dirname | xargs basename
+}
+
 case $SCENARIO in
 quick_workflow)
   # Every protocol end to end; the second invocation does nothing.
@@ -318,6 +335,202 @@ import glob, json, sys
 labels = sorted(tuple(json.load(open(f))["families"]) for f in glob.glob(sys.argv[1] + "/*/record.json"))
 assert labels == [("one",), ("one", "two")], labels
 PY
+  ;;
+force_runs)
+  # --forcerun/--forceall redo what is up to date; --max-runs is the expansion
+  # limit (what --force was); --force is refused with both names.
+  write_family fam "[0.01, 0.02, 0.03]"
+  "$DST" make fam.yaml --results res >/dev/null || fail "first make"
+  expect_calls 3
+  out=$("$DST" make fam.yaml --results res --forcerun fam -n --explain) || fail "forcerun dry run: $out"
+  expect_in "3 to run" "$out"
+  expect_in "forced (--forcerun fam)" "$out"
+  expect_calls 0
+  "$DST" make fam.yaml --results res --forcerun fam >/dev/null || fail "forcerun"
+  expect_calls 3
+  "$DST" make fam.yaml --results res --forceall >/dev/null || fail "forceall"
+  expect_calls 3
+  [ ! -e res/runs/*/forced ] || fail "a forced attempt folder was left behind"
+  # A forced run that fails leaves the finished record (and run.h5) in place.
+  id=$(id_of res 0.02)
+  cp res/runs/$id/record.json old_record.json
+  out=$(FAKE_RUNNER_FAIL_IF="J: 0.02" "$DST" make fam.yaml --results res --forceall -k 2>&1) && fail "a failed forced run must fail the make"
+  expect_calls 3
+  cmp -s old_record.json res/runs/$id/record.json || fail "the failed forced run replaced its record"
+  [ -e res/runs/$id/run.h5 ] || fail "the failed forced run removed run.h5"
+  out=$("$DST" status fam.yaml --results res) || fail "status after a failed forced run: $out"
+  grep -qE '^fam +3 +3 ' <<<"$out" || fail "the family is not 3 of 3 done: $out"
+  "$DST" make fam.yaml --results res >/dev/null || fail "make after the failed forced run"
+  expect_calls 0
+  out=$("$DST" make fam.yaml --results res --forcerun nosuch 2>&1); code=$?
+  [ $code -eq 2 ] || fail "unknown --forcerun target: exit $code"
+  expect_in "no such target" "$out"
+  out=$("$DST" make fam.yaml --results res --force 2>&1); code=$?
+  [ $code -eq 2 ] || fail "--force: exit $code, expected 2"
+  expect_in "--max-runs N" "$out"
+  expect_in "--forceall" "$out"
+  expect_calls 0
+  printf 'max_runs: 2\n' >> fam.yaml
+  out=$("$DST" make fam.yaml --results res -n 2>&1) && fail "over max_runs must fail"
+  expect_in "raise max_runs or pass --max-runs N" "$out"
+  "$DST" make fam.yaml --results res -n --max-runs 3 >/dev/null || fail "--max-runs 3"
+  ;;
+find_runs)
+  # dst find lists id, state and folder of the runs matching a partial state point.
+  write_family fam "[0.01, 0.02]"
+  "$DST" make fam.yaml --results res >/dev/null || fail "make"
+  expect_calls 2
+  id=$(id_of res 0.01)
+  out=$("$DST" find fam.yaml control.J=1e-2 friction.fcl=0.1 --results res) || fail "find in the workflow: $out"
+  [ "$(wc -l <<<"$out")" -eq 1 ] || fail "expected one match: $out"
+  expect_in "$id done    res/runs/$id fam fcl=0.1 J=0.01" "$out"
+  out=$("$DST" find control.J=0.010 --results res) || fail "find over the folder: $out"
+  expect_in "$id done    res/runs/$id fam" "$out"
+  out=$("$DST" find fam.yaml system.n=200 --results res)
+  [ "$(wc -l <<<"$out")" -eq 2 ] || fail "system.n=200 should match both: $out"
+  write_family fam "[0.01, 0.02, 0.04]"
+  out=$("$DST" find fam.yaml control.J=0.04 --results res) || fail "find a missing run: $out"
+  expect_in "missing" "$out"
+  out=$("$DST" find fam.yaml control.J=0.5 --results res 2>&1); code=$?
+  [ $code -eq 1 ] || fail "no match: exit $code"
+  out=$("$DST" find fam.yaml control.JJ=1 --results res 2>&1); code=$?
+  [ $code -eq 2 ] || fail "unknown key: exit $code"
+  expect_in "did you mean 'control.J'" "$out"
+  ;;
+dag)
+  # --dag prints the graph as DOT (families, runs, tables, targets, warm starts);
+  # -o renders it with dot, and says so clearly where dot is missing.
+  write_chain fam "[0.01, 0.02]"
+  cat > fig.py <<'PY'
+PY
+  cat > wf.yaml <<'YAML'
+workflow: wf
+targets:
+  fam: {family: fam.yaml}
+  plot: {figure: fig.py, inputs: [fam], output: figs/plot}
+YAML
+  out=$("$DST" make wf.yaml --dag --results res) || fail "--dag: $out"
+  expect_calls 0
+  [ ! -e res ] || fail "--dag touched the results folder"
+  expect_in 'digraph "wf" {' "$out"
+  expect_in '"family:fam" -> "run:' "$out"
+  expect_in '-> "table:fam";' "$out"
+  expect_in '"table:fam" -> "target:plot";' "$out"
+  expect_in '[style=dashed, label="warm start"]' "$out"
+  [ "$(grep -c 'shape=ellipse' <<<"$out")" -eq 2 ] || fail "expected two run nodes: $out"
+  mkdir bin
+  ln -s "$(command -v bash)" bin/bash
+  out=$(PATH=$WORK/bin "$DST" make wf.yaml --dag -o g.svg --results res 2>&1); code=$?
+  [ $code -eq 1 ] || fail "no dot: exit $code"
+  expect_in "apt-get install graphviz" "$out"
+  printf '#!/bin/bash\necho "$@" > %s/dot_args; cat "$2" > "${@: -1}"\n' "$WORK" > bin/dot
+  chmod +x bin/dot
+  out=$(PATH=$WORK/bin:$PATH "$DST" make wf.yaml --dag -o out/g.svg --results res 2>&1) || fail "render: $out"
+  grep -q '^-Tsvg ' dot_args || fail "dot not asked for svg: $(cat dot_args)"
+  grep -q 'digraph' out/g.svg || fail "dot did not get the graph"
+  out=$("$DST" make wf.yaml -o g.svg --results res 2>&1); code=$?
+  [ $code -eq 2 ] || fail "-o without --dag: exit $code"
+  ;;
+explain_changes)
+  # --explain names the keys that changed against the record a new run replaces.
+  write_family fam "[0.01, 0.02, 0.03]"
+  "$DST" make fam.yaml --results res >/dev/null || fail "first make"
+  write_family fam "[0.01, 0.02, 0.05]"
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "J=0.05): never run (no results/runs/<id>/); differs from the stored record $(id_of res 0.03): control.J: 0.03 → 0.05" "$out"
+  sed -i 's/strain: 3/strain: 4/' fam.yaml
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "$(id_of res 0.02): run.strain: 3 → 4" "$out"
+  ;;
+warm_start_inputs)
+  # A run whose warm-start source lost its record or run.h5, or was redone, is
+  # stale: the source runs first, then the runs downstream of it.
+  write_chain fam "[0.01, 0.02, 0.03]"
+  "$DST" make fam.yaml --results res >/dev/null || fail "first make"
+  expect_calls 3
+  root=$(id_of res 0.03) mid=$(id_of res 0.02)
+  rm res/runs/$root/record.json
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "its warm-start source $root is not done" "$out"
+  expect_in "its warm-start source $mid runs again" "$out"
+  "$DST" make fam.yaml --results res >/dev/null || fail "make after a lost record"
+  expect_calls 3
+  rm res/runs/$root/run.h5
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "its warm-start source $root lost its run.h5" "$out"
+  "$DST" make fam.yaml --results res >/dev/null || fail "make after a lost run.h5"
+  expect_calls 3
+  # The source redone behind its back (another record): downstream is stale.
+  python3 - res/runs/$root/record.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); r["provenance"]["finished"] = "another time"
+json.dump(r, open(sys.argv[1], "w"), indent=2)
+PY
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "its warm-start source $root was redone since it ran" "$out"
+  "$DST" make fam.yaml --results res >/dev/null || fail "make after a redone source"
+  expect_calls 2
+  # A fresh clone (records, no run.h5 anywhere) is up to date.
+  rm res/runs/*/run.h5
+  out=$("$DST" make fam.yaml --results res) || fail "clone-like make: $out"
+  expect_in "all 3 run(s) up to date" "$out"
+  expect_calls 0
+  ;;
+target_error_warning)
+  # A run that ends completed above run.target_rel_error says so: dst run on
+  # stderr and in summary.json, dst status from the record.
+  cat > fam.yaml <<'YAML'
+family: fam
+protocol: const_fcl_pd
+base:
+  system: {n: 200, lx: 16}
+  run: {strain: 3, target_rel_error: 0.01}
+values:
+  fcl: 0.1
+  J: [0.01, 0.02]
+YAML
+  "$DST" make fam.yaml --results res >/dev/null || fail "make"
+  out=$("$DST" status fam.yaml --results res)
+  expect_in "warning: 2 run(s) of fam missed run.target_rel_error" "$out"
+  expect_in "eta relative error 0.0333" "$out"
+  out=$("$DST" status fam.yaml --results res --explain)
+  expect_in "; warning: run.target_rel_error 0.01 not reached" "$out"
+  cat > run.yaml <<'YAML'
+system: {n: 200, lx: 16}
+run: {strain: 2, target_rel_error: 1.0e-9, undrained_settle_time: 500}
+output: {snapshot_every: 0}
+YAML
+  "$DST" run run.yaml -o real > real.out 2> real.err; code=$?
+  [ $code -eq 0 ] || fail "dst run: exit $code: $(cat real.err)"
+  grep -q "termination: completed" real.out || fail "not completed: $(cat real.out)"
+  grep -q "warning: run.target_rel_error 1e-09 not reached: eta relative error" real.err || fail "no warning: $(cat real.err)"
+  python3 -c 'import json,sys; w=json.load(open("real/summary.json"))["warnings"]; assert "not reached" in w[0], w' || fail "summary.json has no warning"
+  ;;
+clean_superseded)
+  # dst clean --superseded removes run folders no workflow refers to, never a
+  # committed one without --include-committed.
+  git init -q . && git config user.email t@t && git config user.name t
+  mkdir workflows
+  write_family fam "[0.01, 0.02, 0.03]"; mv fam.yaml workflows/
+  "$DST" make workflows/fam.yaml --results res >/dev/null || fail "make"
+  old2=$(id_of res 0.02) old3=$(id_of res 0.03)
+  git add -f res/runs/$old3/record.json && git commit -qm records
+  write_family fam "[0.01]"; mv fam.yaml workflows/
+  out=$("$DST" clean --superseded -n --results res) || fail "clean -n: $out"
+  expect_in "would remove res/runs/$old2" "$out"
+  expect_in "keep res/runs/$old3: it holds committed files" "$out"
+  [ -d res/runs/$old2 ] || fail "-n removed a folder"
+  out=$("$DST" clean --superseded --results res) || fail "clean: $out"
+  expect_in "removed res/runs/$old2" "$out"
+  [ ! -e res/runs/$old2 ] || fail "superseded folder not removed"
+  [ -d res/runs/$old3 ] || fail "a committed folder was removed"
+  [ -d res/runs/$(id_of res 0.01) ] || fail "a referenced folder was removed"
+  "$DST" clean --superseded --results res --include-committed >/dev/null || fail "clean --include-committed"
+  [ ! -e res/runs/$old3 ] || fail "--include-committed kept the committed folder"
+  [ "$(ls res/runs | wc -l)" -eq 1 ] || fail "expected one run folder left"
+  echo 'family: [' > workflows/broken.yaml
+  out=$("$DST" clean --superseded --results res 2>&1); code=$?
+  [ $code -eq 2 ] || fail "a broken workflow: exit $code"
   ;;
 *) fail "unknown scenario" ;;
 esac

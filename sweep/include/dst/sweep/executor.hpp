@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dst/sweep/family.hpp"
+#include "dst/sweep/record.hpp"
 
 namespace dst::sweep {
 
@@ -14,7 +15,15 @@ struct RunTask {
   PlannedRun run;
   std::vector<std::string> families;  // every family of the workflow that contains this run
   std::string reason;                 // why it must run (for --explain and logs)
+  // --forcerun/--forceall of a run that may be done: the attempt runs in
+  // runs/<id>/forced/ and replaces run.h5 and the record only once it succeeded,
+  // so a forced run that fails leaves the finished one in place.
+  bool forced = false;
 };
+
+// Where an attempt of this task writes: the run's folder, or its forced/
+// subfolder for a forced task (record, log and claim stay in the run's folder).
+RunPaths AttemptPaths(const std::string& results_dir, const RunTask& task);
 
 enum class RunOutcome {
   kDone,         // record written

@@ -68,13 +68,13 @@ struct Family {
   std::vector<PlannedRun> runs;  // in dependency order: a warm start's source first
 };
 
-// The most runs one family may expand to, even with --force or a larger
+// The most runs one family may expand to, even with a larger --max-runs or
 // max_runs: its plan (a few kB a run) must fit in memory.
 inline constexpr std::size_t kHardMaxRunsPerFamily = 1'000'000;
 
 struct ExpansionLimits {
   std::size_t max_runs = 1000;  // per family; the family file's max_runs overrides
-  bool force = false;           // ignore max_runs
+  std::size_t command_line_max_runs = 0;  // dst make --max-runs N: wins over both; 0: not given
 };
 
 // Validates and expands a family file; every error is a ConfigError with the

@@ -18,9 +18,13 @@ struct MakeOptions {
   bool dry_run = false;
   bool explain = false;
   bool keep_going = false;
-  bool force = false;                // lift the per-family expansion limit
+  std::vector<std::string> forcerun; // --forcerun: these targets (their runs, or their build) redone
+  bool force_all = false;            // --forceall: every selected run and target redone
   bool no_runs = false;              // start no run: tables of what is done, then fits and figures
   std::size_t max_runs = 1000;
+  std::size_t command_line_max_runs = 0;  // --max-runs N (0: the family's max_runs, else max_runs)
+  bool dag = false;                  // --dag: print the graph as Graphviz DOT, run nothing
+  std::string dag_output;            // --dag -o FILE.svg|png|pdf: render it with `dot`
   Backend backend = Backend::kLocal;
   std::string runner;                // empty: DST_RUNNER, else this binary
   SlurmOptions slurm;                // workflow values, overridden from the command line

@@ -59,10 +59,28 @@ struct RecordInput {
   std::vector<std::string> families;
   std::string resolved_yaml;
   std::string warm_start_from;  // id, or empty
+  // SHA-256 of the source's record.json when this run finished: a source redone
+  // since makes this run stale (records without it predate the rule and are not).
+  std::string warm_start_record_sha256;
   nlohmann::json summary;
   nlohmann::json provenance;
   double wall_seconds = 0;
 };
+
+// A run that ended `completed` with run.target_rel_error set but eta's relative
+// error still above it: "run.target_rel_error 0.03 not reached: eta relative
+// error 0.11", else "". dst run prints it and adds it to summary.json's
+// `warnings`; dst status reports it from the record.
+std::string TargetErrorWarning(const nlohmann::json& summary, double target_rel_error);
+
+// TargetErrorWarning of a run's record (its target from resolved_yaml), or "".
+std::string RecordTargetErrorWarning(const std::string& results_dir, const std::string& run_id);
+
+// The SHA-256 of a run's record.json text, or "" when it has none.
+std::string RecordHash(const std::string& results_dir, const std::string& run_id);
+
+// The hash of its warm-start source's record that a run's record holds, or "".
+std::string StoredSourceRecordHash(const std::string& results_dir, const std::string& run_id);
 
 // Validates nothing: callers pass a summary that SummaryProblem accepted.
 void WriteRecord(const std::string& results_dir, const RecordInput& input);
