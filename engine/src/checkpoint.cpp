@@ -1,5 +1,6 @@
 #include "checkpoint.hpp"
 
+#include <ctime>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 #include <sys/resource.h>
 
 #include <fmt/format.h>
+#include <cstdio>
 
 #include "sampler.hpp"
 
@@ -47,9 +49,46 @@ void WriteCheckpointFile(const std::string& path, RunArchive* a, const NeighborL
   WriteRunArchive(path, *a, /*with_checkpoint=*/true);
 }
 
+namespace {
+
+// Renames a checkpoint that cannot be read to path.corrupt-<UTC time>, kept for
+// inspection, and says so on stderr: the run then starts from scratch.
+void SetAsideCorruptCheckpoint(const std::string& path, const std::string& why) {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
+  std::string aside = path + ".corrupt-" + stamp;
+  for (int k = 1; std::filesystem::exists(aside); ++k) aside = fmt::format("{}.corrupt-{}-{}", path, stamp, k);
+  std::error_code ec;
+  std::filesystem::rename(path, aside, ec);
+  if (ec)
+    throw std::runtime_error(fmt::format("{} is unreadable ({}) and cannot be set aside: {}", path, why, ec.message()));
+  fmt::print(stderr, "warning: {}\nwarning: the checkpoint is set aside as {}; the run restarts from scratch\n",
+             why, aside);
+}
+
+}  // namespace
+
 std::optional<RunArchive> ReadCheckpointToResume(const std::string& path, const Provenance& current) {
-  if (!std::filesystem::exists(path)) return std::nullopt;
-  RunArchive saved = ReadRunArchive(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec))) return std::nullopt;
+  RunArchive saved;
+  ContentChecksum checksum = ContentChecksum::kAbsent;
+  try {
+    std::string why;
+    if (!IsRunFile(path, &why, &checksum)) throw std::runtime_error(why);
+    saved = ReadRunArchive(path);
+  } catch (const std::exception& e) {
+    // Checkpoints are written atomically, so one that cannot be read (a wrong
+    // checksum, truncated, not HDF5) was damaged afterwards: never resume from it.
+    SetAsideCorruptCheckpoint(path, e.what());
+    return std::nullopt;
+  }
+  if (checksum == ContentChecksum::kAbsent)
+    fmt::print(stderr, "warning: {} has no checksum (written by an older dst): resuming from it unverified\n",
+               path);
   if (saved.provenance.config_hash != current.config_hash)
     throw std::runtime_error(fmt::format(
         "{} belongs to another configuration (hash {} vs {}): remove it or choose another output folder",

@@ -37,8 +37,12 @@ void CopyContactHistory(const NeighborList& list, ContactHistory* history);
 // Writes a (with the list's contact history) to path, checkpoint included.
 void WriteCheckpointFile(const std::string& path, RunArchive* a, const NeighborList& list);
 
-// The checkpoint at path to resume from, or none when there is no file. Throws
-// when it belongs to another configuration (the file is left alone). The
+// The checkpoint at path to resume from, or none when there is no file. A
+// checkpoint that cannot be read (a wrong checksum, truncated, not a dst run
+// file, not a regular file) is renamed path.corrupt-<UTC time>, kept, and the
+// answer is none: the run restarts from scratch (stderr says so). One without a
+// checksum (an older build) is resumed with a warning. Throws when it belongs to
+// another configuration (the file is left alone). The
 // returned archive keeps current's command line and git describe, has no
 // summary, and holds every kObservables series (NaN where an older build did
 // not sample it).

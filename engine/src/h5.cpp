@@ -1,6 +1,7 @@
 #include "h5.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -261,6 +262,102 @@ long long ReadAttrInt(hid_t obj, const std::string& name) {
   long long v = 0;
   Check(H5Aread(a, H5T_NATIVE_LLONG, &v), "read attribute", name);
   return v;
+}
+
+namespace {
+
+// FNV-1a, 64 bit: a few lines, no dependency, and any flipped byte changes it.
+class Fnv1a64 {
+ public:
+  void Add(const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < size; ++k) {
+      hash_ ^= bytes[k];
+      hash_ *= 1099511628211ull;
+    }
+  }
+  void Add(const std::string& text) {
+    Add(text.data(), text.size());
+    Add("", 1);  // a terminator, so "ab"+"c" and "a"+"bc" differ
+  }
+  void AddSize(std::uint64_t n) { Add(&n, sizeof n); }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 14695981039346656037ull;
+};
+
+std::vector<std::string> AttributeNames(hid_t obj) {
+  std::vector<std::string> names;
+  hsize_t index = 0;
+  const auto collect = [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->push_back(name);
+    return 0;
+  };
+  Check(H5Aiterate2(obj, H5_INDEX_NAME, H5_ITER_INC, &index, collect, &names), "list attributes of", "object");
+  return names;
+}
+
+std::vector<std::string> LinkNames(hid_t group) {
+  H5G_info_t info;
+  Check(H5Gget_info(group, &info), "list", "group");
+  std::vector<std::string> names;
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t len = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (len < 0) Fail("link name");
+    std::string name(static_cast<std::size_t>(len) + 1, '\0');
+    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(), H5P_DEFAULT);
+    name.resize(static_cast<std::size_t>(len));
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
+// Raw bytes of n elements of type, read by read(type, buffer) with no conversion.
+template <class Read>
+void AddRawValues(Fnv1a64* digest, hid_t type, hssize_t n, const std::string& what, Read&& read) {
+  if (n < 0) Fail("bad extent of " + what);
+  const std::size_t size = H5Tget_size(type) * static_cast<std::size_t>(n);
+  digest->AddSize(size);
+  if (size == 0) return;
+  std::vector<unsigned char> raw(size);
+  if (read(type, raw.data()) < 0) Fail("read " + what + " (corrupt?)");
+  digest->Add(raw.data(), raw.size());
+}
+
+void AddAttributes(Fnv1a64* digest, hid_t obj, const std::string& path, const std::string& skip) {
+  for (const std::string& name : AttributeNames(obj)) {
+    if (name == skip) continue;
+    digest->Add(name);
+    Handle a(Check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "attribute " + path + name), H5Aclose);
+    Handle type(Check(H5Aget_type(a), "type of attribute " + name), H5Tclose);
+    Handle space(Check(H5Aget_space(a), "space of attribute " + name), H5Sclose);
+    AddRawValues(digest, type, H5Sget_simple_extent_npoints(space), "attribute " + path + name,
+                 [&](hid_t t, void* buffer) { return H5Aread(a, t, buffer); });
+  }
+}
+
+void AddObject(Fnv1a64* digest, hid_t parent, const std::string& name, const std::string& path) {
+  Handle obj(Check(H5Oopen(parent, name.c_str(), H5P_DEFAULT), "open " + path), H5Oclose);
+  digest->Add(path);
+  AddAttributes(digest, obj, path + "@", "");
+  if (H5Iget_type(obj) == H5I_DATASET) {
+    Handle type(Check(H5Dget_type(obj), "type of " + path), H5Tclose);
+    Handle space(Check(H5Dget_space(obj), "space of " + path), H5Sclose);
+    AddRawValues(digest, type, H5Sget_simple_extent_npoints(space), path,
+                 [&](hid_t t, void* buffer) { return H5Dread(obj, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer); });
+  } else if (H5Iget_type(obj) == H5I_GROUP) {
+    for (const std::string& child : LinkNames(obj)) AddObject(digest, obj, child, path + "/" + child);
+  }
+}
+
+}  // namespace
+
+std::string ContentDigest(hid_t file, const std::string& skip_root_attribute) {
+  Fnv1a64 digest;
+  AddAttributes(&digest, file, "/@", skip_root_attribute);
+  for (const std::string& child : LinkNames(file)) AddObject(&digest, file, child, "/" + child);
+  return fmt::format("fnv1a64:{:016x}", digest.value());
 }
 
 }  // namespace dst::h5

@@ -72,4 +72,11 @@ double ReadAttrDouble(hid_t obj, const std::string& name);
 long long ReadAttrInt(hid_t obj, const std::string& name);
 bool HasAttr(hid_t obj, const std::string& name);
 
+// A digest of everything stored in the file: every group's and dataset's path,
+// every attribute (except the root attribute named skip_root_attribute, where the
+// digest itself is kept) and every dataset's values, as raw bytes of their file
+// types, walked in name order. "fnv1a64:" then 16 hex digits. A value HDF5 cannot
+// read (a corrupt chunk) throws.
+std::string ContentDigest(hid_t file, const std::string& skip_root_attribute);
+
 }  // namespace dst::h5

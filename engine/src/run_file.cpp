@@ -24,6 +24,15 @@ namespace {
 
 using h5::Handle;
 
+constexpr const char* kContentChecksumAttribute = "content_checksum";
+
+// A directory, a FIFO or a device (through a link) is no run file, and HDF5 must
+// never be handed one: a FIFO blocks its open, a device reads without end.
+bool IsRegularFile(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
 template <class T>
 std::vector<long long> ToLL(const std::vector<T>& v) {
   return std::vector<long long>(v.begin(), v.end());
@@ -298,6 +307,24 @@ void ReadCheckpoint(hid_t file, RunArchive& a) {
 
 namespace {
 
+// Files of builds before the checksum have none: accepted, since runs in progress
+// resume from such checkpoints (ReadCheckpointToResume warns). A checksum that is
+// present and wrong is always corruption.
+ContentChecksum VerifyContentChecksum(hid_t file, const std::string& path) {
+  if (!h5::HasAttr(file, kContentChecksumAttribute)) return ContentChecksum::kAbsent;
+  const std::string stored = h5::ReadAttrString(file, kContentChecksumAttribute);
+  std::string actual;
+  try {
+    actual = h5::ContentDigest(file, kContentChecksumAttribute);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}: corrupt: {}", path, e.what()));
+  }
+  if (stored != actual)
+    throw std::runtime_error(fmt::format("{}: corrupt: its contents give checksum {}, the file says {}", path,
+                                         actual, stored));
+  return ContentChecksum::kVerified;
+}
+
 // Writes bytes to path with every error checked (EFBIG, ENOSPC, EACCES...), then
 // fsyncs, so a rename afterwards publishes only complete files.
 void WriteBytes(const std::string& path, const std::vector<unsigned char>& bytes) {
@@ -343,6 +370,8 @@ void WriteRunArchive(const std::string& path, const RunArchive& a, bool with_che
       WriteParameters(file, a.provenance);
       if (a.has_summary) WriteSummaryGroup(file, a.summary);
       if (with_checkpoint) WriteCheckpoint(file, a);
+      // Last, over everything above: a reader recomputes it (VerifyContentChecksum).
+      h5::AttrString(file, kContentChecksumAttribute, h5::ContentDigest(file, kContentChecksumAttribute));
       image = h5::FileImage(file);
     }
     WriteBytes(part, image);
@@ -354,8 +383,12 @@ void WriteRunArchive(const std::string& path, const RunArchive& a, bool with_che
   }
 }
 
-bool IsRunFile(const std::string& path, std::string* why) {
+bool IsRunFile(const std::string& path, std::string* why, ContentChecksum* checksum) {
   try {
+    if (!IsRegularFile(path)) {
+      if (why) *why = path + ": not a regular file";
+      return false;
+    }
     Handle file = h5::OpenFileReadOnly(path);
     if (!h5::HasAttr(file, "schema") || h5::ReadAttrString(file, "schema") != kRunSchemaName) {
       if (why) *why = path + ": not a dst run file (schema attribute is not 'dst.run')";
@@ -366,10 +399,23 @@ bool IsRunFile(const std::string& path, std::string* why) {
       if (why) *why = fmt::format("{}: schema version {} (this dst reads {})", path, v, kRunSchemaVersion);
       return false;
     }
+    const ContentChecksum verified = VerifyContentChecksum(file, path);
+    if (checksum) *checksum = verified;
     return true;
   } catch (const std::exception& e) {
     if (why) *why = e.what();
     return false;
+  }
+}
+
+std::string RunFileCorruption(const std::string& path) {
+  if (!IsRegularFile(path)) return path + ": not a regular file";
+  try {
+    Handle file = h5::OpenFileReadOnly(path);
+    VerifyContentChecksum(file, path);
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
   }
 }
 

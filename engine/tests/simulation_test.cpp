@@ -7,6 +7,9 @@
 #include <limits>
 
 #include <hdf5.h>
+#include <sys/stat.h>
+
+#include <iterator>
 
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
@@ -277,6 +280,8 @@ TEST(Simulation, CheckpointOfAnOlderBuildResumesWithTheNewObservableUnknown) {
     const hid_t file = H5Fopen(checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(file, 0);
     ASSERT_GE(H5Ldelete(file, "/observables/chi_f_force", H5P_DEFAULT), 0);
+    // That build wrote no checksum either (one left in place would now be wrong).
+    ASSERT_GE(H5Adelete(file, "content_checksum"), 0);
     H5Fclose(file);
   }
   const RunSummary resumed = RunSimulation(c, Prov("old_build"), broken);
@@ -285,6 +290,98 @@ TEST(Simulation, CheckpointOfAnOlderBuildResumesWithTheNewObservableUnknown) {
   EXPECT_EQ(resumed.eta.value, full.eta.value);
   EXPECT_EQ(resumed.chi_f.value, full.chi_f.value);
   EXPECT_TRUE(std::isnan(resumed.chi_f_force.value));
+}
+
+// Flips count bytes of path where the first 4 doubles of values are stored
+// (small datasets are contiguous and uncompressed): a checkpoint damaged on disk.
+void FlipBytesOfDataset(const std::string& path, const std::vector<double>& values, std::size_t count) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  ASSERT_GE(values.size(), 4u);
+  const std::string needle(reinterpret_cast<const char*>(values.data()), 4 * sizeof(double));
+  const std::size_t at = bytes.find(needle);
+  ASSERT_NE(at, std::string::npos) << "dataset bytes not found in " << path;
+  ASSERT_LE(at + count, bytes.size());
+  for (std::size_t k = 0; k < count; ++k) bytes[at + k] = static_cast<char>(bytes[at + k] ^ 0x5a);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+TEST(Simulation, ACheckpointWithFlippedBytesIsRefusedByItsChecksum) {
+  RunConfig c = Tiny();
+  c.run.checkpoint_every = 0.25;
+  RunOptions o;
+  o.output_dir = testing::TempDir("flipped_checkpoint");
+  ASSERT_EQ(RunUntilStrain(c, "flipped", o, 0.5).termination, Termination::kInterrupted);
+  const std::string checkpoint = o.output_dir + "/checkpoint.h5";
+  std::string why;
+  ContentChecksum checksum = ContentChecksum::kAbsent;
+  ASSERT_TRUE(IsRunFile(checkpoint, &why, &checksum)) << why;
+  EXPECT_EQ(checksum, ContentChecksum::kVerified);
+  EXPECT_EQ(RunFileCorruption(checkpoint), "");
+  const RunArchive saved = ReadRunArchive(checkpoint);
+  FlipBytesOfDataset(checkpoint, saved.state.p.x, 64);
+  EXPECT_NE(RunFileCorruption(checkpoint).find("corrupt"), std::string::npos);
+  EXPECT_FALSE(IsRunFile(checkpoint, &why));
+  EXPECT_NE(why.find("corrupt"), std::string::npos) << why;
+  EXPECT_NE(why.find("checkpoint.h5"), std::string::npos) << why;
+  EXPECT_THROW(ReadRunArchive(checkpoint), std::runtime_error);
+  EXPECT_THROW(ReadRunSummary(checkpoint), std::runtime_error);
+}
+
+// A corrupt checkpoint is set aside (kept, renamed) and the run restarts from
+// scratch: it ends exactly as a straight run, never from the damaged state.
+TEST(Simulation, ACorruptCheckpointIsSetAsideAndTheRunRestartsFromScratch) {
+  RunConfig c = Tiny();
+  c.run.checkpoint_every = 0.25;
+  RunOptions straight;
+  straight.output_dir = testing::TempDir("set_aside_straight");
+  const RunSummary full = RunSimulation(c, Prov("set_aside"), straight);
+  ASSERT_EQ(full.termination, Termination::kCompleted);
+
+  RunOptions broken;
+  broken.output_dir = testing::TempDir("set_aside_broken");
+  ASSERT_EQ(RunUntilStrain(c, "set_aside", broken, 0.5).termination, Termination::kInterrupted);
+  const std::string checkpoint = broken.output_dir + "/checkpoint.h5";
+  FlipBytesOfDataset(checkpoint, ReadRunArchive(checkpoint).state.p.x, 64);
+  ::testing::internal::CaptureStderr();
+  const RunSummary resumed = RunSimulation(c, Prov("set_aside"), broken);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  ASSERT_EQ(resumed.termination, Termination::kCompleted) << resumed.message;
+  ExpectSameSummary(full, resumed);
+  EXPECT_NE(err.find("set aside"), std::string::npos) << err;
+  EXPECT_NE(err.find("restarts from scratch"), std::string::npos) << err;
+  int set_aside = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(broken.output_dir))
+    if (entry.path().filename().string().rfind("checkpoint.h5.corrupt-", 0) == 0) ++set_aside;
+  EXPECT_EQ(set_aside, 1);
+
+  // A truncated checkpoint is set aside too.
+  RunOptions truncated;
+  truncated.output_dir = testing::TempDir("set_aside_truncated");
+  ASSERT_EQ(RunUntilStrain(c, "set_aside", truncated, 0.5).termination, Termination::kInterrupted);
+  const std::string cut = truncated.output_dir + "/checkpoint.h5";
+  std::filesystem::resize_file(cut, std::filesystem::file_size(cut) / 2);
+  ::testing::internal::CaptureStderr();
+  const RunSummary restarted = RunSimulation(c, Prov("set_aside"), truncated);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find("set aside"), std::string::npos);
+  ExpectSameSummary(full, restarted);
+}
+
+// A record that is not a regular file is rejected with its path, without
+// blocking (a FIFO) or reading without end (a device).
+TEST(Simulation, RunFilesThatAreNotRegularFilesAreRejected) {
+  const std::string dir = testing::TempDir("not_regular");
+  std::string why;
+  std::filesystem::create_directories(dir + "/a_directory.h5");
+  EXPECT_FALSE(IsRunFile(dir + "/a_directory.h5", &why));
+  EXPECT_NE(why.find("a_directory.h5"), std::string::npos) << why;
+  ASSERT_EQ(::mkfifo((dir + "/a_fifo.h5").c_str(), 0600), 0);
+  EXPECT_FALSE(IsRunFile(dir + "/a_fifo.h5", &why));
+  EXPECT_NE(why.find("not a regular file"), std::string::npos) << why;
+  std::filesystem::create_symlink("/dev/zero", dir + "/a_device.h5");
+  EXPECT_FALSE(IsRunFile(dir + "/a_device.h5", &why));
+  EXPECT_THROW(ReadRunArchive(dir + "/a_device.h5"), std::runtime_error);
 }
 
 TEST(Simulation, CheckpointOfAnotherConfigurationIsRefused) {

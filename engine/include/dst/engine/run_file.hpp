@@ -90,7 +90,19 @@ RunArchive ReadRunArchive(const std::string& path);
 // Reads /summary and /parameters only; also used by `dst show` and the sweep.
 RunSummary ReadRunSummary(const std::string& path, Provenance* provenance = nullptr);
 
-// Checks the root schema attributes; returns false with *why set otherwise.
-bool IsRunFile(const std::string& path, std::string* why);
+// Whether a run file's content checksum was checked: files written before the
+// checksum existed have none.
+enum class ContentChecksum { kVerified, kAbsent };
+
+// Checks that path is a regular file, the root schema attributes, and the
+// checksum of every group, dataset and attribute (the "content_checksum" root
+// attribute, written last); returns false with *why set otherwise (a wrong
+// checksum says "corrupt"). *checksum, when given, says whether there was one.
+bool IsRunFile(const std::string& path, std::string* why, ContentChecksum* checksum = nullptr);
+
+// Why the file at path is damaged (not a regular file, not readable HDF5, a
+// checksum that does not match), or "" when it is intact or, written by an older
+// build, has no checksum. Its schema is not judged: an older run file is not corrupt.
+std::string RunFileCorruption(const std::string& path);
 
 }  // namespace dst
