@@ -46,6 +46,27 @@ void WriteFailed(const RunPaths& paths, int exit_code, const std::string& reason
   WriteFileAtomically(paths.failed, failed.dump(2) + "\n");
 }
 
+// The run's own last word: the last line its engine wrote to log.txt in this
+// attempt (after the "# dst make" line PrepareRun writes), which for a failed run
+// is its error; "" when it wrote nothing. Only the log's tail is read.
+std::string LastLogLine(const std::string& log) {
+  std::string tail = ReadFileTail(log, 16384);
+  if (const std::size_t header = tail.rfind("# dst make "); header != std::string::npos) tail.erase(0, header);
+  std::string last;
+  std::size_t begin = 0;
+  while (begin < tail.size()) {
+    std::size_t end = tail.find('\n', begin);
+    if (end == std::string::npos) end = tail.size();
+    std::string line = tail.substr(begin, end - begin);
+    // A progress line on a terminal redraws itself with \r: its last state counts.
+    if (const std::size_t cr = line.rfind('\r'); cr != std::string::npos) line.erase(0, cr + 1);
+    if (line.rfind("\033[K", 0) == 0) line.erase(0, 3);
+    if (line.find_first_not_of(" \t") != std::string::npos && line.rfind("# dst make ", 0) != 0) last = line;
+    begin = end + 1;
+  }
+  return last;
+}
+
 // Exit codes of `dst run` (app/commands.hpp plus 3 for an interruption).
 constexpr int kRunOk = 0;
 constexpr int kRunFailed = 1;
@@ -121,14 +142,19 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
     problem = unmeasured.empty() ? "termination " + termination : "termination " + termination + ", " + unmeasured;
   }
   finished.outcome = RunOutcome::kFailed;
+  // Without a summary the run's error is only in its log: quote it.
+  const std::string own_error = LastLogLine(paths.log);
+  const std::string quoted = own_error.empty() ? "" : ": " + own_error;
   if (exit_code == kRunFailed && problem.empty()) {
     finished.reason = fmt::format("{}: {}", summary.value("termination", "failed"), summary.value("message", ""));
   } else if (exit_code == kRunBadInput) {
-    finished.reason = "the engine rejected its input (exit 2)";
+    finished.reason = "the engine rejected its input (exit 2)" + quoted;
   } else if (exit_code == kRunOk) {
     finished.reason = "exit 0 but " + problem;
   } else if (exit_code > 128) {
     finished.reason = fmt::format("killed by signal {}", exit_code - 128);
+  } else if (!own_error.empty()) {
+    finished.reason = fmt::format("exit code {}{}", exit_code, quoted);
   } else {
     finished.reason = fmt::format("exit code {}{}", exit_code, problem.empty() ? "" : "; " + problem);
   }

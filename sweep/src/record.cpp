@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "dst/engine/config.hpp"
+#include "dst/engine/run_file.hpp"
 #include "dst/engine/summary.hpp"
 #include "dst/sweep/claim.hpp"
 #include "dst/sweep/files.hpp"
@@ -108,9 +109,19 @@ RunStatus InspectRecord(const std::string& path, const std::string& run_id) {
 
 }  // namespace
 
-RunStatus InspectRun(const std::string& results_dir, const std::string& run_id) {
+namespace {
+
+RunStatus InspectRunFiles(const std::string& results_dir, const std::string& run_id) {
   RunPaths p = PathsFor(results_dir, run_id);
   RunStatus record = InspectRecord(p.record, run_id);
+  if (record.state == RunState::kDone) {
+    // A valid record beside a damaged run.h5 is never trusted (a warm start would
+    // read it): the run is redone. No run.h5 at all (a fresh clone) is fine.
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(p.run_h5, ec)))
+      if (std::string why = RunFileCorruption(p.run_h5); !why.empty())
+        return {RunState::kInvalid, "run.h5 is damaged: " + why};
+  }
   if (record.state == RunState::kDone || record.state == RunState::kInvalid) return record;
   if (!fs::exists(p.dir)) return {RunState::kMissing, "never run (no results/runs/<id>/)"};
   if (ClaimHolderAlive(p.claim)) return {RunState::kRunning, "claimed by " + ReadClaimHolder(p.claim)};
@@ -125,6 +136,18 @@ RunStatus InspectRun(const std::string& results_dir, const std::string& run_id) 
     return {RunState::kPartial, "an earlier attempt stopped before its record was written" + stale_claim};
   }
   return {RunState::kMissing, "record.json missing" + stale_claim};
+}
+
+}  // namespace
+
+RunStatus InspectRun(const std::string& results_dir, const std::string& run_id) {
+  try {
+    return InspectRunFiles(results_dir, run_id);
+  } catch (const std::exception& e) {
+    // A record, claim or failed.json that is not a regular file (ReadFileText
+    // names it): this run is broken, the others are not.
+    return {RunState::kInvalid, e.what()};
+  }
 }
 
 void WriteRecord(const std::string& results_dir, const RecordInput& input) {

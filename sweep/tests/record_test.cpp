@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -140,6 +141,81 @@ TEST(Record, FinishRunFailsARunThatMeasuredNothing) {
   EXPECT_NE(old_engine.reason.find("measured nothing"), std::string::npos) << old_engine.reason;
   EXPECT_FALSE(std::filesystem::exists(paths.record));
   EXPECT_NE(InspectRun(results, "ffff").state, RunState::kDone);
+}
+
+// A failed run without a summary is reported with its own error, the last line
+// its engine wrote to the log in this attempt, not "summary.json missing".
+TEST(Record, AFailedRunQuotesItsOwnError) {
+  ScratchDir dir;
+  const std::string results = dir.path().string();
+  RunTask task;
+  task.run.id = "f00d";
+  dir.Write("runs/f00d/log.txt",
+            "# dst make 2026-01-01T00:00:00Z dst run a -o b (old attempt)\n"
+            "dst run: an older attempt's error\n"
+            "# dst make 2026-01-02T00:00:00Z dst run a -o b (new attempt)\n"
+            "shear strain 0.1\n"
+            "dst: error: initial.from: /x/run.h5: corrupt: its contents give checksum fnv1a64:1\n");
+  const FinishedRun failed = FinishRun(results, task, 1, 0.0, "fake");
+  EXPECT_EQ(failed.outcome, RunOutcome::kFailed);
+  EXPECT_NE(failed.reason.find("exit code 1: dst: error: initial.from: /x/run.h5: corrupt"), std::string::npos)
+      << failed.reason;
+  EXPECT_EQ(failed.reason.find("summary.json missing"), std::string::npos) << failed.reason;
+  EXPECT_NE(InspectRun(results, "f00d").reason.find("corrupt"), std::string::npos);
+
+  dir.Write("runs/f00d/log.txt", "# dst make 2026-01-02T00:00:00Z dst run a -o b (new attempt)\n");
+  EXPECT_NE(FinishRun(results, task, 1, 0.0, "fake").reason.find("summary.json missing"), std::string::npos);
+}
+
+// A record, a failed.json or a claim that is not a regular file makes its run
+// invalid, with the path, without blocking (a FIFO) or reading without end (a
+// device); other runs are unaffected.
+TEST(Record, RecordsThatAreNotRegularFilesAreRejectedWithTheirPath) {
+  ScratchDir dir;
+  const std::string results = dir.path().string();
+  WriteRecord(results, Input("aaaa"));
+  const RunPaths p = PathsFor(results, "aaaa");
+  const auto expect_invalid = [&](const std::string& path, const std::string& kind) {
+    const RunStatus s = InspectRun(results, "aaaa");
+    EXPECT_EQ(s.state, RunState::kInvalid) << s.reason;
+    EXPECT_NE(s.reason.find(path), std::string::npos) << s.reason;
+    EXPECT_NE(s.reason.find(kind), std::string::npos) << s.reason;
+    EXPECT_THROW(ReadFileText(path), std::runtime_error);
+  };
+  std::filesystem::remove(p.record);
+  std::filesystem::create_directory(p.record);
+  expect_invalid(p.record, "a directory");
+  std::filesystem::remove(p.record);
+  ASSERT_EQ(::mkfifo(p.record.c_str(), 0600), 0);
+  expect_invalid(p.record, "a FIFO");
+  std::filesystem::remove(p.record);
+  std::filesystem::create_symlink("/dev/zero", p.record);
+  expect_invalid(p.record, "a character device");
+  std::filesystem::remove(p.record);
+  std::filesystem::create_symlink(p.dir + "/nowhere", p.record);
+  expect_invalid(p.record, "link to nothing");
+  std::filesystem::remove(p.record);
+  ASSERT_EQ(::mkfifo(p.failed.c_str(), 0600), 0);
+  expect_invalid(p.failed, "a FIFO");
+  WriteRecord(results, Input("bbbb"));
+  EXPECT_EQ(InspectRun(results, "bbbb").state, RunState::kDone);
+}
+
+// A valid record beside a run.h5 that fails its check (here: not HDF5 at all,
+// or a directory) is not done: the run is redone, never trusted.
+TEST(Record, ADamagedRunH5MakesAFinishedRunNotDone) {
+  ScratchDir dir;
+  const std::string results = dir.path().string();
+  WriteRecord(results, Input("aaaa"));
+  dir.Write("runs/aaaa/run.h5", "\x89HDF\r\n\x1a\n truncated");
+  RunStatus s = InspectRun(results, "aaaa");
+  EXPECT_EQ(s.state, RunState::kInvalid);
+  EXPECT_NE(s.reason.find("run.h5"), std::string::npos) << s.reason;
+  std::filesystem::remove(PathsFor(results, "aaaa").run_h5);
+  std::filesystem::create_directory(PathsFor(results, "aaaa").run_h5);
+  s = InspectRun(results, "aaaa");
+  EXPECT_EQ(s.state, RunState::kInvalid);
+  EXPECT_NE(s.reason.find("not a regular file"), std::string::npos) << s.reason;
 }
 
 TEST(Record, SummaryContract) {

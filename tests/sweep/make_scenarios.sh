@@ -319,6 +319,28 @@ labels = sorted(tuple(json.load(open(f))["families"]) for f in glob.glob(sys.arg
 assert labels == [("one",), ("one", "two")], labels
 PY
   ;;
+broken_folder)
+  # Records that are not regular files (a FIFO, a directory) are rejected with
+  # their path, nothing hangs, and -k goes on past the broken run folder.
+  write_family fam "[0.01, 0.02, 0.03]"
+  "$DST" make fam.yaml --results res >/dev/null || fail "first make"
+  expect_calls 3
+  set -- res/runs/*/
+  fifo_run=${1%/} dir_run=${2%/}
+  rm "$fifo_run/record.json" && mkfifo "$fifo_run/record.json"
+  rm "$dir_run/record.json" && mkdir -p "$dir_run/record.json/inside"
+  out=$(timeout 60 "$DST" status fam.yaml --results res --explain 2>&1)
+  [ $? -ne 124 ] || fail "dst status hung on a FIFO record"
+  expect_in "$dir_run/record.json: a directory, not a regular file" "$out"
+  expect_in "$fifo_run/record.json: a FIFO, not a regular file" "$out"
+  out=$(timeout 60 "$DST" make fam.yaml --results res -k 2>&1)
+  rc=$?
+  [ $rc -ne 124 ] || fail "dst make hung on a FIFO record"
+  [ $rc -ne 0 ] || fail "dst make should fail on a record that is a directory: $out"
+  expect_calls 2
+  expect_in "$dir_run/record.json" "$out"
+  [ -f "$fifo_run/record.json" ] || fail "the FIFO record was not replaced by a real one"
+  ;;
 *) fail "unknown scenario" ;;
 esac
 echo "ok [$SCENARIO]"
