@@ -100,8 +100,10 @@ std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTas
   return {runner, "run", paths.run_yaml, "-o", paths.dir};
 }
 
-FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int exit_code, double wall_seconds,
-                      const std::string& runner) {
+namespace {
+
+FinishedRun FinishRunOrThrow(const std::string& results_dir, const RunTask& task, int exit_code,
+                             double wall_seconds, const std::string& runner) {
   const RunPaths paths = PathsFor(results_dir, task.run.id);
   FinishedRun finished;
   finished.wall_seconds = wall_seconds;
@@ -160,6 +162,25 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
   }
   WriteFailed(paths, exit_code, finished.reason);
   return finished;
+}
+
+}  // namespace
+
+FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int exit_code, double wall_seconds,
+                      const std::string& runner) {
+  try {
+    return FinishRunOrThrow(results_dir, task, exit_code, wall_seconds, runner);
+  } catch (const std::exception& e) {
+    // The record or failed.json could not be written (a full disk, a record.json
+    // that is a directory): this run failed, and the sweep goes on with the others.
+    FinishedRun failed{RunOutcome::kFailed, e.what(), wall_seconds};
+    try {
+      WriteFailed(PathsFor(results_dir, task.run.id), exit_code, e.what());
+    } catch (const std::exception&) {
+      // nothing more can be written there; the message still reaches dst make
+    }
+    return failed;
+  }
 }
 
 FinishedRun ExecuteOne(const std::string& results_dir, const RunTask& task, const std::string& runner) {

@@ -174,7 +174,11 @@ class LocalPool {
       RecordClaimWorker(paths.claim, pid);
       running_[pid] = {index, Clock::now()};
     } catch (const std::exception& e) {
-      WriteFileAtomically(paths.failed, nlohmann::json({{"exit_code", -1}, {"reason", e.what()}}).dump(2) + "\n");
+      try {
+        WriteFileAtomically(paths.failed, nlohmann::json({{"exit_code", -1}, {"reason", e.what()}}).dump(2) + "\n");
+      } catch (const std::exception&) {
+        // a full disk or a broken run folder: the failure is still reported below
+      }
       ReleaseClaim(paths.claim);
       RecordFailure(index, e.what());
     }

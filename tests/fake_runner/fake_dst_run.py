@@ -8,6 +8,7 @@ Environment knobs (all optional):
   FAKE_RUNNER_CRASH_IF  if this text occurs in RUN.yaml: leave a checkpoint, no summary, die by SIGKILL
   FAKE_RUNNER_SLEEP     seconds to sleep before writing (to test concurrency)
 """
+import base64
 import json
 import math
 import os
@@ -33,9 +34,30 @@ def parse_canonical_yaml(text):
 
 def write_atomically(path, text):
     tmp = path + ".part"
-    with open(tmp, "w") as f:
+    with open(tmp, "wb" if isinstance(text, bytes) else "w") as f:
         f.write(text)
     os.rename(tmp, path)
+
+
+# An empty HDF5 file (800 bytes, made by h5py): dst make checks a finished run's
+# run.h5 for damage, so the dummy must be readable HDF5. It has no checksum, as
+# a run file of an older build, which is accepted.
+EMPTY_HDF5 = base64.b64decode(
+    "iUhERg0KGgoAAAAAAAgIAAQAEAAAAAAAAAAAAAAAAAD//////////yADAAAAAAAA//////////8A"
+    "AAAAAAAAAGAAAAAAAAAAAQAAAAAAAACIAAAAAAAAAKgCAAAAAAAAAQABAAEAAAAYAAAAAAAAABEA"
+    "EAAAAAAAiAAAAAAAAACoAgAAAAAAAFRSRUUAAAAA/////////////////////wAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAABIRUFQ"
+    "AAAAAFgAAAAAAAAACAAAAAAAAADIAgAAAAAAAAAAAAAAAAAAAQAAAAAAAABQAAAAAAAAAAAAAAAA"
+    "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+    "AAA=")
 
 
 def main(argv):
@@ -74,7 +96,7 @@ def main(argv):
         "message": "fake blow-up" if blow_up else "", "git_describe": "fake-runner",
     }
     if not blow_up:
-        write_atomically(os.path.join(out_dir, "run.h5"), "fake hdf5")
+        write_atomically(os.path.join(out_dir, "run.h5"), EMPTY_HDF5)
     write_atomically(os.path.join(out_dir, "summary.json"), json.dumps(summary, indent=1))
     return 1 if blow_up else 0
 
