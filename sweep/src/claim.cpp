@@ -133,9 +133,19 @@ double AgeSeconds(const std::string& path) {
 
 bool ProcessExists(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
 
+// An exited process not yet reaped (state Z): kill(pid, 0) still succeeds, and in
+// a container whose init never reaps orphans it stays so. It runs no more.
+bool IsZombie(long pid) {
+  const auto text = ReadFileText(fmt::format("/proc/{}/stat", pid));
+  if (!text) return false;
+  const std::size_t close = text->rfind(')');
+  return close != std::string::npos && text->compare(close, 3, ") Z") == 0;
+}
+
 // Whether the claimed process still runs, with why it is believed so (or not).
 ClaimLiveness ProcessLiveness(const ClaimedProcess& p, const char* what) {
   if (!ProcessExists(p.pid)) return {false, fmt::format("{} pid {} is gone", what, p.pid)};
+  if (IsZombie(p.pid)) return {false, fmt::format("{} pid {} has exited (a zombie, not yet reaped)", what, p.pid)};
   if (p.start == kUnknownStart)
     return {true, fmt::format("{} pid {} exists (the claim records no start time to check it against)", what, p.pid)};
   const long long now = ProcessStartTicks(p.pid);
