@@ -14,7 +14,7 @@ foreach(BAD_INPUT IN LISTS DST_BAD_INPUTS)
 endforeach()
 
 # dst make / status end to end with the fake runner (tests/fake_runner).
-foreach(SCENARIO quick_workflow change_one_value killed_run blow_up concurrent stale_claim empty_claim live_claim_status hangup bad_input figure_target interrupted killed_make real_engine replicas shared_run_families status_long_name)
+foreach(SCENARIO quick_workflow change_one_value killed_run blow_up concurrent stale_claim empty_claim live_claim_status hangup bad_input figure_target interrupted killed_make real_engine replicas shared_run_families status_long_name broken_folder)
   add_test(NAME sweep_make.${SCENARIO}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/make_scenarios.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR} ${SCENARIO})
   set_tests_properties(sweep_make.${SCENARIO} PROPERTIES LABELS integration TIMEOUT 300)
@@ -75,6 +75,12 @@ set_tests_properties(paper.d_family_data PROPERTIES LABELS paper SKIP_RETURN_COD
 
 # Disk full and read-only folders: a clear error, a non-zero exit, earlier results intact
 # (as root the read-only case runs as the user nobody; skipped (77) only if it cannot).
+# Random SIGKILLs of dst make and its engines, a full disk, a flipped checkpoint
+# and a truncated run file, on a small family of real runs (label soak: run by
+# `make test` and .ci/run, not under the sanitizers).
+add_test(NAME reliability.soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/soak.sh $<TARGET_FILE:dst>)
+set_tests_properties(reliability.soak PROPERTIES LABELS soak TIMEOUT 400 RUN_SERIAL TRUE)
+
 add_test(NAME reliability.disk_full COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/disk_full.sh $<TARGET_FILE:dst>)
 set_tests_properties(reliability.disk_full PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300)
 
