@@ -59,6 +59,27 @@ std::string DefaultRunner() {
   return SelfExecutable();
 }
 
+// The run's own last word: the last line its engine wrote to log.txt in this
+// attempt (after the "# dst make" line PrepareRun writes), which for a failed run
+// is its error; "" when it wrote nothing. Only the log's tail is read.
+std::string LastLogLine(const std::string& log) {
+  std::string tail = ReadFileTail(log, 16384);
+  if (const std::size_t header = tail.rfind("# dst make "); header != std::string::npos) tail.erase(0, header);
+  std::string last;
+  std::size_t begin = 0;
+  while (begin < tail.size()) {
+    std::size_t end = tail.find('\n', begin);
+    if (end == std::string::npos) end = tail.size();
+    std::string line = tail.substr(begin, end - begin);
+    // A progress line on a terminal redraws itself with \r: its last state counts.
+    if (const std::size_t cr = line.rfind('\r'); cr != std::string::npos) line.erase(0, cr + 1);
+    if (line.rfind("\033[K", 0) == 0) line.erase(0, 3);
+    if (line.find_first_not_of(" \t") != std::string::npos && line.rfind("# dst make ", 0) != 0) last = line;
+    begin = end + 1;
+  }
+  return last;
+}
+
 RunPaths AttemptPaths(const std::string& results_dir, const RunTask& task) {
   RunPaths paths = PathsFor(results_dir, task.run.id);
   if (!task.forced) return paths;
@@ -92,8 +113,10 @@ std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTas
   return {runner, "run", paths.run_yaml, "-o", paths.dir};
 }
 
-FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int exit_code, double wall_seconds,
-                      const std::string& runner) {
+namespace {
+
+FinishedRun FinishRunOrThrow(const std::string& results_dir, const RunTask& task, int exit_code,
+                             double wall_seconds, const std::string& runner) {
   const RunPaths paths = AttemptPaths(results_dir, task);
   const RunPaths home = PathsFor(results_dir, task.run.id);
   FinishedRun finished;
@@ -145,19 +168,43 @@ FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int e
     problem = unmeasured.empty() ? "termination " + termination : "termination " + termination + ", " + unmeasured;
   }
   finished.outcome = RunOutcome::kFailed;
+  // Without a summary the run's error is only in its log: quote it.
+  const std::string own_error = LastLogLine(paths.log);
+  const std::string quoted = own_error.empty() ? "" : ": " + own_error;
   if (exit_code == kRunFailed && problem.empty()) {
     finished.reason = fmt::format("{}: {}", summary.value("termination", "failed"), summary.value("message", ""));
   } else if (exit_code == kRunBadInput) {
-    finished.reason = "the engine rejected its input (exit 2)";
+    finished.reason = "the engine rejected its input (exit 2)" + quoted;
   } else if (exit_code == kRunOk) {
     finished.reason = "exit 0 but " + problem;
   } else if (exit_code > 128) {
     finished.reason = fmt::format("killed by signal {}", exit_code - 128);
+  } else if (!own_error.empty()) {
+    finished.reason = fmt::format("exit code {}{}", exit_code, quoted);
   } else {
     finished.reason = fmt::format("exit code {}{}", exit_code, problem.empty() ? "" : "; " + problem);
   }
   WriteFailed(paths, exit_code, finished.reason);
   return finished;
+}
+
+}  // namespace
+
+FinishedRun FinishRun(const std::string& results_dir, const RunTask& task, int exit_code, double wall_seconds,
+                      const std::string& runner) {
+  try {
+    return FinishRunOrThrow(results_dir, task, exit_code, wall_seconds, runner);
+  } catch (const std::exception& e) {
+    // The record or failed.json could not be written (a full disk, a record.json
+    // that is a directory): this run failed, and the sweep goes on with the others.
+    FinishedRun failed{RunOutcome::kFailed, e.what(), wall_seconds};
+    try {
+      WriteFailed(AttemptPaths(results_dir, task), exit_code, e.what());
+    } catch (const std::exception&) {
+      // nothing more can be written there; the message still reaches dst make
+    }
+    return failed;
+  }
 }
 
 FinishedRun ExecuteOne(const std::string& results_dir, const RunTask& task, const std::string& runner) {
