@@ -68,7 +68,7 @@ struct RunContext {
   const RunOptions opt;
   const Units units;
   RunArchive a;
-  NeighborList list{0.3};
+  NeighborList list{kRunNeighborSkin};
   ForceParams fp;
   ForceStats last_stats;
   std::optional<RkcStepper> rkc;  // run.integrator: rkc, set by the shear driver

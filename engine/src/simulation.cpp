@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "dst/engine/memory_estimate.hpp"
 #include "phases.hpp"
 #include "run_context.hpp"
 #include "sampler.hpp"
@@ -267,6 +268,7 @@ RunSummary RunSimulation(const RunConfig& config, const Provenance& provenance,
                          const RunOptions& options) {
   std::string why;
   if (!config.IsValid(&why)) throw std::invalid_argument("invalid configuration: " + why);
+  if (!FitsInMemory(config, PhysicalMemoryBytes(), &why)) throw std::invalid_argument("invalid configuration: " + why);
   Simulation sim(config, provenance, options);
   return sim.Run();
 }

@@ -14,3 +14,10 @@ if(DST_ENGINE_VALIDATION)
   target_link_libraries(engine_validation PRIVATE dst_engine GTest::gtest_main)
   gtest_discover_tests(engine_validation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)
 endif()
+
+# The memory estimate against a real run's heap peak: its own executable, since it
+# replaces the global operator new to track the peak (label unit).
+add_executable(engine_memory_tests ${CMAKE_CURRENT_SOURCE_DIR}/memory_estimate_check.cpp)
+target_link_libraries(engine_memory_tests PRIVATE dst_engine GTest::gtest_main)
+target_include_directories(engine_memory_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
+gtest_discover_tests(engine_memory_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -13,6 +13,7 @@
 #include <fmt/ranges.h>
 
 #include "dst/engine/contact_law.hpp"
+#include "dst/engine/memory_estimate.hpp"
 
 #include "dst/sweep/run_tree.hpp"
 #include "dst/sweep/schema_validator.hpp"
@@ -361,8 +362,9 @@ ResolvedRun ResolveRunTree(const YAML::Node& root, const RunTreeSource& source) 
   ForEachField(resolved.config, FieldReader{root, source});
   CheckInitialFrom(resolved.config, source, root);
   std::string why;
-  if (!resolved.config.IsValid(&why)) {
-    // IsValid says "key: value: constraint".
+  // Both say "key: value: constraint". The memory bound is this machine's: a run
+  // that cannot fit is refused here, before anything is computed, not by bad_alloc.
+  if (!resolved.config.IsValid(&why) || !FitsInMemory(resolved.config, PhysicalMemoryBytes(), &why)) {
     std::size_t colon = why.find(": ");
     std::string key = colon == std::string::npos ? "" : why.substr(0, colon);
     std::string message = colon == std::string::npos ? why : why.substr(colon + 2);

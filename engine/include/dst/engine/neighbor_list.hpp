@@ -22,9 +22,12 @@ struct PairForces {
   }
 };
 
+// The skin of every run's list (RunContext): pairs closer than r_i + r_j + this.
+inline constexpr double kRunNeighborSkin = 0.3;
+
 class NeighborList {
  public:
-  explicit NeighborList(double skin = 0.3) : skin_(skin) {}
+  explicit NeighborList(double skin = kRunNeighborSkin) : skin_(skin) {}
 
   // True when a pair outside the list may have come into contact since the last
   // build (O(1): the position update tracks the displacements). Pair separations
