@@ -90,6 +90,12 @@ class FamilyExpander {
       throw ConfigError(At(file_, root_["family"]), "family",
                         fmt::format("'{}' is not a safe name ([A-Za-z0-9_.-]+, no '..')", family.name));
     }
+    // Its table is results/<name>/table.csv (TargetOutput): a name the OS cannot
+    // create fails here, not after the runs.
+    if (auto problem = ResultsPathProblem(family.name + "/table.csv")) {
+      throw ConfigError(At(file_, root_["family"]), "family",
+                        fmt::format("a name of {} characters {}", family.name.size(), *problem));
+    }
     for (Protocol p : kProtocols) {
       if (root_["protocol"].Scalar() == ToString(p)) family.protocol = p;
     }

@@ -1,6 +1,7 @@
 // Run identity: what makes two runs "the same run" for the cache.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "dst/engine/config.hpp"
@@ -19,5 +20,12 @@ std::string RunId(const dst::RunConfig& config, const std::string& warm_start_fr
 
 // Family, target and file names that may become paths below results/.
 bool IsSafeName(const std::string& name);
+
+// Whether the OS can create a product at `relative` (below the results folder):
+// every component, the last with WriteFileAtomically's ".tmp.<pid>" suffix, at
+// most NAME_MAX, and the whole path below the default results folder (results/ in
+// the current folder) shorter than PATH_MAX. The problem, or nothing; callers
+// throw it as a ConfigError at the key that made the name, before anything runs.
+std::optional<std::string> ResultsPathProblem(const std::string& relative);
 
 }  // namespace dst::sweep
