@@ -125,7 +125,42 @@ Target ReadTarget(const std::string& file, const std::string& name, const YAML::
   if (t.kind != TargetKind::kFigure && node["inputs"]) {
     for (const std::string& extra : Strings(node["inputs"])) t.depends.push_back(extra);
   }
+  // A family's table path is checked with the family (LoadFamilyFile).
+  if (t.kind != TargetKind::kFamily) {
+    if (auto problem = ResultsPathProblem(TargetOutput(t))) {
+      if (node["output"]) throw ConfigError(At(file, node["output"]), "targets." + name + ".output", *problem);
+      throw ConfigError(where, "targets." + name,
+                        fmt::format("a name of {} characters (its output is {}/) {}", name.size(),
+                                    fs::path(TargetOutput(t)).parent_path().string(), *problem));
+    }
+  }
   return t;
+}
+
+// Two targets writing one file (two outputs, or an output that is a family's
+// table), or one writing inside another's file, would overwrite each other's
+// products: refused before anything runs, naming both.
+void CheckDistinctOutputs(const std::vector<Target>& targets) {
+  std::map<std::string, const Target*> by_output;
+  for (const Target& t : targets) {
+    const std::string output = fs::path(TargetOutput(t)).lexically_normal().generic_string();
+    auto [it, fresh] = by_output.emplace(output, &t);
+    if (!fresh) {
+      const Target& first = *it->second;
+      throw ConfigError(t.where, "targets." + t.name,
+                        fmt::format("writes '{}', which target '{}'{} writes too: give one of them another output",
+                                    output, first.name, first.kind == TargetKind::kFamily ? " (its table)" : ""));
+    }
+  }
+  for (const auto& [output, target] : by_output) {
+    for (fs::path folder = fs::path(output).parent_path(); !folder.empty(); folder = folder.parent_path()) {
+      auto file = by_output.find(folder.generic_string());
+      if (file == by_output.end()) continue;
+      throw ConfigError(target->where, "targets." + target->name,
+                        fmt::format("writes '{}', inside '{}', the file of target '{}'", output, file->first,
+                                    file->second->name));
+    }
+  }
 }
 
 // Orders targets so each follows what it needs; reports unknown names and cycles.
@@ -209,6 +244,7 @@ Workflow LoadWorkflow(const std::string& path, const ExpansionLimits& limits) {
     }
     targets.push_back(std::move(t));
   }
+  CheckDistinctOutputs(targets);
   w.targets = DependencyOrder(std::move(targets));
   w.default_targets = Strings(root["default_targets"]);
   for (const std::string& name : w.default_targets) {
