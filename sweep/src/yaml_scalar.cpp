@@ -9,9 +9,12 @@ namespace dst::sweep {
 
 namespace {
 
-bool IsQuoted(const YAML::Node& node) {
-  // yaml-cpp tags plain scalars "?" and quoted (non-plain) ones "!".
-  return node.Tag() == "!";
+// A string whatever it spells (docs/workflows.md: numbers must be plain): yaml-cpp
+// tags plain scalars "?", quoted (non-plain) ones "!", and keeps an explicit tag
+// as written, so `!!str 0.01` (YAML's core string tag, also spelled in full) is a
+// string, as YAML says, never the number 0.01.
+bool IsString(const YAML::Node& node) {
+  return node.Tag() == "!" || node.Tag() == "tag:yaml.org,2002:str" || node.Tag() == "!!str";
 }
 
 std::string Lowercase(std::string s) {
@@ -39,7 +42,7 @@ ScalarReading ReadScalar(const YAML::Node& node) {
     r.kind = ScalarKind::kNull;
     return r;
   }
-  if (!node.IsScalar() || IsQuoted(node)) return r;
+  if (!node.IsScalar() || IsString(node)) return r;
   const std::string& text = node.Scalar();
   static const std::regex kInteger("[-+]?[0-9]+");
   static const std::regex kFloat("[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?");
