@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <charconv>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <sstream>
 
 namespace dst::fitter {
@@ -25,6 +28,7 @@ std::string trim(const std::string& s) {
 struct Field {
   std::string text;
   std::size_t column;
+  bool padded;  // blanks before or after a non-empty text
 };
 std::vector<Field> split_line(const std::string& line) {
   std::vector<Field> fields;
@@ -35,7 +39,8 @@ std::vector<Field> split_line(const std::string& line) {
     const std::string raw = line.substr(start, end - start);
     const auto lead = raw.find_first_not_of(" \t");
     const std::size_t col = start + 1 + (lead == std::string::npos ? 0 : lead);
-    fields.push_back({trim(raw), col});
+    const std::string text = trim(raw);
+    fields.push_back({text, col, !text.empty() && text.size() != raw.size()});
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -47,13 +52,36 @@ bool is_blank_or_comment(const std::string& line) {
   return t.empty() || t[0] == '#';
 }
 
-// Strict number parse: the whole cell must be consumed.
+// Strict number parse, the run loader's rules (sweep/src/yaml_scalar.cpp): the
+// whole cell is a decimal number, [-+]?(.d+|d+(.d*)?)([eE][-+]?d+)?, or a word for
+// NaN or infinity (which check_cell then names). strtod's extras are refused: hex
+// (0x1p3), blanks around the digits, "infinity" spelled in parts. A value beyond
+// the double range is infinite (named as not finite); below it, a subnormal such
+// as 4.9e-324 is a valid number, and what underflows even those is 0.
 bool parse_double(const std::string& text, double& out) {
-  if (text.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && errno != ERANGE;
+  static const std::regex kDecimal("[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?");
+  static const std::regex kNonFinite("[-+]?(inf|infinity|nan)", std::regex::icase);
+  if (std::regex_match(text, kNonFinite)) {
+    const bool negative = text[0] == '-';
+    const bool is_nan = std::tolower(static_cast<unsigned char>(text.back())) == 'n';  // nan, not inf(inity)
+    out = is_nan ? std::numeric_limits<double>::quiet_NaN()
+                 : (negative ? -1.0 : 1.0) * std::numeric_limits<double>::infinity();
+    return true;
+  }
+  if (!std::regex_match(text, kDecimal)) return false;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  if (*first == '+') ++first;  // from_chars takes '-' but not '+'
+  const auto [ptr, ec] = std::from_chars(first, last, out);
+  if (ec == std::errc::result_out_of_range) {
+    // Out of range both ways: decide by the exponent's sign, as the run loader does.
+    const auto e = text.find_first_of("eE");
+    const bool underflow = e != std::string::npos && text[e + 1] == '-';
+    const double magnitude = underflow ? 0.0 : std::numeric_limits<double>::infinity();
+    out = text[0] == '-' ? -magnitude : magnitude;
+    return true;
+  }
+  return ec == std::errc() && ptr == last;
 }
 
 }  // namespace
@@ -75,6 +103,7 @@ Table Table::parse(const std::string& text, const std::string& path) {
   bool have_header = false;
   while (std::getline(in, line)) {
     ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files: the ending, not padding
     if (is_blank_or_comment(line)) continue;
     if (line.find('"') != std::string::npos)
       throw TableError(fmt::format("{}:{}:{}: csv: quoted fields are not supported", path,
@@ -102,7 +131,7 @@ Table Table::parse(const std::string& text, const std::string& path) {
     std::vector<CellPlace> places;
     for (const auto& f : fields) {
       row.push_back(f.text);
-      places.push_back({line_number, f.column});
+      places.push_back({line_number, f.column, f.padded});
     }
     table.cells_.push_back(std::move(row));
     table.places_.push_back(std::move(places));
@@ -144,11 +173,19 @@ std::string Table::cell_message(std::size_t row, const std::string& column,
   return fmt::format("{}:{}:{}: column '{}': {}", path_, p.line, p.column, column, message);
 }
 
+void Table::require_unpadded(std::size_t row, std::size_t column) const {
+  if (!places_.at(row).at(column).padded) return;
+  throw TableError(cell_message(row, names_.at(column),
+                                fmt::format("'{}' has blanks around it: a number must fill its cell",
+                                            cells_[row][column])));
+}
+
 std::vector<double> Table::numeric_column(const std::string& name) const {
   const auto c = require_column(name);
   std::vector<double> values(rows());
   for (std::size_t r = 0; r < rows(); ++r) {
     const std::string& cell = cells_[r][c];
+    require_unpadded(r, c);
     if (!parse_double(cell, values[r]))
       throw TableError(cell_message(r, name, fmt::format("'{}' is not a number", cell)));
     if (!std::isfinite(values[r]))
@@ -163,6 +200,7 @@ std::vector<double> Table::numeric_column_allow_missing(const std::string& name)
   for (std::size_t r = 0; r < rows(); ++r) {
     const std::string& cell = cells_[r][c];
     if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA") continue;
+    require_unpadded(r, c);
     if (!parse_double(cell, values[r]))
       throw TableError(cell_message(r, name, fmt::format("'{}' is not a number", cell)));
   }

@@ -28,6 +28,17 @@ expect 2 "neg.csv:2:9: column 'eta': -4 must be > 0" -- "$dst" fit binary neg.cs
 
 expect 2 "missing.csv:1:1: file: cannot open" -- "$dst" fit binary missing.csv -o F.json
 
+# Numbers follow the run loader's rules (sweep/src/yaml_scalar.cpp): no hex, no
+# blanks around the digits; a subnormal is a valid number.
+printf 'group,chi_f,phi,eta\n0,0,0.7,0x1p3\n' > hex.csv
+expect 2 "hex.csv:2:9: column 'eta': '0x1p3' is not a number" -- "$dst" fit binary hex.csv -o F.json
+printf 'group,chi_f,phi,eta\n0,0,0.7, 1.0\n' > padded.csv
+expect 2 "padded.csv:2:10: column 'eta': '1.0' has blanks around it" -- "$dst" fit binary padded.csv -o F.json
+[ -e F.json ] && fail "F.json written for a rejected table"
+"$dst" fit synth-binary S.csv --seed 2 > /dev/null 2>&1 || fail "synth"
+awk -F, 'BEGIN { OFS = "," } NR == 3 { $5 = "4.9e-324" } { print }' S.csv > subnormal.csv
+"$dst" fit binary subnormal.csv -o SUB.json > /dev/null 2> err.txt || fail "a subnormal eta_err was refused: $(cat err.txt)"
+
 printf 'J,chi_f,phi,eta\n1e-3,0.5,0.8,100\n' > clm.csv
 expect 2 "clm.csv:1:1: column 'fcl': missing" -- "$dst" fit clm clm.csv -o F.json
 

@@ -25,6 +25,9 @@ class TableError : public std::runtime_error {
 struct CellPlace {
   std::size_t line = 0;    // 1-based line in the file
   std::size_t column = 0;  // 1-based character column where the cell starts
+  // Blanks around the cell's text (kept trimmed): a number must fill its cell, as
+  // in run files (' 1.0' is refused; sweep/src/yaml_scalar.cpp).
+  bool padded = false;
 };
 
 // How readers treat rows with an invalid required cell (NaN, out of range):
@@ -76,6 +79,9 @@ class Table {
                            const std::string& message) const;
 
  private:
+  // TableError when the cell has blanks around its text (CellPlace::padded).
+  void require_unpadded(std::size_t row, std::size_t column) const;
+
   std::string path_;
   std::size_t header_line_ = 1;
   std::vector<std::string> names_;
