@@ -25,7 +25,6 @@ const char* ToString(ControlMode m) {
 const char* ToString(Integrator i) {
   switch (i) {
     case Integrator::kEuler: return "euler";
-    case Integrator::kHeun: return "heun";
     case Integrator::kAdaptive: return "adaptive";
     case Integrator::kRkc: return "rkc";
   }
@@ -178,8 +177,6 @@ bool RunConfig::IsValid(std::string* why) const {
   }
   c.require(run.max_overlap > 0 && run.max_overlap < 1, "run.max_overlap", run.max_overlap,
             "must be in (0, 1)");
-  c.require(run.integrator != Integrator::kHeun, "run.integrator", 1,
-            "heun is not implemented yet; use euler or adaptive");
   c.require(run.rkc_stages >= 2 && run.rkc_stages <= 256, "run.rkc_stages", run.rkc_stages,
             "must be in [2, 256]");
   c.require(std::isfinite(run.rkc_damping) && run.rkc_damping >= 0 && run.rkc_damping <= 100, "run.rkc_damping",

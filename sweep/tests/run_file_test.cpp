@@ -200,6 +200,34 @@ TEST(RunSchema, EnumsAreTheEngineTables) {
   EXPECT_EQ(schema_enum("run.integrator"), integrators);
 }
 
+// The schema promises nothing IsValid refuses: every keyword of every enum key of
+// the run schema, set alone on the defaults, loads into a config IsValid accepts
+// ("heun" was in run.integrator's enum while IsValid rejected it).
+TEST(RunSchema, EveryEnumKeywordLoadsIntoAValidConfig) {
+  const nlohmann::json& root = EmbeddedSchemaJson("run.schema.json");
+  std::size_t keywords = 0;
+  for (auto& [section, s] : root["properties"].items()) {
+    for (auto& [key, schema] : s["properties"].items()) {
+      if (!schema.contains("enum")) continue;
+      const std::string key_path = section + "." + key;
+      for (const std::string keyword : schema["enum"].get<std::vector<std::string>>()) {
+        ++keywords;
+        YAML::Node tree(YAML::NodeType::Map);
+        SetRunKey(tree, key_path, YAML::Node(keyword));
+        try {
+          ResolvedRun run = ResolveRunNode(tree, "run.yaml");
+          std::string why;
+          EXPECT_TRUE(run.config.IsValid(&why)) << key_path << ": " << keyword << ": " << why;
+        } catch (const ConfigError& e) {
+          ADD_FAILURE() << key_path << ": " << keyword << ": " << e.what();
+        }
+      }
+    }
+  }
+  // friction.model, control.mode and run.integrator each offer at least two.
+  EXPECT_GE(keywords, 6u);
+}
+
 // Every keyword of the tables loads as its value; one the engine does not know is
 // a ConfigError naming the key and the known values, never the default.
 TEST(RunFile, UnknownEnumKeywordIsAConfigErrorNotTheDefault) {

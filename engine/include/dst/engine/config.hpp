@@ -33,7 +33,6 @@ enum class ControlMode {
 
 enum class Integrator {
   kEuler,     // explicit overdamped Euler, fixed dt
-  kHeun,      // second-order predictor-corrector, fixed dt
   kAdaptive,  // Euler with dt bounded by the stability limit and a max displacement
   kRkc,       // first-order damped Runge-Kutta-Chebyshev, run.rkc_stages stages (rkc.hpp)
 };
@@ -41,8 +40,7 @@ enum class Integrator {
 // Every value of the two enums above, for the loader's keyword lookup through
 // ToString (friction rules have their table, kFrictionRules in contact_law.hpp).
 inline constexpr ControlMode kControlModes[] = {ControlMode::kPressure, ControlMode::kVolume};
-inline constexpr Integrator kIntegrators[] = {Integrator::kEuler, Integrator::kHeun, Integrator::kAdaptive,
-                                              Integrator::kRkc};
+inline constexpr Integrator kIntegrators[] = {Integrator::kEuler, Integrator::kAdaptive, Integrator::kRkc};
 
 struct SystemConfig {
   int n = 948;                  // free disks

@@ -61,7 +61,7 @@ struct MotionParams {
 // Returns the largest non-affine displacement of a free disk this step.
 double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt);
 
-// Sets only the velocities (no motion), used by Heun's predictor-corrector.
+// Sets only the velocities (no motion), used by the rkc stages.
 void ComputeVelocities(SystemState& s, const MotionParams& mp);
 
 }  // namespace dst
