@@ -134,6 +134,13 @@ bool RunConfig::IsValid(std::string* why) const {
     c.require(control.phi > 0 && control.phi < 0.95, "control.phi", control.phi,
               "must be in (0, 0.95)");
     c.require(control.rate > 0, "control.rate", control.rate, "must be > 0");
+    // f_cl is the force unit under volume control (DeriveUnits), so friction.fcl is
+    // never read there: a value other than the default would be silently ignored.
+    const double default_fcl = FrictionConfig{}.fcl;
+    c.require(friction.fcl == default_fcl, "friction.fcl", friction.fcl,
+              fmt::format("is not read under control.mode volume, where f_cl is the force unit (control.rate = "
+                          "gammadot eta0 d/f_cl, contact.kn in f_cl/d); remove it (default {})",
+                          default_fcl));
   }
   c.require(run.strain > 0, "run.strain", run.strain, "must be > 0");
   c.require(run.settle_strain >= 0, "run.settle_strain", run.settle_strain, "must be >= 0");

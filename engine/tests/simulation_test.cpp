@@ -541,6 +541,27 @@ TEST(Config, IsValidNamesKeyValueAndConstraint) {
   EXPECT_EQ(why, "output.snapshot_every: inf: must be finite");
 }
 
+// Under volume control f_cl is the force unit (DeriveUnits sets it to 1), so
+// friction.fcl is never read: a value other than the default is refused, naming
+// the key, instead of being silently ignored. Pressure control reads it.
+TEST(Config, FclUnderVolumeControlIsRefusedNotIgnored) {
+  RunConfig c;
+  c.control.mode = ControlMode::kVolume;
+  std::string why;
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+  const double default_fcl = c.friction.fcl;
+  c.friction.fcl = 0.5;
+  EXPECT_EQ(DeriveUnits(c).fcl, 1.0);  // what the engine would have used
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_EQ(why.rfind("friction.fcl: 0.5: is not read under control.mode volume", 0), 0u) << why;
+  c.friction.fcl = default_fcl;
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+  c.control.mode = ControlMode::kPressure;
+  c.friction.fcl = 0.5;
+  EXPECT_TRUE(c.IsValid(&why)) << why;
+  EXPECT_EQ(DeriveUnits(c).fcl, 0.5);
+}
+
 // A configuration that could only measure nothing is refused before the run,
 // naming the key: a band of excluded layers wider than any gap the disks can fill,
 // and a run.max_time that ends the run before run.transient.

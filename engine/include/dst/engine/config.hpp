@@ -59,7 +59,8 @@ struct ContactConfig {
 struct FrictionConfig {
   FrictionModel model = FrictionModel::kCriticalLoad;
   double mu = 1.0;
-  // pressure mode: f_cl / (P d). Volume mode: f_cl is the force unit (= 1).
+  // pressure mode: f_cl / (P d). Volume mode: f_cl is the force unit (= 1), so this
+  // is not read; IsValid refuses any value but the default.
   double fcl = 0.1;
   double frictional_fraction = 0.5;  // binary: N_f
 };

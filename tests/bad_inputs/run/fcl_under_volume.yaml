@@ -1,0 +1,4 @@
+control:
+  mode: volume
+friction:
+  fcl: 0.5
