@@ -1,6 +1,6 @@
 # Unit tests of the fitter (label unit) and the fit/predict CLI end to end
 # (label integration).
-file(GLOB DST_FITTER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB DST_FITTER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(dst_fitter_tests ${DST_FITTER_TEST_SOURCES})
 target_link_libraries(dst_fitter_tests PRIVATE dst_fitter GTest::gtest_main)
 gtest_discover_tests(dst_fitter_tests PROPERTIES LABELS unit)
