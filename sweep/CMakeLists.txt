@@ -15,6 +15,9 @@ add_custom_command(
 
 add_library(dst_sweep STATIC ${DST_SWEEP_SOURCES} ${DST_SCHEMA_CPP})
 target_include_directories(dst_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Internal headers (run trees, identity, schema validation, ...) sit beside the
+# sources; the generated schema table includes embedded_schemas.hpp from there.
+target_include_directories(dst_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_dependencies(dst_sweep dst_version_header)
 target_link_libraries(dst_sweep PUBLIC dst_engine yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 

@@ -2,7 +2,7 @@
 
 #include "dst/sweep/family.hpp"
 #include "dst/sweep/run_file.hpp"
-#include "dst/sweep/run_tree.hpp"
+#include "run_tree.hpp"
 #include "dst/sweep/workflow.hpp"
 
 namespace dst::sweep {

@@ -17,7 +17,7 @@
 
 #include "dst/sweep/claim.hpp"
 #include "dst/sweep/files.hpp"
-#include "dst/sweep/process.hpp"
+#include "process.hpp"
 #include "dst/sweep/record.hpp"
 #include "dst/sweep/run_file.hpp"
 #include "dst/version.hpp"

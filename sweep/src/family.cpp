@@ -10,11 +10,11 @@
 
 #include <fmt/format.h>
 
-#include "dst/sweep/identity.hpp"
-#include "dst/sweep/value_list.hpp"
-#include "dst/sweep/run_tree.hpp"
-#include "dst/sweep/schema_validator.hpp"
-#include "dst/sweep/yaml_scalar.hpp"
+#include "identity.hpp"
+#include "value_list.hpp"
+#include "run_tree.hpp"
+#include "schema_validator.hpp"
+#include "yaml_scalar.hpp"
 
 namespace dst::sweep {
 

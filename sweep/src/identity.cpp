@@ -1,4 +1,4 @@
-#include "dst/sweep/identity.hpp"
+#include "identity.hpp"
 
 #include <regex>
 

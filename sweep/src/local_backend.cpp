@@ -20,7 +20,7 @@
 #include "dst/sweep/claim.hpp"
 #include "dst/sweep/executor.hpp"
 #include "dst/sweep/files.hpp"
-#include "dst/sweep/process.hpp"
+#include "process.hpp"
 #include "dst/sweep/record.hpp"
 
 namespace dst::sweep {

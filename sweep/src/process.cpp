@@ -1,4 +1,4 @@
-#include "dst/sweep/process.hpp"
+#include "process.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>

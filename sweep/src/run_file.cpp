@@ -14,9 +14,9 @@
 
 #include "dst/engine/contact_law.hpp"
 
-#include "dst/sweep/run_tree.hpp"
-#include "dst/sweep/schema_validator.hpp"
-#include "dst/sweep/yaml_scalar.hpp"
+#include "run_tree.hpp"
+#include "schema_validator.hpp"
+#include "yaml_scalar.hpp"
 
 namespace dst::sweep {
 

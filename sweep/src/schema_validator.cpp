@@ -1,4 +1,4 @@
-#include "dst/sweep/schema_validator.hpp"
+#include "schema_validator.hpp"
 
 #include <map>
 #include <regex>
@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "dst/sweep/embedded_schemas.hpp"
-#include "dst/sweep/yaml_scalar.hpp"
+#include "embedded_schemas.hpp"
+#include "yaml_scalar.hpp"
 
 namespace dst::sweep {
 

@@ -21,8 +21,8 @@
 #include <nlohmann/json.hpp>
 
 #include "dst/sweep/files.hpp"
-#include "dst/sweep/identity.hpp"
-#include "dst/sweep/process.hpp"
+#include "identity.hpp"
+#include "process.hpp"
 #include "dst/sweep/record.hpp"
 #include "dst/sweep/run_file.hpp"
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dst/sweep/files.hpp"
-#include "dst/sweep/process.hpp"
+#include "process.hpp"
 #include "dst/sweep/sha256.hpp"
 
 namespace dst::sweep {

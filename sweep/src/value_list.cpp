@@ -1,11 +1,11 @@
-#include "dst/sweep/value_list.hpp"
+#include "value_list.hpp"
 
 #include <charconv>
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "dst/sweep/yaml_scalar.hpp"
+#include "yaml_scalar.hpp"
 
 namespace dst::sweep {
 

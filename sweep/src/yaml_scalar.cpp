@@ -1,4 +1,4 @@
-#include "dst/sweep/yaml_scalar.hpp"
+#include "yaml_scalar.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dst/sweep/identity.hpp"
+#include "identity.hpp"
 #include "test_support.hpp"
 
 namespace dst::sweep {

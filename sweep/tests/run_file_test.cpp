@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "dst/sweep/schema_validator.hpp"
-#include "dst/sweep/run_tree.hpp"
+#include "schema_validator.hpp"
+#include "run_tree.hpp"
 #include "test_support.hpp"
 
 namespace dst::sweep {

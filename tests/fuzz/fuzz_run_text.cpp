@@ -5,7 +5,7 @@
 #include <string>
 
 #include "dst/sweep/run_file.hpp"
-#include "dst/sweep/run_tree.hpp"
+#include "run_tree.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
