@@ -96,53 +96,14 @@ void SortFreeDisksByPosition(SystemState& s) {
   s.p = std::move(sorted);
 }
 
-SystemState CreateRandomPacking(const RunConfig& config, double place_phi) {
-  std::mt19937_64 rng(config.system.seed);
-  const double lx = config.system.lx;
-  const double poly = config.system.polydispersity;
-  const int n = config.system.n;
+namespace {
 
-  std::vector<double> free_d(n);
-  double free_area = 0.0;
-  for (double& d : free_d) {
-    d = DrawDiameter(rng, poly);
-    free_area += 0.25 * M_PI * d * d;
-  }
-  const std::vector<double> bottom_d = DrawWallRow(rng, lx, poly);
-  const std::vector<double> top_d = DrawWallRow(rng, lx, poly);
-  auto mean = [](const std::vector<double>& v) {
-    return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-  };
-
-  SystemState s;
-  s.n_free = n;
-  s.n_bottom = static_cast<int>(bottom_d.size());
-  s.n_top = static_cast<int>(top_d.size());
-  s.lx = lx;
-  s.free_area = free_area;
-  s.wall_radius_bottom = 0.5 * mean(bottom_d);
-  s.wall_radius_top = 0.5 * mean(top_d);
-  s.y_bottom = 0.0;
-  const double accessible = free_area / (lx * place_phi);
-  s.y_top = s.y_bottom + accessible + s.wall_radius_bottom + s.wall_radius_top;
-  s.p.resize(s.total());
-
-  auto place_row = [&](const std::vector<double>& d, int first, double y, ParticleKind kind) {
-    const double total = std::accumulate(d.begin(), d.end(), 0.0);
-    const double scale = lx / total;
-    double x = 0.0;
-    for (std::size_t k = 0; k < d.size(); ++k) {
-      const int idx = first + static_cast<int>(k);
-      s.p.x[idx] = (x + 0.5 * d[k]) * scale;
-      s.p.y[idx] = y;
-      s.p.radius[idx] = 0.5 * d[k];
-      s.p.kind[idx] = kind;
-      x += d[k];
-    }
-  };
-  place_row(bottom_d, s.first_bottom(), s.y_bottom, ParticleKind::kBottomWall);
-  place_row(top_d, s.first_top(), s.y_top, ParticleKind::kTopWall);
-
+// Random sequential addition of the free disks (diameters free_d) between the
+// wall rows of s, drawing positions from rng.
+void PlaceFreeDisksRandomly(SystemState& s, const std::vector<double>& free_d, double poly, double place_phi,
+                            std::mt19937_64& rng) {
+  const int n = static_cast<int>(free_d.size());
+  const double lx = s.lx;
   // Random sequential addition, largest disks first (they are the hardest to fit),
   // checked against a cell grid of already placed disks.
   std::vector<int> order(n);
@@ -201,6 +162,58 @@ SystemState CreateRandomPacking(const RunConfig& config, double place_phi) {
           "random placement failed for disk {} at area fraction {}: lower the placement density",
           idx, place_phi));
   }
+}
+
+}  // namespace
+
+SystemState CreateRandomPacking(const RunConfig& config, double place_phi) {
+  std::mt19937_64 rng(config.system.seed);
+  const double lx = config.system.lx;
+  const double poly = config.system.polydispersity;
+  const int n = config.system.n;
+
+  std::vector<double> free_d(n);
+  double free_area = 0.0;
+  for (double& d : free_d) {
+    d = DrawDiameter(rng, poly);
+    free_area += 0.25 * M_PI * d * d;
+  }
+  const std::vector<double> bottom_d = DrawWallRow(rng, lx, poly);
+  const std::vector<double> top_d = DrawWallRow(rng, lx, poly);
+  auto mean = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  };
+
+  SystemState s;
+  s.n_free = n;
+  s.n_bottom = static_cast<int>(bottom_d.size());
+  s.n_top = static_cast<int>(top_d.size());
+  s.lx = lx;
+  s.free_area = free_area;
+  s.wall_radius_bottom = 0.5 * mean(bottom_d);
+  s.wall_radius_top = 0.5 * mean(top_d);
+  s.y_bottom = 0.0;
+  const double accessible = free_area / (lx * place_phi);
+  s.y_top = s.y_bottom + accessible + s.wall_radius_bottom + s.wall_radius_top;
+  s.p.resize(s.total());
+
+  auto place_row = [&](const std::vector<double>& d, int first, double y, ParticleKind kind) {
+    const double total = std::accumulate(d.begin(), d.end(), 0.0);
+    const double scale = lx / total;
+    double x = 0.0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      const int idx = first + static_cast<int>(k);
+      s.p.x[idx] = (x + 0.5 * d[k]) * scale;
+      s.p.y[idx] = y;
+      s.p.radius[idx] = 0.5 * d[k];
+      s.p.kind[idx] = kind;
+      x += d[k];
+    }
+  };
+  place_row(bottom_d, s.first_bottom(), s.y_bottom, ParticleKind::kBottomWall);
+  place_row(top_d, s.first_top(), s.y_top, ParticleKind::kTopWall);
+
+  PlaceFreeDisksRandomly(s, free_d, poly, place_phi, rng);
   AssignDrag(s);
   // Friction before the sort: the frictional set is drawn over the placement order,
   // so memory order never changes who is frictional (physics version 2's sets).

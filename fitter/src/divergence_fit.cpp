@@ -67,6 +67,96 @@ double divergence_log_eta(double phi, double phic, double log_k, double m) {
   return log_k - m * std::log(phic - phi);
 }
 
+namespace {
+
+// The points in the fit's variables: phi, log eta and the error of log eta.
+struct LogPoints {
+  std::vector<double> phi, log_eta, sigma;
+  bool weighted = true;  // every point has a positive, finite relative error of eta
+};
+
+LogPoints log_points(const std::vector<DivergencePoint>& points) {
+  LogPoints d;
+  for (const auto& p : points) {
+    assert(p.eta > 0 && "the table reader rejects non-positive eta");
+    d.phi.push_back(p.phi);
+    d.log_eta.push_back(std::log(p.eta));
+    // eta_err is an absolute error of eta; its relative error is the error of log eta.
+    const double s = p.eta_err / p.eta;
+    if (!(s > 0) || !std::isfinite(s)) d.weighted = false;
+    d.sigma.push_back(s);
+  }
+  return d;
+}
+
+// Solves for p = (log k, m, u) from the seed in p; with phi errors, repeats with
+// the effective variance of each point until m settles. One problem per solve:
+// its residuals hold the weights, and the last one (returned) gives the covariance.
+std::unique_ptr<ceres::Problem> solve_divergence(const LogPoints& d, const std::vector<DivergencePoint>& points,
+                                                 double max_phi, bool with_phi_errors,
+                                                 const DivergenceOptions& options, double* p,
+                                                 ceres::Solver::Summary* summary, int* solves) {
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<double> sigma_used = d.sigma;
+  for (int solve = 0; solve < (with_phi_errors ? kEffectiveVarianceIterations : 1); ++solve) {
+    if (solve > 0) {
+      const double gap_now = std::exp(p[2]);
+      for (std::size_t j = 0; j < d.phi.size(); ++j)
+        sigma_used[j] = effective_sigma_log_eta(d.sigma[j], points[j].phi_err, p[1], max_phi + gap_now - d.phi[j]);
+    }
+    const double m_before = p[1];
+    problem = std::make_unique<ceres::Problem>();
+    for (std::size_t j = 0; j < d.phi.size(); ++j) {
+      auto* cost = new ceres::AutoDiffCostFunction<DivergenceResidual, 1, kParams>(
+          new DivergenceResidual{d.phi[j], d.log_eta[j], sigma_used[j], max_phi});
+      problem->AddResidualBlock(cost, make_loss(options.loss, options.loss_scale), p);
+    }
+    ceres::Solve(small_problem_options(), problem.get(), summary);
+    *solves = solve + 1;
+    if (solve > 0 && std::abs(p[1] - m_before) <= 1e-6 * std::max(1.0, std::abs(p[1]))) break;
+  }
+  return problem;
+}
+
+// Fills the covariance of (phic, log k, m) and the standard errors from the last
+// solve's problem; returns why they are not determined, or an empty string.
+std::string set_standard_errors(GroupFit& fit, ceres::Problem& problem, double* p, double gap,
+                                const DivergenceOptions& options) {
+  std::vector<double> cov;
+  if (!block_covariance(problem, p, kParams, cov))
+    return "covariance rank-deficient: phic, k and m are not separately determined";
+  // Ceres assumes unit-variance residuals: scale by the residual variance
+  // without data errors, by the Birge ratio with them (covariance_scale).
+  const double scale = covariance_scale(fit.solver);
+  for (double& c : cov) c *= scale;
+  // Map (log k, m, u) -> (phic, log k, m): d phic / d u = exp(u) = gap.
+  const double jac[3][3] = {{0, 0, gap}, {1, 0, 0}, {0, 1, 0}};
+  fit.covariance.assign(9, 0.0);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) fit.covariance[a * 3 + b] += jac[a][i] * cov[i * 3 + j] * jac[b][j];
+  fit.phic.err = std::sqrt(fit.covariance[0]);
+  fit.log_k.err = std::sqrt(fit.covariance[4]);
+  fit.m.err = std::sqrt(fit.covariance[8]);
+  fit.k.err = fit.k.value * fit.log_k.err;
+  if (!std::isfinite(fit.phic.err) || !std::isfinite(fit.m.err) || !std::isfinite(fit.k.err))
+    return "non-finite standard errors";
+  // Whether the data locate phic at all is a property of where the points sit
+  // (how far the closest is from phic) and of their stated errors: the rule was
+  // calibrated so (DivergenceOptions), so it takes the error before the Birge
+  // ratio. A poor fit is not a badly placed design; its larger scatter shows in
+  // the reported (scaled) errors instead. (Without data errors there is no stated
+  // error: the residual variance is all there is, as before.)
+  const double stated_gap_err = fit.solver.weighted ? fit.phic.err / fit.solver.error_scale : fit.phic.err;
+  if (stated_gap_err > options.max_relative_gap_error * gap)
+    return fmt::format("distance to divergence phic - max(phi) = {:.3g} +- {:.3g} not determined to {:.0f}%", gap,
+                       stated_gap_err, 100 * options.max_relative_gap_error);
+  return "";
+}
+
+}  // namespace
+
 GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
                         const std::vector<DivergencePoint>& points,
                         const DivergenceOptions& options) {
@@ -81,29 +171,22 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
     fit.reason = fmt::format("{} points, fewer than parameters+1 = {}", fit.points, kParams + 1);
     return fit;
   }
-  std::vector<double> phi, log_eta, sigma;
-  bool weighted = true;
-  for (const auto& p : points) {
-    assert(p.eta > 0 && "the table reader rejects non-positive eta");
-    phi.push_back(p.phi);
-    log_eta.push_back(std::log(p.eta));
-    // eta_err is an absolute error of eta; its relative error is the error of log eta.
-    const double s = p.eta_err / p.eta;
-    if (!(s > 0) || !std::isfinite(s)) weighted = false;
-    sigma.push_back(s);
-  }
+  LogPoints d = log_points(points);
+  const std::vector<double>& phi = d.phi;
+  const std::vector<double>& log_eta = d.log_eta;
+  const bool weighted = d.weighted;
   fit.max_phi = *std::max_element(phi.begin(), phi.end());
 
   std::vector<double> w(phi.size(), 1.0);
   if (weighted)
-    for (std::size_t j = 0; j < phi.size(); ++j) w[j] = 1.0 / (sigma[j] * sigma[j]);
+    for (std::size_t j = 0; j < phi.size(); ++j) w[j] = 1.0 / (d.sigma[j] * d.sigma[j]);
   const Seed seed = scan_seed(phi, log_eta, w, fit.max_phi);
   if (!weighted) {
     // Without data errors, normalise residuals by the seed's RMS so that the
     // robust-loss scale means "so many typical residuals"; the covariance is
     // rescaled by the final residual variance below, so this choice cancels.
     const double rms = std::sqrt(seed.rss / (fit.points - kParams));
-    std::fill(sigma.begin(), sigma.end(), rms > 1e-12 ? rms : 1e-12);
+    std::fill(d.sigma.begin(), d.sigma.end(), rms > 1e-12 ? rms : 1e-12);
   }
 
   bool with_phi_errors = weighted && options.use_phi_errors;
@@ -112,28 +195,9 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   with_phi_errors = with_phi_errors && any_phi_err;
 
   double p[kParams] = {seed.log_k, seed.m, seed.u};
-  // One problem per solve: its residuals hold the weights, and the last one gives
-  // the covariance.
-  std::unique_ptr<ceres::Problem> problem;
-  std::vector<double> sigma_used = sigma;
   ceres::Solver::Summary summary;
-  for (int solve = 0; solve < (with_phi_errors ? kEffectiveVarianceIterations : 1); ++solve) {
-    if (solve > 0) {
-      const double gap_now = std::exp(p[2]);
-      for (std::size_t j = 0; j < phi.size(); ++j)
-        sigma_used[j] = effective_sigma_log_eta(sigma[j], points[j].phi_err, p[1], fit.max_phi + gap_now - phi[j]);
-    }
-    const double m_before = p[1];
-    problem = std::make_unique<ceres::Problem>();
-    for (std::size_t j = 0; j < phi.size(); ++j) {
-      auto* cost = new ceres::AutoDiffCostFunction<DivergenceResidual, 1, kParams>(
-          new DivergenceResidual{phi[j], log_eta[j], sigma_used[j], fit.max_phi});
-      problem->AddResidualBlock(cost, make_loss(options.loss, options.loss_scale), p);
-    }
-    ceres::Solve(small_problem_options(), problem.get(), &summary);
-    fit.solves = solve + 1;
-    if (solve > 0 && std::abs(p[1] - m_before) <= 1e-6 * std::max(1.0, std::abs(p[1]))) break;
-  }
+  std::unique_ptr<ceres::Problem> problem =
+      solve_divergence(d, points, fit.max_phi, with_phi_errors, options, p, &summary, &fit.solves);
   fit.phi_errors_used = with_phi_errors;
   fit.solver = make_report(summary, fit.points, kParams, weighted);
 
@@ -165,38 +229,8 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   if (phic > options.max_phic)
     return undetermined(fmt::format("phic = {:.6g} above {:.3g}: data too far from the divergence",
                                     phic, options.max_phic));
-
-  std::vector<double> cov;
-  if (!block_covariance(*problem, p, kParams, cov))
-    return undetermined("covariance rank-deficient: phic, k and m are not separately determined");
-  // Ceres assumes unit-variance residuals: scale by the residual variance
-  // without data errors, by the Birge ratio with them (covariance_scale).
-  const double scale = covariance_scale(fit.solver);
-  for (double& c : cov) c *= scale;
-  // Map (log k, m, u) -> (phic, log k, m): d phic / d u = exp(u) = gap.
-  const double jac[3][3] = {{0, 0, gap}, {1, 0, 0}, {0, 1, 0}};
-  fit.covariance.assign(9, 0.0);
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b)
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) fit.covariance[a * 3 + b] += jac[a][i] * cov[i * 3 + j] * jac[b][j];
-  fit.phic.err = std::sqrt(fit.covariance[0]);
-  fit.log_k.err = std::sqrt(fit.covariance[4]);
-  fit.m.err = std::sqrt(fit.covariance[8]);
-  fit.k.err = fit.k.value * fit.log_k.err;
-  if (!std::isfinite(fit.phic.err) || !std::isfinite(fit.m.err) || !std::isfinite(fit.k.err))
-    return undetermined("non-finite standard errors");
-  // Whether the data locate phic at all is a property of where the points sit
-  // (how far the closest is from phic) and of their stated errors: the rule was
-  // calibrated so (DivergenceOptions), so it takes the error before the Birge
-  // ratio. A poor fit is not a badly placed design; its larger scatter shows in
-  // the reported (scaled) errors instead. (Without data errors there is no stated
-  // error: the residual variance is all there is, as before.)
-  const double stated_gap_err = fit.solver.weighted ? fit.phic.err / fit.solver.error_scale : fit.phic.err;
-  if (stated_gap_err > options.max_relative_gap_error * gap)
-    return undetermined(fmt::format(
-        "distance to divergence phic - max(phi) = {:.3g} +- {:.3g} not determined to {:.0f}%",
-        gap, stated_gap_err, 100 * options.max_relative_gap_error));
+  if (std::string why = set_standard_errors(fit, *problem, p, gap, options); !why.empty())
+    return undetermined(std::move(why));
   fit.determined = true;
   fit.reason.clear();
   return fit;
