@@ -56,6 +56,7 @@ enable_testing()
 # integration (CLI end to end), slurm (needs a local Slurm).
 include(GoogleTest)
 
+add_subdirectory(common)
 add_subdirectory(engine)
 add_subdirectory(sweep)
 add_subdirectory(fitter)

@@ -315,18 +315,18 @@ constexpr int kMaxPredictSamples = 100'000;
 
 int run_predict(const PredictArgs& a) {
   const auto protocol = fitter::parse_protocol(a.protocol);
-  const std::vector<double>& params = protocol == fitter::Protocol::const_fcl_pd   ? a.fcl
-                                      : protocol == fitter::Protocol::const_fcl_gd ? a.fcl_gd
+  const std::vector<double>& params = protocol == fitter::PredictionProtocol::const_fcl_pd   ? a.fcl
+                                      : protocol == fitter::PredictionProtocol::const_fcl_gd ? a.fcl_gd
                                                                                    : a.alpha;
-  const char* option = protocol == fitter::Protocol::const_fcl_pd   ? "--fcl"
-                       : protocol == fitter::Protocol::const_fcl_gd ? "--fcl-gd"
+  const char* option = protocol == fitter::PredictionProtocol::const_fcl_pd   ? "--fcl"
+                       : protocol == fitter::PredictionProtocol::const_fcl_gd ? "--fcl-gd"
                                                                     : "--alpha";
   if (params.empty()) throw std::invalid_argument(fmt::format("{}: required by --protocol {}", option, a.protocol));
   for (double p : params) {
     if (std::isnan(p)) throw std::invalid_argument(fmt::format("{}: {} is not a number", option, p));
-    if (protocol == fitter::Protocol::d_family && !std::isfinite(p))
+    if (protocol == fitter::PredictionProtocol::d_family && !std::isfinite(p))
       throw std::invalid_argument(fmt::format("{}: {} must be finite", option, p));
-    if (protocol != fitter::Protocol::d_family && !(p >= 0))
+    if (protocol != fitter::PredictionProtocol::d_family && !(p >= 0))
       throw std::invalid_argument(fmt::format("{}: {} must be >= 0", option, p));
   }
   if (!(a.J0 > 0) || !std::isfinite(a.J0)) throw std::invalid_argument(fmt::format("--J0: {} must be finite and > 0", a.J0));

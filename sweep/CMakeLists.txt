@@ -19,6 +19,6 @@ target_include_directories(dst_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # sources; the generated schema table includes embedded_schemas.hpp from there.
 target_include_directories(dst_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_dependencies(dst_sweep dst_version_header)
-target_link_libraries(dst_sweep PUBLIC dst_engine yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(dst_sweep PUBLIC dst_common dst_engine yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 
 add_subdirectory(tests)

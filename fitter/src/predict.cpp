@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -230,34 +231,36 @@ std::vector<PredictionModel> draw_models(const PredictionModel& model, int sampl
   return out;
 }
 
-Protocol parse_protocol(const std::string& name) {
-  if (name == "const_fcl_pd") return Protocol::const_fcl_pd;
-  if (name == "const_fcl_gd") return Protocol::const_fcl_gd;
-  if (name == "d_family") return Protocol::d_family;
-  throw std::invalid_argument(fmt::format("--protocol: '{}' is not one of const_fcl_pd, const_fcl_gd, d_family", name));
+Protocol family_protocol(PredictionProtocol p) {
+  for (const auto& [prediction, family] : kPredictionProtocols)
+    if (prediction == p) return family;
+  assert(false && "kPredictionProtocols has a row per PredictionProtocol");
+  return Protocol::kGrid;
 }
-std::string protocol_name(Protocol p) {
-  switch (p) {
-    case Protocol::const_fcl_pd: return "const_fcl_pd";
-    case Protocol::const_fcl_gd: return "const_fcl_gd";
-    case Protocol::d_family: return "d_family";
+PredictionProtocol parse_protocol(const std::string& name) {
+  const std::optional<Protocol> family = ProtocolFromKeyword(name);
+  std::string known;
+  for (const auto& [prediction, f] : kPredictionProtocols) {
+    if (family == f) return prediction;
+    known += (known.empty() ? "" : ", ") + protocol_name(prediction);
   }
-  return "";
+  throw std::invalid_argument(fmt::format("--protocol: '{}' is not one of {}", name, known));
 }
-std::string protocol_parameter_name(Protocol p) {
+std::string protocol_name(PredictionProtocol p) { return KeywordOf(family_protocol(p)); }
+std::string protocol_parameter_name(PredictionProtocol p) {
   switch (p) {
-    case Protocol::const_fcl_pd: return "fcl_pd";
-    case Protocol::const_fcl_gd: return "fcl_gd";
-    case Protocol::d_family: return "alpha";
+    case PredictionProtocol::const_fcl_pd: return "fcl_pd";
+    case PredictionProtocol::const_fcl_gd: return "fcl_gd";
+    case PredictionProtocol::d_family: return "alpha";
   }
   return "";
 }
 
 double fcl_pd(const CurveSpec& spec, double J) {
   switch (spec.protocol) {
-    case Protocol::const_fcl_pd: return spec.parameter;
-    case Protocol::const_fcl_gd: return spec.parameter * J;  // f_cl/(gamma-dot eta0 d) * J
-    case Protocol::d_family:
+    case PredictionProtocol::const_fcl_pd: return spec.parameter;
+    case PredictionProtocol::const_fcl_gd: return spec.parameter * J;  // f_cl/(gamma-dot eta0 d) * J
+    case PredictionProtocol::d_family:
       if (spec.D == 0 || std::isinf(spec.D)) return spec.D;  // the two limits, whatever alpha
       return spec.D * std::pow(J / spec.J0, -spec.parameter);  // Eq. D solved for x
   }
@@ -440,7 +443,7 @@ nlohmann::json curves_json(const std::vector<Curve>& curves, const PredictionUnc
     nlohmann::json j;
     j["protocol"] = protocol_name(c.spec.protocol);
     j[protocol_parameter_name(c.spec.protocol)] = c.spec.parameter;
-    if (c.spec.protocol == Protocol::d_family) {
+    if (c.spec.protocol == PredictionProtocol::d_family) {
       j["D"] = finite_or_string(c.spec.D);
       j["J0"] = c.spec.J0;
     }

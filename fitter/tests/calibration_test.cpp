@@ -244,7 +244,7 @@ TEST_P(PredictionBandCalibration, CoversTheTruth) {
   SyntheticClmOptions phi_options = chi_options;
   phi_options.chi_noise = 0.001;  // errors in variables, as in ClmChiAndPhiErrors
   const std::vector<double> J{1e-3, 1e-2};
-  const CurveSpec curves[] = {{Protocol::const_fcl_pd, 0.3}, {Protocol::const_fcl_pd, 3.0}};
+  const CurveSpec curves[] = {{PredictionProtocol::const_fcl_pd, 0.3}, {PredictionProtocol::const_fcl_pd, 3.0}};
   int inside = 0, checked = 0;
   double actual2 = 0, band2 = 0;
   for (int r = 0; r < 60; ++r) {

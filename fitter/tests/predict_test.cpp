@@ -11,6 +11,24 @@
 using namespace dst::fitter;
 
 namespace {
+
+// The prediction protocols name themselves with the family protocols' keywords
+// (one table, dst/common/protocol.hpp): each parses back to itself, and a family
+// protocol with no prediction (const_phi) is refused naming the ones there are.
+TEST(PredictionProtocol, NamesAreTheFamilyProtocolKeywords) {
+  for (const auto& [prediction, family] : kPredictionProtocols) {
+    EXPECT_EQ(protocol_name(prediction), dst::KeywordOf(family));
+    EXPECT_EQ(parse_protocol(protocol_name(prediction)), prediction);
+    EXPECT_EQ(family_protocol(prediction), family);
+  }
+  EXPECT_EQ(protocol_name(PredictionProtocol::const_fcl_gd), "const_fcl_gd");
+  try {
+    parse_protocol("const_phi");
+    FAIL() << "const_phi has no prediction";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--protocol: 'const_phi' is not one of const_fcl_pd, const_fcl_gd, d_family");
+  }
+}
 PredictionModel truth_model() {
   const ClmTruth t;
   return {t.binary.phic, t.binary.k, t.binary.m, t.binary.phic, t.kprime, t.phi_exponent, t.chi, {}, {}, false};
@@ -39,8 +57,8 @@ TEST(Predict, DFamilyAlphaZeroIsConstantFclPd) {
   const auto J = log_spaced(1e-5, 1e-1, 50);
   for (double D : {0.1, 1.0, 7.0}) {
     // alpha = 0: f_cl/Pd = D (J/J0)^0 = D exactly.
-    expect_same_curve(predict_curve(model, {Protocol::d_family, 0.0, D, 1e-3}, J),
-                      predict_curve(model, {Protocol::const_fcl_pd, D}, J), 0.0);
+    expect_same_curve(predict_curve(model, {PredictionProtocol::d_family, 0.0, D, 1e-3}, J),
+                      predict_curve(model, {PredictionProtocol::const_fcl_pd, D}, J), 0.0);
   }
 }
 
@@ -49,18 +67,18 @@ TEST(Predict, DFamilyAlphaMinusOneIsConstantFclGd) {
   const auto J = log_spaced(1e-5, 1e-1, 50);
   // alpha = -1: f_cl/Pd = D J / J0 = fcl_gd J with fcl_gd = D / J0. With J0 a
   // power of two both products round identically: the same numbers, bit for bit.
-  expect_same_curve(predict_curve(model, {Protocol::d_family, -1.0, 1.0, 0.0009765625}, J),
-                    predict_curve(model, {Protocol::const_fcl_gd, 1024.0}, J), 0.0);
+  expect_same_curve(predict_curve(model, {PredictionProtocol::d_family, -1.0, 1.0, 0.0009765625}, J),
+                    predict_curve(model, {PredictionProtocol::const_fcl_gd, 1024.0}, J), 0.0);
   // With the paper's J0 = 1e-3 they agree to rounding.
-  expect_same_curve(predict_curve(model, {Protocol::d_family, -1.0, 1.0, 1e-3}, J),
-                    predict_curve(model, {Protocol::const_fcl_gd, 1000.0}, J), 1e-12);
+  expect_same_curve(predict_curve(model, {PredictionProtocol::d_family, -1.0, 1.0, 1e-3}, J),
+                    predict_curve(model, {PredictionProtocol::const_fcl_gd, 1000.0}, J), 1e-12);
 }
 
 TEST(Predict, DZeroAndInfinityAreFrictionalAndFrictionless) {
   const auto model = truth_model();
   const auto J = log_spaced(1e-5, 1e-1, 30);
-  const auto frictional = predict_curve(model, {Protocol::d_family, 0.5, 0.0, 1e-3}, J);
-  const auto frictionless = predict_curve(model, {Protocol::d_family, 0.5, INFINITY, 1e-3}, J);
+  const auto frictional = predict_curve(model, {PredictionProtocol::d_family, 0.5, 0.0, 1e-3}, J);
+  const auto frictionless = predict_curve(model, {PredictionProtocol::d_family, 0.5, INFINITY, 1e-3}, J);
   for (std::size_t i = 0; i < J.size(); ++i) {
     EXPECT_EQ(frictional.points[i].chi_f, 1.0);
     EXPECT_EQ(frictionless.points[i].chi_f, 0.0);
@@ -78,23 +96,23 @@ TEST(Predict, DZeroAndInfinityAreFrictionalAndFrictionless) {
 TEST(Predict, HighFclGdHasCuspAndNegativeCompressibility) {
   const auto model = truth_model();
   const auto J = log_spaced(1e-5, 1e-1, 200);
-  const auto high = predict_curve(model, {Protocol::const_fcl_gd, 1000.0}, J);
+  const auto high = predict_curve(model, {PredictionProtocol::const_fcl_gd, 1000.0}, J);
   bool phi_turning = false;
   for (const auto& c : high.cusps) phi_turning = phi_turning || c.kind == "phi_turning";
   EXPECT_TRUE(phi_turning);
   EXPECT_FALSE(high.negative_compressibility.empty());
   EXPECT_FALSE(high.phi_falls_as_P_rises.empty());
-  const auto low = predict_curve(model, {Protocol::const_fcl_gd, 10.0}, J);
+  const auto low = predict_curve(model, {PredictionProtocol::const_fcl_gd, 10.0}, J);
   EXPECT_TRUE(low.cusps.empty());
   EXPECT_TRUE(low.phi_falls_as_P_rises.empty());
   // Constant f_cl/Pd: P is constant along the curve.
-  EXPECT_FALSE(predict_curve(model, {Protocol::const_fcl_pd, 1.0}, J).along_curve_applicable);
+  EXPECT_FALSE(predict_curve(model, {PredictionProtocol::const_fcl_pd, 1.0}, J).along_curve_applicable);
 }
 
 TEST(Predict, PhiAbovePhicIsFlaggedNotComputed) {
   auto model = truth_model();
   model.phi_phic = {0.86, 0.90, 2.0};  // phi model's phic above the divergence law's
-  const auto curve = predict_curve(model, {Protocol::const_fcl_pd, 1.0}, log_spaced(1e-5, 1e-1, 40));
+  const auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 1.0}, log_spaced(1e-5, 1e-1, 40));
   EXPECT_GT(curve.invalid_points, 0);
   for (const auto& p : curve.points) {
     if (!p.valid) {
@@ -175,7 +193,7 @@ TEST(Predict, LoadPrefersTheLawsSection) {
   EXPECT_EQ(model.m(0.5), 1.6);
   EXPECT_EQ(model.phic(0.3), t.binary.phic(0.3));
   // The model predicts with the interpolated m: finite eta below phic.
-  const auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.1}, log_spaced(1e-4, 1e-1, 20));
+  const auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 0.1}, log_spaced(1e-4, 1e-1, 20));
   for (const auto& p : curve.points) {
     if (p.valid) {
       EXPECT_NEAR(std::log(p.eta), std::log(model.k(p.chi_f)) - model.m(p.chi_f) * std::log(model.phic(p.chi_f) - p.phi), 1e-12);
@@ -186,7 +204,7 @@ TEST(Predict, LoadPrefersTheLawsSection) {
 // ---- Prediction bands (draw_models / add_bands) ----
 
 namespace {
-const CurveSpec kFrictionless{Protocol::d_family, 0.0, std::numeric_limits<double>::infinity(), 1e-3};
+const CurveSpec kFrictionless{PredictionProtocol::d_family, 0.0, std::numeric_limits<double>::infinity(), 1e-3};
 }  // namespace
 
 TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
@@ -197,7 +215,7 @@ TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
   EXPECT_EQ(report.samples, 0);
   EXPECT_TRUE(report.drawn.empty());
   EXPECT_EQ(report.fixed.size(), 6u);  // four laws, chi_f, phi_model.phic
-  auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
+  auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
   add_bands(curve, draws);
   for (const auto& p : curve.points) {
     EXPECT_TRUE(std::isnan(p.eta_lo));  // never a zero-width band
@@ -210,7 +228,7 @@ TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
 TEST(PredictBands, ZeroCovarianceGivesTheCurveItself) {
   auto model = truth_model();
   model.m.covariance.assign(9, 0.0);
-  auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
+  auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
   add_bands(curve, draw_models(model, 20, 7, nullptr));
   for (const auto& p : curve.points) {
     EXPECT_NEAR(p.eta_lo, p.eta, 1e-13 * p.eta);  // exp(ln eta): equal to rounding
@@ -248,7 +266,7 @@ TEST(PredictBands, ChiCovariancePropagatesToChiF) {
   model.chi_covariance.assign(36, 0.0);
   model.chi_covariance[2 * 6 + 2] = sa * sa;  // a2
   const auto draws = draw_models(model, 4000, 3, nullptr);
-  auto curve = predict_curve(model, {Protocol::const_fcl_pd, 0.3}, log_spaced(1e-3, 1e-1, 5));
+  auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 0.3}, log_spaced(1e-3, 1e-1, 5));
   add_bands(curve, draws);
   for (const auto& p : curve.points) {
     ChiModel up = model.chi, down = model.chi;
@@ -266,7 +284,7 @@ TEST(PredictBands, ScalingTheCovarianceScalesTheBand) {
   auto wide = model;
   for (double& c : wide.m.covariance) c *= 4;
   const auto J = log_spaced(1e-4, 1e-2, 5);
-  auto a = predict_curve(model, {Protocol::const_fcl_pd, 1.0}, J), b = a;
+  auto a = predict_curve(model, {PredictionProtocol::const_fcl_pd, 1.0}, J), b = a;
   add_bands(a, draw_models(model, 3000, 5, nullptr));
   add_bands(b, draw_models(wide, 3000, 5, nullptr));
   for (std::size_t i = 0; i < J.size(); ++i)

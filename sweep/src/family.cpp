@@ -18,22 +18,9 @@
 
 namespace dst::sweep {
 
-const char* ToString(Protocol p) {
-  switch (p) {
-    case Protocol::kConstPhi: return "const_phi";
-    case Protocol::kBinary: return "binary";
-    case Protocol::kConstFclPd: return "const_fcl_pd";
-    case Protocol::kConstFclGd: return "const_fcl_gd";
-    case Protocol::kDFamily: return "d_family";
-    case Protocol::kGrid: return "grid";
-  }
-  return "?";
-}
+const char* ToString(Protocol p) { return KeywordOf(p); }
 
 namespace {
-
-constexpr Protocol kProtocols[] = {Protocol::kConstPhi,   Protocol::kBinary,  Protocol::kConstFclPd,
-                                   Protocol::kConstFclGd, Protocol::kDFamily, Protocol::kGrid};
 
 // The undotted parameters each protocol understands, and those it requires.
 struct ProtocolParameters {
@@ -90,10 +77,8 @@ class FamilyExpander {
       throw ConfigError(At(file_, root_["family"]), "family",
                         fmt::format("'{}' is not a safe name ([A-Za-z0-9_.-]+, no '..')", family.name));
     }
-    for (Protocol p : kProtocols) {
-      if (root_["protocol"].Scalar() == ToString(p)) family.protocol = p;
-    }
     protocol_location_ = At(file_, root_["protocol"]);
+    family.protocol = ReadProtocol(root_["protocol"].Scalar());
     family.warm_start = ReadWarmStart();
     ReadAxes(family.protocol);
     ReadOverrides();
@@ -103,6 +88,16 @@ class FamilyExpander {
   }
 
  private:
+  // The schema vets the keyword first; one it accepts that the table lacks is
+  // still an error here, never the default.
+  Protocol ReadProtocol(const std::string& keyword) const {
+    if (auto p = ProtocolFromKeyword(keyword)) return *p;
+    std::string known;
+    for (const auto& e : kProtocolKeywords) known += std::string(known.empty() ? "" : ", ") + e.keyword;
+    throw ConfigError(protocol_location_, "protocol",
+                      fmt::format("'{}' is not one of the sweep's protocols ({})", keyword, known));
+  }
+
   WarmStart ReadWarmStart() {
     const YAML::Node w = root_["warm_start"];
     if (!w || w.Scalar() == "none") return WarmStart::kNone;

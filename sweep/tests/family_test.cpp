@@ -5,12 +5,28 @@
 #include <gtest/gtest.h>
 
 #include "identity.hpp"
+#include "schema_validator.hpp"
 #include "test_support.hpp"
 
 namespace dst::sweep {
 namespace {
 
 using testing::ScratchDir;
+
+// The family schema's protocol enum is the protocol table (dst/common/protocol.hpp),
+// row by row, and ToString is the table's keyword: a protocol added to one and
+// not the other fails here.
+TEST(FamilySchema, ProtocolEnumIsTheProtocolTable) {
+  const nlohmann::json& schema = EmbeddedSchemaJson("family.schema.json");
+  std::vector<std::string> table;
+  for (const auto& e : kProtocolKeywords) {
+    table.emplace_back(e.keyword);
+    EXPECT_STREQ(ToString(e.protocol), e.keyword);
+    EXPECT_EQ(ProtocolFromKeyword(e.keyword), e.protocol);
+  }
+  EXPECT_EQ(schema["properties"]["protocol"]["enum"].get<std::vector<std::string>>(), table);
+  EXPECT_EQ(ProtocolFromKeyword("const_fcl"), std::nullopt);
+}
 
 const char* kBase = "base:\n  system: {n: 200, lx: 16}\n  run: {strain: 3}\n";
 

@@ -23,6 +23,10 @@
 //    two statements coincide (P ~ 1/J there).
 #pragma once
 
+#include <utility>
+
+#include "dst/common/protocol.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -73,13 +77,21 @@ struct PredictionUncertainty {
 std::vector<PredictionModel> draw_models(const PredictionModel& model, int samples, std::uint64_t seed,
                                          PredictionUncertainty* report);
 
-enum class Protocol { const_fcl_pd, const_fcl_gd, d_family };
-Protocol parse_protocol(const std::string& name);  // throws std::invalid_argument
-std::string protocol_name(Protocol p);
-std::string protocol_parameter_name(Protocol p);    // fcl_pd, fcl_gd, alpha
+// The curves a prediction can follow: the family protocols (dst::Protocol, whose
+// table holds the keywords) along which f_cl/(P d) is a function of J alone.
+enum class PredictionProtocol { const_fcl_pd, const_fcl_gd, d_family };
+inline constexpr std::pair<PredictionProtocol, Protocol> kPredictionProtocols[] = {
+    {PredictionProtocol::const_fcl_pd, Protocol::kConstFclPd},
+    {PredictionProtocol::const_fcl_gd, Protocol::kConstFclGd},
+    {PredictionProtocol::d_family, Protocol::kDFamily},
+};
+Protocol family_protocol(PredictionProtocol p);
+PredictionProtocol parse_protocol(const std::string& name);  // throws std::invalid_argument
+std::string protocol_name(PredictionProtocol p);             // the family protocol's keyword
+std::string protocol_parameter_name(PredictionProtocol p);   // fcl_pd, fcl_gd, alpha
 
 struct CurveSpec {
-  Protocol protocol = Protocol::d_family;
+  PredictionProtocol protocol = PredictionProtocol::d_family;
   double parameter = 0;  // fcl (const_fcl_pd), fcl_gd (const_fcl_gd) or alpha (d_family)
   double D = 1, J0 = 1e-3;
 };

@@ -10,21 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "dst/common/protocol.hpp"
 #include "dst/sweep/config_error.hpp"
 #include "dst/sweep/run_file.hpp"
 
 namespace dst::sweep {
 
-enum class Protocol {
-  kConstPhi,    // phi x rate, volume control
-  kBinary,      // frictional_fraction x J, binary friction
-  kConstFclPd,  // fcl (= f_cl/(P d)) x J, CLM
-  kConstFclGd,  // fcl_gd (= f_cl/(gammadot eta0 d)) x J, CLM; fcl = fcl_gd J
-  kDFamily,     // D, alpha, J0 x J, CLM; fcl = D (J/J0)^-alpha
-  kGrid,        // any run keys
-};
+// The protocols and their keywords are one table shared with the fitter
+// (dst/common/protocol.hpp).
+using Protocol = dst::Protocol;
 
-const char* ToString(Protocol p);
+const char* ToString(Protocol p);  // its keyword in kProtocolKeywords
 
 enum class WarmStart {
   kNone,
