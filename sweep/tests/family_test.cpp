@@ -25,7 +25,7 @@ TEST(FamilySchema, ProtocolEnumIsTheProtocolTable) {
     EXPECT_EQ(ProtocolFromKeyword(e.keyword), e.protocol);
   }
   EXPECT_EQ(schema["properties"]["protocol"]["enum"].get<std::vector<std::string>>(), table);
-  EXPECT_EQ(ProtocolFromKeyword("const_fcl"), std::nullopt);
+  EXPECT_FALSE(ProtocolFromKeyword("const_fcl").has_value());
 }
 
 const char* kBase = "base:\n  system: {n: 200, lx: 16}\n  run: {strain: 3}\n";

@@ -210,7 +210,7 @@ TEST(RunSchema, EveryEnumKeywordLoadsIntoAValidConfig) {
     for (auto& [key, schema] : s["properties"].items()) {
       if (!schema.contains("enum")) continue;
       const std::string key_path = section + "." + key;
-      for (const std::string keyword : schema["enum"].get<std::vector<std::string>>()) {
+      for (const std::string& keyword : schema["enum"].get<std::vector<std::string>>()) {
         ++keywords;
         YAML::Node tree(YAML::NodeType::Map);
         SetRunKey(tree, key_path, YAML::Node(keyword));
