@@ -9,7 +9,7 @@
 
 #include "dst/sweep/claim.hpp"
 #include "dst/sweep/config_error.hpp"
-#include "dst/sweep/process.hpp"
+#include "process.hpp"
 #include "dst/sweep/record.hpp"
 #include "dst/sweep/workflow.hpp"
 

@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "dst/sweep/files.hpp"
-#include "dst/sweep/process.hpp"
+#include "process.hpp"
 
 namespace dst::sweep {
 

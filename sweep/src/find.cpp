@@ -10,10 +10,10 @@
 #include "dst/sweep/config_error.hpp"
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/record.hpp"
-#include "dst/sweep/run_tree.hpp"
-#include "dst/sweep/schema_validator.hpp"
+#include "run_tree.hpp"
+#include "schema_validator.hpp"
 #include "dst/sweep/workflow.hpp"
-#include "dst/sweep/yaml_scalar.hpp"
+#include "yaml_scalar.hpp"
 
 namespace dst::sweep {
 

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "dst/sweep/schema_validator.hpp"
-#include "dst/sweep/run_tree.hpp"
+#include "schema_validator.hpp"
+#include "run_tree.hpp"
 #include "test_support.hpp"
 
 namespace dst::sweep {
@@ -198,6 +198,34 @@ TEST(RunSchema, EnumsAreTheEngineTables) {
   std::vector<std::string> integrators;
   for (Integrator i : kIntegrators) integrators.emplace_back(ToString(i));
   EXPECT_EQ(schema_enum("run.integrator"), integrators);
+}
+
+// The schema promises nothing IsValid refuses: every keyword of every enum key of
+// the run schema, set alone on the defaults, loads into a config IsValid accepts
+// ("heun" was in run.integrator's enum while IsValid rejected it).
+TEST(RunSchema, EveryEnumKeywordLoadsIntoAValidConfig) {
+  const nlohmann::json& root = EmbeddedSchemaJson("run.schema.json");
+  std::size_t keywords = 0;
+  for (auto& [section, s] : root["properties"].items()) {
+    for (auto& [key, schema] : s["properties"].items()) {
+      if (!schema.contains("enum")) continue;
+      const std::string key_path = section + "." + key;
+      for (const std::string& keyword : schema["enum"].get<std::vector<std::string>>()) {
+        ++keywords;
+        YAML::Node tree(YAML::NodeType::Map);
+        SetRunKey(tree, key_path, YAML::Node(keyword));
+        try {
+          ResolvedRun run = ResolveRunNode(tree, "run.yaml");
+          std::string why;
+          EXPECT_TRUE(run.config.IsValid(&why)) << key_path << ": " << keyword << ": " << why;
+        } catch (const ConfigError& e) {
+          ADD_FAILURE() << key_path << ": " << keyword << ": " << e.what();
+        }
+      }
+    }
+  }
+  // friction.model, control.mode and run.integrator each offer at least two.
+  EXPECT_GE(keywords, 6u);
 }
 
 // Every keyword of the tables loads as its value; one the engine does not know is
