@@ -120,9 +120,8 @@ set_tests_properties(figures.text_fits PROPERTIES LABELS integration TIMEOUT 300
                      ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures")
 
 # Size limits outside tests: no source file over 600 lines, no function over 100
-# (scripts/lint_sizes.py lists offenders). sweep/src/make.cpp's Make is being split
-# on another branch: listed, not failing, until then.
+# (scripts/lint_sizes.py lists offenders).
 add_test(NAME lint.sizes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/lint_sizes.py
-         --max-file-lines 600 --max-function-lines 100 --allow sweep/src/make.cpp ${CMAKE_SOURCE_DIR})
+         --max-file-lines 600 --max-function-lines 100 ${CMAKE_SOURCE_DIR})
 add_test(NAME lint.sizes_finds_offenders COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/lint_sizes_test.py)
 set_tests_properties(lint.sizes lint.sizes_finds_offenders PROPERTIES LABELS unit)

@@ -98,7 +98,7 @@ MemoryEstimate EstimateRunMemory(const RunConfig& c) {
   MemoryEstimate e;
   const double lx = c.system.lx, poly = c.system.polydispersity;
   const double n = c.system.n;
-  const double d_min = 1.0 - poly, d_max = 1.0 + poly;
+  const double d_max = 1.0 + poly;
   // Wall rows draw diameters (mean 1, standard deviation p / sqrt(3) < 0.6) until
   // they cover lx (packing.cpp, DrawWallRow): ~lx disks each, and beyond
   // lx + 4 sqrt(lx) + 2 only at odds below 1e-4.

@@ -1,8 +1,8 @@
 #include "dst/sweep/explain.hpp"
-
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -65,7 +65,12 @@ std::vector<StoredRecord> SupersededRecords(const std::string& results_dir, cons
   for (const auto& entry : fs::directory_iterator(fs::path(results_dir) / "runs", ec)) {
     const std::string id = entry.path().filename().string();
     if (current_ids.count(id)) continue;
-    auto text = ReadFileText(PathsFor(results_dir, id).record);
+    std::optional<std::string> text;
+    try {
+      text = ReadFileText(PathsFor(results_dir, id).record);
+    } catch (const std::exception&) {
+      continue;  // not a regular file: dst status names it, --explain passes it by
+    }
     if (!text) continue;
     nlohmann::json record = nlohmann::json::parse(*text, nullptr, false);
     if (!record.is_object() || !record.value("resolved_yaml", nlohmann::json()).is_string() ||

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
@@ -229,68 +230,64 @@ int PrintDag(const std::string& results, const Workflow& workflow, const std::ve
 
 }  // namespace
 
-int Make(const std::string& workflow_path, const MakeOptions& options) {
-  // Load and expand everything first: bad input stops here, before results/ is touched.
-  Workflow workflow;
-  std::vector<const Target*> targets;
-  if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
-  const std::string& results = options.results_dir;
-  const std::map<std::string, std::string> forced = ForcedTargets(targets, options);
-  // --no-runs starts no run, forced or not.
-  Plan plan = MakePlan(results, CollectRuns(workflow, targets, options.no_runs ? decltype(forced){} : forced));
-  if (options.dag) return PrintDag(results, workflow, targets, plan, options.dag_output);
+namespace {
 
-  if (options.dry_run || options.explain) {
-    fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,
-               targets.size(), plan.up_to_date, plan.to_run.size());
-    // A run never run before may replace a stored record its configuration differs from.
-    std::map<std::string, std::string> changes;
-    if (options.explain) {
-      std::set<std::string> current_ids;
-      for (const Target& t : workflow.targets) {
-        if (t.kind != TargetKind::kFamily) continue;
-        for (const PlannedRun& run : t.family->runs) current_ids.insert(run.id);
-      }
-      std::vector<RunTask> new_runs;
-      for (const RunTask& task : plan.to_run) {
-        if (InspectRun(results, task.run.id).state == RunState::kMissing && !task.forced) new_runs.push_back(task);
-      }
-      changes = ExplainNewRuns(results, current_ids, new_runs);
+// --dry-run / --explain: what would run and why, and which targets would be built.
+void PrintPlan(const std::string& results, const Workflow& workflow, const std::vector<const Target*>& targets,
+               const Plan& plan, const std::map<std::string, std::string>& forced, const MakeOptions& options) {
+  fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,
+             targets.size(), plan.up_to_date, plan.to_run.size());
+  // A run never run before may replace a stored record its configuration differs from.
+  std::map<std::string, std::string> changes;
+  if (options.explain) {
+    std::set<std::string> current_ids;
+    for (const Target& t : workflow.targets) {
+      if (t.kind != TargetKind::kFamily) continue;
+      for (const PlannedRun& run : t.family->runs) current_ids.insert(run.id);
     }
+    std::vector<RunTask> new_runs;
     for (const RunTask& task : plan.to_run) {
-      const char* verb = options.no_runs ? "not done (--no-runs: left out)" : options.dry_run ? "would run" : "run";
-      std::string why = options.explain ? ": " + task.reason : "";
-      if (auto it = changes.find(task.run.id); it != changes.end()) why += "; " + it->second;
-      fmt::print("{} {} ({} {}){}\n", verb, task.run.id, fmt::join(task.families, ","), task.run.label, why);
+      if (InspectRun(results, task.run.id).state == RunState::kMissing && !task.forced) new_runs.push_back(task);
     }
-    if (options.explain && plan.to_run.empty()) fmt::print("every run has a valid record.json\n");
-    // A target downstream of a family with runs to do will change too.
-    std::set<std::string> changing;
-    std::set<std::string> ids_to_run;
-    for (const RunTask& task : plan.to_run) ids_to_run.insert(task.run.id);
-    for (const Target* t : targets) {
-      if (t->kind == TargetKind::kFamily) {
-        for (const PlannedRun& run : t->family->runs) {
-          if (ids_to_run.count(run.id)) changing.insert(t->name);
-        }
-        continue;
-      }
-      TargetStaleness s = Staleness(results, workflow, *t, forced);
-      for (const std::string& dep : t->depends) {
-        if (!s.stale && changing.count(dep)) s = {true, fmt::format("its input {} will change", dep)};
-      }
-      if (s.stale) changing.insert(t->name);
-      if (s.stale) {
-        fmt::print("{} target {}{}\n", options.dry_run ? "would build" : "build", t->name,
-                   options.explain ? ": " + s.reason : "");
-      } else if (options.explain) {
-        fmt::print("target {} is up to date\n", t->name);
-      }
-    }
-    if (options.dry_run) return 0;
+    changes = ExplainNewRuns(results, current_ids, new_runs);
   }
+  for (const RunTask& task : plan.to_run) {
+    const char* verb = options.no_runs ? "not done (--no-runs: left out)" : options.dry_run ? "would run" : "run";
+    std::string why = options.explain ? ": " + task.reason : "";
+    if (auto it = changes.find(task.run.id); it != changes.end()) why += "; " + it->second;
+    fmt::print("{} {} ({} {}){}\n", verb, task.run.id, fmt::join(task.families, ","), task.run.label, why);
+  }
+  if (options.explain && plan.to_run.empty()) fmt::print("every run has a valid record.json\n");
+  // A target downstream of a family with runs to do will change too.
+  std::set<std::string> changing;
+  std::set<std::string> ids_to_run;
+  for (const RunTask& task : plan.to_run) ids_to_run.insert(task.run.id);
+  for (const Target* t : targets) {
+    if (t->kind == TargetKind::kFamily) {
+      for (const PlannedRun& run : t->family->runs) {
+        if (ids_to_run.count(run.id)) changing.insert(t->name);
+      }
+      continue;
+    }
+    TargetStaleness s = Staleness(results, workflow, *t, forced);
+    for (const std::string& dep : t->depends) {
+      if (!s.stale && changing.count(dep)) s = {true, fmt::format("its input {} will change", dep)};
+    }
+    if (s.stale) changing.insert(t->name);
+    if (s.stale) {
+      fmt::print("{} target {}{}\n", options.dry_run ? "would build" : "build", t->name,
+                 options.explain ? ": " + s.reason : "");
+    } else if (options.explain) {
+      fmt::print("target {} is up to date\n", t->name);
+    }
+  }
+}
 
-  bool runs_failed = false;
+// Runs what the plan lists (locally, or submits it to Slurm). Returns the exit code
+// when the make ends here (interrupted, or submitted), else nullopt; *runs_failed
+// tells whether a run failed.
+std::optional<int> RunPlanned(const std::string& results, const Workflow& workflow, const Plan& plan,
+                              const MakeOptions& options, bool* runs_failed) {
   if (!plan.to_run.empty() && options.no_runs) {
     fmt::print("{}: {} run(s) not done; --no-runs: building from the {} that are\n", workflow.name,
                plan.to_run.size(), plan.up_to_date);
@@ -306,12 +303,17 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
     if (report.interrupted) return 1;
     // A forced run that failed leaves its family complete (the old record stands),
     // but the make still failed.
-    runs_failed = report.failed > 0;
+    *runs_failed = report.failed > 0;
   } else if (!options.explain) {
     fmt::print("{}: all {} run(s) up to date\n", workflow.name, plan.total_runs);
   }
+  return std::nullopt;
+}
 
-  bool all_ok = !runs_failed;
+// Writes the tables of the selected families and builds the stale targets in order.
+bool BuildTargets(const std::string& results, const Workflow& workflow, const std::vector<const Target*>& targets,
+                  const std::map<std::string, std::string>& forced, const MakeOptions& options) {
+  bool all_ok = true;
   std::set<std::string> built;
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) {
@@ -361,7 +363,31 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
     }
     built.insert(t->name);
   }
-  return all_ok ? 0 : 1;
+  return all_ok;
+}
+
+}  // namespace
+
+int Make(const std::string& workflow_path, const MakeOptions& options) {
+  // Load and expand everything first: bad input stops here, before results/ is touched.
+  Workflow workflow;
+  std::vector<const Target*> targets;
+  if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
+  const std::string& results = options.results_dir;
+  const std::map<std::string, std::string> forced = ForcedTargets(targets, options);
+  // --no-runs starts no run, forced or not.
+  Plan plan = MakePlan(results, CollectRuns(workflow, targets, options.no_runs ? decltype(forced){} : forced));
+  if (options.dag) return PrintDag(results, workflow, targets, plan, options.dag_output);
+  if (options.dry_run || options.explain) {
+    PrintPlan(results, workflow, targets, plan, forced, options);
+    if (options.dry_run) return 0;
+  }
+  bool runs_failed = false;
+  if (auto code = RunPlanned(results, workflow, plan, options, &runs_failed)) return *code;
+  // A forced run that failed leaves its family complete (the old record stands),
+  // but the make still failed.
+  const bool targets_ok = BuildTargets(results, workflow, targets, forced, options);
+  return targets_ok && !runs_failed ? 0 : 1;
 }
 
 int Status(const std::string& workflow_path, const MakeOptions& options) {

@@ -1,5 +1,7 @@
 #include "dst/sweep/record.hpp"
 
+#include <optional>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -166,8 +168,20 @@ std::string TargetErrorWarning(const nlohmann::json& summary, double target_rel_
   return fmt::format("run.target_rel_error {} not reached: eta relative error {:.3g}", target_rel_error, rel);
 }
 
+namespace {
+// The record's text, or nothing when it is missing or not a regular file (which
+// InspectRun reports as the run's state; these helpers only annotate).
+std::optional<std::string> RecordTextIfReadable(const std::string& results_dir, const std::string& run_id) {
+  try {
+    return ReadFileText(PathsFor(results_dir, run_id).record);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+}  // namespace
+
 std::string RecordTargetErrorWarning(const std::string& results_dir, const std::string& run_id) {
-  auto text = ReadFileText(PathsFor(results_dir, run_id).record);
+  auto text = RecordTextIfReadable(results_dir, run_id);
   if (!text) return "";
   nlohmann::json record = nlohmann::json::parse(*text, nullptr, false);
   if (!record.is_object() || !record.value("resolved_yaml", nlohmann::json()).is_string()) return "";
@@ -181,12 +195,12 @@ std::string RecordTargetErrorWarning(const std::string& results_dir, const std::
 }
 
 std::string RecordHash(const std::string& results_dir, const std::string& run_id) {
-  auto text = ReadFileText(PathsFor(results_dir, run_id).record);
+  auto text = RecordTextIfReadable(results_dir, run_id);
   return text ? Sha256Hex(*text) : "";
 }
 
 std::string StoredSourceRecordHash(const std::string& results_dir, const std::string& run_id) {
-  auto text = ReadFileText(PathsFor(results_dir, run_id).record);
+  auto text = RecordTextIfReadable(results_dir, run_id);
   if (!text) return "";
   nlohmann::json record = nlohmann::json::parse(*text, nullptr, false);
   if (!record.is_object() || !record.contains("warm_start_record_sha256") ||

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -64,7 +65,12 @@ int OlderPhysicsVersionOfTable(const std::string& results_dir, const std::string
       continue;
     }
     const std::string run_id = line.substr(0, line.find(','));
-    const auto record_text = ReadFileText(PathsFor(results_dir, run_id).record);
+    std::optional<std::string> record_text;
+    try {
+      record_text = ReadFileText(PathsFor(results_dir, run_id).record);
+    } catch (const std::exception&) {
+      continue;  // not a regular file: not a record of any version
+    }
     if (!record_text) continue;
     const nlohmann::json record = nlohmann::json::parse(*record_text, nullptr, false);
     if (!record.is_object()) continue;

@@ -60,7 +60,11 @@ TEST(ForcedRun, AFailedAttemptLeavesTheRecordAndASuccessfulOneReplacesIt) {
   EXPECT_EQ(FinishRun(results, task, 1, 0, "fake").outcome, RunOutcome::kFailed);
   EXPECT_EQ(*ReadFileText(PathsFor(results, "abcd").record), old_record);
   EXPECT_EQ(*ReadFileText(PathsFor(results, "abcd").run_h5), "old state");
+  // The old record still counts (the stand-in run.h5 is not HDF5, which InspectRun
+  // would judge damaged: judge the record alone, as a fresh clone has it).
+  fs::rename(PathsFor(results, "abcd").run_h5, (fs::path(results) / "old_state").string());
   EXPECT_EQ(InspectRun(results, "abcd").state, RunState::kDone);
+  fs::rename((fs::path(results) / "old_state").string(), PathsFor(results, "abcd").run_h5);
 
   dir.Write("runs/abcd/forced/summary.json", CompletedSummary(20, 0.1).dump());
   dir.Write("runs/abcd/forced/run.h5", "new state");
