@@ -181,7 +181,9 @@ void register_clean_command(CLI::App& app) {
                 "also remove folders holding git-tracked files (committed records)");
   cmd->add_option("--max-runs", options->limits.command_line_max_runs, "expansion limit per family")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}));
-  cmd->callback([options] { exit_code() = sweep::CleanSuperseded(*options); });
+  // The callback owns the flag's storage too: CLI11 writes it while parsing, after
+  // this function has returned (ASan caught the use after free).
+  cmd->callback([options, superseded] { exit_code() = sweep::CleanSuperseded(*options); });
 }
 
 void register_sweep_task_command(CLI::App& app) {
