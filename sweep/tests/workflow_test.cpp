@@ -57,11 +57,9 @@ TEST(Workflow, TwoTargetsMayNotShareAFamily) {
   }
 }
 
-TEST(Table, ARecordWhoseImposedJDisagreesWithItsFamilyIsABugNotARow) {
-  ScratchDir dir;
-  Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
-  const Family& family = *w.targets[0].family;
-  const std::string results = (dir.path() / "results").string();
+// A done record for every run of the family: every summary number 0.5, J as given
+// (what the run says it imposed).
+void WriteRecordsImposingJ(const std::string& results, const Family& family, double J) {
   for (const PlannedRun& run : family.runs) {
     RecordInput r;
     r.id = run.id;
@@ -71,9 +69,17 @@ TEST(Table, ARecordWhoseImposedJDisagreesWithItsFamilyIsABugNotARow) {
                           "transient_strain"}) {
       r.summary[k] = 0.5;
     }
-    r.summary["J"] = 0.02;  // the family imposes 0.01
+    r.summary["J"] = J;
     WriteRecord(results, r);
   }
+}
+
+TEST(Table, ARecordWhoseImposedJDisagreesWithItsFamilyIsABugNotARow) {
+  ScratchDir dir;
+  Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
+  const Family& family = *w.targets[0].family;
+  const std::string results = (dir.path() / "results").string();
+  WriteRecordsImposingJ(results, family, 0.02);  // the family imposes 0.01
   try {
     BuildFamilyTable(results, family);
     FAIL() << "a table was built from records that contradict their family";
@@ -87,18 +93,7 @@ TEST(Table, HeaderNamesUnitsAndColumnsThenOneRowPerRun) {
   Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
   const Family& family = *w.targets[0].family;
   const std::string results = (dir.path() / "results").string();
-  for (const PlannedRun& run : family.runs) {
-    RecordInput r;
-    r.id = run.id;
-    r.summary = {{"schema", "dst.run_summary"}, {"schema_version", 1}, {"termination", "completed"}};
-    for (const char* k : {"phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "z", "z_err",
-                          "pressure", "pressure_err", "J", "fcl_pd", "rate", "strain", "steps", "wall_seconds",
-                          "transient_strain"}) {
-      r.summary[k] = 0.5;
-    }
-    r.summary["J"] = 0.01;  // what the run imposed: the family's J
-    WriteRecord(results, r);
-  }
+  WriteRecordsImposingJ(results, family, 0.01);  // what the runs imposed: the family's J
   std::string table = BuildFamilyTable(results, family);
   std::istringstream in(table);
   std::string units, header, row;
