@@ -40,6 +40,8 @@ std::vector<GroupData> read_binary_groups(const Table& table, const std::string&
   if (table.rows() == 0) throw TableError(fmt::format("{}:1:1: table: no data rows", table.path()));
   // Error columns may be empty or nan (no error known); they only weight the fit.
 
+  std::vector<std::string> run_ids;
+  if (table.has_column("run_id")) run_ids = table.text_column("run_id");
   std::map<std::string, GroupData> by_label;
   for (std::size_t r = 0; r < table.rows(); ++r) {
     if (labels[r].empty()) throw TableError(table.cell_message(r, column, "empty group label"));
@@ -59,7 +61,9 @@ std::vector<GroupData> read_binary_groups(const Table& table, const std::string&
     auto& g = by_label[labels[r]];
     g.label = labels[r];
     g.chi_f.push_back(chi[r]);
-    g.points.push_back({phi[r], eta[r], eta_err[r], phi_err[r]});
+    std::string where = fmt::format("{}:{}", table.path(), table.place(r, table.require_column("eta")).line);
+    if (!run_ids.empty() && !run_ids[r].empty()) where += fmt::format(" (run {})", run_ids[r]);
+    g.points.push_back({phi[r], eta[r], eta_err[r], phi_err[r], std::move(where)});
   }
   if (by_label.empty()) throw TableError(fmt::format("{}:1:1: table: no valid data rows", table.path()));
   std::vector<GroupData> groups;

@@ -155,6 +155,30 @@ std::string set_standard_errors(GroupFit& fit, ceres::Problem& problem, double* 
   return "";
 }
 
+// The point that fits worst at p, for the message of a group that cannot be
+// fitted: an outlier such as eta = 1e308 or an eta_err of 1e-300 (whose residual
+// overflows) stops the solver, and the user needs its row, not only its group.
+// Residuals are in units of each point's error, or of log eta without errors.
+std::string worst_point(const LogPoints& d, const std::vector<DivergencePoint>& points, double max_phi,
+                        const double* p) {
+  std::size_t worst = points.size();
+  double worst_r = -1;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    const double gap = max_phi + std::exp(p[2]) - d.phi[j];
+    double r = std::abs(d.log_eta[j] - (p[0] - p[1] * std::log(gap)));
+    if (d.weighted) r /= d.sigma[j];
+    if (!std::isfinite(r)) r = INFINITY;  // an overflowed residual is the worst
+    if (r > worst_r) worst_r = r, worst = j;
+  }
+  if (worst == points.size()) return "";
+  const DivergencePoint& w = points[worst];
+  const std::string size = !std::isfinite(worst_r) ? "overflows"
+                           : d.weighted               ? fmt::format("is {:.3g} times its error", worst_r)
+                                                      : fmt::format("is {:.3g} in log eta", worst_r);
+  return fmt::format("; worst point: {}phi = {:.6g}, eta = {:.6g}, eta_err = {:.3g}: its residual {}",
+                     w.where.empty() ? "" : w.where + ": ", w.phi, w.eta, w.eta_err, size);
+}
+
 }  // namespace
 
 GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
@@ -179,7 +203,18 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
 
   std::vector<double> w(phi.size(), 1.0);
   if (weighted)
-    for (std::size_t j = 0; j < phi.size(); ++j) w[j] = 1.0 / (d.sigma[j] * d.sigma[j]);
+    for (std::size_t j = 0; j < phi.size(); ++j) {
+      w[j] = 1.0 / (d.sigma[j] * d.sigma[j]);
+      // A relative error so small that its weight overflows (eta_err = 1e-300)
+      // would make every residual of that point infinite: name it instead.
+      if (!std::isfinite(w[j])) {
+        fit.reason = fmt::format("the weight of a point overflows: {}phi = {:.6g}, eta = {:.6g}, eta_err = {:.3g} "
+                                 "(relative error {:.3g}; give eta_err a physical size or leave it empty)",
+                                 points[j].where.empty() ? "" : points[j].where + ": ", points[j].phi,
+                                 points[j].eta, points[j].eta_err, d.sigma[j]);
+        return fit;
+      }
+    }
   const Seed seed = scan_seed(phi, log_eta, w, fit.max_phi);
   if (!weighted) {
     // Without data errors, normalise residuals by the seed's RMS so that the
@@ -221,8 +256,8 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
     return fit;
   };
   if (!converged(fit.solver))
-    return undetermined(fmt::format("solver did not converge: {} ({})", fit.solver.termination,
-                                    fit.solver.message));
+    return undetermined(fmt::format("solver did not converge: {} ({}){}", fit.solver.termination,
+                                    fit.solver.message, worst_point(d, points, fit.max_phi, p)));
   if (gap < options.min_gap)
     return undetermined(fmt::format("phic sits on its bound max(phi) = {:.6g} (gap {:.3g} < {:.3g})",
                                     fit.max_phi, gap, options.min_gap));

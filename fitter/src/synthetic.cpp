@@ -25,7 +25,7 @@ std::vector<GroupData> synthesize_binary(const BinaryTruth& truth, const Synthet
       const double phi = phic - gap + (options.phi_noise > 0 ? options.phi_noise * gauss(rng) : 0.0);
       g.chi_f.push_back(chi);
       g.points.push_back({phi, eta, options.with_errors ? options.noise * eta : kNaN,
-                          options.with_errors && options.phi_noise > 0 ? options.phi_noise : kNaN});
+                          options.with_errors && options.phi_noise > 0 ? options.phi_noise : kNaN, ""});
     }
     groups.push_back(std::move(g));
   }

@@ -74,7 +74,7 @@ TEST(DivergenceFit, PhicOnItsBoundNotDetermined) {
   std::vector<DivergencePoint> pts;
   for (int i = 0; i < 10; ++i) {
     const double phi = 0.70 + 0.01 * i;
-    pts.push_back({phi, std::pow(0.79 + 1e-9 - phi, -2.0), kNaN});
+    pts.push_back({phi, std::pow(0.79 + 1e-9 - phi, -2.0), kNaN, kNaN, ""});
   }
   const auto fit = fit_divergence("g", 0.5, 0, pts, {});
   EXPECT_FALSE(fit.determined);

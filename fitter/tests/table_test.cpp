@@ -1,6 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 #include "dst/fitter/binary_fit.hpp"
+#include "dst/fitter/divergence_fit.hpp"
 #include "dst/fitter/hash.hpp"
 #include "dst/fitter/table.hpp"
 
@@ -118,4 +123,40 @@ TEST(Table, RetainRowsKeepsLeadingAndAllRows) {
   auto all = Table::parse(csv, "T.csv");
   all.retain_rows({true, true, true});
   EXPECT_EQ(all.numeric_column("eta"), (std::vector<double>{12, 11, 10}));
+}
+
+// A group that cannot be fitted names its worst row (issue 21): one eta of 1e308
+// among points on the law eta = (0.8 - phi)^-2 stops the solver, and an eta_err of
+// 1e-300 makes its point's weight overflow. Either message gives file, line and run.
+namespace {
+std::string outlier_table(const std::string& bad_eta, const std::string& bad_eta_err) {
+  std::string text = "run_id,group,chi_f,phi,eta,eta_err\n";
+  const double phis[] = {0.70, 0.72, 0.74, 0.75, 0.76, 0.77, 0.78};
+  for (int i = 0; i < 7; ++i) {
+    const double eta = std::pow(0.8 - phis[i], -2.0);
+    const bool bad = i == 3;  // line 5 of the file
+    text += fmt::format("r{},0.5,0.4,{},{},{}\n", i, phis[i], bad ? bad_eta : fmt::format("{:.17g}", eta),
+                        bad ? bad_eta_err : fmt::format("{:.17g}", 0.01 * eta));
+  }
+  return text;
+}
+}  // namespace
+
+TEST(Table, UnfittableGroupNamesItsWorstRow) {
+  const auto huge = read_binary_groups(Table::parse(outlier_table("1e308", "1"), "T.csv"), "");
+  ASSERT_EQ(huge.size(), 1u);
+  const GroupFit fit = fit_divergence("0.5", 0.4, 0.0, huge[0].points, {});
+  EXPECT_FALSE(fit.determined);
+  EXPECT_NE(fit.reason.find("T.csv:5 (run r3)"), std::string::npos) << fit.reason;
+  EXPECT_NE(fit.reason.find("eta = 1e+308"), std::string::npos) << fit.reason;
+
+  const auto tiny = read_binary_groups(Table::parse(outlier_table("44.44", "1e-300"), "T.csv"), "");
+  const GroupFit tiny_fit = fit_divergence("0.5", 0.4, 0.0, tiny[0].points, {});
+  EXPECT_FALSE(tiny_fit.determined);
+  EXPECT_NE(tiny_fit.reason.find("weight of a point overflows: T.csv:5 (run r3)"), std::string::npos)
+      << tiny_fit.reason;
+
+  // The same table without the outlier fits: the message above is the outlier's doing.
+  const auto clean = read_binary_groups(Table::parse(outlier_table("44.444444444444443", "0.44"), "T.csv"), "");
+  EXPECT_TRUE(fit_divergence("0.5", 0.4, 0.0, clean[0].points, {}).determined);
 }

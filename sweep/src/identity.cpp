@@ -37,7 +37,7 @@ std::string Abbreviated(const std::string& text) {
 
 }  // namespace
 
-std::optional<std::string> ResultsPathProblem(const std::string& relative) {
+std::optional<std::string> ResultsPathProblem(const std::string& relative, const std::string& results_dir) {
   namespace fs = std::filesystem;
   const fs::path path(relative);
   for (auto part = path.begin(); part != path.end(); ++part) {
@@ -51,8 +51,8 @@ std::optional<std::string> ResultsPathProblem(const std::string& relative) {
     }
   }
   std::error_code ec;
-  fs::path results = fs::absolute("results", ec);
-  if (ec) results = "results";
+  fs::path results = fs::absolute(results_dir, ec);
+  if (ec) results = results_dir;
   const std::size_t full = (results / path).string().size() + kTemporarySuffix;
   if (full >= PATH_MAX) {
     return fmt::format("makes the results path '{}' {} characters long (with the writer's suffix), beyond the {} a "

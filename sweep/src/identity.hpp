@@ -23,9 +23,9 @@ bool IsSafeName(const std::string& name);
 
 // Whether the OS can create a product at `relative` (below the results folder):
 // every component, the last with WriteFileAtomically's ".tmp.<pid>" suffix, at
-// most NAME_MAX, and the whole path below the default results folder (results/ in
-// the current folder) shorter than PATH_MAX. The problem, or nothing; callers
+// most NAME_MAX, and the whole path below results_dir (loading checks the default,
+// results/ in the current folder; dst make checks its --results) shorter than PATH_MAX. The problem, or nothing; callers
 // throw it as a ConfigError at the key that made the name, before anything runs.
-std::optional<std::string> ResultsPathProblem(const std::string& relative);
+std::optional<std::string> ResultsPathProblem(const std::string& relative, const std::string& results_dir = "results");
 
 }  // namespace dst::sweep

@@ -17,6 +17,7 @@
 #include "dst/sweep/slurm.hpp"
 #include "dst/sweep/table.hpp"
 #include "dst/sweep/target_step.hpp"
+#include "identity.hpp"
 
 namespace dst::sweep {
 
@@ -153,6 +154,22 @@ bool FamilyComplete(const std::string& results_dir, const Family& family) {
 
 // The workflow and the targets named on the command line (all when none), or
 // false after printing the configuration error (file:line:col: key: message).
+// Loading checked every output's path below ./results; a --results folder is
+// checked here, before anything runs: its longest file is a run's set-aside
+// checkpoint (engine/src/checkpoint.cpp), and a target's output may be longer.
+bool ResultsFolderFits(const Workflow& workflow, const std::string& results_dir) {
+  std::vector<std::string> relative = {"runs/0123456789abcdef/checkpoint.h5.corrupt-20261223T193000Z-99"};
+  for (const Target& t : workflow.targets) relative.push_back(TargetOutput(t));
+  for (const std::string& path : relative) {
+    if (auto problem = ResultsPathProblem(path, results_dir)) {
+      fmt::print(stderr, "--results: {} {}\n",
+                 path.rfind("runs/", 0) == 0 ? "a run's longest file (runs/<id>/checkpoint.h5.corrupt-<time>)" : "the output " + path, *problem);
+      return false;
+    }
+  }
+  return true;
+}
+
 bool LoadSelected(const std::string& workflow_path, const MakeOptions& options, Workflow* workflow,
                   std::vector<const Target*>* targets) {
   try {
@@ -172,7 +189,7 @@ bool LoadSelected(const std::string& workflow_path, const MakeOptions& options, 
     fmt::print(stderr, "{}\n", e.what());
     return false;
   }
-  return true;
+  return ResultsFolderFits(*workflow, options.results_dir);
 }
 
 // Target name -> why it is forced: every selected target with --forceall, else

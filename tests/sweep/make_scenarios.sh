@@ -199,6 +199,15 @@ YAML
     expect_in "--jobs: Value $j not in range" "$out"
   done
   [ ! -e res ] || fail "a bad -j touched results/"
+  # A --results folder so deep that a run's files would pass PATH_MAX (4096):
+  # refused before anything runs, with the path cut short in the message.
+  deep=$WORK; for i in $(seq 17); do deep=$deep/$(printf 'r%.0s' $(seq 240)); done
+  out=$("$DST" make fam.yaml --results "$deep" 2>&1); code=$?
+  [ $code -eq 2 ] || fail "deep --results: exit $code, expected 2: $out"
+  expect_in "--results: a run's longest file (runs/<id>/checkpoint.h5.corrupt-<time>) makes the results path" "$out"
+  expect_in "(PATH_MAX): shorten it" "$out"
+  [ "${#out}" -lt 600 ] || fail "the message repeats the whole path: $out"
+  expect_calls 0
   ;;
 figure_target)
   write_family fam "[0.01, 0.02]"

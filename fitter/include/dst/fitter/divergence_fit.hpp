@@ -19,6 +19,9 @@ struct DivergencePoint {
   double eta = kNaN;
   double eta_err = kNaN;  // absolute error of eta; NaN when the table has none
   double phi_err = kNaN;  // standard error of phi; NaN when the table has none
+  // Where the point came from ("table.csv:7 (run 2b6382bf15bec060)"), so a group
+  // that cannot be fitted names its worst row; empty for points made in code.
+  std::string where;
 };
 
 struct DivergenceOptions {
