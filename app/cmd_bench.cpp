@@ -81,9 +81,15 @@ int PlanBench(const BenchArgs& a) {
   return kExitOk;
 }
 
-// CPU per unit strain of explicit Euler and of rkc (default stages and damping),
-// both at the production dt_factor 0.4, on the 948-disk scene at J = 1e-3 and 1e-4,
-// measured in this one run: the ratio is the lever the rkc integrator buys.
+// The rkc stage count the accuracy charts chose near jamming: at J = 1e-3 and 1e-4
+// s = 24 leaves no observable outside its tolerance (results/accuracy_rkc/, like the
+// run files' default s = 16), and s = 32 does (z under the CLM at 1e-3).
+constexpr int kChartedRkcStages = 24;
+
+// CPU per unit strain of explicit Euler and of rkc (the default s = 16 and the
+// charted s = 24, damping 2), all at the production dt_factor 0.4, on the 948-disk
+// scene at J = 1e-3 and 1e-4, measured in this one run: the ratio is the lever the
+// rkc integrator buys.
 nlohmann::json PerStrain(const std::string& work, double seconds, bool quiet) {
   nlohmann::json rows = nlohmann::json::array();
   if (!quiet) fmt::print("\n{:>8} {:>9} {:>14} {:>12} {:>10}\n", "J", "integr.", "evals/strain", "s/strain", "speedup");
@@ -96,8 +102,10 @@ nlohmann::json PerStrain(const std::string& work, double seconds, bool quiet) {
     const RunArchive scene = PrepareScene(euler, dir);
     RunConfig rkc = euler;
     rkc.run.integrator = Integrator::kRkc;
+    RunConfig rkc_charted = rkc;
+    rkc_charted.run.rkc_stages = kChartedRkcStages;
     double euler_per_strain = 0.0;
-    for (const RunConfig* c : {&euler, &rkc}) {
+    for (const RunConfig* c : {&euler, &rkc, &rkc_charted}) {
       const StepTiming probe = TimeSteps(*c, scene, 20);
       const long steps = std::max<long>(50, static_cast<long>(seconds / (probe.seconds / 20.0)));
       const StepTiming t = TimeSteps(*c, scene, steps);
@@ -114,7 +122,8 @@ nlohmann::json PerStrain(const std::string& work, double seconds, bool quiet) {
                       {"seconds_per_strain", t.seconds_per_strain},
                       {"speedup_over_euler", speedup}});
       if (!quiet)
-        fmt::print("{:>8.0e} {:>9} {:>14.4g} {:>12.4g} {:>10.2f}\n", J, ToString(c->run.integrator),
+        fmt::print("{:>8.0e} {:>9} {:>14.4g} {:>12.4g} {:>10.2f}\n", J,
+                   c == &euler ? std::string("euler") : fmt::format("rkc s{}", c->run.rkc_stages),
                    t.evaluations_per_strain, t.seconds_per_strain, speedup);
     }
   }
@@ -194,12 +203,17 @@ int BenchCommand(const BenchArgs& a) {
   }
   if (a.per_strain) {
     out["per_strain"] = PerStrain(work, a.seconds, a.json);
-    // euler's seconds per strain over rkc's at the defaults, measured in this run:
-    // rkc_speedup_per_strain_J1e-3 and _J1e-4.
-    for (const auto& row : out["per_strain"])
-      if (row["integrator"] == "rkc")
-        out[fmt::format("rkc_speedup_per_strain_J1e{}", std::lround(std::log10(row["J"].get<double>())))] =
-            row["speedup_over_euler"];
+    // euler's seconds per strain over rkc's, measured in this run: at the charted
+    // stage count rkc_speedup_per_strain_J1e-3 and _J1e-4, at the run files' default
+    // s = 16 the same names with _s16.
+    for (const auto& row : out["per_strain"]) {
+      if (row["integrator"] != "rkc") continue;
+      const long exponent = std::lround(std::log10(row["J"].get<double>()));
+      const bool charted = row["rkc_stages"] == kChartedRkcStages;
+      const std::string suffix = charted ? "" : fmt::format("_s{}", row["rkc_stages"].get<int>());
+      out[fmt::format("rkc_speedup_per_strain_J1e{}{}", exponent, suffix)] = row["speedup_over_euler"];
+    }
+    out["rkc_charted_stages"] = kChartedRkcStages;
   }
   if (a.json) fmt::print("{}\n", out.dump(2));
   return kExitOk;

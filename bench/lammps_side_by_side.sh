@@ -55,6 +55,6 @@ print(f"per unit strain at equal stiffness: dst is {lm/dm*per_strain_steps_ratio
 for J in ("1e-3", "1e-4"):
     rkc = per_strain.get(f"rkc_speedup_per_strain_J{J}")
     if rkc:
-        print(f"  with run.integrator: rkc at J = {J}: {rkc:.1f}x less CPU per strain than dst's Euler, "
+        print(f"  with run.integrator: rkc (s = {per_strain.get('rkc_charted_stages', 16)}) at J = {J}: {rkc:.1f}x less CPU per strain than dst's Euler, "
               f"so {lm/dm*per_strain_steps_ratio*rkc:.0f}x faster than LAMMPS per unit strain")
 PY

@@ -24,7 +24,7 @@ from report_fits import (binary_fit_section, binary_fit_variants_section, clm_pr
 
 def claims_table(claims):
     """The report's first table: each claim of the paper, our number, the verdict. The
-    rules: b's by dst_results.paper.b_verdict (95 % intervals of the paper's two-stage
+    rules: b's by dst_results.paper.b_interval_verdict (95 % profile intervals of the paper's two-stage
     estimator), data against a model by within_errors_verdict (binomial count within
     2σ), the qualitative claims by whether every series behaves as the paper says."""
     if not claims:

@@ -29,12 +29,14 @@ def b_verdicts(fit):
                         f"{key} not determined by the two-stage fit ({law.get('reason', '?')}): cannot tell"))
             continue
         e = law["b"]
-        verdict, low, high = paper.b_verdict(e["value"], e["err"], paper_b)
-        ours = f"{e['value']:.2f} ± {e['err']:.2g}, 95 % [{low:.2f}, {high:.2f}]"
+        low, high, kind = paper.b_interval(law)
+        verdict, low, high = paper.b_interval_verdict(low, high, paper_b)
+        ends = f"[{'–∞' if low is None else f'{low:.2f}'}, {'∞' if high is None else f'{high:.2f}'}]"
+        ours = f"{e['value']:.2f} ± {e['err']:.2g}, 95 % {ends} ({kind})"
         out.append((key, ours, verdict, f"{key} = {ours}: "
                      + {"agrees": f"agrees with {paper_b}", "differs": f"differs from {paper_b}",
-                        "cannot tell": f"cannot tell (the interval is wider than ±{paper.MAX_HALF_WIDTH:.0%} "
-                                       f"of {paper_b})"}[verdict]))
+                        "cannot tell": f"cannot tell (the interval is unbounded or wider than "
+                                       f"±{paper.MAX_HALF_WIDTH:.0%} of {paper_b})"}[verdict]))
     return out
 
 

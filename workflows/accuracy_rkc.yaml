@@ -9,9 +9,10 @@ targets:
   accuracy_rkc_euler: {family: accuracy_rkc_euler.yaml}
   accuracy_rkc_s16: {family: accuracy_rkc_s16.yaml}
   accuracy_rkc_s8: {family: accuracy_rkc_s8.yaml}
+  accuracy_rkc_s24: {family: accuracy_rkc_s24.yaml}
   accuracy_rkc_s32: {family: accuracy_rkc_s32.yaml}
   accuracy_rkc_weak: {family: accuracy_rkc_weak.yaml}
   accuracy_rkc_figures:
     figure: ../scripts/figures/accuracy_rkc.py
-    inputs: [accuracy_rkc_euler, accuracy_rkc_s16, accuracy_rkc_s8, accuracy_rkc_s32, accuracy_rkc_weak]
+    inputs: [accuracy_rkc_euler, accuracy_rkc_s16, accuracy_rkc_s8, accuracy_rkc_s24, accuracy_rkc_s32, accuracy_rkc_weak]
     output: accuracy_rkc

@@ -47,7 +47,61 @@ std::array<double, 3> scan_seed(const std::vector<CombinationPoint>& pts,
   return best;
 }
 
+// Where the profile crosses `threshold` between b_in (below it) and b_out (above it):
+// bisection in log b.
+double profile_crossing(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b_in,
+                        double b_out, double threshold) {
+  double lo = std::log(b_in), hi = std::log(b_out);
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (combination_profile_chi2(pts, w, std::exp(mid)) <= threshold ? lo : hi) = mid;
+  }
+  return std::exp(0.5 * (lo + hi));
+}
+
+// The 95 % profile interval of b (CombinationFit::b_profile_low/high): walk out
+// from the fitted b on a log grid of 1 % steps until the profile passes the
+// threshold, then bisect; a side that never passes it before 1e-3 or 1e3 is NaN.
+void set_profile_interval(CombinationFit& fit, const std::vector<CombinationPoint>& pts, const std::vector<double>& w,
+                          double scale) {
+  constexpr double kChi2OneDof95 = 3.841459;
+  constexpr double kStep = 1.01, kBMin = 1e-3, kBMax = 1e3;
+  const double b_fit = fit.b.value;
+  const double chi2_min = combination_profile_chi2(pts, w, b_fit);
+  const double threshold = chi2_min + kChi2OneDof95 * scale;
+  auto walk = [&](double direction_step) {
+    double inside = b_fit;
+    for (double b = b_fit * direction_step; b >= kBMin && b <= kBMax; b *= direction_step) {
+      if (combination_profile_chi2(pts, w, b) > threshold) return profile_crossing(pts, w, inside, b, threshold);
+      inside = b;
+    }
+    return kNaN;
+  };
+  fit.b_profile_low = walk(1.0 / kStep);
+  fit.b_profile_high = walk(kStep);
+  fit.b_profile_computed = true;
+}
+
 }  // namespace
+
+double combination_profile_chi2(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b) {
+  double a11 = 0, a12 = 0, a22 = 0, r1 = 0, r2 = 0;
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    const double g = combination_weight(pts[j].chi, b), h = 1 - g;
+    a11 += w[j] * g * g; a12 += w[j] * g * h; a22 += w[j] * h * h;
+    r1 += w[j] * g * pts[j].y; r2 += w[j] * h * pts[j].y;
+  }
+  const double det = a11 * a22 - a12 * a12;
+  if (!(std::abs(det) > 1e-300)) return INFINITY;
+  const double yf = (r1 * a22 - r2 * a12) / det, ynf = (a11 * r2 - a12 * r1) / det;
+  double chi2 = 0;
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    const double g = combination_weight(pts[j].chi, b);
+    const double r = pts[j].y - yf * g - ynf * (1 - g);
+    chi2 += w[j] * r * r;
+  }
+  return chi2;
+}
 
 double CombinationLaw::operator()(double chi) const {
   const double g = combination_weight(chi, b);
@@ -118,6 +172,12 @@ CombinationFit fit_combination(const std::string& quantity,
   if (!(fit.b.err < 10 * b) || b < 1e-3 || b > 1e3)
     return undetermined(fmt::format("exponent b = {:.3g} +- {:.3g} not determined", b, fit.b.err));
   fit.determined = true;
+  if (loss == Loss::none) {
+    // The chi^2 Ceres minimised: weights 1/err^2, or 1/sigma_unweighted^2.
+    std::vector<double> chi2_weights(points.size(), 1.0 / (sigma_unweighted * sigma_unweighted));
+    if (weighted) chi2_weights = w;
+    set_profile_interval(fit, points, chi2_weights, scale);
+  }
   return fit;
 }
 
@@ -130,6 +190,11 @@ nlohmann::json to_json(const CombinationFit& fit) {
     j["frictionless"] = to_json(fit.frictionless);
     j["b"] = to_json(fit.b);
     j["covariance_f_nf_b"] = fit.covariance;
+    if (fit.b_profile_computed) {
+      auto bound = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      j["b_profile_95"] = {{"low", bound(fit.b_profile_low)}, {"high", bound(fit.b_profile_high)},
+                           {"rule", "chi2(b) - chi2_min <= 3.84 x covariance scale; null: unbounded within [1e-3, 1e3]"}};
+    }
   } else {
     j["reason"] = fit.reason;
   }

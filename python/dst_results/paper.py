@@ -28,22 +28,41 @@ import math
 
 # How our b is compared with the paper's, fixed before the low-J data exist (issue 20):
 # the paper's own estimator (Eq. 2 per chi_f group, then phic, k and m each fitted to
-# Eq. 3: our two-stage fit), its 95 % interval, and an interval no wider than half
-# the paper's value on each side, else the comparison "cannot tell".
+# Eq. 3: our two-stage fit), its 95 % interval (profile likelihood where the fit has
+# it: b's likelihood is not Gaussian when b is weakly determined), and an interval no
+# wider than half the paper's value on each side, else the comparison "cannot tell".
 INTERVAL_SIGMAS = 1.959964  # two-sided 95 % of a normal distribution
 MAX_HALF_WIDTH = 0.5  # of the paper's value
 
 
 def b_verdict(value, err, paper):
-    """(verdict, low, high) for a fitted b = value ± err against the paper's b:
-    "cannot tell" when the 95 % interval's half-width exceeds 50 % of the paper's
-    value (it could not tell b from half or 1.5 times the paper's), else "agrees"
-    when the interval contains the paper's value and "differs" when it does not."""
+    """(verdict, low, high) for a fitted b = value ± err against the paper's b, on
+    the Gaussian 95 % interval value ± 1.96 err (for fits without a profile
+    interval; b_interval_verdict gives the rule)."""
     half = INTERVAL_SIGMAS * err
-    low, high = value - half, value + half
-    if half > MAX_HALF_WIDTH * paper:
+    return b_interval_verdict(value - half, value + half, paper)
+
+
+def b_interval_verdict(low, high, paper):
+    """(verdict, low, high) for a 95 % interval [low, high] of b against the paper's
+    b: "cannot tell" when the interval is unbounded on a side (None) or its
+    half-width exceeds 50 % of the paper's value (it could not tell b from half or
+    1.5 times the paper's), else "agrees" when it contains the paper's value and
+    "differs" when it does not."""
+    if low is None or high is None or (high - low) / 2 > MAX_HALF_WIDTH * paper:
         return "cannot tell", low, high
     return ("agrees" if low <= paper <= high else "differs"), low, high
+
+
+def b_interval(law):
+    """(low, high, kind) of a two-stage combination law in FIT.json: the 95 %
+    profile-likelihood interval where the fitter computed it (None for a side
+    unbounded within [1e-3, 1e3]), else value ± 1.96 err."""
+    prof = law.get("b_profile_95")
+    if prof is not None:
+        return prof.get("low"), prof.get("high"), "profile likelihood"
+    b = law["b"]
+    return b["value"] - INTERVAL_SIGMAS * b["err"], b["value"] + INTERVAL_SIGMAS * b["err"], "±1.96 σ"
 
 
 def binomial_quantile(n, p, q):

@@ -10,7 +10,7 @@ exponents: the paper's estimator (the two-stage fit: Eq. 2 per chi_f group, then
            Eq. 3 for phic, k and m) gives b_phic, b_k and b_m whose 95 % intervals
            contain the paper's 2, 0.4 and 2.2 and are at most 50 % of that value wide
            on each side; a wider interval fails as "cannot tell", never passes.
-The rule (python/dst_results/paper.py, b_verdict) was fixed before the low-J data
+The rule (python/dst_results/paper.py, b_interval_verdict, on the profile interval b_interval) was fixed before the low-J data
 existed (issue 20) and is never tuned to data; the report states its verdicts.
 """
 import json
@@ -22,7 +22,7 @@ import tempfile
 
 # The paper's values and the rule live with the reader (python/dst_results/paper.py),
 # where the report reads them too; ctest puts python/ on PYTHONPATH.
-from dst_results.paper import B_EXPONENTS as PAPER, b_verdict  # noqa: E402
+from dst_results.paper import B_EXPONENTS as PAPER, b_interval, b_interval_verdict  # noqa: E402
 
 
 def main():
@@ -78,10 +78,12 @@ def main():
                 ok = False
                 continue
             v, e = law["b"]["value"], law["b"]["err"]
-            verdict, low, high = b_verdict(v, e, paper)
+            low, high, kind = b_interval(law)
+            verdict, low, high = b_interval_verdict(low, high, paper)
             ok &= verdict == "agrees"
             joint = fit.get(key) or {}
-            print(f"{key}: two-stage {v:.3f} ± {e:.3f}, 95 % [{low:.3f}, {high:.3f}]; paper {paper}: {verdict}"
+            ends = f"[{'-inf' if low is None else f'{low:.3f}'}, {'inf' if high is None else f'{high:.3f}'}]"
+            print(f"{key}: two-stage {v:.3f} ± {e:.3f}, 95 % {ends} ({kind}); paper {paper}: {verdict}"
                   + (f" (joint fit, beside it: {joint['value']:.3f} ± {joint['err']:.3f})"
                      if joint.get("value") is not None else ""))
     print("ok" if ok else "FAIL")

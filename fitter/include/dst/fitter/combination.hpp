@@ -42,8 +42,22 @@ struct CombinationFit {
   bool determined = false;
   std::string reason;
   SolverReport solver;
+  // 95 % profile-likelihood interval of b: where the weighted chi^2 minimised over
+  // (y_f, y_nf) at fixed b rises by at most 3.84 (chi^2 with one degree of freedom)
+  // times the covariance scale (the Birge ratio squared, as for b.err). NaN where
+  // the profile stays below the threshold out to b = 1e-3 or 1e3 (the side is
+  // unbounded); both NaN when not computed (a robust loss, or undetermined).
+  // b's likelihood is far from Gaussian when b is weakly determined, so this, not
+  // b +- 1.96 err, is the interval compared with the paper (docs/fitting.md).
+  double b_profile_low = kNaN, b_profile_high = kNaN;
+  bool b_profile_computed = false;
   CombinationLaw law() const { return {frictional.value, frictionless.value, b.value}; }
 };
+
+// The weighted chi^2 of the law at fixed b, minimised over (y_f, y_nf): linear
+// least squares. Weights 1/err^2 (or 1 / sigma^2 for unweighted points).
+double combination_profile_chi2(const std::vector<CombinationPoint>& points, const std::vector<double>& weights,
+                                double b);
 
 // Weighted fit of y(chi); needs at least 4 points (parameters + 1).
 // b is fitted as b = exp(beta) so that it stays positive without a bound.
