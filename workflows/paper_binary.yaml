@@ -25,8 +25,14 @@ values:
 # (results/accuracy_rkc/, summarised in results/README.md). The paper's regime
 # (J <= 3e-5): 20000 eta0/P is 0.2 strain at J = 1e-5, so allow 2e5 (2 strain) and
 # average at least 5e4, and settle by time, not by half a strain of Euler.
+# At J = 1e-4 (and down to 5e-5) rkc takes s = 24 stages, which the chart holds there
+# as it holds s = 16 (results/accuracy_rkc/: no observable outside at 1e-3 and 1e-4) for
+# 1.5x fewer force evaluations per strain; at J = 1e-5 s = 24 moves phi under mu = 1
+# (results/accuracy_rkc_low/), so below 5e-5 it stays s = 16.
 overrides:
   - when: {J: {max: 1.0e-4}}
     set: {run.integrator: rkc}
+  - when: {J: {min: 5.0e-5, max: 1.0e-4}}
+    set: {run.rkc_stages: 24}
   - when: {J: {max: 4.0e-5}}
     set: {run.max_time: 200000, run.min_measure_time: 50000, run.settle_strain: 0.02}

@@ -13,3 +13,7 @@ values:
   J: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}
   # Two seeds per state point, as paper_clm_pd.
   system.seed: [1, 2]
+# At J = 1e-4 rkc (s = 16), as paper_clm_pd (which says why).
+overrides:
+  - when: {J: {min: 5.0e-5, max: 1.0e-4}}
+    set: {run.integrator: rkc}

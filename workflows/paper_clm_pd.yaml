@@ -24,5 +24,7 @@ values:
 overrides:
   - when: {J: {min: 5.0e-5, max: 1.0e-4}}
     set: {run.integrator: rkc}
+  # s = 16, not the s = 24 the chart also holds at 1e-4 (paper_binary): the runs below
+  # warm-start from these, so another s would change their ids and redo them.
   - when: {J: {max: 4.0e-5}}
     set: {run.max_time: 200000, run.min_measure_time: 50000, run.settle_strain: 0.02}

@@ -15,3 +15,7 @@ values:
   J: [1.0e-4, 3.0e-4, 2.0e-3, 5.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
   # Two seeds per state point, as paper_clm_gd.
   system.seed: [1, 2]
+# At J = 1e-4 rkc (s = 16), as paper_clm_pd (which says why).
+overrides:
+  - when: {J: {min: 5.0e-5, max: 1.0e-4}}
+    set: {run.integrator: rkc}

@@ -15,3 +15,7 @@ values:
   # 0.7 and 0.9 (chi_f ~ 0.5, 0.8) sample the binary law where most CLM runs lie
   # (chi_f > 0.7, figure s8) and where chi^b changes fastest.
   frictional_fraction: [0, 0.2, 0.4, 0.6, 0.7, 0.8, 0.9, 1]
+# The runs at J = 1e-4 are those of paper_binary (the same overrides, the same ids).
+overrides:
+  - when: {J: {min: 5.0e-5, max: 1.0e-4}}
+    set: {run.integrator: rkc, run.rkc_stages: 24}

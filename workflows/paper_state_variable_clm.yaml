@@ -12,3 +12,7 @@ base:
 values:
   fcl: [0.01, 0.03, 0.1, 0.3, 1, 3]
   J: {from: 1.0e-4, to: 1.0e-1, points: 7, spacing: log}
+# The runs at J = 1e-4 are those of paper_clm_pd (the same overrides, the same ids).
+overrides:
+  - when: {J: {min: 5.0e-5, max: 1.0e-4}}
+    set: {run.integrator: rkc}
