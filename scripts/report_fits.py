@@ -17,10 +17,26 @@ from dst_results import paper  # noqa: E402
 from report_common import PAPER_B, fmt  # noqa: E402
 
 
-def b_verdicts(fit):
+def b_systematic(law, low_j_law):
+    """The systematic error of a two-stage b (docs/fitting.md): the largest shift of b
+    over the fitter's variants (unweighted, each group left out; FIT.json
+    b_systematics) and the fit restricted to J <= 0.01 (fits/binary_low_J.json), or
+    None where no variant is determined."""
+    shifts = []
+    syst = (law.get("b_systematics") or {}).get("systematic")
+    if syst is not None:
+        shifts.append(syst)
+    if low_j_law and low_j_law.get("determined"):
+        shifts.append(abs(low_j_law["b"]["value"] - law["b"]["value"]))
+    return max(shifts) if shifts else None
+
+
+def b_verdicts(fit, fit_low_j=None):
     """Each b of the two-stage fit (the paper's estimator) against the paper's, by the
     rule of the test paper.b_exponents (python/dst_results/paper.py): a list of
-    (key, our value as text, verdict, sentence)."""
+    (key, our value as text, verdict, sentence). The systematic spread over the
+    variants is quoted beside the statistical interval, as its own error; the
+    verdict is the statistical interval's, as the rule fixed before the data says."""
     out = []
     for key, paper_b in PAPER_B.items():
         law = fit.get("two_stage", {}).get(key[2:], {})
@@ -32,7 +48,9 @@ def b_verdicts(fit):
         low, high, kind = paper.b_interval(law)
         verdict, low, high = paper.b_interval_verdict(low, high, paper_b)
         ends = f"[{'–∞' if low is None else f'{low:.2f}'}, {'∞' if high is None else f'{high:.2f}'}]"
-        ours = f"{e['value']:.2f} ± {e['err']:.2g}, 95 % {ends} ({kind})"
+        syst = b_systematic(law, ((fit_low_j or {}).get("two_stage") or {}).get(key[2:]))
+        ours = (f"{e['value']:.2f} ± {e['err']:.2g}, 95 % {ends} ({kind})"
+                + ("" if syst is None else f", systematic ± {syst:.2g}"))
         out.append((key, ours, verdict, f"{key} = {ours}: "
                      + {"agrees": f"agrees with {paper_b}", "differs": f"differs from {paper_b}",
                         "cannot tell": f"cannot tell (the interval is unbounded or wider than "
@@ -123,7 +141,7 @@ def binary_fit_section(w, R, brief, claims):
             else:
                 w(f"| {g['group']} | | {g.get('points')} | not determined: {g.get('reason')} | | |")
         w("")
-        verdicts = b_verdicts(fit)
+        verdicts = b_verdicts(fit, dstfig.read_json(os.path.join(R, "fits", "binary_low_J.json")))
         verdict = [sentence for _, _, _, sentence in verdicts]
         for key, ours, state, _ in verdicts:
             claims.append((f"{key} ≈ {PAPER_B[key]:g} (Eq. 3; the two-stage fit, as the paper fits)", ours, state))

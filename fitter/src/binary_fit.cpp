@@ -37,9 +37,9 @@ CombinationSet fit_two_stage(const std::vector<GroupFit>& groups) {
     m.push_back({g.chi, g.m.value, g.m.err});
   }
   CombinationSet set;
-  set.phic = fit_combination("phic", phic, Loss::none, 1.0);
-  set.k = fit_combination("k", k, Loss::none, 1.0);
-  set.m = fit_combination("m", m, Loss::none, 1.0);
+  set.phic = fit_combination_with_systematics("phic", phic);
+  set.k = fit_combination_with_systematics("k", k);
+  set.m = fit_combination_with_systematics("m", m);
   return set;
 }
 

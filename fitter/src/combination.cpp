@@ -181,6 +181,29 @@ CombinationFit fit_combination(const std::string& quantity,
   return fit;
 }
 
+CombinationFit fit_combination_with_systematics(const std::string& quantity,
+                                                const std::vector<CombinationPoint>& points) {
+  CombinationFit fit = fit_combination(quantity, points, Loss::none, 1.0);
+  if (!fit.determined) return fit;
+  double spread = -1;
+  auto consider = [&](const CombinationFit& variant) {
+    if (!variant.determined) return kNaN;
+    spread = std::max(spread, std::abs(variant.b.value - fit.b.value));
+    return variant.b.value;
+  };
+  std::vector<CombinationPoint> unweighted = points;
+  for (auto& p : unweighted) p.err = kNaN;  // no errors: equal weights (fit_combination)
+  fit.b_unweighted = consider(fit_combination(quantity, unweighted, Loss::none, 1.0));
+  for (std::size_t drop = 0; drop < points.size(); ++drop) {
+    std::vector<CombinationPoint> rest;
+    for (std::size_t j = 0; j < points.size(); ++j)
+      if (j != drop) rest.push_back(points[j]);
+    fit.b_leave_one_out.push_back(consider(fit_combination(quantity, rest, Loss::none, 1.0)));
+  }
+  fit.b_systematic = spread >= 0 ? spread : kNaN;
+  return fit;
+}
+
 nlohmann::json to_json(const CombinationFit& fit) {
   nlohmann::json j;
   j["quantity"] = fit.quantity;
@@ -194,6 +217,16 @@ nlohmann::json to_json(const CombinationFit& fit) {
       auto bound = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
       j["b_profile_95"] = {{"low", bound(fit.b_profile_low)}, {"high", bound(fit.b_profile_high)},
                            {"rule", "chi2(b) - chi2_min <= 3.84 x covariance scale; null: unbounded within [1e-3, 1e3]"}};
+    }
+    if (!fit.b_leave_one_out.empty()) {
+      auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      nlohmann::json loo = nlohmann::json::array();
+      for (double v : fit.b_leave_one_out) loo.push_back(number(v));
+      j["b_systematics"] = {{"unweighted", number(fit.b_unweighted)},
+                            {"leave_one_group_out", loo},
+                            {"systematic", number(fit.b_systematic)},
+                            {"rule", "largest |b_variant - b| over the determined variants (unweighted, "
+                                     "each group left out); null: none determined"}};
     }
   } else {
     j["reason"] = fit.reason;

@@ -88,3 +88,26 @@ TEST(ProfileInterval, NotComputedUnderARobustLoss) {
   EXPECT_FALSE(fit.b_profile_computed);
   EXPECT_TRUE(std::isnan(fit.b_profile_low) && std::isnan(fit.b_profile_high));
 }
+
+// The systematic spread of b (fit_combination_with_systematics): one leave-one-out
+// fit per group and the unweighted fit; the systematic error is the largest shift.
+// One group pushed off the law by 10 errors: the fit leaving it out recovers the
+// clean b, so the spread covers the shift that group caused.
+TEST(Systematics, LeaveOneOutRecoversTheCleanExponent) {
+  std::mt19937_64 rng(8);
+  auto points = noisy_law({0.78, 0.84, 2.0}, 10, 0.001, rng);
+  const auto clean = fit_combination_with_systematics("phic", points);
+  ASSERT_TRUE(clean.determined) << clean.reason;
+  ASSERT_EQ(clean.b_leave_one_out.size(), points.size());
+  double largest = std::abs(clean.b_unweighted - clean.b.value);
+  for (double b : clean.b_leave_one_out) largest = std::max(largest, std::abs(b - clean.b.value));
+  EXPECT_DOUBLE_EQ(clean.b_systematic, largest);
+
+  points[7].y += 10 * points[7].err;
+  const auto pulled = fit_combination_with_systematics("phic", points);
+  ASSERT_TRUE(pulled.determined) << pulled.reason;
+  const double shift = std::abs(pulled.b.value - clean.b.value);
+  ASSERT_GT(shift, clean.b.err) << "the pulled group must move b for this test to mean anything";
+  EXPECT_LT(std::abs(pulled.b_leave_one_out[7] - clean.b.value), clean.b.err);
+  EXPECT_GE(pulled.b_systematic, 0.8 * shift);
+}

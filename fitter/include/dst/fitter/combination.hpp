@@ -51,6 +51,13 @@ struct CombinationFit {
   // b +- 1.96 err, is the interval compared with the paper (docs/fitting.md).
   double b_profile_low = kNaN, b_profile_high = kNaN;
   bool b_profile_computed = false;
+  // The spread of b over the justified variants of the same fit (docs/fitting.md):
+  // the fit without weights and each fit leaving one group out (jackknife). The
+  // systematic error is the largest |b_variant - b| of those that are determined;
+  // NaN when none is. The J-range variant is another table (fits/binary_low_J.json).
+  double b_unweighted = kNaN;
+  std::vector<double> b_leave_one_out;  // NaN where that fit is not determined
+  double b_systematic = kNaN;
   CombinationLaw law() const { return {frictional.value, frictionless.value, b.value}; }
 };
 
@@ -64,6 +71,11 @@ double combination_profile_chi2(const std::vector<CombinationPoint>& points, con
 CombinationFit fit_combination(const std::string& quantity,
                                const std::vector<CombinationPoint>& points, Loss loss,
                                double loss_scale);
+
+// fit_combination plus CombinationFit's systematic variants (unweighted, leave
+// one group out): the two-stage fit the paper comparison uses.
+CombinationFit fit_combination_with_systematics(const std::string& quantity,
+                                                const std::vector<CombinationPoint>& points);
 
 nlohmann::json to_json(const CombinationFit& fit);
 
