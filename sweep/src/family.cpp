@@ -373,6 +373,11 @@ class FamilyExpander {
   void ExpandProduct(Family& family) {
     const std::string base_dir = std::filesystem::path(file_).parent_path().string();
     std::vector<std::size_t> index(axes_.size(), 0);
+    // Room for every run up front: growing the vector moved each run (a few hundred
+    // bytes of strings and numbers) about once more per run, 3 % of planning.
+    std::size_t count = axes_.empty() ? 0 : 1;
+    for (const Axis& axis : axes_) count *= axis.values.size();  // CheckLimit bounded the product
+    family.runs.reserve(count);
     // The schema guarantees at least one axis, each with at least one value.
     while (!axes_.empty()) {
       std::map<std::string, const YAML::Node*> point;
@@ -433,16 +438,16 @@ class FamilyExpander {
         });
         std::string previous;
         for (std::size_t i : members) {
-          PlannedRun run = family.runs[i];
+          PlannedRun run = std::move(family.runs[i]);  // each run is in exactly one chain
           run.warm_start_from_id = previous;
-          run.id = RunId(run.resolved.config, previous);
+          run.id = RunId(run.resolved, previous);
           previous = run.id;
           ordered.push_back(std::move(run));
         }
       }
       family.runs = std::move(ordered);
     } else {
-      for (PlannedRun& run : family.runs) run.id = RunId(run.resolved.config);
+      for (PlannedRun& run : family.runs) run.id = RunId(run.resolved);
     }
     std::map<std::string, std::string> seen;
     for (const PlannedRun& run : family.runs) {

@@ -1,5 +1,6 @@
 #include "identity.hpp"
 
+#include <cassert>
 #include <climits>
 #include <filesystem>
 #include <regex>
@@ -10,14 +11,31 @@
 
 namespace dst::sweep {
 
-std::string RunIdentityText(const RunConfig& config, const std::string& warm_start_from_id) {
-  std::string text = CanonicalYaml(config) + "physics_version=" + std::to_string(dst::kPhysicsVersion);
+namespace {
+
+std::string IdentityTextOf(const std::string& canonical_yaml, const std::string& warm_start_from_id) {
+  std::string text = canonical_yaml + "physics_version=" + std::to_string(dst::kPhysicsVersion);
   if (!warm_start_from_id.empty()) text += "\nwarm_start_from=" + warm_start_from_id;
   return text;
 }
 
+std::string IdOf(const std::string& identity_text) {
+  return Sha256Hex(identity_text).substr(0, kRunIdHexDigits);
+}
+
+}  // namespace
+
+std::string RunIdentityText(const RunConfig& config, const std::string& warm_start_from_id) {
+  return IdentityTextOf(CanonicalYaml(config), warm_start_from_id);
+}
+
 std::string RunId(const RunConfig& config, const std::string& warm_start_from_id) {
-  return Sha256Hex(RunIdentityText(config, warm_start_from_id)).substr(0, kRunIdHexDigits);
+  return IdOf(RunIdentityText(config, warm_start_from_id));
+}
+
+std::string RunId(const ResolvedRun& resolved, const std::string& warm_start_from_id) {
+  assert(resolved.resolved_yaml == CanonicalYaml(resolved.config));
+  return IdOf(IdentityTextOf(resolved.resolved_yaml, warm_start_from_id));
 }
 
 bool IsSafeName(const std::string& name) {

@@ -8,6 +8,8 @@
 
 namespace dst::sweep {
 
+struct ResolvedRun;
+
 inline constexpr int kRunIdHexDigits = 16;
 
 // First 16 hex digits of Sha256Hex(CanonicalYaml(config) + "physics_version=" +
@@ -17,6 +19,9 @@ inline constexpr int kRunIdHexDigits = 16;
 // warm-started run must be empty here (the path is filled in only at execution).
 std::string RunIdentityText(const dst::RunConfig& config, const std::string& warm_start_from_id = "");
 std::string RunId(const dst::RunConfig& config, const std::string& warm_start_from_id = "");
+// The same id from a resolved run's canonical text (resolved_yaml, which must be
+// CanonicalYaml(config)), without writing the canonical form a second time.
+std::string RunId(const ResolvedRun& resolved, const std::string& warm_start_from_id = "");
 
 // Family, target and file names that may become paths below results/.
 bool IsSafeName(const std::string& name);

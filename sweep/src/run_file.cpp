@@ -4,6 +4,7 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -83,19 +84,73 @@ YAML::Node FindKey(const YAML::Node& root, const std::string& key_path) {
 
 SourceLocation LocationOfKey(const RunTreeSource& source, const YAML::Node& root, const std::string& key_path);
 
+template <class Enum, std::size_t N>
+std::optional<Enum> FindByToString(const std::string& keyword, const Enum (&values)[N]) {
+  for (Enum v : values)
+    if (keyword == ToString(v)) return v;
+  return std::nullopt;
+}
+
+// The enum value a run-file keyword names, if the engine knows it.
+template <class Enum>
+std::optional<Enum> EnumFromKeyword(const std::string& keyword);
+template <>
+std::optional<FrictionModel> EnumFromKeyword<FrictionModel>(const std::string& keyword) {
+  return contact::FrictionModelFromKeyword(keyword);
+}
+template <>
+std::optional<ControlMode> EnumFromKeyword<ControlMode>(const std::string& keyword) {
+  return FindByToString(keyword, kControlModes);
+}
+template <>
+std::optional<Integrator> EnumFromKeyword<Integrator>(const std::string& keyword) {
+  return FindByToString(keyword, kIntegrators);
+}
+
+// The tree's leaves by dotted key, found in one pass: looking each RunConfig field
+// up with operator[] walked the section maps again per field, and yaml-cpp 0.7
+// builds a std::stringstream for every key it does not find (key_to_string).
+class LeafIndex {
+ public:
+  explicit LeafIndex(const YAML::Node& root) {
+    if (!root.IsMap()) return;
+    for (auto s = root.begin(); s != root.end(); ++s) {
+      if (!s->second.IsMap()) continue;
+      const std::string& section = s->first.Scalar();
+      for (auto k = s->second.begin(); k != s->second.end(); ++k) {
+        leaves_.emplace(section + "." + k->first.Scalar(), k->second);
+      }
+    }
+  }
+  // The node at "section.key", or an undefined node.
+  YAML::Node Find(const char* key_path) const {
+    auto it = leaves_.find(key_path);
+    return it == leaves_.end() ? YAML::Node(YAML::NodeType::Undefined) : it->second;
+  }
+
+ private:
+  std::map<std::string, YAML::Node, std::less<>> leaves_;
+};
+
 // Copies the tree's values into the config; the schema has already vetted them,
 // but an enum keyword the engine does not know is still a ConfigError, never the
 // default (the schema's enum and the engine's tables could disagree).
 struct FieldReader {
   const YAML::Node& root;
   const RunTreeSource& source;
+  const LeafIndex& leaves;
   template <class Enum>
   void ReadEnum(const char* key_path, const YAML::Node& node, Enum& field) const {
+    if (auto known = EnumFromKeyword<Enum>(node.Scalar())) {
+      field = *known;
+      return;
+    }
+    // Located only for the error: LocationOfKey walks the tree again.
     field = ParseEnumKeyword<Enum>(node.Scalar(), LocationOfKey(source, root, key_path), key_path);
   }
   template <class T>
   void operator()(const char* key_path, T& field) const {
-    const YAML::Node node = FindKey(root, key_path);
+    const YAML::Node node = leaves.Find(key_path);
     if (!node.IsDefined() || node.IsNull()) return;
     if constexpr (std::is_same_v<T, int>) {
       field = static_cast<int>(*ReadInt64(node));
@@ -199,13 +254,6 @@ void CheckInitialFrom(RunConfig& config, const RunTreeSource& source, const YAML
   config.initial.from = absolute.string();
 }
 
-template <class Enum, std::size_t N>
-std::optional<Enum> FindByToString(const std::string& keyword, const Enum (&values)[N]) {
-  for (Enum v : values)
-    if (keyword == ToString(v)) return v;
-  return std::nullopt;
-}
-
 [[noreturn]] void ThrowUnknownKeyword(const std::string& keyword, const SourceLocation& where,
                                       const std::string& key_path, const std::vector<std::string>& known) {
   throw ConfigError(where, key_path,
@@ -217,7 +265,7 @@ std::optional<Enum> FindByToString(const std::string& keyword, const Enum (&valu
 template <>
 FrictionModel ParseEnumKeyword<FrictionModel>(const std::string& keyword, const SourceLocation& where,
                                               const std::string& key_path) {
-  if (auto m = contact::FrictionModelFromKeyword(keyword)) return *m;
+  if (auto m = EnumFromKeyword<FrictionModel>(keyword)) return *m;
   std::vector<std::string> known;
   for (const auto& e : contact::kFrictionRules) known.emplace_back(e.keyword);
   ThrowUnknownKeyword(keyword, where, key_path, known);
@@ -226,7 +274,7 @@ FrictionModel ParseEnumKeyword<FrictionModel>(const std::string& keyword, const 
 template <>
 ControlMode ParseEnumKeyword<ControlMode>(const std::string& keyword, const SourceLocation& where,
                                           const std::string& key_path) {
-  if (auto m = FindByToString(keyword, kControlModes)) return *m;
+  if (auto m = EnumFromKeyword<ControlMode>(keyword)) return *m;
   std::vector<std::string> known;
   for (ControlMode m : kControlModes) known.emplace_back(ToString(m));
   ThrowUnknownKeyword(keyword, where, key_path, known);
@@ -235,7 +283,7 @@ ControlMode ParseEnumKeyword<ControlMode>(const std::string& keyword, const Sour
 template <>
 Integrator ParseEnumKeyword<Integrator>(const std::string& keyword, const SourceLocation& where,
                                         const std::string& key_path) {
-  if (auto m = FindByToString(keyword, kIntegrators)) return *m;
+  if (auto m = EnumFromKeyword<Integrator>(keyword)) return *m;
   std::vector<std::string> known;
   for (Integrator m : kIntegrators) known.emplace_back(ToString(m));
   ThrowUnknownKeyword(keyword, where, key_path, known);
@@ -359,7 +407,7 @@ ResolvedRun ResolveRunTree(const YAML::Node& root, const RunTreeSource& source) 
     throw ConfigError(LocateKey(source, finding->key_path, finding->mark), key, finding->message);
   }
   ResolvedRun resolved;
-  ForEachField(resolved.config, FieldReader{root, source});
+  ForEachField(resolved.config, FieldReader{root, source, LeafIndex(root)});
   CheckInitialFrom(resolved.config, source, root);
   std::string why;
   // Both say "key: value: constraint". The memory bound is this machine's: a run

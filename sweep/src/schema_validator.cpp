@@ -1,6 +1,7 @@
 #include "schema_validator.hpp"
 
 #include <map>
+#include <mutex>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -59,6 +60,16 @@ SchemaRef Deref(SchemaRef s) {
     s = {target, root};
   }
   return s;
+}
+
+// A schema pattern, compiled once: building a std::regex costs far more than a match.
+const std::regex& CompiledPattern(const std::string& pattern) {
+  static std::mutex mutex;
+  static std::map<std::string, std::regex> compiled;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = compiled.find(pattern);
+  if (it == compiled.end()) it = compiled.emplace(pattern, std::regex(pattern)).first;
+  return it->second;
 }
 
 std::string Quote(const YAML::Node& node) {
@@ -169,7 +180,7 @@ class Walker {
 
   std::optional<SchemaFinding> CheckObject(const YAML::Node& node, SchemaRef s, const std::string& path) {
     const json& schema = *s.schema;
-    const json empty = json::object();
+    static const json empty = json::object();
     const json& properties = schema.contains("properties") ? schema["properties"] : empty;
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
@@ -198,7 +209,7 @@ class Walker {
         }
         if (extra.is_object()) {
           if (schema.contains("propertyNames") && schema["propertyNames"].contains("pattern")) {
-            std::regex pattern(schema["propertyNames"]["pattern"].get<std::string>());
+            const std::regex& pattern = CompiledPattern(schema["propertyNames"]["pattern"].get<std::string>());
             if (!std::regex_match(key, pattern)) {
               return Finding(key_node, key_path,
                              fmt::format("'{}' is not an allowed name (must match {})", key,
@@ -260,7 +271,7 @@ class Walker {
       }
     }
     if (schema.contains("pattern")) {
-      std::regex pattern(schema["pattern"].get<std::string>());
+      const std::regex& pattern = CompiledPattern(schema["pattern"].get<std::string>());
       if (!std::regex_match(text, pattern)) {
         return Finding(node, path, fmt::format("'{}' must match {}", text, schema["pattern"].get<std::string>()));
       }
