@@ -232,7 +232,7 @@ ForceStats ComputeContactForces(SystemState& s, NeighborList& list, const ForceP
   std::fill(p.fy.begin(), p.fy.end(), 0.0);
   std::fill(p.torque.begin(), p.torque.end(), 0.0);
   const PairSums sums =
-      contact::WithFrictionRule(fp.model, fp.mu, fp.fcl, [&](auto rule) { return PairPass(s, list, fp, rule); });
+      contact::WithFrictionRule(fp.model, fp.mu, fp.critical_load, [&](auto rule) { return PairPass(s, list, fp, rule); });
   ForceStats stats;
   // NaN anywhere must surface: std::max drops it, so test the sum too.
   stats.max_rel_overlap =

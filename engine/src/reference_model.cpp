@@ -9,7 +9,7 @@ namespace dst {
 namespace {
 
 double PairMu(const ForceParams& fp, double fn, double mu_i, double mu_j) {
-  return contact::WithFrictionRule(fp.model, fp.mu, fp.fcl, [&](auto rule) { return rule(fn, mu_i, mu_j); });
+  return contact::WithFrictionRule(fp.model, fp.mu, fp.critical_load, [&](auto rule) { return rule(fn, mu_i, mu_j); });
 }
 
 }  // namespace

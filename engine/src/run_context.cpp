@@ -19,7 +19,7 @@ RunContext::RunContext(const RunConfig& config, const Provenance& provenance, co
   fp.kt = units.kt;
   fp.model = config.friction.model;
   fp.mu = config.friction.mu;
-  fp.fcl = units.fcl;
+  fp.critical_load = units.critical_load;
   fp.threads = config.run.threads;
 }
 

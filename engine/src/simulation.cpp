@@ -30,13 +30,13 @@ Units DeriveUnits(const RunConfig& c) {
     u.pressure = 1.0;
     u.gammadot = c.control.J;
     u.kn = c.contact.kn;
-    u.fcl = c.friction.fcl;
+    u.critical_load = c.friction.fcl;
   } else {
     // f_cl = 1 is the force unit: gammadot = gammadot eta0 d / f_cl, k_n in f_cl/d.
     u.pressure = 0.0;
     u.gammadot = c.control.rate;
     u.kn = c.contact.kn;
-    u.fcl = 1.0;
+    u.critical_load = 1.0;
   }
   u.kt = c.contact.kt_over_kn * u.kn;
   return u;
@@ -202,7 +202,7 @@ RunSummary Simulation::Summarise(Termination t, const std::string& message) {
     // Volume control measures the pressure: J and f_cl/(P d) follow from it.
     s.rate = cfg_.control.rate;
     s.J = s.pressure.value > 0 ? units_.gammadot / s.pressure.value : 0.0;
-    s.fcl_pd = s.pressure.value > 0 ? units_.fcl / s.pressure.value : 0.0;
+    s.fcl_pd = s.pressure.value > 0 ? units_.critical_load / s.pressure.value : 0.0;
   }
   s.strain = a_.counters.strain;
   s.steps = a_.counters.step;

@@ -125,7 +125,7 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   fp.kt = u.kt;
   fp.model = config.friction.model;
   fp.mu = config.friction.mu;
-  fp.fcl = u.fcl;
+  fp.critical_load = u.critical_load;
   fp.threads = threads;
   // As a run's steps between samples (a sample every 0.01 strain is one step in
   // ~2500 at J = 1e-3): nothing stored per pair.

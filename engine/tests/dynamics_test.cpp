@@ -92,7 +92,7 @@ std::pair<ForceParams, MotionParams> ShearedStepping(FrictionModel model, const 
   fp.kt = 1000.0;
   fp.model = model;
   fp.mu = 1.0;
-  fp.fcl = 0.5;
+  fp.critical_load = 0.5;
   double zmin = 1e300;
   for (int k = 0; k < s.n_free; ++k) zmin = std::min(zmin, s.p.zeta[k]);
   fp.dt = 0.4 * zmin / fp.kn;
@@ -216,7 +216,7 @@ TEST(WallContacts, FrictionFollowsTheRuleOfTheFreeDisk) {
   // One free disk pressed on a bottom wall disk and sliding: the same contact code
   // serves wall contacts. Binary: frictional iff the free disk is frictional
   // (walls have mu_i = mu). CLM: frictional iff f_n > f_cl. Frictionless: never.
-  struct Case { FrictionModel model; double mu_free; double fcl; bool frictional; };
+  struct Case { FrictionModel model; double mu_free; double critical_load; bool frictional; };
   const Case cases[] = {{FrictionModel::kBinary, 1.0, 0.0, true},
                         {FrictionModel::kBinary, 0.0, 0.0, false},
                         {FrictionModel::kCriticalLoad, 1.0, 0.1, true},
@@ -245,7 +245,7 @@ TEST(WallContacts, FrictionFollowsTheRuleOfTheFreeDisk) {
     fp.kt = 1000.0;
     fp.model = cs.model;
     fp.mu = 1.0;
-    fp.fcl = cs.fcl;
+    fp.critical_load = cs.critical_load;
     fp.dt = 1e-3;
     NeighborList list(0.3);
     list.Build(s);

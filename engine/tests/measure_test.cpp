@@ -39,21 +39,21 @@ BandSample MeasureAfterForces(SystemState s, const ForceParams& fp) {
 TEST(MeasureBand, ChiFCountsContactsAndChiFForceWeighsThemByNormalForce) {
   // CLM with f_cl between the two normal forces (k_n 2000: f_n = 40 and 10): only
   // the strong contact is frictional, so chi_f = 1/2 and chi_f_force = 40/50.
-  for (const double fcl : {20.0, 5.0, 100.0}) {
+  for (const double critical_load : {20.0, 5.0, 100.0}) {
     ForceParams fp;
     fp.kn = 2000.0;
     fp.kt = 1000.0;
     fp.model = FrictionModel::kCriticalLoad;
     fp.mu = 1.0;
-    fp.fcl = fcl;
+    fp.critical_load = critical_load;
     fp.dt = 1e-3;
     const BandSample b = MeasureAfterForces(ChainOfThree(), fp);
     ASSERT_EQ(b.contacts, 2);
     const double strong = 2000.0 * 0.02, weak = 2000.0 * 0.005;
-    if (fcl == 20.0) {
+    if (critical_load == 20.0) {
       EXPECT_DOUBLE_EQ(b.chi_f, 0.5);
       EXPECT_NEAR(b.chi_f_force, strong / (strong + weak), 1e-9);
-    } else if (fcl == 5.0) {  // both frictional
+    } else if (critical_load == 5.0) {  // both frictional
       EXPECT_DOUBLE_EQ(b.chi_f, 1.0);
       EXPECT_DOUBLE_EQ(b.chi_f_force, 1.0);
     } else {  // neither

@@ -648,7 +648,7 @@ TEST(Config, FclUnderVolumeControlIsRefusedNotIgnored) {
   EXPECT_TRUE(c.IsValid(&why)) << why;
   const double default_fcl = c.friction.fcl;
   c.friction.fcl = 0.5;
-  EXPECT_EQ(DeriveUnits(c).fcl, 1.0);  // what the engine would have used
+  EXPECT_EQ(DeriveUnits(c).critical_load, 1.0);  // what the engine would have used
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_EQ(why.rfind("friction.fcl: 0.5: is not read under control.mode volume", 0), 0u) << why;
   c.friction.fcl = default_fcl;
@@ -656,7 +656,7 @@ TEST(Config, FclUnderVolumeControlIsRefusedNotIgnored) {
   c.control.mode = ControlMode::kPressure;
   c.friction.fcl = 0.5;
   EXPECT_TRUE(c.IsValid(&why)) << why;
-  EXPECT_EQ(DeriveUnits(c).fcl, 0.5);
+  EXPECT_EQ(DeriveUnits(c).critical_load, 0.5);
 }
 
 // A configuration that could only measure nothing is refused before the run,

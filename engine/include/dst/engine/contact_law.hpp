@@ -30,8 +30,8 @@ struct ConstantRule {
 // LF_DEM (|f_t| <= mu (f_n - f_cl)) the paper caps |f_t| <= mu f_n above f_cl.
 struct CriticalLoadRule {
   double mu;
-  double fcl;
-  double operator()(double fn, double, double) const { return fn > fcl ? mu : 0.0; }
+  double critical_load;  // f_cl, a force in the run's units
+  double operator()(double fn, double, double) const { return fn > critical_load ? mu : 0.0; }
 };
 // LF_DEM's reading of the Critical Load Model (Mari, Seto, Morris & Denn, J. Rheol.
 // 58, 1693 (2014)): frictional above f_cl with the Coulomb cap |f_t| <= mu (f_n -
@@ -40,8 +40,10 @@ struct CriticalLoadRule {
 // of the CLM's excess over the binary law (results/README.md) the jump makes.
 struct CriticalLoadShiftedRule {
   double mu;
-  double fcl;
-  double operator()(double fn, double, double) const { return fn > fcl ? mu * (1.0 - fcl / fn) : 0.0; }
+  double critical_load;  // f_cl, a force in the run's units
+  double operator()(double fn, double, double) const {
+    return fn > critical_load ? mu * (1.0 - critical_load / fn) : 0.0;
+  }
 };
 // Binary mixture: mu_ij = sqrt(mu_i mu_j), so only two frictional disks (or a
 // frictional disk and a wall) make a frictional contact; chi_f ~ N_f^2.
@@ -79,13 +81,13 @@ std::optional<FrictionModel> FrictionModelFromKeyword(std::string_view keyword);
 const char* FrictionKeyword(FrictionModel m);
 
 // The one dispatch of a model to its rule: calls f(rule) with the rule object of
-// model (mu and fcl in the internal units) and returns what f returns. The fast
+// model (mu, and the critical load f_cl as a force in the internal units) and returns what f returns. The fast
 // kernel (dynamics.cpp) and the reference model (reference_model.cpp) both
 // dispatch here. The switch lists every model (-Werror=switch in the engine), so
 // a new enum value does not build until it is dispatched; a value outside the
 // enum is a programmer's bug (std::logic_error).
 template <class F>
-decltype(auto) WithFrictionRule(FrictionModel model, double mu, double fcl, F&& f);
+decltype(auto) WithFrictionRule(FrictionModel model, double mu, double critical_load, F&& f);
 
 // ---- tangential spring with history and Coulomb cap ----
 // xi is the tangential spring elongation (on disk i, f_t = -k_t xi). Each step:
@@ -138,13 +140,13 @@ inline TangentialResult TangentialSpring(double& xi_x, double& xi_y, double nx, 
 }
 
 template <class F>
-decltype(auto) WithFrictionRule(FrictionModel model, double mu, double fcl, F&& f) {
+decltype(auto) WithFrictionRule(FrictionModel model, double mu, double critical_load, F&& f) {
   switch (model) {
     case FrictionModel::kFrictionless: return f(FrictionlessRule{});
     case FrictionModel::kConstant: return f(ConstantRule{mu});
-    case FrictionModel::kCriticalLoad: return f(CriticalLoadRule{mu, fcl});
+    case FrictionModel::kCriticalLoad: return f(CriticalLoadRule{mu, critical_load});
     case FrictionModel::kBinary: return f(BinaryRule{});
-    case FrictionModel::kCriticalLoadShifted: return f(CriticalLoadShiftedRule{mu, fcl});
+    case FrictionModel::kCriticalLoadShifted: return f(CriticalLoadShiftedRule{mu, critical_load});
   }
   throw std::logic_error("WithFrictionRule: FrictionModel value outside the enum");
 }

@@ -13,7 +13,7 @@ struct ForceParams {
   double kt = 1000.0;
   FrictionModel model = FrictionModel::kCriticalLoad;
   double mu = 1.0;
-  double fcl = 0.1;
+  double critical_load = 0.1;  // the paper's f_cl, a force in the run's units (Units)
   double dt = 1e-3;  // the tangential spring integrates v_t dt
   int threads = 1;
   // Keep every pair's force, normal force, mu, branch and overlap in list.forces

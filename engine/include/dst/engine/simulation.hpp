@@ -38,7 +38,9 @@ struct Units {
   double pressure = 1.0;  // P (pressure mode); 0 in volume mode
   double gammadot = 0.0;
   double kn = 0.0, kt = 0.0;
-  double fcl = 0.0;  // critical load in internal force units
+  // The paper's critical load f_cl as a force in these units: f_cl/(P d) (the YAML's
+  // friction.fcl) under pressure control, 1 (the force unit) under volume control.
+  double critical_load = 0.0;
 };
 Units DeriveUnits(const RunConfig& config);
 

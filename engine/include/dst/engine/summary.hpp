@@ -43,8 +43,9 @@ struct RunSummary {
   Estimate pressure;  // sigma_yy in units of P (pressure mode) or f_cl/d (volume mode)
   Estimate sigma_xy;  // shear stress in the same units
   double J = 0.0;        // eta0 gammadot / P (pressure mode: the input; volume: measured)
-  double fcl_pd = 0.0;   // f_cl / (P d) (pressure mode: input; volume: from measured P)
-  double rate = 0.0;     // gammadot eta0 d / f_cl (volume: input; pressure: J / fcl)
+  double fcl_pd = 0.0;   // f_cl / (P d): friction.fcl in pressure mode, critical_load / P in volume mode
+                         // (the record key stays for the committed records: ARCHITECTURE.md, "Names")
+  double rate = 0.0;     // gammadot eta0 d / f_cl (volume: input; pressure: J / friction.fcl)
   double gammadot = 0.0; // internal units
   double velocity_slope = 0.0;  // fitted d v_x / d y in the central band / gammadot
   double mean_overlap = 0.0;    // time-averaged, in d
