@@ -1,4 +1,4 @@
-#include "dst/engine/measure.hpp"
+#include "measure.hpp"
 
 #include <algorithm>
 #include <cmath>

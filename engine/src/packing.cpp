@@ -1,4 +1,4 @@
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 #include "sampler.hpp"
 
 namespace dst {

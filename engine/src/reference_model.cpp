@@ -1,4 +1,4 @@
-#include "dst/engine/reference_model.hpp"
+#include "reference_model.hpp"
 
 #include <cmath>
 

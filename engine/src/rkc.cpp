@@ -1,4 +1,4 @@
-#include "dst/engine/rkc.hpp"
+#include "rkc.hpp"
 
 #include <algorithm>
 #include <cmath>

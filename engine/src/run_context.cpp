@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "dst/engine/measure.hpp"
-#include "dst/engine/packing.hpp"
+#include "measure.hpp"
+#include "packing.hpp"
 #include "dst/version.hpp"
 #include "sampler.hpp"
 

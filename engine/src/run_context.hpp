@@ -15,7 +15,7 @@
 #include "dst/engine/config.hpp"
 #include "dst/engine/dynamics.hpp"
 #include "dst/engine/neighbor_list.hpp"
-#include "dst/engine/rkc.hpp"
+#include "rkc.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
 

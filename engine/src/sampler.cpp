@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "dst/engine/statistics.hpp"
+#include "statistics.hpp"
 
 namespace dst {
 

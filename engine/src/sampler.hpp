@@ -8,7 +8,7 @@
 #include <string>
 
 #include "dst/engine/config.hpp"
-#include "dst/engine/measure.hpp"
+#include "measure.hpp"
 #include "dst/engine/neighbor_list.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"

@@ -1,4 +1,4 @@
-#include "dst/engine/statistics.hpp"
+#include "statistics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -12,9 +12,9 @@
 #include <fmt/format.h>
 
 #include "dst/engine/dynamics.hpp"
-#include "dst/engine/rkc.hpp"
+#include "rkc.hpp"
 #include "dst/engine/neighbor_list.hpp"
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 #include "dst/engine/simulation.hpp"
 
 namespace dst {

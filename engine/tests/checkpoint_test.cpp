@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "checkpoint.hpp"
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 #include "sampler.hpp"
 #include "test_util.hpp"
 

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "diagnostics.hpp"
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 #include "test_util.hpp"
 
 namespace dst {

@@ -7,8 +7,8 @@
 #include "dst/engine/contact_law.hpp"
 #include "dst/engine/dynamics.hpp"
 #include "dst/engine/neighbor_list.hpp"
-#include "dst/engine/packing.hpp"
-#include "dst/engine/reference_model.hpp"
+#include "packing.hpp"
+#include "reference_model.hpp"
 #include "test_util.hpp"
 
 namespace dst {

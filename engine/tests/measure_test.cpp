@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "dst/engine/dynamics.hpp"
-#include "dst/engine/measure.hpp"
+#include "measure.hpp"
 #include "dst/engine/neighbor_list.hpp"
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 
 namespace dst {
 namespace {

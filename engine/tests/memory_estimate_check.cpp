@@ -9,7 +9,7 @@
 
 #include "dst/engine/memory_estimate.hpp"
 #include "dst/engine/neighbor_list.hpp"
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 #include "dst/engine/simulation.hpp"
 #include "test_util.hpp"
 

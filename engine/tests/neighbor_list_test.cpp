@@ -5,7 +5,7 @@
 
 #include "dst/engine/dynamics.hpp"
 #include "dst/engine/neighbor_list.hpp"
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 #include "test_util.hpp"
 
 namespace dst {

@@ -7,8 +7,8 @@
 
 #include "dst/engine/dynamics.hpp"
 #include "dst/engine/neighbor_list.hpp"
-#include "dst/engine/packing.hpp"
-#include "dst/engine/rkc.hpp"
+#include "packing.hpp"
+#include "rkc.hpp"
 
 namespace dst {
 namespace {

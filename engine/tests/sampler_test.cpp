@@ -6,7 +6,7 @@
 #include <random>
 
 #include "dst/engine/dynamics.hpp"
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 #include "sampler.hpp"
 #include "test_util.hpp"
 

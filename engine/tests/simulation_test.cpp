@@ -15,7 +15,7 @@
 #include "dst/engine/simulation.hpp"
 #include "dst/engine/dynamics.hpp"
 #include "dst/engine/neighbor_list.hpp"
-#include "dst/engine/packing.hpp"
+#include "packing.hpp"
 #include "dst/engine/step_benchmark.hpp"
 #include "test_util.hpp"
 

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <random>
 
-#include "dst/engine/measure.hpp"
-#include "dst/engine/packing.hpp"
-#include "dst/engine/statistics.hpp"
+#include "measure.hpp"
+#include "packing.hpp"
+#include "statistics.hpp"
 
 namespace dst {
 namespace {

@@ -7,7 +7,7 @@
 #include <map>
 
 #include "dst/fitter/clm_fit.hpp"
-#include "dst/fitter/least_squares.hpp"
+#include "least_squares.hpp"
 
 namespace dst::fitter {
 namespace {

@@ -11,7 +11,7 @@
 #include <iterator>
 
 #include "dst/fitter/clm_fit.hpp"
-#include "dst/fitter/least_squares.hpp"
+#include "least_squares.hpp"
 
 namespace dst::fitter {
 namespace {

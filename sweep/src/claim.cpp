@@ -1,4 +1,4 @@
-#include "dst/sweep/claim.hpp"
+#include "claim.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "dst/sweep/claim.hpp"
+#include "claim.hpp"
 #include "dst/sweep/config_error.hpp"
 #include "process.hpp"
 #include "dst/sweep/record.hpp"

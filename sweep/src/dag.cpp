@@ -1,4 +1,4 @@
-#include "dst/sweep/dag.hpp"
+#include "dag.hpp"
 
 #include <unistd.h>
 

@@ -15,7 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "dst/sweep/claim.hpp"
+#include "claim.hpp"
 #include "dst/sweep/files.hpp"
 #include "process.hpp"
 #include "dst/sweep/record.hpp"

@@ -1,4 +1,4 @@
-#include "dst/sweep/explain.hpp"
+#include "explain.hpp"
 #include <algorithm>
 #include <filesystem>
 #include <limits>

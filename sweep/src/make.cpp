@@ -9,14 +9,14 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "dst/sweep/dag.hpp"
+#include "dag.hpp"
 #include "dst/sweep/executor.hpp"
-#include "dst/sweep/explain.hpp"
+#include "explain.hpp"
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/record.hpp"
 #include "dst/sweep/slurm.hpp"
-#include "dst/sweep/table.hpp"
-#include "dst/sweep/target_step.hpp"
+#include "table.hpp"
+#include "target_step.hpp"
 #include "identity.hpp"
 
 namespace dst::sweep {

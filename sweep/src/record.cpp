@@ -13,7 +13,7 @@
 #include "dst/engine/config.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/summary.hpp"
-#include "dst/sweep/claim.hpp"
+#include "claim.hpp"
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/sha256.hpp"
 

@@ -1,4 +1,4 @@
-#include "dst/sweep/table.hpp"
+#include "table.hpp"
 
 #include <algorithm>
 #include <charconv>

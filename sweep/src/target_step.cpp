@@ -1,4 +1,4 @@
-#include "dst/sweep/target_step.hpp"
+#include "target_step.hpp"
 
 #include <algorithm>
 #include <filesystem>

@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "dst/sweep/claim.hpp"
+#include "claim.hpp"
 #include "dst/sweep/executor.hpp"
 #include "dst/sweep/files.hpp"
 #include "test_support.hpp"

@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "dst/sweep/config_error.hpp"
-#include "dst/sweep/dag.hpp"
+#include "dag.hpp"
 #include "dst/sweep/executor.hpp"
-#include "dst/sweep/explain.hpp"
+#include "explain.hpp"
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/find.hpp"
 #include "dst/sweep/record.hpp"

@@ -6,7 +6,7 @@
 
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/record.hpp"
-#include "dst/sweep/table.hpp"
+#include "table.hpp"
 #include "test_support.hpp"
 
 namespace dst::sweep {
