@@ -131,47 +131,49 @@ TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
 // The error bars are compared to 1e-12 relative, the values bit for bit: the
 // blocking sums are rounded differently by other builds (the sanitizer build's
 // optimisation level changed the last bits of rkc's phi error, not its value).
+// One summary captured from `dst run`, as hex floats.
+struct CapturedSummary {
+  double phi, phi_err, eta, eta_err, mu, chi_f, chi_f_force, z, pressure, sigma_xy;
+  double strain, transient_strain, max_overlap, dt;
+  long steps;
+  long samples;
+};
+
+void ExpectCapturedSummary(const char* label, const RunSummary& s, const CapturedSummary& want) {
+  SCOPED_TRACE(label);
+  ASSERT_EQ(s.termination, Termination::kCompleted) << s.message;
+  EXPECT_EQ(s.phi.value, want.phi);
+  EXPECT_NEAR(s.phi.err, want.phi_err, 1e-12 * want.phi_err);
+  EXPECT_EQ(s.eta.value, want.eta);
+  EXPECT_NEAR(s.eta.err, want.eta_err, 1e-12 * want.eta_err);
+  EXPECT_EQ(s.mu.value, want.mu);
+  EXPECT_EQ(s.chi_f.value, want.chi_f);
+  EXPECT_EQ(s.chi_f_force.value, want.chi_f_force);
+  EXPECT_EQ(s.z.value, want.z);
+  EXPECT_EQ(s.pressure.value, want.pressure);
+  EXPECT_EQ(s.sigma_xy.value, want.sigma_xy);
+  EXPECT_EQ(s.strain, want.strain);
+  EXPECT_EQ(s.transient_strain, want.transient_strain);
+  EXPECT_EQ(s.max_overlap, want.max_overlap);
+  EXPECT_EQ(s.dt, want.dt);
+  EXPECT_EQ(s.steps, want.steps);
+  EXPECT_EQ(s.samples, want.samples);
+}
+
 TEST(Simulation, SummaryEqualsTheOneCapturedBeforeTheSplit) {
   RunConfig c = Tiny();
-  RunSummary euler = RunFresh(c, "captured_euler");
-  ASSERT_EQ(euler.termination, Termination::kCompleted) << euler.message;
-  EXPECT_EQ(euler.phi.value, 0x1.47ed3a45621b3p-1);
-  EXPECT_NEAR(euler.phi.err, 0x1.0d77ee0909598p-10, 1e-12 * 0x1.0d77ee0909598p-10);
-  EXPECT_EQ(euler.eta.value, 0x1.2f03e3fc1727ep+5);
-  EXPECT_NEAR(euler.eta.err, 0x1.0c163d7270e9ep+2, 1e-12 * 0x1.0c163d7270e9ep+2);
-  EXPECT_EQ(euler.mu.value, 0x1.7709acdf25a1fp-1);
-  EXPECT_EQ(euler.chi_f.value, 0x1.e84ceeab453aep-1);
-  EXPECT_EQ(euler.chi_f_force.value, 0x1.ff71ca98469b6p-1);
-  EXPECT_EQ(euler.z.value, 0x1.0aff2081deb4bp+1);
-  EXPECT_EQ(euler.pressure.value, 0x1.08c0857ee7bd5p+0);
-  EXPECT_EQ(euler.sigma_xy.value, 0x1.83dc0519b73d5p-1);
-  EXPECT_EQ(euler.strain, 0x1.0003350c20f99p+0);
-  EXPECT_EQ(euler.transient_strain, 0x1.99af4b2a466c4p-3);
-  EXPECT_EQ(euler.max_overlap, 0x1.3823a98977600p-7);
-  EXPECT_EQ(euler.dt, 0x1.02c8454f28356p-8);
-  EXPECT_EQ(euler.steps, 12663);
-  EXPECT_EQ(euler.samples, 40);
-
+  ExpectCapturedSummary("euler", RunFresh(c, "captured_euler"),
+                        {0x1.47ed3a45621b3p-1, 0x1.0d77ee0909598p-10, 0x1.2f03e3fc1727ep+5, 0x1.0c163d7270e9ep+2,
+                         0x1.7709acdf25a1fp-1, 0x1.e84ceeab453aep-1, 0x1.ff71ca98469b6p-1, 0x1.0aff2081deb4bp+1,
+                         0x1.08c0857ee7bd5p+0, 0x1.83dc0519b73d5p-1, 0x1.0003350c20f99p+0, 0x1.99af4b2a466c4p-3,
+                         0x1.3823a98977600p-7, 0x1.02c8454f28356p-8, 12663, 40});
   c.run.integrator = Integrator::kRkc;
   c.run.rkc_stages = 8;
-  RunSummary rkc = RunFresh(c, "captured_rkc");
-  ASSERT_EQ(rkc.termination, Termination::kCompleted) << rkc.message;
-  EXPECT_EQ(rkc.phi.value, 0x1.47ebfa2ee5adbp-1);
-  EXPECT_NEAR(rkc.phi.err, 0x1.0f73a2d91a2d1p-10, 1e-12 * 0x1.0f73a2d91a2d1p-10);
-  EXPECT_EQ(rkc.eta.value, 0x1.2f8745e1a1376p+5);
-  EXPECT_NEAR(rkc.eta.err, 0x1.0ca6626c25597p+2, 1e-12 * 0x1.0ca6626c25597p+2);
-  EXPECT_EQ(rkc.mu.value, 0x1.77cd693995ed7p-1);
-  EXPECT_EQ(rkc.chi_f.value, 0x1.e93f5173a02bbp-1);
-  EXPECT_EQ(rkc.chi_f_force.value, 0x1.ff7a382aff035p-1);
-  EXPECT_EQ(rkc.z.value, 0x1.0a096eb35b1f3p+1);
-  EXPECT_EQ(rkc.pressure.value, 0x1.08a92f41abcfbp+0);
-  EXPECT_EQ(rkc.sigma_xy.value, 0x1.8484307cf7513p-1);
-  EXPECT_EQ(rkc.strain, 0x1.0058685db959dp+0);
-  EXPECT_EQ(rkc.transient_strain, 0x1.9c29c0e701da8p-3);
-  EXPECT_EQ(rkc.max_overlap, 0x1.396eb8ce32f80p-7);
-  EXPECT_EQ(rkc.dt, 0x1.f6a34f2634357p-4);
-  EXPECT_EQ(rkc.steps, 408);
-  EXPECT_EQ(rkc.samples, 40);
+  ExpectCapturedSummary("rkc", RunFresh(c, "captured_rkc"),
+                        {0x1.47ebfa2ee5adbp-1, 0x1.0f73a2d91a2d1p-10, 0x1.2f8745e1a1376p+5, 0x1.0ca6626c25597p+2,
+                         0x1.77cd693995ed7p-1, 0x1.e93f5173a02bbp-1, 0x1.ff7a382aff035p-1, 0x1.0a096eb35b1f3p+1,
+                         0x1.08a92f41abcfbp+0, 0x1.8484307cf7513p-1, 0x1.0058685db959dp+0, 0x1.9c29c0e701da8p-3,
+                         0x1.396eb8ce32f80p-7, 0x1.f6a34f2634357p-4, 408, 40});
 }
 
 TEST(Simulation, BitwiseSameResultForEveryThreadCount) {
@@ -202,55 +204,65 @@ RunSummary RunUntilStrain(const RunConfig& c, const std::string& hash, RunOption
   return s;
 }
 
-TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
-  RunConfig c = Tiny();
+// Tiny() with a checkpoint every 0.25 strain: the resume and damaged-checkpoint cases.
+RunConfig Checkpointing(RunConfig c = Tiny()) {
   c.run.checkpoint_every = 0.25;
-  RunOptions straight;
-  straight.output_dir = testing::TempDir("straight");
-  const RunSummary full = RunSimulation(c, Prov("resume"), straight);
+  return c;
+}
+
+// A run interrupted once its shear strain passed stop_at, in the folder `name`
+// (also its config hash): its checkpoint, and the options that resume it.
+struct InterruptedRun {
+  std::string hash;
+  RunOptions options;
+  std::string checkpoint;
+  RunSummary Resume(const RunConfig& c) { return RunSimulation(c, Prov(hash), options); }
+};
+InterruptedRun InterruptAt(const RunConfig& c, const std::string& name, double stop_at) {
+  InterruptedRun r;
+  r.hash = name;
+  r.options.output_dir = testing::TempDir(name);
+  r.checkpoint = r.options.output_dir + "/checkpoint.h5";
+  const RunSummary s = RunUntilStrain(c, name, r.options, stop_at);
+  EXPECT_EQ(s.termination, Termination::kInterrupted) << s.message;
+  EXPECT_TRUE(std::filesystem::exists(r.checkpoint));
+  return r;
+}
+
+TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
+  const RunConfig c = Checkpointing();
+  const RunSummary full = RunFresh(c, "straight");
   ASSERT_EQ(full.termination, Termination::kCompleted);
 
   // Interrupt twice at different points, then let it finish.
-  RunOptions broken;
-  broken.output_dir = testing::TempDir("broken");
-  for (double stop_at : {0.4, 0.7}) {
-    const RunSummary part = RunUntilStrain(c, "resume", broken, stop_at);
-    ASSERT_EQ(part.termination, Termination::kInterrupted) << part.message;
-    ASSERT_TRUE(std::filesystem::exists(broken.output_dir + "/checkpoint.h5"));
-    ASSERT_FALSE(std::filesystem::exists(broken.output_dir + "/run.h5"));
-  }
-  const RunSummary resumed = RunSimulation(c, Prov("resume"), broken);
+  InterruptedRun broken = InterruptAt(c, "broken", 0.4);
+  const RunSummary again = RunUntilStrain(c, broken.hash, broken.options, 0.7);
+  ASSERT_EQ(again.termination, Termination::kInterrupted) << again.message;
+  ASSERT_TRUE(std::filesystem::exists(broken.checkpoint));
+  ASSERT_FALSE(std::filesystem::exists(broken.options.output_dir + "/run.h5"));
+  const RunSummary resumed = broken.Resume(c);
   ASSERT_EQ(resumed.termination, Termination::kCompleted);
   ExpectSameSummary(full, resumed);
-  EXPECT_FALSE(std::filesystem::exists(broken.output_dir + "/checkpoint.h5"));
+  EXPECT_FALSE(std::filesystem::exists(broken.checkpoint));
 }
 
 // rkc keeps no state between steps beyond the run's (positions, walls, springs),
 // so a resumed rkc run is bitwise the straight one too, with friction (CLM) on.
 TEST(Simulation, RkcResumedFromCheckpointEqualsStraightRun) {
-  RunConfig c = Tiny();
+  RunConfig c = Checkpointing();
   c.run.integrator = Integrator::kRkc;
   c.run.rkc_stages = 8;
   c.run.strain = 2.0;
-  c.run.checkpoint_every = 0.25;
-  RunOptions straight;
-  straight.output_dir = testing::TempDir("rkc_straight");
-  const RunSummary full = RunSimulation(c, Prov("rkc_resume"), straight);
+  const RunSummary full = RunFresh(c, "rkc_straight");
   ASSERT_EQ(full.termination, Termination::kCompleted) << full.message;
   EXPECT_NEAR(full.dt, IntegratorTimeStep(c, full.dt / IntegratorTimeStep(c, 1.0)), 1e-15);
-  RunOptions broken;
-  broken.output_dir = testing::TempDir("rkc_broken");
-  const RunSummary part = RunUntilStrain(c, "rkc_resume", broken, 0.9);
-  ASSERT_EQ(part.termination, Termination::kInterrupted) << part.message;
-  const RunSummary resumed = RunSimulation(c, Prov("rkc_resume"), broken);
+  const RunSummary resumed = InterruptAt(c, "rkc_broken", 0.9).Resume(c);
   ASSERT_EQ(resumed.termination, Termination::kCompleted);
   ExpectSameSummary(full, resumed);
   // The same physics as Euler on the same scene, within the noise of 1.8 strain.
   RunConfig e = c;
   e.run.integrator = Integrator::kEuler;
-  RunOptions euler;
-  euler.output_dir = testing::TempDir("rkc_vs_euler");
-  const RunSummary ref = RunSimulation(e, Prov("rkc_vs_euler"), euler);
+  const RunSummary ref = RunFresh(e, "rkc_vs_euler");
   ASSERT_EQ(ref.termination, Termination::kCompleted);
   EXPECT_NEAR(full.phi.value, ref.phi.value, 0.02);
   EXPECT_NEAR(full.mu.value, ref.mu.value, 0.25 * ref.mu.value);
@@ -262,29 +274,23 @@ TEST(Simulation, CheckpointOfAnOlderBuildResumesWithTheNewObservableUnknown) {
   // A run interrupted under a build that did not sample chi_f_force resumes under
   // this one: the other estimates are as a straight run's, chi_f_force is NaN
   // (its samples before the resume are unknown), and a finished run has it.
-  RunConfig c = Tiny();
-  c.run.checkpoint_every = 0.25;
-  RunOptions straight;
-  straight.output_dir = testing::TempDir("straight_new_observable");
-  const RunSummary full = RunSimulation(c, Prov("old_build"), straight);
+  const RunConfig c = Checkpointing();
+  const RunSummary full = RunFresh(c, "straight_new_observable");
   ASSERT_EQ(full.termination, Termination::kCompleted);
   EXPECT_GT(full.chi_f_force.value, 0.0);
   EXPECT_LE(full.chi_f_force.value, 1.0);
   EXPECT_GE(full.chi_f_force.value, full.chi_f.value);  // CLM: the strong contacts are the frictional ones
 
-  RunOptions broken;
-  broken.output_dir = testing::TempDir("old_checkpoint");
-  ASSERT_EQ(RunUntilStrain(c, "old_build", broken, 0.5).termination, Termination::kInterrupted);
-  const std::string checkpoint = broken.output_dir + "/checkpoint.h5";
+  InterruptedRun broken = InterruptAt(c, "old_checkpoint", 0.5);
   {
-    const hid_t file = H5Fopen(checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t file = H5Fopen(broken.checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(file, 0);
     ASSERT_GE(H5Ldelete(file, "/observables/chi_f_force", H5P_DEFAULT), 0);
     // That build wrote no checksum either (one left in place would now be wrong).
     ASSERT_GE(H5Adelete(file, "content_checksum"), 0);
     H5Fclose(file);
   }
-  const RunSummary resumed = RunSimulation(c, Prov("old_build"), broken);
+  const RunSummary resumed = broken.Resume(c);
   ASSERT_EQ(resumed.termination, Termination::kCompleted) << resumed.message;
   EXPECT_EQ(resumed.phi.value, full.phi.value);
   EXPECT_EQ(resumed.eta.value, full.eta.value);
@@ -308,12 +314,7 @@ void FlipBytesOfDataset(const std::string& path, const std::vector<double>& valu
 }
 
 TEST(Simulation, ACheckpointWithFlippedBytesIsRefusedByItsChecksum) {
-  RunConfig c = Tiny();
-  c.run.checkpoint_every = 0.25;
-  RunOptions o;
-  o.output_dir = testing::TempDir("flipped_checkpoint");
-  ASSERT_EQ(RunUntilStrain(c, "flipped", o, 0.5).termination, Termination::kInterrupted);
-  const std::string checkpoint = o.output_dir + "/checkpoint.h5";
+  const std::string checkpoint = InterruptAt(Checkpointing(), "flipped_checkpoint", 0.5).checkpoint;
   std::string why;
   ContentChecksum checksum = ContentChecksum::kAbsent;
   ASSERT_TRUE(IsRunFile(checkpoint, &why, &checksum)) << why;
@@ -332,38 +333,29 @@ TEST(Simulation, ACheckpointWithFlippedBytesIsRefusedByItsChecksum) {
 // A corrupt checkpoint is set aside (kept, renamed) and the run restarts from
 // scratch: it ends exactly as a straight run, never from the damaged state.
 TEST(Simulation, ACorruptCheckpointIsSetAsideAndTheRunRestartsFromScratch) {
-  RunConfig c = Tiny();
-  c.run.checkpoint_every = 0.25;
-  RunOptions straight;
-  straight.output_dir = testing::TempDir("set_aside_straight");
-  const RunSummary full = RunSimulation(c, Prov("set_aside"), straight);
+  const RunConfig c = Checkpointing();
+  const RunSummary full = RunFresh(c, "set_aside_straight");
   ASSERT_EQ(full.termination, Termination::kCompleted);
 
-  RunOptions broken;
-  broken.output_dir = testing::TempDir("set_aside_broken");
-  ASSERT_EQ(RunUntilStrain(c, "set_aside", broken, 0.5).termination, Termination::kInterrupted);
-  const std::string checkpoint = broken.output_dir + "/checkpoint.h5";
-  FlipBytesOfDataset(checkpoint, ReadRunArchive(checkpoint).state.p.x, 64);
+  InterruptedRun broken = InterruptAt(c, "set_aside_broken", 0.5);
+  FlipBytesOfDataset(broken.checkpoint, ReadRunArchive(broken.checkpoint).state.p.x, 64);
   ::testing::internal::CaptureStderr();
-  const RunSummary resumed = RunSimulation(c, Prov("set_aside"), broken);
+  const RunSummary resumed = broken.Resume(c);
   const std::string err = ::testing::internal::GetCapturedStderr();
   ASSERT_EQ(resumed.termination, Termination::kCompleted) << resumed.message;
   ExpectSameSummary(full, resumed);
   EXPECT_NE(err.find("set aside"), std::string::npos) << err;
   EXPECT_NE(err.find("restarts from scratch"), std::string::npos) << err;
   int set_aside = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(broken.output_dir))
+  for (const auto& entry : std::filesystem::directory_iterator(broken.options.output_dir))
     if (entry.path().filename().string().rfind("checkpoint.h5.corrupt-", 0) == 0) ++set_aside;
   EXPECT_EQ(set_aside, 1);
 
   // A truncated checkpoint is set aside too.
-  RunOptions truncated;
-  truncated.output_dir = testing::TempDir("set_aside_truncated");
-  ASSERT_EQ(RunUntilStrain(c, "set_aside", truncated, 0.5).termination, Termination::kInterrupted);
-  const std::string cut = truncated.output_dir + "/checkpoint.h5";
-  std::filesystem::resize_file(cut, std::filesystem::file_size(cut) / 2);
+  InterruptedRun truncated = InterruptAt(c, "set_aside_truncated", 0.5);
+  std::filesystem::resize_file(truncated.checkpoint, std::filesystem::file_size(truncated.checkpoint) / 2);
   ::testing::internal::CaptureStderr();
-  const RunSummary restarted = RunSimulation(c, Prov("set_aside"), truncated);
+  const RunSummary restarted = truncated.Resume(c);
   EXPECT_NE(::testing::internal::GetCapturedStderr().find("set aside"), std::string::npos);
   ExpectSameSummary(full, restarted);
 }
@@ -385,20 +377,10 @@ TEST(Simulation, RunFilesThatAreNotRegularFilesAreRejected) {
 }
 
 TEST(Simulation, CheckpointOfAnotherConfigurationIsRefused) {
-  RunConfig c = Tiny();
-  RunOptions o;
-  o.output_dir = testing::TempDir("foreign");
-  std::atomic<bool> stop{false};
-  o.stop_requested = &stop;
-  o.progress_interval_seconds = 0.0;
-  o.on_progress = [&](const Progress& p) {
-    if (p.phase == Phase::kShear && p.strain > 0.3) stop = true;
-  };
-  ASSERT_EQ(RunSimulation(c, Prov("one"), o).termination, Termination::kInterrupted);
-  o.on_progress = nullptr;
-  stop = false;
-  EXPECT_THROW(RunSimulation(c, Prov("two"), o), std::runtime_error);
-  EXPECT_TRUE(std::filesystem::exists(o.output_dir + "/checkpoint.h5"));  // nothing lost
+  const RunConfig c = Tiny();
+  InterruptedRun one = InterruptAt(c, "foreign", 0.3);
+  EXPECT_THROW(RunSimulation(c, Prov("another configuration"), one.options), std::runtime_error);
+  EXPECT_TRUE(std::filesystem::exists(one.checkpoint));  // nothing lost
 }
 
 TEST(Simulation, FinishedRunIsNotRecomputed) {
