@@ -29,24 +29,24 @@ TEST(Table, ReadsCommentsAndHeader) {
   EXPECT_DOUBLE_EQ(t.numeric_column("eta")[1], 12.0);
 }
 
-TEST(Table, MissingColumnNamesHeaderLine) {
-  const auto t = Table::parse("group,chi_f,eta\n0,0,1\n", "TABLE.csv");
-  EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), "TABLE.csv:1:1: column 'phi': missing");
-}
-
-TEST(Table, NaNEtaNamesLineAndColumn) {
-  const auto t = Table::parse("group,chi_f,phi,eta\n0,0,0.7,10\n0,0,0.71,nan\n", "T.csv");
-  EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), "T.csv:3:10: column 'eta': 'nan' is not a finite number");
-}
-
-TEST(Table, NegativeEtaRejected) {
-  const auto t = Table::parse("group,chi_f,phi,eta\n0,0,0.7,-3\n", "T.csv");
-  EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), "T.csv:2:9: column 'eta': -3 must be > 0 (log eta is fitted)");
-}
-
-TEST(Table, TextInNumericColumnRejected) {
-  const auto t = Table::parse("group,chi_f,phi,eta\n0,0,abc,3\n", "T.csv");
-  EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), "T.csv:2:5: column 'phi': 'abc' is not a number");
+// Each bad cell of a binary table is refused with file:line:column, the column's
+// name, the value and the constraint it breaks.
+TEST(Table, BadBinaryCellsNameFileLineColumnAndConstraint) {
+  const struct {
+    const char* csv;
+    const char* file;
+    const char* message;
+  } cases[] = {
+      {"group,chi_f,eta\n0,0,1\n", "TABLE.csv", "TABLE.csv:1:1: column 'phi': missing"},
+      {"group,chi_f,phi,eta\n0,0,0.7,10\n0,0,0.71,nan\n", "T.csv",
+       "T.csv:3:10: column 'eta': 'nan' is not a finite number"},
+      {"group,chi_f,phi,eta\n0,0,0.7,-3\n", "T.csv", "T.csv:2:9: column 'eta': -3 must be > 0 (log eta is fitted)"},
+      {"group,chi_f,phi,eta\n0,0,abc,3\n", "T.csv", "T.csv:2:5: column 'phi': 'abc' is not a number"},
+  };
+  for (const auto& c : cases) {
+    const auto t = Table::parse(c.csv, c.file);
+    EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), c.message) << c.csv;
+  }
 }
 
 TEST(Table, WrongFieldCountRejected) {
