@@ -31,17 +31,27 @@ YAML
 }
 
 write_chain() {  # name J-list: a family warm-started along J (largest J first)
-  cat > "$1.yaml" <<YAML
-family: $1
-protocol: const_fcl_pd
-warm_start: along J
-base:
-  system: {n: 200, lx: 16}
-  run: {strain: 3}
-values:
-  fcl: 0.1
-  J: $2
-YAML
+  write_family "$1" "$2"
+  sed -i '/^protocol:/a warm_start: along J' "$1.yaml"
+}
+stop_make_midway() {  # SIGNAL LOG-LINE: a make of two slow runs stopped by SIGNAL
+  # once both have started: runs stopped with their checkpoints, claims released,
+  # nothing done, LOG-LINE in its output; the next make redoes exactly those two.
+  write_family fam "[0.01, 0.02]"
+  FAKE_RUNNER_SLEEP=5 "$DST" make fam.yaml --results res -j 2 > a.log 2>&1 &
+  local pid=$!
+  # Stop once both runs have started (a fixed sleep raced a loaded machine).
+  for _ in $(seq 100); do [ "$(calls)" -ge 2 ] && break; sleep 0.05; done
+  sleep 0.3
+  kill -"$1" $pid
+  wait $pid && fail "a make stopped by SIG$1 must exit non-zero"
+  grep -qF -- "$2" a.log || fail "no '$2' in the stopped make's output: $(cat a.log)"
+  ls res/runs/*/record.json >/dev/null 2>&1 && fail "records written by stopped runs"
+  ls res/runs/*/claim.lock >/dev/null 2>&1 && fail "claims left behind"
+  expect_calls 2
+  "$DST" make fam.yaml --results res >/dev/null || fail "resume failed"
+  expect_calls 2
+  [ "$(ls res/runs/*/record.json | wc -l)" -eq 2 ] || fail "records missing after resume"
 }
 id_of() {  # results-dir J: the id of the run whose run.yaml has that J
   grep -l "J: $2\$" "$1"/runs/*/run.yaml | head -1 | xargs dirname | xargs basename
@@ -164,21 +174,8 @@ live_claim_status)
   expect_in "held on another host, some-other-node" "$out"
   ;;
 hangup)
-  # SIGHUP (a closed terminal) stops the sweep like SIGTERM: runs stopped with
-  # their checkpoints, claims released, nothing done; the next make redoes them.
-  write_family fam "[0.01, 0.02]"
-  FAKE_RUNNER_SLEEP=5 "$DST" make fam.yaml --results res -j 2 > a.log 2>&1 &
-  pid=$!
-  for _ in $(seq 100); do [ "$(calls)" -ge 2 ] && break; sleep 0.05; done
-  sleep 0.3
-  kill -HUP $pid
-  wait $pid && fail "a hung-up make must exit non-zero"
-  grep -q "stopping: sending SIGTERM" a.log || fail "the runs were not stopped: $(cat a.log)"
-  ls res/runs/*/record.json >/dev/null 2>&1 && fail "records written by stopped runs"
-  ls res/runs/*/claim.lock >/dev/null 2>&1 && fail "claims left behind"
-  expect_calls 2
-  "$DST" make fam.yaml --results res >/dev/null || fail "resume failed"
-  expect_calls 2
+  # SIGHUP (a closed terminal) stops the sweep like SIGTERM.
+  stop_make_midway HUP "stopping: sending SIGTERM"
   ;;
 bad_input)
   cat > bad.yaml <<'YAML'
@@ -275,23 +272,8 @@ real_engine)
   expect_in "all 12 run(s) up to date" "$out"
   ;;
 interrupted)
-  # Ctrl-C stops the runs (they keep their checkpoints), nothing counts as done,
-  # and the next make redoes exactly the interrupted runs.
-  write_family fam "[0.01, 0.02]"
-  FAKE_RUNNER_SLEEP=5 "$DST" make fam.yaml --results res -j 2 > a.log 2>&1 &
-  pid=$!
-  # Interrupt once both runs have started (a fixed sleep raced a loaded machine).
-  for _ in $(seq 100); do [ "$(calls)" -ge 2 ] && break; sleep 0.05; done
-  sleep 0.3
-  kill -INT $pid
-  wait $pid && fail "an interrupted make must exit non-zero"
-  grep -q "interrupted" a.log || fail "no interruption message: $(cat a.log)"
-  ls res/runs/*/record.json >/dev/null 2>&1 && fail "records written by interrupted runs"
-  ls res/runs/*/claim.lock >/dev/null 2>&1 && fail "claims left behind"
-  expect_calls 2
-  "$DST" make fam.yaml --results res >/dev/null || fail "resume failed"
-  expect_calls 2
-  [ "$(ls res/runs/*/record.json | wc -l)" -eq 2 ] || fail "records missing after resume"
+  # Ctrl-C stops the runs (they keep their checkpoints) the same way.
+  stop_make_midway INT "interrupted"
   ;;
 replicas)
   # Runs differing only in system.seed are one row: mean, and the larger of the
@@ -512,16 +494,9 @@ PY
 target_error_warning)
   # A run that ends completed above run.target_rel_error says so: dst run on
   # stderr and in summary.json, dst status from the record.
-  cat > fam.yaml <<'YAML'
-family: fam
-protocol: const_fcl_pd
-base:
-  system: {n: 200, lx: 16}
-  run: {strain: 3, target_rel_error: 0.01}
-values:
-  fcl: 0.1
-  J: [0.01, 0.02]
-YAML
+  write_family fam "[0.01, 0.02]"
+  sed -i 's/run: {strain: 3}/run: {strain: 3, target_rel_error: 0.01}/' fam.yaml
+  grep -q 'target_rel_error: 0.01' fam.yaml || fail "write_family changed its run: line"
   "$DST" make fam.yaml --results res >/dev/null || fail "make"
   out=$("$DST" status fam.yaml --results res)
   expect_in "warning: 2 run(s) of fam missed run.target_rel_error" "$out"
