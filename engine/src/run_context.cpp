@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "dst/engine/measure.hpp"
-#include "dst/engine/packing.hpp"
+#include "measure.hpp"
+#include "packing.hpp"
 #include "dst/version.hpp"
 #include "sampler.hpp"
 
@@ -19,7 +19,7 @@ RunContext::RunContext(const RunConfig& config, const Provenance& provenance, co
   fp.kt = units.kt;
   fp.model = config.friction.model;
   fp.mu = config.friction.mu;
-  fp.fcl = units.fcl;
+  fp.critical_load = units.critical_load;
   fp.threads = config.run.threads;
 }
 
