@@ -7,7 +7,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import dstfig  # noqa: E402
 # The paper's constants and the rule comparing our b values with them (the one the test
 # paper.b_exponents applies): python/dst_results/paper.py.
-from dst_results import paper  # noqa: E402
+from dst_results import paper, table_partial  # noqa: E402
 
 PAPER_B = paper.B_EXPONENTS
 
@@ -21,9 +21,9 @@ def fmt(entry, digits=3):
 def table_info(path):
     if not os.path.exists(path):
         return None, None
-    with open(path) as f:
-        partial = [line.strip("# \n") for line in f if line.startswith("# partial")]
-    return dstfig.read_table(path), (partial[0] if partial else "complete")
+    # table.json says whether the table is partial; a table written before it, its `# partial` line.
+    partial = table_partial(path)
+    return dstfig.read_table(path), ("partial: " + partial if partial else "complete")
 
 
 def seeds_per_row(rows):

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "dst/fitter/binary_fit.hpp"
 #include "dst/fitter/divergence_fit.hpp"
@@ -27,6 +28,34 @@ TEST(Table, ReadsCommentsAndHeader) {
   EXPECT_EQ(t.rows(), 2u);
   EXPECT_EQ(t.column_names()[1], "phi");
   EXPECT_DOUBLE_EQ(t.numeric_column("eta")[1], 12.0);
+}
+
+// dst make writes plain CSV (header first, issue 22); the committed tables under
+// results/ open with a units line (and some a '# partial' line). The fitter reads
+// both to the same columns and values; messages name the file's own line numbers.
+TEST(Table, ReadsTheCommittedOldLayoutAndThePlainLayoutAlike) {
+  const std::string committed = std::string(DST_SOURCE_DIR) + "/results/paper_binary/table.csv";
+  const Table old_layout = Table::read(committed);
+  std::ifstream in(committed);
+  std::string plain_text, line;
+  std::size_t comment_lines = 0;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '#') {
+      ++comment_lines;
+      continue;
+    }
+    plain_text += line + "\n";
+  }
+  ASSERT_GE(comment_lines, 1u) << "results/paper_binary/table.csv is no longer the old layout: pick another";
+  const Table plain = Table::parse(plain_text, "table.csv");
+  EXPECT_EQ(plain.column_names(), old_layout.column_names());
+  ASSERT_EQ(plain.rows(), old_layout.rows());
+  EXPECT_GT(plain.rows(), 10u);
+  const auto a = plain.numeric_column("eta"), b = old_layout.numeric_column("eta");
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;
+  EXPECT_EQ(plain.text_column("run_id"), old_layout.text_column("run_id"));
+  EXPECT_EQ(plain.place(0, 0).line, 2u);
+  EXPECT_EQ(old_layout.place(0, 0).line, comment_lines + 2);
 }
 
 TEST(Table, MissingColumnNamesHeaderLine) {

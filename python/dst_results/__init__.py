@@ -13,6 +13,6 @@ of run.h5 is docs/run-file.md; the table columns are docs/workflows.md ("Tables"
 """
 from .fit import Fit, Parameter, load_fit
 from .run import Run, load_run
-from .table import Table, load_table, read_rows
+from .table import Table, load_table, read_rows, table_partial
 
-__all__ = ["Fit", "Parameter", "Run", "Table", "load_fit", "load_run", "load_table", "read_rows"]
+__all__ = ["Fit", "Parameter", "Run", "Table", "load_fit", "load_run", "load_table", "read_rows", "table_partial"]

@@ -1,18 +1,23 @@
 """Family tables (RESULTS/<family>/table.csv) and prediction CSVs.
 
 Two layouts are read:
-- today's: one `#` line describing the units of the columns ("name = definition;
-  ..."), optionally a `# partial: ...` line, then the header and the rows;
-- a sidecar layout: the header is the first line, and `table.json` beside the CSV
-  (or `table.csv-metadata.json`, the CSVW name) describes the columns, one entry per
-  column {name, unit, description, dtype}, CSVW's `tableSchema.columns` accepted too.
+- dst's since issue 22: plain CSV, the header on the first line, and `table.json`
+  beside it (schemas/table.schema.json, in the spirit of CSVW; `table.csv-metadata.json`,
+  the CSVW name, is accepted too) describing the columns, one entry per column
+  {name, unit, description, dtype}, CSVW's `tableSchema.columns` accepted too, and
+  whether the table is partial ("partial": true, "partial_reason");
+- the layout of tables written before it (the committed results/): one `#` line
+  describing the units of the columns ("name = definition; ..."), optionally a
+  `# partial: ...` line, then the header and the rows.
 Where both exist the sidecar wins.
 """
 import csv
+import hashlib
 import importlib.util
 import io
 import json
 import os
+import warnings
 
 import numpy as np
 
@@ -94,20 +99,55 @@ def _sidecar_path(path):
     return None
 
 
-def _sidecar(path):
-    """(columns by name, partial) from a sidecar, or (None, None)."""
+def _load_sidecar(path):
+    """The parsed sidecar of a CSV, or None."""
     sidecar = _sidecar_path(path)
     if sidecar is None:
-        return None, None
+        return None
     with open(sidecar) as f:
-        meta = json.load(f)
+        return json.load(f)
+
+
+def _sidecar_partial(meta):
+    """None: the sidecar says nothing; False: complete; else the reason it is partial."""
+    if not isinstance(meta, dict) or "partial" not in meta:
+        return None
+    partial = meta["partial"]
+    if partial is True:  # dst's table.json: a bool and its reason
+        return meta.get("partial_reason") or "partial"
+    if partial in (False, None):
+        return False
+    return str(partial)  # a sidecar that gives the reason itself
+
+
+def _check_sidecar_matches(path, meta):
+    """dst's table.json names the SHA-256 of its CSV: a pair torn by a crash between
+    the two writes (the next dst make rewrites both) is reported, not silently used."""
+    expected = meta.get("table_sha256") if isinstance(meta, dict) else None
+    if not expected:
+        return True
+    with open(path, "rb") as f:
+        actual = hashlib.sha256(f.read()).hexdigest()
+    if actual != expected:
+        warnings.warn(f"{path}: its table.json describes another version of it (table_sha256 differs); "
+                      "rerun dst make to rewrite both", stacklevel=3)
+        return False
+    return True
+
+
+def _sidecar(path):
+    """(columns by name, partial, notes) from a sidecar, or (None, None, [])."""
+    meta = _load_sidecar(path)
+    if meta is None:
+        return None, None, []
     entries = meta
     if isinstance(meta, dict):
         entries = meta.get("columns") or (meta.get("tableSchema") or {}).get("columns") or []
     if isinstance(entries, dict):  # {name: description}, as prediction sidecars have it
         entries = [{"name": n, "description": d} for n, d in entries.items() if isinstance(d, str)]
     if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
-        return None, None  # a JSON file of that name that does not describe columns
+        return None, None, []  # a JSON file of that name that does not describe columns
+    _check_sidecar_matches(path, meta)
     columns = {}
     for entry in entries:
         name = entry.get("name") or entry.get("titles")
@@ -116,8 +156,29 @@ def _sidecar(path):
                          "dtype": entry.get("dtype", entry.get("datatype"))}
         if isinstance(columns[name]["dtype"], dict):  # CSVW: {"base": "double"}
             columns[name]["dtype"] = columns[name]["dtype"].get("base")
-    partial = meta.get("partial") if isinstance(meta, dict) else None
-    return columns, partial
+    notes = meta.get("notes", []) if isinstance(meta, dict) else []
+    return columns, _sidecar_partial(meta), [n for n in notes if isinstance(n, str)]
+
+
+def _legacy_partial(path):
+    """The reason of a `# partial: ...` line of an old-layout table, or None."""
+    with open(path, newline="") as f:
+        for line in f:
+            if not line.startswith("#"):
+                return None
+            if line.startswith("# partial"):
+                return line.lstrip("# ").split(":", 1)[-1].strip()
+    return None
+
+
+def table_partial(path):
+    """Why a dst table is partial ('8 of 10 runs done (dst make --no-runs)'), or None
+    when it lists every run of its family: from table.json where there is one, else
+    from the `# partial` line of an old-layout table."""
+    side = _sidecar_partial(_load_sidecar(path))
+    if side is not None:
+        return side or None
+    return _legacy_partial(path)
 
 
 _FLOAT_TYPES = {"float", "float64", "double", "number", "decimal"}
@@ -164,7 +225,8 @@ def _read(path):
         raise ValueError(f"{path}: no header line")
     names, rows = records[0], [r for r in records[1:] if r]
     columns = _legacy_columns(names, definitions)
-    side_columns, side_partial = _sidecar(path)
+    side_columns, side_partial, side_notes = _sidecar(path)
+    notes += [n for n in side_notes if n not in notes]
     if side_columns:
         for name in names:
             if name in side_columns:
@@ -173,7 +235,7 @@ def _read(path):
                 columns[name] = {k: (entry[k] if entry.get(k) not in (None, "") else columns[name][k])
                                  for k in ("name", "unit", "description", "dtype")}
     if side_partial is not None:
-        partial = side_partial
+        partial = side_partial or None
     # A `partial` column (layout where each row says whether its family was complete).
     if partial is None and "partial" in names:
         k = names.index("partial")

@@ -54,6 +54,7 @@ class CommittedTable(unittest.TestCase):
         self.assertEqual(units["phi"], "1")
         self.assertIn("central band", self.table.attrs["columns"]["phi"]["description"])
         self.assertIsNone(self.table.attrs["partial"])
+        self.assertIsNone(dst_results.table_partial(TABLE))
         for name in self.table:  # every column has a unit or is text
             self.assertIsNotNone(units[name], name)
 
@@ -72,6 +73,7 @@ class CommittedTable(unittest.TestCase):
                 out.writelines([lines[0], "# partial: 3 of 9 runs done (dst make --no-runs)\n"] + lines[1:])
             table = dst_results.load_table(path, pandas=False)
             self.assertEqual(table.attrs["partial"], "3 of 9 runs done (dst make --no-runs)")
+            self.assertEqual(dst_results.table_partial(path), "3 of 9 runs done (dst make --no-runs)")
             self.assertEqual(len(table["eta"]), len(self.rows))
 
 
@@ -100,6 +102,125 @@ class SidecarLayout(unittest.TestCase):
             np.testing.assert_array_equal(table["replicas"], [int(r["replicas"]) for r in rows])
             np.testing.assert_array_equal(table["eta"], [float(r["eta"]) for r in rows])
             self.assertEqual(table.attrs["partial"], "2 of 9 runs done")
+
+
+FAMILY = """\
+family: fam
+protocol: const_fcl_pd
+base:
+  system: {n: 200, lx: 16}
+  run: {strain: 3}
+values:
+  fcl: 0.1
+  J: [0.01, 0.02, 0.04]
+"""
+
+
+def dst_make(folder, *extra, crash_if=None):
+    """`dst make fam.yaml` in folder with the fake runner (FAKE_RUNNER_CRASH_IF: runs to kill)."""
+    env = dict(os.environ, DST_RUNNER=os.path.join(SOURCE, "tests", "fake_runner", "fake_dst_run.py"))
+    if crash_if:
+        env["FAKE_RUNNER_CRASH_IF"] = crash_if
+    return subprocess.run([DST, "make", "fam.yaml", "--results", "res", *extra], cwd=folder, env=env,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+class FreshTable(unittest.TestCase):
+    """A table `dst make` writes now (issue 22): standard readers need no option, and
+    load_table takes the units and the partial state from table.json. The runs are the
+    fake runner's (tests/fake_runner), which writes records without simulating."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.work = tempfile.TemporaryDirectory()
+        with open(os.path.join(cls.work.name, "fam.yaml"), "w") as f:
+            f.write(FAMILY)
+        out = dst_make(cls.work.name)
+        assert out.returncode == 0, out.stdout
+        cls.path = os.path.join(cls.work.name, "res", "fam", "table.csv")
+        with open(os.path.join(cls.work.name, "res", "fam", "table.json")) as f:
+            cls.meta = json.load(f)
+        cls.names = [c["name"] for c in cls.meta["columns"]]
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.work.cleanup()
+
+    def test_csv_dictreader_needs_no_option(self):
+        with open(self.path, newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), 3)
+        self.assertEqual(list(rows[0]), self.names)
+        self.assertEqual(self.names[:4], ["run_id", "family", "protocol", "model"])
+        self.assertEqual([float(r["J"]) for r in rows], [0.01, 0.02, 0.04])
+
+    def test_numpy_genfromtxt_names_true(self):
+        data = np.genfromtxt(self.path, delimiter=",", names=True, dtype=None, encoding="utf-8")
+        self.assertEqual(list(data.dtype.names), self.names)
+        self.assertEqual(len(data), 3)
+        np.testing.assert_array_equal(data["J"], [0.01, 0.02, 0.04])
+
+    @unittest.skipUnless(HAVE_PANDAS, "python3-pandas not installed")
+    def test_pandas_read_csv(self):
+        import pandas as pd
+
+        frame = pd.read_csv(self.path)
+        self.assertEqual(list(frame.columns), self.names)
+        np.testing.assert_array_equal(frame["J"].to_numpy(), [0.01, 0.02, 0.04])
+        self.assertEqual(frame["run_id"].dtype, object)
+
+    def test_load_table_takes_units_and_types_from_table_json(self):
+        table = dst_results.load_table(self.path, pandas=False)
+        self.assertEqual(list(table), self.names)
+        for entry in self.meta["columns"]:
+            column = table.attrs["columns"][entry["name"]]
+            self.assertEqual(column["unit"], entry["unit"], entry["name"])
+            self.assertEqual(column["description"], entry["description"], entry["name"])
+        self.assertEqual(table.attrs["units"]["eta"], "eta0")
+        self.assertEqual(table["replicas"].dtype, np.int64)
+        self.assertEqual(table["run_id"].dtype.kind, "U")
+        self.assertIsNone(table.attrs["partial"])
+        self.assertIsNone(dst_results.table_partial(self.path))
+        self.assertIn("nan = not applicable to this protocol", table.attrs["notes"])
+
+    def test_same_units_as_the_old_layout(self):
+        # The committed tables (old layout) and a fresh one agree on what each column is.
+        old = dst_results.load_table(TABLE, pandas=False).attrs["units"]
+        new = dst_results.load_table(self.path, pandas=False).attrs["units"]
+        self.assertEqual(list(old), list(new))
+        for name in new:
+            self.assertEqual(old[name], new[name], name)
+
+    def test_a_torn_pair_is_reported(self):
+        with tempfile.TemporaryDirectory() as d:
+            for name in ("table.csv", "table.json"):
+                with open(os.path.join(os.path.dirname(self.path), name)) as src, \
+                        open(os.path.join(d, name), "w") as dst:
+                    dst.write(src.read())
+            with open(os.path.join(d, "table.csv"), "a") as f:
+                f.write(open(self.path).read().splitlines()[1] + "\n")  # a row table.json does not know
+            with self.assertWarnsRegex(UserWarning, "table_sha256"):
+                dst_results.load_table(os.path.join(d, "table.csv"), pandas=False)
+
+    def test_partial_round_trips(self):
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "fam.yaml"), "w") as f:
+                f.write(FAMILY)
+            out = dst_make(d, "-k", crash_if="J: 0.02")
+            self.assertNotEqual(out.returncode, 0, out.stdout)
+            out = dst_make(d, "--no-runs")
+            self.assertEqual(out.returncode, 0, out.stdout)
+            path = os.path.join(d, "res", "fam", "table.csv")
+            with open(path, newline="") as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual([float(r["J"]) for r in rows], [0.01, 0.04])
+            table = dst_results.load_table(path, pandas=False)
+            self.assertEqual(table.attrs["partial"], "2 of 3 runs done (dst make --no-runs)")
+            self.assertEqual(dst_results.table_partial(path), "2 of 3 runs done (dst make --no-runs)")
+            out = dst_make(d)
+            self.assertEqual(out.returncode, 0, out.stdout)
+            self.assertIsNone(dst_results.load_table(path, pandas=False).attrs["partial"])
+            self.assertIsNone(dst_results.table_partial(path))
 
 
 class CommittedFit(unittest.TestCase):

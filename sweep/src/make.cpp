@@ -345,7 +345,7 @@ bool BuildTargets(const std::string& results, const Workflow& workflow, const st
           built.insert(t->name);
           continue;
         }
-        if (UpdateFileAtomically(path, BuildFamilyTable(results, *t->family, /*only_done=*/true)))
+        if (WriteFamilyTable(path, BuildFamilyTable(results, *t->family, /*only_done=*/true)))
           fmt::print("wrote {} (partial: only the runs that are done)\n", path);
         built.insert(t->name);
         continue;
@@ -356,7 +356,7 @@ bool BuildTargets(const std::string& results, const Workflow& workflow, const st
         continue;
       }
       const std::string path = FamilyTablePath(results, *t->family);
-      if (UpdateFileAtomically(path, BuildFamilyTable(results, *t->family))) fmt::print("wrote {}\n", path);
+      if (WriteFamilyTable(path, BuildFamilyTable(results, *t->family))) fmt::print("wrote {}\n", path);
       built.insert(t->name);
       continue;
     }

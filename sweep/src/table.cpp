@@ -1,6 +1,7 @@
 #include "dst/sweep/table.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -13,21 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "dst/sweep/files.hpp"
+#include "dst/sweep/sha256.hpp"
 #include "dst/sweep/record.hpp"
 #include "dst/sweep/run_file.hpp"
 
 namespace dst::sweep {
 
 namespace {
-
-constexpr const char* kUnitsLine =
-    "# J = eta0*gammadot/P; fcl = f_cl/(P d); fcl_gd = f_cl/(gammadot*eta0*d); rate = gammadot*eta0*d/f_cl; "
-    "phi_target = imposed area fraction (volume control); phi = measured area fraction of the central band; "
-    "eta = sigma_xy/(eta0*gammadot) in eta0; mu = sigma_xy/sigma_yy; chi_f = frictional/all contacts; "
-    "chi_f_force = normal force on frictional/on all contacts (nan: run made before the column); "
-    "z = contacts per particle; pressure = sigma_yy in P (pressure control) or f_cl/d (volume control); "
-    "strain = sheared strain; *_err = standard error of the mean; nan = not applicable to this protocol. "
-    "Volume-control rows give the measured J and fcl.";
 
 std::string Number(double v) {
   if (std::isnan(v)) return "nan";
@@ -44,13 +37,91 @@ double SummaryNumber(const nlohmann::json& summary, const char* key) {
 
 }  // namespace
 
-const std::vector<std::string>& TableColumns() {
-  static const std::vector<std::string> columns = {
-      "run_id", "family", "protocol", "model", "J", "fcl", "fcl_gd", "frictional_fraction", "phi_target", "rate",
-      "D", "alpha", "J0", "phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "chi_f_force",
-      "chi_f_force_err", "z", "z_err", "pressure", "pressure_err", "strain", "transient_strain", "measured_time", "phi_err_converged",
-      "eta_err_converged", "replicas", "termination"};
+const char* ToString(ColumnType type) {
+  switch (type) {
+    case ColumnType::kString: return "string";
+    case ColumnType::kFloat64: return "float64";
+    case ColumnType::kInt64: return "int64";
+  }
+  return "string";
+}
+
+namespace {
+
+// Units of the controls and the measured values (docs/workflows.md, "Tables"): J =
+// eta0*gammadot/P and fcl = f_cl/(P d) are dimensionless; stresses are in P under
+// pressure control and in f_cl/d under volume control.
+constexpr const char* kStressUnit = "P (pressure control) or f_cl/d (volume control)";
+
+// A measured mean and its standard error: two columns of one unit.
+void AddMeasured(std::vector<TableColumn>& columns, const std::string& name, const std::string& unit,
+                 const std::string& description) {
+  columns.push_back({name, unit, description, ColumnType::kFloat64});
+  columns.push_back({name + "_err", unit, "standard error of the mean of " + name, ColumnType::kFloat64});
+}
+
+std::vector<TableColumn> MakeColumnSpecs() {
+  using T = ColumnType;
+  std::vector<TableColumn> c = {
+      {"run_id", "", "first replica's run id (results/runs/<run_id>)", T::kString},
+      {"family", "", "family name", T::kString},
+      {"protocol", "", "protocol of the family (docs/workflows.md)", T::kString},
+      {"model", "", "friction model", T::kString},
+      {"J", "1", "eta0*gammadot/P (volume control: measured)", T::kFloat64},
+      {"fcl", "1", "f_cl/(P d) (volume control: measured)", T::kFloat64},
+      {"fcl_gd", "1", "f_cl/(gammadot*eta0*d)", T::kFloat64},
+      {"frictional_fraction", "1", "fraction of frictional disks (binary model)", T::kFloat64},
+      {"phi_target", "1", "imposed area fraction (volume control)", T::kFloat64},
+      {"rate", "1", "gammadot*eta0*d/f_cl", T::kFloat64},
+      {"D", "1", "D of the d_family protocol, f_cl/(P d) = D (J/J0)^(-alpha)", T::kFloat64},
+      {"alpha", "1", "alpha of the d_family protocol", T::kFloat64},
+      {"J0", "1", "J0 of the d_family protocol", T::kFloat64},
+  };
+  AddMeasured(c, "phi", "1", "measured area fraction of the central band");
+  AddMeasured(c, "eta", "eta0", "sigma_xy/(eta0*gammadot) in eta0");
+  AddMeasured(c, "mu", "1", "sigma_xy/sigma_yy");
+  AddMeasured(c, "chi_f", "1", "frictional/all contacts");
+  AddMeasured(c, "chi_f_force", "1", "normal force on frictional/on all contacts (nan: run made before the column)");
+  AddMeasured(c, "z", "1", "contacts per particle");
+  AddMeasured(c, "pressure", kStressUnit, std::string("sigma_yy in ") + kStressUnit);
+  c.insert(c.end(), {
+      {"strain", "1", "sheared strain", T::kFloat64},
+      {"transient_strain", "1", "strain discarded before averaging", T::kFloat64},
+      {"measured_time", "eta0/P (pressure control) or eta0 d/f_cl (volume control)", "time averaged over",
+       T::kFloat64},
+      {"phi_err_converged", "1", "1 when the standard error of phi converged (blocking plateau), else 0; nan: unknown",
+       T::kFloat64},
+      {"eta_err_converged", "1", "1 when the standard error of eta converged (blocking plateau), else 0; nan: unknown",
+       T::kFloat64},
+      {"replicas", "1", "seed replicas averaged in this row", T::kInt64},
+      {"termination", "", "worst termination among the row's replicas", T::kString},
+  });
+  return c;
+}
+
+// Table-wide notes of table.json.
+const std::vector<std::string>& TableNotes() {
+  static const std::vector<std::string> notes = {
+      "nan = not applicable to this protocol",
+      "Volume-control rows give the measured J and fcl.",
+      "Rows with replicas >= 2: values are the replicas' means, *_err the larger of sqrt(mean err^2/n) and s/sqrt(n)."};
+  return notes;
+}
+
+}  // namespace
+
+const std::vector<TableColumn>& TableColumnSpecs() {
+  static const std::vector<TableColumn> columns = MakeColumnSpecs();
   return columns;
+}
+
+const std::vector<std::string>& TableColumns() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const TableColumn& c : TableColumnSpecs()) n.push_back(c.name);
+    return n;
+  }();
+  return names;
 }
 
 int OlderPhysicsVersionOfTable(const std::string& results_dir, const std::string& table_path) {
@@ -82,6 +153,10 @@ int OlderPhysicsVersionOfTable(const std::string& results_dir, const std::string
 
 std::string FamilyTablePath(const std::string& results_dir, const Family& family) {
   return (std::filesystem::path(results_dir) / family.name / "table.csv").string();
+}
+
+std::string TableMetadataPath(const std::string& table_path) {
+  return (std::filesystem::path(table_path).parent_path() / "table.json").string();
 }
 
 namespace {
@@ -180,20 +255,43 @@ std::vector<std::string> ReplicaRow(const std::vector<const PlannedRun*>& runs,
       termination = t;
   }
   row.push_back(termination);
+  assert(row.size() == TableColumnSpecs().size() && "a row has one cell per column of TableColumnSpecs");
   return row;
+}
+
+// table.json: what each column of table.csv is, and whether the table lists every run.
+std::string TableMetadata(const Family& family, const std::string& csv, std::size_t runs_done) {
+  nlohmann::ordered_json meta;
+  meta["schema"] = kTableSchema;
+  meta["schema_version"] = kTableSchemaVersion;
+  meta["table"] = "table.csv";
+  meta["table_sha256"] = Sha256Hex(csv);
+  meta["family"] = family.name;
+  const bool partial = runs_done < family.runs.size();
+  meta["partial"] = partial;
+  meta["runs_done"] = runs_done;
+  meta["runs_total"] = family.runs.size();
+  if (partial)
+    meta["partial_reason"] =
+        fmt::format("{} of {} runs done (dst make --no-runs)", runs_done, family.runs.size());
+  meta["notes"] = TableNotes();
+  meta["columns"] = nlohmann::ordered_json::array();
+  for (const TableColumn& c : TableColumnSpecs()) {
+    meta["columns"].push_back(
+        {{"name", c.name}, {"unit", c.unit}, {"description", c.description}, {"dtype", ToString(c.type)}});
+  }
+  return meta.dump(2) + "\n";
 }
 
 }  // namespace
 
-std::string BuildFamilyTable(const std::string& results_dir, const Family& family, bool only_done) {
-  std::string text = std::string(kUnitsLine) + "\n";
+FamilyTable BuildFamilyTable(const std::string& results_dir, const Family& family, bool only_done) {
+  std::size_t done = family.runs.size();
   if (only_done) {
-    std::size_t done = 0;
+    done = 0;
     for (const PlannedRun& run : family.runs) done += InspectRun(results_dir, run.id).state == RunState::kDone;
-    if (done < family.runs.size())
-      text += fmt::format("# partial: {} of {} runs done (dst make --no-runs)\n", done, family.runs.size());
   }
-  text += fmt::format("{}\n", fmt::join(TableColumns(), ","));
+  std::string text = fmt::format("{}\n", fmt::join(TableColumns(), ","));
   // Replica groups in the order of their first run (expansion order).
   std::vector<std::string> order;
   std::map<std::string, std::pair<std::vector<const PlannedRun*>, std::vector<nlohmann::json>>> groups;
@@ -219,7 +317,14 @@ std::string BuildFamilyTable(const std::string& results_dir, const Family& famil
     const auto& [runs, summaries] = groups.at(key);
     text += fmt::format("{}\n", fmt::join(ReplicaRow(runs, summaries, family), ","));
   }
-  return text;
+  return {text, TableMetadata(family, text, done)};
+}
+
+bool WriteFamilyTable(const std::string& table_path, const FamilyTable& table) {
+  // The CSV first: table.json names its hash, so the pair is whole once both are renamed.
+  const bool csv_changed = UpdateFileAtomically(table_path, table.csv);
+  const bool metadata_changed = UpdateFileAtomically(TableMetadataPath(table_path), table.metadata);
+  return csv_changed || metadata_changed;
 }
 
 }  // namespace dst::sweep

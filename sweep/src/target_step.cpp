@@ -9,6 +9,7 @@
 #include "dst/sweep/files.hpp"
 #include "process.hpp"
 #include "dst/sweep/sha256.hpp"
+#include "dst/sweep/table.hpp"
 
 namespace dst::sweep {
 
@@ -41,7 +42,11 @@ std::vector<std::string> InputFiles(const std::string& results_dir, const Workfl
   }
   for (const std::string& dep : t.depends) {
     const Target* d = workflow.Find(dep);
-    if (d) files.push_back(InResults(results_dir, TargetOutput(*d)));
+    if (!d) continue;
+    files.push_back(InResults(results_dir, TargetOutput(*d)));
+    // A family's table.json says whether its table is partial: a change there is a
+    // change of the input even when the rows are the same.
+    if (d->kind == TargetKind::kFamily) files.push_back(TableMetadataPath(files.back()));
   }
   return files;
 }

@@ -1,5 +1,7 @@
 #include "dst/sweep/workflow.hpp"
 
+#include "dst/sweep/table.hpp"
+
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -143,9 +145,12 @@ Target ReadTarget(const std::string& file, const std::string& name, const YAML::
 void CheckDistinctOutputs(const std::vector<Target>& targets) {
   std::map<std::string, const Target*> by_output;
   for (const Target& t : targets) {
-    const std::string output = fs::path(TargetOutput(t)).lexically_normal().generic_string();
-    auto [it, fresh] = by_output.emplace(output, &t);
-    if (!fresh) {
+    // A family writes its table and the table's table.json beside it.
+    std::vector<std::string> outputs = {fs::path(TargetOutput(t)).lexically_normal().generic_string()};
+    if (t.kind == TargetKind::kFamily) outputs.push_back(TableMetadataPath(outputs.front()));
+    for (const std::string& output : outputs) {
+      auto [it, fresh] = by_output.emplace(output, &t);
+      if (fresh) continue;
       const Target& first = *it->second;
       throw ConfigError(t.where, "targets." + t.name,
                         fmt::format("writes '{}', which target '{}'{} writes too: give one of them another output",

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 #include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/record.hpp"
+#include "dst/sweep/sha256.hpp"
 #include "dst/sweep/table.hpp"
+#include "schema_validator.hpp"
 #include "test_support.hpp"
 
 namespace dst::sweep {
@@ -88,18 +91,17 @@ TEST(Table, ARecordWhoseImposedJDisagreesWithItsFamilyIsABugNotARow) {
   }
 }
 
-TEST(Table, HeaderNamesUnitsAndColumnsThenOneRowPerRun) {
+TEST(Table, HeaderFirstThenOneRowPerRun) {
   ScratchDir dir;
   Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
   const Family& family = *w.targets[0].family;
   const std::string results = (dir.path() / "results").string();
   WriteRecordsImposingJ(results, family, 0.01);  // what the runs imposed: the family's J
-  std::string table = BuildFamilyTable(results, family);
+  std::string table = BuildFamilyTable(results, family).csv;
   std::istringstream in(table);
-  std::string units, header, row;
-  std::getline(in, units);
-  std::getline(in, header);
-  EXPECT_EQ(units.rfind("# J = eta0*gammadot/P; fcl = f_cl/(P d)", 0), 0u);
+  std::string header, row;
+  std::getline(in, header);  // the first line: plain CSV, no comment lines (issue 22)
+  EXPECT_EQ(table.find('#'), std::string::npos) << table;
   EXPECT_EQ(header.rfind("run_id,family,protocol,model,J,fcl,fcl_gd,frictional_fraction,phi_target,rate", 0), 0u);
   for (const char* column : {"phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "chi_f_err", "z", "z_err",
                              "pressure", "pressure_err", "strain"}) {
@@ -128,6 +130,110 @@ TEST(Table, HeaderNamesUnitsAndColumnsThenOneRowPerRun) {
   int rows = 1;
   while (std::getline(in, row)) ++rows;
   EXPECT_EQ(rows, 2);
+}
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+// table.json is schemas/table.schema.json's, and lists the CSV's columns in order,
+// each with a unit and a description.
+TEST(Table, TableJsonDescribesEveryColumnInCsvOrder) {
+  ScratchDir dir;
+  Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
+  const Family& family = *w.targets[0].family;
+  const std::string results = (dir.path() / "results").string();
+  WriteRecordsImposingJ(results, family, 0.01);
+  const FamilyTable table = BuildFamilyTable(results, family);
+  const YAML::Node as_yaml = YAML::Load(table.metadata);  // JSON is YAML: the validator walks yaml-cpp trees
+  const auto finding = ValidateAgainstSchema(as_yaml, "table.schema.json");
+  EXPECT_FALSE(finding) << finding->key_path << ": " << finding->message << "\n" << table.metadata;
+  const nlohmann::json meta = nlohmann::json::parse(table.metadata);
+  EXPECT_EQ(meta["schema"], "dst.table");
+  EXPECT_EQ(meta["schema_version"], 1);
+  EXPECT_EQ(meta["table"], "table.csv");
+  EXPECT_EQ(meta["table_sha256"], Sha256Hex(table.csv));
+  EXPECT_EQ(meta["partial"], false);
+  EXPECT_EQ(meta["runs_done"], 2);
+  EXPECT_EQ(meta["runs_total"], 2);
+  EXPECT_FALSE(meta.contains("partial_reason"));
+  const std::vector<std::string> header = SplitCsvLine(table.csv.substr(0, table.csv.find('\n')));
+  ASSERT_EQ(meta["columns"].size(), header.size());
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    const nlohmann::json& column = meta["columns"][i];
+    EXPECT_EQ(column["name"], header[i]) << i;
+    EXPECT_FALSE(column["description"].get<std::string>().empty()) << header[i];
+    const bool text = column["dtype"] == "string";
+    EXPECT_EQ(column["unit"].get<std::string>().empty(), text) << header[i] << ": a number has a unit, text none";
+  }
+  const auto column = [&](const std::string& name) {
+    for (const auto& c : meta["columns"])
+      if (c["name"] == name) return c;
+    return nlohmann::json();
+  };
+  EXPECT_EQ(column("eta")["unit"], "eta0");
+  EXPECT_EQ(column("eta_err")["unit"], "eta0");
+  EXPECT_EQ(column("J")["unit"], "1");
+  EXPECT_EQ(column("pressure")["unit"], "P (pressure control) or f_cl/d (volume control)");
+  EXPECT_EQ(column("replicas")["dtype"], "int64");
+  EXPECT_EQ(column("run_id")["dtype"], "string");
+}
+
+// A --no-runs table of a family with a run missing says so in table.json, and the
+// complete table written over it says it no longer is; the CSV is plain either way.
+TEST(Table, PartialStateRoundTripsThroughTableJson) {
+  ScratchDir dir;
+  Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
+  const Family& family = *w.targets[0].family;
+  const std::string results = (dir.path() / "results").string();
+  WriteRecordsImposingJ(results, family, 0.01);
+  const std::string record = PathsFor(results, family.runs[1].id).record;
+  const std::string saved = ReadFileText(record).value();
+  std::filesystem::remove(record);
+  const std::string path = FamilyTablePath(results, family);
+  ASSERT_TRUE(WriteFamilyTable(path, BuildFamilyTable(results, family, /*only_done=*/true)));
+  const std::string partial_csv = ReadFileText(path).value();
+  EXPECT_EQ(partial_csv.rfind("run_id,", 0), 0u) << partial_csv;
+  EXPECT_EQ(std::count(partial_csv.begin(), partial_csv.end(), '\n'), 2) << "the header and the done run";
+  nlohmann::json meta = nlohmann::json::parse(ReadFileText(TableMetadataPath(path)).value());
+  EXPECT_EQ(std::filesystem::path(TableMetadataPath(path)).filename(), "table.json");
+  EXPECT_EQ(meta["partial"], true);
+  EXPECT_EQ(meta["runs_done"], 1);
+  EXPECT_EQ(meta["runs_total"], 2);
+  EXPECT_EQ(meta["partial_reason"], "1 of 2 runs done (dst make --no-runs)");
+  EXPECT_EQ(meta["table_sha256"], Sha256Hex(partial_csv));
+  EXPECT_FALSE(WriteFamilyTable(path, BuildFamilyTable(results, family, /*only_done=*/true))) << "nothing changed";
+
+  WriteFileAtomically(record, saved);
+  ASSERT_TRUE(WriteFamilyTable(path, BuildFamilyTable(results, family)));
+  meta = nlohmann::json::parse(ReadFileText(TableMetadataPath(path)).value());
+  EXPECT_EQ(meta["partial"], false);
+  EXPECT_EQ(meta["runs_done"], 2);
+  EXPECT_FALSE(meta.contains("partial_reason"));
+  EXPECT_EQ(meta["table_sha256"], Sha256Hex(ReadFileText(path).value()));
+}
+
+// Tables committed before issue 22 open with '#' lines; the sweep still reads their run ids.
+TEST(Table, OlderPhysicsVersionReadsBothLayouts) {
+  ScratchDir dir;
+  Workflow w = LoadWorkflow(dir.Write("fam.yaml", kFamily));
+  const Family& family = *w.targets[0].family;
+  const std::string results = (dir.path() / "results").string();
+  WriteRecordsImposingJ(results, family, 0.01);
+  // Mark the first run's record as made by another physics version.
+  const std::string record_path = PathsFor(results, family.runs[0].id).record;
+  nlohmann::json record = nlohmann::json::parse(ReadFileText(record_path).value());
+  record["physics_version"] = dst::kPhysicsVersion + 7;
+  WriteFileAtomically(record_path, record.dump());
+  const std::string csv = BuildFamilyTable(results, family).csv;
+  const std::string header_first = dir.Write("new.csv", csv);
+  const std::string commented = dir.Write("old.csv", "# J = eta0*gammadot/P; fcl = f_cl/(P d)\n"
+                                                     "# partial: 2 of 3 runs done (dst make --no-runs)\n" + csv);
+  EXPECT_EQ(OlderPhysicsVersionOfTable(results, header_first), dst::kPhysicsVersion + 7);
+  EXPECT_EQ(OlderPhysicsVersionOfTable(results, commented), dst::kPhysicsVersion + 7);
 }
 
 }  // namespace

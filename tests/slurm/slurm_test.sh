@@ -157,6 +157,12 @@ values:
 YAML
 }
 
+# A family table's state as its table.json says it: the partial reason, or "complete";
+# the CSV itself is plain (header first, no '#' line: docs/workflows.md, "Tables").
+table_state() {
+  grep -q '^#' "$1/table.csv" && fail "$1/table.csv has a '#' line: $(head -3 "$1/table.csv")"
+  python3 -c 'import json, sys; m = json.load(open(sys.argv[1])); print(m["partial_reason"] if m["partial"] else "complete")' "$1/table.json"
+}
 job_of() { sed -n 's/^submitted job array \([0-9]*\) .*/\1/p' <<<"$1"; }
 manifest_of() { sed -n 's/.*; manifest \(.*\)$/\1/p' <<<"$1"; }
 # run_of MANIFEST TASK: the id of the (only) run of array task TASK
@@ -315,7 +321,7 @@ grep -Eq "slurm job $job: 2 task\(s\): .*1 COMPLETED" <<<"$status" && grep -Eq "
 grep -q "failed task(s) 1;" <<<"$status" || fail "status should name task 1 as failed: $status"
 out=$("$DST" make cx.yaml --results res --no-runs 2>&1) || fail "make --no-runs failed: $out"
 grep -q "^$cancelled," res/cx/table.csv && fail "the --no-runs table includes the cancelled run: $(cat res/cx/table.csv)"
-grep -q "# partial: 1 of 2 runs done" res/cx/table.csv || fail "the --no-runs table is not marked partial: $(cat res/cx/table.csv)"
+[ "$(table_state res/cx)" = "1 of 2 runs done (dst make --no-runs)" ] || fail "the --no-runs table is not marked partial: $(cat res/cx/table.json)"
 grep -q "^$kept," res/cx/table.csv || fail "the --no-runs table lacks the done run"
 # and it was Slurm's cancel that stopped it, the engine keeping its checkpoint
 grep -q "CANCELLED" "$(dirname "$manifest")/task-1.out" || fail "task 1's log has no CANCELLED: $(cat "$(dirname "$manifest")/task-1.out")"
@@ -324,12 +330,12 @@ grep -q "interrupted by a signal; the checkpoint was written" "res/runs/$cancell
 
 # 4. A resubmission sends only the cancelled run, resumes it from its checkpoint, completes it.
 resubmit_completes cx "$cancelled" 2 180
-grep -q "# partial" res/cx/table.csv && fail "the final table is still partial"
+[ "$(table_state res/cx)" = complete ] || fail "the final table is still partial: $(cat res/cx/table.json)"
 # the two runs differ only in system.seed: replicas, one row with replicas = 2 (docs/workflows.md, Tables)
 python3 - "$cancelled" "$kept" res/cx/table.csv <<'PY' || fail "the final table lacks a run: $(cat res/cx/table.csv)"
 import csv, sys
 ids = set(sys.argv[1:3])
-rows = [r for r in csv.DictReader(l for l in open(sys.argv[3]) if not l.startswith("#")) if r["run_id"] in ids]
+rows = [r for r in csv.DictReader(open(sys.argv[3])) if r["run_id"] in ids]
 sys.exit(0 if len(rows) == 1 and rows[0]["replicas"] == "2" else 1)
 PY
 echo "ok: a cancelled Slurm task leaves its run not done; a resubmission completes it"
@@ -369,7 +375,7 @@ echo "$status"
 [ "$(status_row tl)" = "1 0 0 0 1 0" ] || fail "status should count the timed-out run partial, not done: $status"
 grep -q "failed task(s) 0;" <<<"$status" || fail "status should name task 0 as failed: $status"
 out=$("$DST" make tl.yaml --results res --no-runs 2>&1) || fail "make --no-runs failed: $out"
-grep -q "# partial: 0 of 1 runs done" res/tl/table.csv || fail "no partial --no-runs table: $out"
+[ "$(table_state res/tl)" = "0 of 1 runs done (dst make --no-runs)" ] || fail "no partial --no-runs table: $out"
 grep -q "^$run," res/tl/table.csv && fail "the --no-runs table includes the timed-out run"
 # and it was the time limit that stopped it, the engine keeping its checkpoint
 cat "$(dirname "$manifest")/task-0.out"

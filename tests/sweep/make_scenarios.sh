@@ -16,6 +16,11 @@ expect_calls() { [ "$(calls)" -eq "$1" ] || fail "expected $1 runner calls, got 
 expect_in() { grep -qF -- "$1" <<<"$2" || fail "expected '$1' in output:
 $2"; }
 
+# A family table's state as its table.json says it: the partial reason, or "complete".
+table_state() {
+  python3 -c 'import json, sys; m = json.load(open(sys.argv[1])); print(m["partial_reason"] if m["partial"] else "complete")' "$1/table.json"
+}
+
 write_family() {  # name J-list [seed-list]
   cat > "$1.yaml" <<YAML
 family: $1
@@ -54,9 +59,24 @@ quick_workflow)
   expect_calls 44
   for t in quick_const_phi quick_binary quick_clm_pd quick_clm_gd quick_d_family quick_references; do
     [ -s res/$t/table.csv ] || fail "no table for $t"
-    [ "$(grep -vc '^#' res/$t/table.csv)" -ge 5 ] || fail "table $t too short"
+    [ "$(wc -l < res/$t/table.csv)" -ge 5 ] || fail "table $t too short"
+    ! grep -q '^#' res/$t/table.csv || fail "table $t has a '#' line: plain CSV has none"
+    [ "$(table_state res/$t)" = complete ] || fail "table $t: table.json says $(table_state res/$t)"
   done
-  head -2 res/quick_binary/table.csv | tail -1 | grep -q '^run_id,family,protocol,model,J,fcl,fcl_gd,frictional_fraction,phi_target,rate' || fail "table header"
+  head -1 res/quick_binary/table.csv | grep -q '^run_id,family,protocol,model,J,fcl,fcl_gd,frictional_fraction,phi_target,rate' || fail "table header"
+  # Standard readers take the first line for the header (issue 22), and table.json names every column in order.
+  python3 - res/quick_binary/table.csv <<'PY' || fail "table.csv is not plain CSV or table.json does not describe it"
+import csv, json, os, sys
+path = sys.argv[1]
+names = next(csv.reader(open(path)))
+rows = list(csv.DictReader(open(path)))
+assert list(rows[0]) == names and names[0] == "run_id" and len(rows) >= 5, names
+meta = json.load(open(os.path.join(os.path.dirname(path), "table.json")))
+assert meta["schema"] == "dst.table" and meta["table"] == "table.csv", meta
+assert [c["name"] for c in meta["columns"]] == names, meta["columns"]
+assert all(c["description"] for c in meta["columns"]), meta["columns"]
+assert {c["name"]: c["unit"] for c in meta["columns"]}["eta"] == "eta0"
+PY
   out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi binary clm_pd clm_gd d_family references 2>&1) || fail "second make failed: $out"
   expect_calls 0
   expect_in "all 44 run(s) up to date" "$out"
@@ -92,9 +112,18 @@ killed_run)
   expect_in "failed" "$out"
   out=$("$DST" make fam.yaml --results res -n --explain)
   expect_in "$id" "$out"
+  # --no-runs: a table of the run that is done, marked partial in table.json (the CSV stays plain).
+  out=$("$DST" make fam.yaml --results res --no-runs 2>&1) || fail "--no-runs failed: $out"
+  expect_calls 0
+  [ "$(table_state res/fam)" = "1 of 2 runs done (dst make --no-runs)" ] || fail "partial table: $(cat res/fam/table.json)"
+  head -1 res/fam/table.csv | grep -q '^run_id,' || fail "the partial table's first line is not its header"
+  [ "$(wc -l < res/fam/table.csv)" -eq 2 ] || fail "the partial table should be the header and the done run"
+  ! grep -q "^$id," res/fam/table.csv || fail "the partial table lists the killed run"
   "$DST" make fam.yaml --results res >/dev/null || fail "rerun failed"
   expect_calls 1
   [ -e res/runs/$id/record.json ] || fail "redone run has no record"
+  [ "$(table_state res/fam)" = complete ] || fail "the complete table is still partial: $(cat res/fam/table.json)"
+  [ "$(wc -l < res/fam/table.csv)" -eq 3 ] || fail "the complete table should have both runs"
   ;;
 blow_up)
   write_family fam "[0.01, 0.02, 0.03]"
@@ -301,7 +330,7 @@ replicas)
   expect_calls 6
   python3 - res/rep/table.csv <<'PY' || fail "replica rows wrong: $(cat res/rep/table.csv)"
 import csv, math, sys
-rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")))
+rows = list(csv.DictReader(open(sys.argv[1])))
 assert len(rows) == 2, rows
 for r, J in zip(rows, (0.01, 0.04)):
     assert r["replicas"] == "3", r
@@ -354,6 +383,7 @@ older_physics_table)
   "$DST" make fam.yaml --results res >/dev/null 2>&1 || fail "first make"
   expect_calls 2
   cp res/fam/table.csv old_table.csv
+  cp res/fam/table.json old_table.json
   python3 - res/runs <<'PY' || fail "could not age the records"
 import glob, json, sys
 for f in glob.glob(sys.argv[1] + "/*/record.json"):
@@ -364,10 +394,11 @@ PY
   out=$("$DST" make fam.yaml --results res --no-runs 2>&1) || fail "--no-runs failed: $out"
   expect_in "kept res/fam/table.csv: it holds runs of physics version" "$out"
   cmp -s res/fam/table.csv old_table.csv || fail "--no-runs rewrote the older version's table"
+  cmp -s res/fam/table.json old_table.json || fail "--no-runs rewrote the older version's table.json"
   expect_calls 0
   "$DST" make fam.yaml --results res >/dev/null 2>&1 || fail "re-run make"
   expect_calls 2
-  ! grep -q '^# partial' res/fam/table.csv || fail "the re-run family's table is partial"
+  [ "$(table_state res/fam)" = complete ] || fail "the re-run family's table is partial"
   ;;
 force_runs)
   # --forcerun/--forceall redo what is up to date; --max-runs is the expansion

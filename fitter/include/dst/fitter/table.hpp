@@ -1,6 +1,8 @@
 // CSV tables read by the fitter. The fitter knows no engine: every input is a
 // table with a header line of column names, numeric cells, and optional comment
-// lines starting with '#' (the sweep writes a units comment line).
+// lines starting with '#', which are skipped. The sweep writes plain CSV (header
+// first, units in table.json beside it); tables written before issue 22 open with a
+// units line and maybe a '# partial' line, and read the same.
 //
 // Errors name the place: "TABLE.csv:LINE:COL: column: message", with 1-based
 // line and character column, so a user can jump straight to the bad cell.
