@@ -24,8 +24,10 @@ import numpy as np
 # Columns that hold text whatever their values look like (a run id may be all digits).
 TEXT_COLUMNS = {"run_id", "family", "protocol", "model", "termination"}
 
-# What the units line does not say about the columns dst writes
-# (sweep/src/table.cpp, docs/workflows.md "Tables").
+# Old-layout tables only (no table.json): what their units line does not say about
+# the columns. New tables take every column's unit and description from table.json,
+# written from TableColumnSpecs (sweep/src/table.cpp, docs/workflows.md "Tables");
+# python.dst_results (FreshTable) checks that both give the same units.
 KNOWN_COLUMNS = {
     "run_id": ("", "first replica's run id (results/runs/<run_id>)"),
     "family": ("", "family name"),

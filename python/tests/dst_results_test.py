@@ -118,7 +118,7 @@ values:
 
 def dst_make(folder, *extra, crash_if=None):
     """`dst make fam.yaml` in folder with the fake runner (FAKE_RUNNER_CRASH_IF: runs to kill)."""
-    env = dict(os.environ, DST_RUNNER=os.path.join(SOURCE, "tests", "fake_runner", "fake_dst_run.py"))
+    env = dict(os.environ, DST_RUNNER=os.path.abspath(os.path.join(SOURCE, "tests", "fake_runner", "fake_dst_run.py")))
     if crash_if:
         env["FAKE_RUNNER_CRASH_IF"] = crash_if
     return subprocess.run([DST, "make", "fam.yaml", "--results", "res", *extra], cwd=folder, env=env,
@@ -138,13 +138,19 @@ class FreshTable(unittest.TestCase):
         out = dst_make(cls.work.name)
         assert out.returncode == 0, out.stdout
         cls.path = os.path.join(cls.work.name, "res", "fam", "table.csv")
-        with open(os.path.join(cls.work.name, "res", "fam", "table.json")) as f:
-            cls.meta = json.load(f)
-        cls.names = [c["name"] for c in cls.meta["columns"]]
+        # The column names as the header spells them (a table before issue 22 hid it
+        # on the line after a '#' line, and had no table.json).
+        with open(cls.path, newline="") as f:
+            cls.names = next(r for r in csv.reader(f) if not r[0].startswith("#"))
+        meta_path = os.path.join(cls.work.name, "res", "fam", "table.json")
+        cls.meta = json.load(open(meta_path)) if os.path.exists(meta_path) else {"columns": []}
 
     @classmethod
     def tearDownClass(cls):
         cls.work.cleanup()
+
+    def test_table_json_names_the_header_in_order(self):
+        self.assertEqual([c["name"] for c in self.meta["columns"]], self.names)
 
     def test_csv_dictreader_needs_no_option(self):
         with open(self.path, newline="") as f:
