@@ -152,6 +152,9 @@ TEST(Table, TableJsonDescribesEveryColumnInCsvOrder) {
   const auto finding = ValidateAgainstSchema(as_yaml, "table.schema.json");
   EXPECT_FALSE(finding) << finding->key_path << ": " << finding->message << "\n" << table.metadata;
   const nlohmann::json meta = nlohmann::json::parse(table.metadata);
+  nlohmann::json without_unit = meta;
+  without_unit["columns"][0].erase("unit");
+  EXPECT_TRUE(ValidateAgainstSchema(YAML::Load(without_unit.dump()), "table.schema.json")) << "the schema checks nothing";
   EXPECT_EQ(meta["schema"], "dst.table");
   EXPECT_EQ(meta["schema_version"], 1);
   EXPECT_EQ(meta["table"], "table.csv");
