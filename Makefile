@@ -38,9 +38,10 @@ test-paper: build
 test-validation: build
 	@cd $(BUILD) && DST_VALIDATION_SCALE=full ctest --output-on-failure -L validation
 
-# A small but real sweep -> fit -> figures, into results-quick/.
+# A small but real sweep -> fit -> figures, into results-quick/ (the folder
+# workflows/quick.yaml declares).
 quick: build
-	@$(DST) make workflows/quick.yaml -j $(JOBS) --results results-quick
+	@$(DST) make workflows/quick.yaml -j $(JOBS)
 
 paper: build
 	@$(DST) make workflows/paper.yaml -j $(JOBS)

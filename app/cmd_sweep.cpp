@@ -84,7 +84,7 @@ void ApplySlurmOverrides(MakeArgs& a) {
 
 void add_common_options(CLI::App* cmd, MakeArgs& a) {
   cmd->add_option("workflow_and_targets", a.positional, "[WORKFLOW.yaml] [TARGET...] (a family file is a workflow of one)");
-  cmd->add_option("--results", a.options.results_dir, "results folder (default results/)");
+  cmd->add_option("--results", a.options.results_dir, "results folder (default: the workflow's results:, else results/)");
   cmd->add_option("--max-runs", a.options.command_line_max_runs,
                   "expansion limit per family, instead of the family's max_runs (at most 10^6)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}));
@@ -148,7 +148,7 @@ void register_find_command(CLI::App& app) {
   cmd->add_option("workflow_and_terms", args->positional,
                   "[WORKFLOW.yaml] section.key=value...; without a workflow, every run folder of --results")
       ->required();
-  cmd->add_option("--results", args->options.results_dir, "results folder (default results/)");
+  cmd->add_option("--results", args->options.results_dir, "results folder (default: the workflow's results:, else results/)");
   cmd->add_option("--max-runs", args->options.command_line_max_runs, "expansion limit per family")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}));
   cmd->callback([args] {

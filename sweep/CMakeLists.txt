@@ -13,10 +13,34 @@ add_custom_command(
   COMMENT "Embedding schemas/*.schema.json"
   VERBATIM)
 
-add_library(dst_sweep STATIC ${DST_SWEEP_SOURCES} ${DST_SCHEMA_CPP})
+# The code version of `dst fit` and `dst predict`, which dst make's fit and predict
+# targets are keyed on (sweep/src/fitter_source.hpp): what can change a fit's or a
+# prediction's numbers or file. In: the fitter library (fitter/src, fitter/include),
+# the shared protocol vocabulary it includes (common/include) and the two commands'
+# implementation (app/cmd_fit.cpp). Out: the dst binary's bytes (another compiler or
+# a rebuild of the same sources is the same fitter), dst/version.hpp (the fit records
+# git describe as provenance; keying on it would refit on every commit), app/main.cpp
+# and app/commands.hpp (dispatch), sweep's files.cpp (writes the bytes it is given).
+# Computed at build time, so editing any of these files updates the hash.
+file(GLOB_RECURSE DST_FITTER_VERSION_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}
+     ${CMAKE_SOURCE_DIR}/fitter/src/* ${CMAKE_SOURCE_DIR}/fitter/include/*
+     ${CMAKE_SOURCE_DIR}/common/include/*)
+list(APPEND DST_FITTER_VERSION_SOURCES app/cmd_fit.cpp)
+list(TRANSFORM DST_FITTER_VERSION_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE DST_FITTER_VERSION_PATHS)
+string(REPLACE ";" "|" DST_FITTER_VERSION_LIST "${DST_FITTER_VERSION_SOURCES}")
+set(DST_FITTER_SOURCE_CPP ${CMAKE_BINARY_DIR}/generated/dst/fitter_source.cpp)
+add_custom_command(
+  OUTPUT ${DST_FITTER_SOURCE_CPP}
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} "-DFILES=${DST_FITTER_VERSION_LIST}" -DOUT=${DST_FITTER_SOURCE_CPP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/fitter_source_hash.cmake
+  DEPENDS ${DST_FITTER_VERSION_PATHS} ${CMAKE_SOURCE_DIR}/cmake/fitter_source_hash.cmake
+  COMMENT "Hashing the fitter's sources"
+  VERBATIM)
+
+add_library(dst_sweep STATIC ${DST_SWEEP_SOURCES} ${DST_SCHEMA_CPP} ${DST_FITTER_SOURCE_CPP})
 target_include_directories(dst_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Internal headers (run trees, identity, schema validation, ...) sit beside the
-# sources; the generated schema table includes embedded_schemas.hpp from there.
+# sources; the generated schema table and fitter hash include their headers from there.
 target_include_directories(dst_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_dependencies(dst_sweep dst_version_header)
 target_link_libraries(dst_sweep PUBLIC dst_common dst_engine yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)

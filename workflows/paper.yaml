@@ -1,6 +1,7 @@
 # Every simulation of the paper, its fits and figures. Do not run on a laptop:
 #   dst make workflows/paper.yaml -n --explain     # what would run, and why
 workflow: paper
+results: results   # the committed folder (relative to the current directory: run from the repository's root)
 slurm:
   time: "24:00:00"
   memory: 2G

@@ -1,6 +1,9 @@
 # Small enough for CI: every protocol end to end in a few minutes on 2 cores.
-#   dst make workflows/quick.yaml -j 2 --results results-quick
+#   dst make workflows/quick.yaml -j 2
+# Its data go to results-quick/ (below the current directory), never into the
+# committed results/; --results DIR overrides it.
 workflow: quick
+results: results-quick/
 slurm:
   time: "00:10:00"
   memory: 1G

@@ -129,12 +129,16 @@ bool MatchesQuery(const std::string& run_yaml, const FindQuery& query) {
 int Find(const std::string& workflow_path, const std::vector<std::string>& terms, const MakeOptions& options) {
   FindQuery query;
   std::vector<Candidate> candidates;
+  // Without a workflow: --results, else results/; with one, its `results:` too.
+  std::string results = options.results_dir.empty() ? "results" : options.results_dir;
   try {
     query = ParseFindQuery(terms);
     if (workflow_path.empty()) {
-      candidates = FolderCandidates(options.results_dir);
+      candidates = FolderCandidates(results);
     } else {
-      candidates = WorkflowCandidates(LoadWorkflow(workflow_path, {options.max_runs, options.command_line_max_runs}));
+      const Workflow workflow = LoadWorkflow(workflow_path, {options.max_runs, options.command_line_max_runs});
+      results = ChooseResultsFolder(workflow, options.results_dir).path;
+      candidates = WorkflowCandidates(workflow);
     }
   } catch (const ConfigError& e) {
     fmt::print(stderr, "{}\n", e.what());
@@ -144,14 +148,14 @@ int Find(const std::string& workflow_path, const std::vector<std::string>& terms
   for (const Candidate& c : candidates) {
     if (!MatchesQuery(c.run_yaml, query)) continue;
     ++matches;
-    const RunStatus status = InspectRun(options.results_dir, c.id);
+    const RunStatus status = InspectRun(results, c.id);
     const char* state = ToString(status.state);
-    fmt::print("{} {:<7} {} {}{}\n", c.id, state, PathsFor(options.results_dir, c.id).dir, c.families,
+    fmt::print("{} {:<7} {} {}{}\n", c.id, state, PathsFor(results, c.id).dir, c.families,
                c.label.empty() ? "" : " " + c.label);
   }
   if (matches == 0) {
     fmt::print(stderr, "no run {} matches {}\n",
-               workflow_path.empty() ? "under " + options.results_dir : "of " + workflow_path, fmt::join(terms, " "));
+               workflow_path.empty() ? "under " + results : "of " + workflow_path, fmt::join(terms, " "));
     return 1;
   }
   return 0;

@@ -157,12 +157,17 @@ bool FamilyComplete(const std::string& results_dir, const Family& family) {
 // Loading checked every output's path below ./results; a --results folder is
 // checked here, before anything runs: its longest file is a run's set-aside
 // checkpoint (engine/src/checkpoint.cpp), and a target's output may be longer.
-bool ResultsFolderFits(const Workflow& workflow, const std::string& results_dir) {
+bool ResultsFolderFits(const Workflow& workflow, const ResultsFolder& results) {
   std::vector<std::string> relative = {"runs/0123456789abcdef/checkpoint.h5.corrupt-20261223T193000Z-99"};
   for (const Target& t : workflow.targets) relative.push_back(TargetOutput(t));
   for (const std::string& path : relative) {
-    if (auto problem = ResultsPathProblem(path, results_dir)) {
-      fmt::print(stderr, "--results: {} {}\n",
+    if (auto problem = ResultsPathProblem(path, results.path)) {
+      const std::string where = results.origin == "--results" ? "--results"
+                                : workflow.results_dir.empty()
+                                    ? "results folder"
+                                    : fmt::format("{}:{}:{}: results", workflow.results_where.file,
+                                                  workflow.results_where.line, workflow.results_where.column);
+      fmt::print(stderr, "{}: {} {}\n", where,
                  path.rfind("runs/", 0) == 0 ? "a run's longest file (runs/<id>/checkpoint.h5.corrupt-<time>)" : "the output " + path, *problem);
       return false;
     }
@@ -189,7 +194,12 @@ bool LoadSelected(const std::string& workflow_path, const MakeOptions& options, 
     fmt::print(stderr, "{}\n", e.what());
     return false;
   }
-  return ResultsFolderFits(*workflow, options.results_dir);
+  return ResultsFolderFits(*workflow, ChooseResultsFolder(*workflow, options.results_dir));
+}
+
+// The one line -n, --explain and dst status print first: which folder is read and written.
+void PrintResultsFolder(const ResultsFolder& results) {
+  fmt::print("results folder: {} ({})\n", results.path, results.origin);
 }
 
 // Target name -> why it is forced: every selected target with --forceall, else
@@ -385,17 +395,28 @@ bool BuildTargets(const std::string& results, const Workflow& workflow, const st
 
 }  // namespace
 
+ResultsFolder ChooseResultsFolder(const Workflow& workflow, const std::string& command_line_results) {
+  if (!command_line_results.empty()) return {command_line_results, "--results"};
+  if (!workflow.results_dir.empty()) {
+    const SourceLocation& at = workflow.results_where;
+    return {workflow.results_dir, fmt::format("results: in {}:{}:{}", at.file, at.line, at.column)};
+  }
+  return {"results", "default"};
+}
+
 int Make(const std::string& workflow_path, const MakeOptions& options) {
   // Load and expand everything first: bad input stops here, before results/ is touched.
   Workflow workflow;
   std::vector<const Target*> targets;
   if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
-  const std::string& results = options.results_dir;
+  const ResultsFolder folder = ChooseResultsFolder(workflow, options.results_dir);
+  const std::string& results = folder.path;
   const std::map<std::string, std::string> forced = ForcedTargets(targets, options);
   // --no-runs starts no run, forced or not.
   Plan plan = MakePlan(results, CollectRuns(workflow, targets, options.no_runs ? decltype(forced){} : forced));
   if (options.dag) return PrintDag(results, workflow, targets, plan, options.dag_output);
   if (options.dry_run || options.explain) {
+    PrintResultsFolder(folder);
     PrintPlan(results, workflow, targets, plan, forced, options);
     if (options.dry_run) return 0;
   }
@@ -411,7 +432,10 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
   Workflow workflow;
   std::vector<const Target*> targets;
   if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
-  PrintSlurmStatus(options.results_dir, workflow);
+  const ResultsFolder folder = ChooseResultsFolder(workflow, results);
+  const std::string& results = folder.path;
+  PrintResultsFolder(folder);
+  PrintSlurmStatus(results, workflow);
   // The name columns are 24 and 17 wide or as wide as the longest name, so long names
   // keep the columns aligned.
   std::size_t family_width = 24, target_width = 17;
@@ -427,7 +451,7 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
   for (const Target* t : targets) {
     if (t->kind != TargetKind::kFamily) continue;
     std::map<RunState, int> counts;
-    for (const PlannedRun& run : t->family->runs) ++counts[InspectRun(options.results_dir, run.id).state];
+    for (const PlannedRun& run : t->family->runs) ++counts[InspectRun(results, run.id).state];
     int missing = counts[RunState::kMissing] + counts[RunState::kInvalid];
     fmt::print("{:<{}} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", t->family->name, family_width,
                t->family->runs.size(), counts[RunState::kDone], counts[RunState::kRunning],
@@ -436,11 +460,11 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
     // Done runs that stopped at run.strain short of their error target.
     std::map<std::string, std::string> warnings;
     for (const PlannedRun& run : t->family->runs) {
-      if (std::string w = RecordTargetErrorWarning(options.results_dir, run.id); !w.empty()) warnings[run.id] = w;
+      if (std::string w = RecordTargetErrorWarning(results, run.id); !w.empty()) warnings[run.id] = w;
     }
     if (options.explain) {
       for (const PlannedRun& run : t->family->runs) {
-        RunStatus s = InspectRun(options.results_dir, run.id);
+        RunStatus s = InspectRun(results, run.id);
         auto w = warnings.find(run.id);
         fmt::print("  {} {:<8} {} — {}{}\n", run.id, ToString(s.state), run.label, s.reason,
                    w == warnings.end() ? "" : "; warning: " + w->second);
@@ -454,7 +478,7 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
   }
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) continue;
-    TargetStaleness s = TargetIsStale(options.results_dir, workflow, *t);
+    TargetStaleness s = TargetIsStale(results, workflow, *t);
     fmt::print("target {:<{}} {}\n", t->name, target_width, s.stale ? "stale: " + s.reason : "up to date");
   }
   return complete ? 0 : 1;

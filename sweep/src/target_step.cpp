@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "dst/sweep/files.hpp"
-#include "process.hpp"
 #include "dst/sweep/sha256.hpp"
+#include "fitter_source.hpp"
+#include "process.hpp"
 
 namespace dst::sweep {
 
@@ -70,11 +72,25 @@ std::string StampPath(const std::string& results_dir, const Target& t) {
   return InResults(results_dir, ".stamps/" + t.name + ".json");
 }
 
-// The running binary's hash, read once per process: every fit and predict target's
-// stamp needs it, in each staleness check and after each build (~7 MB each time).
-const std::string& ProgramHash() {
-  static const std::string hash = Sha256Hex(ReadFileText(SelfExecutable()).value_or(""));
-  return hash;
+// The stamp key of the fitter's code version (fit and predict targets).
+constexpr const char* kFitterSourceKey = "fitter_source";
+
+// Why a fit or predict target's stamp is stale by the fitter's version, if it is.
+// Stamps of dsts before the fitter_source key recorded the binary's SHA-256 under
+// "program": they cannot tell whether the fitter changed, so they are stale.
+std::optional<std::string> FitterVersionChange(const nlohmann::json& old, const nlohmann::json& now) {
+  if (!now.contains(kFitterSourceKey)) return std::nullopt;
+  const nlohmann::json stored = old.value(kFitterSourceKey, nlohmann::json());
+  if (stored.is_null() && old.contains("program")) {
+    return "its stamp was written by an older dst, keyed on that binary's bytes (\"program\") instead of the "
+           "fitter's source (\"fitter_source\")";
+  }
+  if (!stored.is_string()) return "its stamp records no fitter source version";
+  if (stored.get<std::string>() != now[kFitterSourceKey].get<std::string>()) {
+    return fmt::format("the fitter's source changed (fitter_source {} → {})", stored.get<std::string>().substr(0, 12),
+                       now[kFitterSourceKey].get<std::string>().substr(0, 12));
+  }
+  return std::nullopt;
 }
 
 // A path as a stamp records it: absolute paths (a figure's script and the modules
@@ -96,10 +112,11 @@ nlohmann::json CurrentStamp(const std::string& results_dir, const Workflow& work
   nlohmann::json inputs = nlohmann::json::object();
   for (const std::string& f : InputFiles(results_dir, workflow, t)) inputs[PortablePath(f, anchor)] = ContentHash(f);
   stamp["inputs"] = inputs;
-  // Fits and predictions are made by this binary: a changed fitter refits (the argv
-  // names the binary but not its version).
+  // Fits and predictions are made by this binary's fitter: a changed fitter source
+  // refits (the argv names the binary but not its version). Keyed on the source,
+  // not the binary's bytes, so a clone built elsewhere finds the stamps current.
   if (t.kind == TargetKind::kFit || t.kind == TargetKind::kPredict) {
-    stamp["program"] = ProgramHash();
+    stamp[kFitterSourceKey] = FitterSourceHash();
   }
   return stamp;
 }
@@ -142,10 +159,8 @@ TargetStaleness TargetIsStale(const std::string& results_dir, const Workflow& wo
   if (!text) return {true, "no stamp (never built by dst make)"};
   nlohmann::json old = nlohmann::json::parse(*text, nullptr, false);
   nlohmann::json now = CurrentStamp(results_dir, workflow, t);
-  if (old.is_discarded() || old.value("argv", nlohmann::json()) != now["argv"]) return {true, "its command changed"};
-  if (now.contains("program") && old.value("program", std::string()) != now["program"].get<std::string>()) {
-    return {true, "the dst binary that builds it changed"};
-  }
+  if (old.is_discarded() || !old.is_object() || old.value("argv", nlohmann::json()) != now["argv"]) return {true, "its command changed"};
+  if (auto why = FitterVersionChange(old, now)) return {true, *why};
   for (auto& [path, hash] : now["inputs"].items()) {
     if (!old["inputs"].contains(path)) return {true, fmt::format("new input {}", path)};
     if (old["inputs"][path] != hash) return {true, fmt::format("input {} changed", path)};

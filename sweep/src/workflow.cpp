@@ -65,6 +65,26 @@ void CheckRelativeOutput(const std::string& file, const YAML::Node& node, const 
   }
 }
 
+// `results: DIR`, the folder the workflow's runs, tables and targets go to: a
+// relative path of safe names, so that a committed workflow writes inside the
+// checkout it is run from on every machine (an absolute path or '..' would write
+// outside it; --results DIR is the way to a folder elsewhere). A trailing '/' is
+// allowed ("results-quick/").
+std::string ReadResultsFolder(const std::string& file, const YAML::Node& node) {
+  std::string text = node.Scalar();
+  while (text.size() > 1 && text.back() == '/') text.pop_back();
+  const fs::path p(text);
+  bool bad = text.empty() || p.is_absolute();
+  for (const fs::path& part : p) bad = bad || !IsSafeName(part.string());
+  if (bad) {
+    throw ConfigError(At(file, node), "results",
+                      fmt::format("'{}' must be a relative path of [A-Za-z0-9_.-] names without '..' (relative to "
+                                  "the current directory; use --results DIR for a folder elsewhere)",
+                                  node.Scalar()));
+  }
+  return text;
+}
+
 std::vector<std::string> Strings(const YAML::Node& list) {
   std::vector<std::string> out;
   if (list) {
@@ -230,6 +250,10 @@ Workflow LoadWorkflow(const std::string& path, const ExpansionLimits& limits) {
     throw ConfigError(At(path, root["workflow"]), "workflow", "the name must match [A-Za-z0-9_.-]+ without '..'");
   }
   w.slurm = ReadSlurm(root["slurm"]);
+  if (root["results"]) {
+    w.results_dir = ReadResultsFolder(path, root["results"]);
+    w.results_where = At(path, root["results"]);
+  }
   std::vector<Target> targets;
   std::map<std::string, std::string> family_owner;
   for (auto it = root["targets"].begin(); it != root["targets"].end(); ++it) {

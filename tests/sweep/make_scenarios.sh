@@ -587,6 +587,142 @@ broken_folder)
   expect_in "$dir_run/record.json" "$out"
   [ -f "$fifo_run/record.json" ] || fail "the FIFO record was not replaced by a real one"
   ;;
+results_folder)
+  # A workflow's `results: DIR` is the folder used without --results, relative to
+  # the current directory (not to the workflow's folder); --results overrides it;
+  # -n, --explain and dst status name the folder used on one line.
+  mkdir flows
+  (cd flows && write_family fam "[0.01, 0.02]")
+  cat > flows/wf.yaml <<'YAML'
+workflow: wf
+results: declared/
+targets:
+  fam: {family: fam.yaml}
+YAML
+  out=$("$DST" make flows/wf.yaml -n) || fail "dry run: $out"
+  expect_in "results folder: declared (results: in flows/wf.yaml:2:10)" "$out"
+  [ ! -e declared ] || fail "a dry run created the declared folder"
+  "$DST" make flows/wf.yaml >/dev/null || fail "make into the declared folder"
+  expect_calls 2
+  [ -s declared/fam/table.csv ] || fail "the table is not in the declared folder"
+  [ ! -e results ] && [ ! -e flows/declared ] || fail "wrote outside the declared folder"
+  out=$("$DST" status flows/wf.yaml) || fail "status: $out"
+  expect_in "results folder: declared (results: in flows/wf.yaml:2:10)" "$out"
+  [ "$(grep -c 'results folder' <<<"$out")" -eq 1 ] || fail "status names the folder more than once: $out"
+  expect_in "fam                          2     2" "$out"
+  out=$("$DST" make flows/wf.yaml --explain) || fail "explain: $out"
+  expect_in "results folder: declared (results: in" "$out"
+  expect_in "every run has a valid record.json" "$out"
+  expect_calls 0
+  out=$("$DST" find flows/wf.yaml control.J=0.01) || fail "find: $out"
+  expect_in "done    declared/runs/" "$out"
+  # --results overrides the declaration.
+  out=$("$DST" make flows/wf.yaml --results other -n --explain) || fail "dry run --results: $out"
+  expect_in "results folder: other (--results)" "$out"
+  expect_in "2 to run" "$out"
+  "$DST" make flows/wf.yaml --results other >/dev/null || fail "make --results other"
+  expect_calls 2
+  [ -s other/fam/table.csv ] || fail "--results did not override the declared folder"
+  # Without a declaration: results/.
+  sed -i '/^results:/d' flows/wf.yaml
+  out=$("$DST" make flows/wf.yaml -n) || fail "dry run without results: $out"
+  expect_in "results folder: results (default)" "$out"
+  # A declared folder whose run files would pass PATH_MAX names the workflow's line.
+  long=$(printf 'd%.0s' $(seq 200))
+  sed -i "2i results: $long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long/$long" flows/wf.yaml
+  out=$("$DST" make flows/wf.yaml -n 2>&1); code=$?
+  [ $code -eq 2 ] || fail "a declared folder too long: exit $code: $out"
+  expect_in "flows/wf.yaml:2:10: results: a run's longest file" "$out"
+  # The repository's workflows: quick data never go to the committed results/.
+  out=$("$DST" make "$SRC/workflows/quick.yaml" -n --no-runs) || fail "quick dry run: $out"
+  expect_in "results folder: results-quick (results: in $SRC/workflows/quick.yaml:" "$out"
+  out=$("$DST" status "$SRC/workflows/paper.yaml" 2>&1)
+  expect_in "results folder: results (results: in $SRC/workflows/paper.yaml:" "$out"
+  [ ! -e results-quick ] || fail "a dry run of quick.yaml created results-quick/"
+  ;;
+fit_stamp_portable)
+  # A fit target's stamp keys it on the fitter's source (fitter_source), not on
+  # the dst binary's bytes: another binary built from the same sources finds it
+  # up to date; a stamp of other sources, or an old one keyed on the binary
+  # ("program"), is stale with its reason.
+  cat > bin.yaml <<'YAML'
+family: bin
+protocol: binary
+base:
+  system: {n: 200, lx: 16}
+  run: {strain: 3}
+values:
+  frictional_fraction: [0, 0.25, 0.5, 0.75, 1]
+  J: [0.01, 0.02, 0.04, 0.08]
+YAML
+  cat > wf.yaml <<'YAML'
+workflow: wf
+targets:
+  bin: {family: bin.yaml}
+  bfit: {fit: binary, tables: [bin], args: [--allow-undetermined]}
+YAML
+  out=$("$DST" make wf.yaml --results res -j 2 2>&1) || fail "make: $out $(cat res/.logs/bfit.log 2>/dev/null)"
+  expect_calls 20
+  [ -s res/fits/bfit.json ] || fail "no fit"
+  grep -q '"fitter_source": "[0-9a-f]\{64\}"' res/.stamps/bfit.json || fail "no fitter_source in the stamp: $(cat res/.stamps/bfit.json)"
+  grep -q '"program"' res/.stamps/bfit.json && fail "the stamp still holds the binary's hash"
+  out=$("$DST" make wf.yaml --results res -n --explain)
+  expect_in "target bfit is up to date" "$out"
+  # Other bytes, same sources: a copy of dst with a byte appended.
+  mkdir other_build && cp "$DST" other_build/dst && printf 'x' >> other_build/dst
+  cmp -s "$DST" other_build/dst && fail "the copy should differ"
+  out=$(other_build/dst make wf.yaml --results res -n --explain) || fail "the copy: $out"
+  expect_in "target bfit is up to date" "$out"
+  cp res/.stamps/bfit.json good_stamp.json
+  # A stamp written from other fitter sources.
+  /usr/bin/python3 - res/.stamps/bfit.json <<'PY'
+import json, sys
+stamp = json.load(open(sys.argv[1])); stamp["fitter_source"] = "0" * 64
+json.dump(stamp, open(sys.argv[1], "w"))
+PY
+  out=$("$DST" make wf.yaml --results res -n --explain)
+  expect_in "would build target bfit: the fitter's source changed (fitter_source 000000000000 → " "$out"
+  # A stamp of an older dst, keyed on its binary's bytes.
+  /usr/bin/python3 - res/.stamps/bfit.json <<'PY'
+import json, sys
+stamp = json.load(open(sys.argv[1])); del stamp["fitter_source"]; stamp["program"] = "ab" * 32
+json.dump(stamp, open(sys.argv[1], "w"))
+PY
+  out=$("$DST" make wf.yaml --results res -n --explain) || fail "an old stamp: $out"
+  expect_in "would build target bfit: its stamp was written by an older dst, keyed on that binary's bytes (\"program\")" "$out"
+  out=$("$DST" status wf.yaml --results res)
+  expect_in "stale: its stamp was written by an older dst" "$out"
+  "$DST" make wf.yaml --results res >/dev/null || fail "rebuild from an old stamp"
+  expect_calls 0
+  cmp -s res/.stamps/bfit.json good_stamp.json || fail "the rebuilt stamp differs from the first one"
+  ;;
+clone_up_to_date)
+  # A fresh clone (another path, the same sources) finds the targets that a build
+  # of those sources made up to date: the stamps hold nothing of the checkout's
+  # path or the binary's bytes.
+  if git -C "$SRC" rev-parse --git-dir >/dev/null 2>&1; then
+    git clone -q "$SRC" first || fail "git clone"
+    git clone -q "$SRC" second || fail "git clone"
+  else  # a source tarball: copies at two paths
+    mkdir first second
+    cp -a "$SRC/workflows" "$SRC/scripts" first/ && cp -a "$SRC/workflows" "$SRC/scripts" second/
+  fi
+  out=$(cd first && "$DST" make workflows/quick.yaml binary_fit -j 2 2>&1) || fail "make in the first clone: $out"
+  expect_calls 25
+  [ -s first/results-quick/fits/quick_binary.json ] || fail "no fit in the first clone's results-quick/"
+  cp -a first/results-quick second/
+  out=$(cd second && "$DST" make workflows/quick.yaml binary_fit -n --no-runs --explain 2>&1) || fail "dry run in the second clone: $out"
+  expect_in "results folder: results-quick (results: in workflows/quick.yaml:" "$out"
+  expect_in "target binary_fit is up to date" "$out"
+  expect_in "every run has a valid record.json" "$out"
+  # The committed results/ of the clone are read without error, whatever their
+  # stamps' vintage (stale or not).
+  if [ -d second/results/.stamps ]; then
+    out=$(cd second && "$DST" make workflows/paper.yaml -n --no-runs --explain 2>&1) || fail "paper dry run in a clone: $out"
+    expect_in "results folder: results (results: in workflows/paper.yaml:" "$out"
+  fi
+  expect_calls 0
+  ;;
 *) fail "unknown scenario" ;;
 esac
 echo "ok [$SCENARIO]"

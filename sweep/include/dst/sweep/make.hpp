@@ -12,7 +12,7 @@ namespace dst::sweep {
 enum class Backend { kLocal, kSlurm };
 
 struct MakeOptions {
-  std::string results_dir = "results";
+  std::string results_dir;            // --results DIR; empty: the workflow's `results:`, else results/
   std::vector<std::string> targets;  // empty: the workflow's default targets
   int jobs = 0;                      // 0: the number of cores
   bool dry_run = false;
@@ -31,6 +31,14 @@ struct MakeOptions {
   std::optional<std::string> slurm_partition, slurm_account, slurm_time, slurm_memory;
   std::optional<int> slurm_runs_per_task, slurm_max_parallel;
 };
+
+// The results folder a command works in and why: --results DIR, else the
+// workflow's `results: DIR`, else results/ (each relative to the current directory).
+struct ResultsFolder {
+  std::string path;
+  std::string origin;  // "--results", "results: in FILE:LINE:COL" or "default"
+};
+ResultsFolder ChooseResultsFolder(const Workflow& workflow, const std::string& command_line_results);
 
 // Exit codes: 0 everything built (or nothing to do), 1 something failed,
 // 2 bad input (nothing was started and results/ was not touched).

@@ -50,6 +50,10 @@ struct Workflow {
   std::vector<Target> targets;  // dependency order: every target after what it needs
   std::vector<std::string> default_targets;
   SlurmOptions slurm;
+  // `results: DIR`: the results folder when --results is not given, relative to the
+  // current directory (as --results and the default results/ are); empty: none declared.
+  std::string results_dir;
+  SourceLocation results_where;
 
   const Target* Find(const std::string& name) const;
 };

@@ -1,0 +1,4 @@
+workflow: w
+results: /tmp/dst-results
+targets:
+  f: {family: families/small.yaml}

@@ -1,0 +1,4 @@
+workflow: w
+results: ../outside
+targets:
+  f: {family: families/small.yaml}

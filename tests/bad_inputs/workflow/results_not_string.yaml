@@ -1,0 +1,4 @@
+workflow: w
+results: [a, b]
+targets:
+  f: {family: families/small.yaml}

@@ -1,0 +1,4 @@
+workflow: w
+results:
+targets:
+  f: {family: families/small.yaml}
