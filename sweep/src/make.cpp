@@ -432,7 +432,7 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
   Workflow workflow;
   std::vector<const Target*> targets;
   if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
-  const ResultsFolder folder = ChooseResultsFolder(workflow, results);
+  const ResultsFolder folder = ChooseResultsFolder(workflow, options.results_dir);
   const std::string& results = folder.path;
   PrintResultsFolder(folder);
   PrintSlurmStatus(results, workflow);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "dst/sweep/files.hpp"
+#include "dst/sweep/make.hpp"
 #include "dst/sweep/record.hpp"
 #include "dst/sweep/table.hpp"
 #include "test_support.hpp"
@@ -54,6 +55,36 @@ TEST(Workflow, TwoTargetsMayNotShareAFamily) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.line, 4);
     EXPECT_NE(std::string(e.what()).find("already target 'a'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Workflow, DeclaredResultsFolderIsUsedUnlessTheCommandLineGivesOne) {
+  ScratchDir dir;
+  dir.Write("fam.yaml", kFamily);
+  Workflow w = LoadWorkflow(dir.Write("wf.yaml", "workflow: wf\nresults: out/quick/\ntargets:\n  a: {family: fam.yaml}\n"));
+  EXPECT_EQ(w.results_dir, "out/quick");  // the trailing '/' dropped
+  EXPECT_EQ(w.results_where.line, 2);
+  EXPECT_EQ(ChooseResultsFolder(w, "").path, "out/quick");
+  EXPECT_NE(ChooseResultsFolder(w, "").origin.find("wf.yaml:2:10"), std::string::npos);
+  EXPECT_EQ(ChooseResultsFolder(w, "elsewhere").path, "elsewhere");
+  EXPECT_EQ(ChooseResultsFolder(w, "elsewhere").origin, "--results");
+  Workflow undeclared = LoadWorkflow(dir.Write("plain.yaml", "workflow: wf\ntargets:\n  a: {family: fam.yaml}\n"));
+  EXPECT_EQ(ChooseResultsFolder(undeclared, "").path, "results");
+  EXPECT_EQ(ChooseResultsFolder(undeclared, "").origin, "default");
+}
+
+TEST(Workflow, ResultsFolderMustStayBelowTheCurrentDirectory) {
+  ScratchDir dir;
+  dir.Write("fam.yaml", kFamily);
+  for (const char* bad : {"/abs/results", "../outside", "a/../../b", "'.'", "\"\"", "[a]", "{a: 1}", "~"}) {
+    const std::string text = std::string("workflow: wf\nresults: ") + bad + "\ntargets:\n  a: {family: fam.yaml}\n";
+    try {
+      LoadWorkflow(dir.Write("wf.yaml", text));
+      ADD_FAILURE() << "accepted results: " << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.line, 2) << bad << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("results"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -318,7 +318,8 @@ status_long_name)
   write_family $name "[0.01, 0.02]"
   "$DST" make $name.yaml --results res >/dev/null || fail "make"
   out=$("$DST" status $name.yaml --results res)
-  header=$(sed -n 1p <<<"$out") row=$(sed -n 2p <<<"$out")
+  expect_in "results folder: res (--results)" "$out"
+  header=$(grep '^family ' <<<"$out") row=$(grep "^$name " <<<"$out")
   # "family" padded to the name's width, a space, then "runs" right-aligned in 5
   [ "${header%%runs*}" = "family$(printf '%*s' $((${#name} - 6 + 2)) '')" ] || fail "header not padded to the name: '$header'"
   [ "${#header}" -eq "${#row}" ] || fail "header and row differ in width:
