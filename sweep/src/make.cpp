@@ -154,8 +154,8 @@ bool FamilyComplete(const std::string& results_dir, const Family& family) {
 
 // The workflow and the targets named on the command line (all when none), or
 // false after printing the configuration error (file:line:col: key: message).
-// Loading checked every output's path below ./results; a --results folder is
-// checked here, before anything runs: its longest file is a run's set-aside
+// Loading checked every output's path below ./results; the folder used (--results,
+// or the workflow's results:) is checked here, before anything runs: its longest file is a run's set-aside
 // checkpoint (engine/src/checkpoint.cpp), and a target's output may be longer.
 bool ResultsFolderFits(const Workflow& workflow, const ResultsFolder& results) {
   std::vector<std::string> relative = {"runs/0123456789abcdef/checkpoint.h5.corrupt-20261223T193000Z-99"};
