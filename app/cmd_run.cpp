@@ -1,10 +1,12 @@
 // dst run RUN.yaml [-o DIR] [--set k=v ...] and dst show RUN.h5 [--json].
+#include <pwd.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -107,6 +109,30 @@ std::string JoinCommandLine() {
   return out;
 }
 
+// A line of a command's standard output, without its newline ("" if it fails).
+std::string FirstLineOf(const char* command) {
+  FILE* pipe = popen(command, "r");
+  if (!pipe) return "";
+  char buffer[512] = {};
+  const bool got = std::fgets(buffer, sizeof buffer, pipe) != nullptr;
+  const int status = pclose(pipe);
+  if (!got || status != 0) return "";
+  std::string line = buffer;
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+  return line;
+}
+
+// Who answers for the run (/h5md/author): DST_AUTHOR, else git's user.name, else
+// the login name. Resolved here, not in the engine (which reads no environment),
+// and kept out of the configuration, whose hash names the run.
+std::string ResolveAuthor() {
+  if (const char* set = std::getenv("DST_AUTHOR"); set && *set) return set;
+  if (std::string git = FirstLineOf("git config user.name 2>/dev/null"); !git.empty()) return git;
+  if (const char* user = std::getenv("USER"); user && *user) return user;
+  if (const passwd* pw = getpwuid(geteuid()); pw && pw->pw_name) return pw->pw_name;
+  return "";
+}
+
 struct RunArgs {
   std::string file;
   std::string out_dir;
@@ -140,6 +166,7 @@ int RunCommand(const RunArgs& args) {
   prov.config_hash = resolved.config_hash;
   prov.command_line = JoinCommandLine();
   prov.git_describe = kGitDescribe;
+  prov.author = ResolveAuthor();
   prov.seed = resolved.config.system.seed;
 
   RunOptions opt;

@@ -19,6 +19,7 @@ void register_fit_commands(CLI::App& app);    // dst fit, dst predict    (cmd_fi
 void register_sweep_commands(CLI::App& app);  // dst make, dst status    (cmd_sweep.cpp)
 void register_bench_commands(CLI::App& app);  // dst bench               (cmd_bench.cpp)
 void register_export_commands(CLI::App& app); // dst export              (cmd_export.cpp)
+void register_plot_commands(CLI::App& app);   // dst plot                (cmd_plot.cpp)
 
 // Set by a subcommand's callback; main returns it.
 int& exit_code();

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   dst::app::register_sweep_commands(app);
   dst::app::register_bench_commands(app);
   dst::app::register_export_commands(app);
+  dst::app::register_plot_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -97,13 +97,18 @@ set_tests_properties(figures.dstfig PROPERTIES LABELS integration)
 add_test(NAME python.dst_results COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/python/tests/dst_results_test.py
          $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
 set_tests_properties(python.dst_results PROPERTIES LABELS integration TIMEOUT 120)
-# run.h5 holds every dataset and attribute docs/run-file.md documents, with its shape, and nothing else.
+# run.h5 holds every dataset and attribute docs/run-file.md documents, with its shape and
+# unit, and nothing else (a run under each control mode).
 add_test(NAME run_file.layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_file/layout_test.py
          $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR})
 set_tests_properties(run_file.layout PROPERTIES LABELS integration TIMEOUT 120)
 # dst export: extended XYZ and LAMMPS dump read back frame by frame; bad input exits 2.
 add_test(NAME export.read_back COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/export/export_test.py $<TARGET_FILE:dst>)
 set_tests_properties(export.read_back PROPERTIES LABELS integration TIMEOUT 120)
+# dst plot: a PNG of a tiny run whose text fits; a missing or foreign file exits non-zero
+# naming it. No PYTHONPATH: dst plot finds its script and the reader by itself.
+add_test(NAME plot.run COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_test.py $<TARGET_FILE:dst>)
+set_tests_properties(plot.run PROPERTIES LABELS integration TIMEOUT 180)
 
 # The Python tests import the reader (python/dst_results: the paper's constants too)
 # and the figure helpers they test (scripts/figures) from this checkout, by

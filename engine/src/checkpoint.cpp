@@ -95,6 +95,7 @@ std::optional<RunArchive> ReadCheckpointToResume(const std::string& path, const 
         path, saved.provenance.config_hash, current.config_hash));
   saved.provenance.command_line = current.command_line;
   saved.provenance.git_describe = current.git_describe;
+  saved.provenance.author = current.author;  // who continues the run answers for the file
   saved.has_summary = false;
   // A checkpoint written by a build that sampled fewer observables: the missing
   // ones are unknown (NaN) before the resume, so their averages are NaN too.

@@ -103,6 +103,22 @@ Handle OpenGroup(hid_t loc, const std::string& name) {
   return Handle(Check(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), "missing group " + name), H5Gclose);
 }
 
+bool IsGroup(hid_t loc, const std::string& name) {
+  H5O_info_t info;
+  if (H5Oget_info_by_name(loc, name.c_str(), &info, H5P_DEFAULT) < 0) return false;
+  return info.type == H5O_TYPE_GROUP;
+}
+
+void HardLink(hid_t target_loc, const std::string& target, hid_t loc, const std::string& name) {
+  Check(H5Lcreate_hard(target_loc, target.c_str(), loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+        "hard link to", target);
+}
+
+void DatasetUnit(hid_t loc, const std::string& dataset, const std::string& unit) {
+  Handle ds(Check(H5Dopen2(loc, dataset.c_str(), H5P_DEFAULT), "missing dataset " + dataset), H5Dclose);
+  AttrString(ds, "unit", unit);
+}
+
 bool Exists(hid_t loc, const std::string& path) {
   // Check each component: H5Lexists fails on a missing intermediate group.
   std::size_t pos = 0;

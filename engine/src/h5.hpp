@@ -47,6 +47,14 @@ Handle OpenFileReadOnly(const std::string& path);
 Handle CreateGroup(hid_t loc, const std::string& name);
 Handle OpenGroup(hid_t loc, const std::string& name);
 bool Exists(hid_t loc, const std::string& path);
+// Whether loc/name is a group (false for a dataset or nothing).
+bool IsGroup(hid_t loc, const std::string& name);
+// loc/name becomes a second name of the object target_loc/target (H5MD shares
+// step and time this way).
+void HardLink(hid_t target_loc, const std::string& target, hid_t loc, const std::string& name);
+// The H5MD `unit` attribute of the dataset loc/dataset (a fixed-length string, as
+// every string of the run file, so the content checksum sees its bytes).
+void DatasetUnit(hid_t loc, const std::string& dataset, const std::string& unit);
 
 void WriteDoubles(hid_t loc, const std::string& name, const std::vector<double>& v,
                   const std::vector<hsize_t>& dims = {});

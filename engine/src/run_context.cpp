@@ -13,6 +13,7 @@ namespace dst {
 RunContext::RunContext(const RunConfig& config, const Provenance& provenance, const RunOptions& options)
     : cfg(config), opt(options), units(DeriveUnits(config)) {
   a.provenance = provenance;
+  a.control_mode = config.control.mode;
   if (a.provenance.git_describe.empty()) a.provenance.git_describe = kGitDescribe;
   a.provenance.seed = config.system.seed;
   fp.kn = units.kn;
@@ -132,6 +133,7 @@ void RunContext::TakeSnapshot() {
   sn.step = a.counters.step;
   sn.time = a.counters.time;
   sn.strain = a.counters.strain;
+  sn.gap = a.state.gap();
   sn.x = a.state.p.x;
   sn.y = a.state.p.y;
   sn.theta = a.state.p.theta;
@@ -149,6 +151,7 @@ bool RunContext::TryResume() {
   std::optional<RunArchive> saved = ReadCheckpointToResume(Path("checkpoint.h5"), a.provenance);
   if (!saved) return false;
   a = std::move(*saved);
+  a.control_mode = cfg.control.mode;
   AssignDrag(a.state);  // derived from the radii, so not stored
   list.Build(a.state);
   list.SetHistory(a.history.i, a.history.j, a.history.xi_x, a.history.xi_y);

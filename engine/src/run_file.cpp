@@ -25,6 +25,8 @@ namespace {
 using h5::Handle;
 
 constexpr const char* kContentChecksumAttribute = "content_checksum";
+// /h5md/author name of a file whose writer was not told who ran it.
+constexpr const char* kUnknownAuthor = "unknown";
 
 // A directory, a FIFO or a device (through a link) is no run file, and HDF5 must
 // never be handed one: a FIFO blocks its open, a device reads without end.
@@ -84,24 +86,87 @@ RunSummary ReadSummaryGroup(hid_t file) {
   return s;
 }
 
-void WriteBox(hid_t group, const SystemState& st) {
-  Handle box = h5::CreateGroup(group, "box");
-  h5::AttrInt(box, "dimension", 2);
-  h5::AttrStrings(box, "boundary", {"periodic", "none"});
-  h5::WriteDoubles(box, "edges", {st.lx, st.gap()});
+// What a number measures, for its H5MD `unit` attribute.
+enum class Dimension { kNumber, kLength, kAngle, kTime, kRate, kVelocity, kStress, kViscosity };
+
+// H5MD unit strings (space-separated unit symbols, each with an optional signed
+// power) over dst's internal units d, eta_0 and P or f_cl: docs/run-file.md, "The
+// unit attribute". Counts, steps, indices and ratios are "1".
+std::string UnitString(Dimension d, ControlMode mode) {
+  const bool pressure = mode == ControlMode::kPressure;
+  switch (d) {
+    case Dimension::kNumber: return "1";
+    case Dimension::kLength: return "d";
+    case Dimension::kAngle: return "rad";
+    case Dimension::kTime: return pressure ? "eta_0 P-1" : "eta_0 d f_cl-1";
+    case Dimension::kRate: return pressure ? "P eta_0-1" : "f_cl eta_0-1 d-1";
+    case Dimension::kVelocity: return pressure ? "d P eta_0-1" : "f_cl eta_0-1";
+    case Dimension::kStress: return pressure ? "P" : "f_cl d-1";
+    case Dimension::kViscosity: return "eta_0";
+  }
+  throw std::logic_error("UnitString: unknown dimension");
+}
+
+// Labels datasets with the unit strings of one control mode.
+struct UnitLabeller {
+  ControlMode mode;
+  void operator()(hid_t loc, const std::string& dataset, Dimension d) const {
+    h5::DatasetUnit(loc, dataset, UnitString(d, mode));
+  }
+};
+
+// The dimension of every sampled observable; a new observable without an entry
+// here cannot be written (the writer throws naming it).
+Dimension ObservableDimension(const std::string& name) {
+  static const std::map<std::string, Dimension> kDimensions = {
+      {"strain", Dimension::kNumber},           {"phi", Dimension::kNumber},
+      {"eta", Dimension::kViscosity},           {"mu", Dimension::kNumber},
+      {"sigma_xy", Dimension::kStress},         {"pressure", Dimension::kStress},
+      {"sigma_xx", Dimension::kStress},         {"chi_f", Dimension::kNumber},
+      {"chi_f_force", Dimension::kNumber},      {"z", Dimension::kNumber},
+      {"sliding_fraction", Dimension::kNumber}, {"mean_overlap", Dimension::kLength},
+      {"max_overlap", Dimension::kLength},      {"velocity_slope", Dimension::kNumber},  // over gammadot
+      {"wall_shear_stress", Dimension::kStress}, {"wall_normal_stress", Dimension::kStress},
+      {"gap", Dimension::kLength},
+  };
+  const auto it = kDimensions.find(name);
+  if (it == kDimensions.end()) throw std::logic_error("observable '" + name + "' has no unit (run_file.cpp)");
+  return it->second;
 }
 
 // H5MD time-dependent element: {step, time, value}.
 void WriteElement(hid_t parent, const std::string& name, const std::vector<long long>& step,
                   const std::vector<double>& time, const std::vector<double>& value,
-                  const std::vector<hsize_t>& dims) {
+                  const std::vector<hsize_t>& dims, Dimension value_dimension, const UnitLabeller& unit) {
   Handle g = h5::CreateGroup(parent, name);
   h5::WriteInts(g, "step", step);
   h5::WriteDoubles(g, "time", time);
   h5::WriteDoubles(g, "value", value, dims);
+  unit(g, "step", Dimension::kNumber);
+  unit(g, "time", Dimension::kTime);
+  unit(g, "value", value_dimension);
 }
 
-void WriteParticles(hid_t file, const RunArchive& a) {
+// H5MD time-dependent box: edges {step, time, value [F][2]} with step and time
+// hard links to the group's position (H5MD requires them equal), one row [Lx, h]
+// per snapshot: the gap moves under pressure control.
+void WriteBox(hid_t group, const RunArchive& a, const UnitLabeller& unit) {
+  Handle box = h5::CreateGroup(group, "box");
+  h5::AttrInt(box, "dimension", 2);
+  h5::AttrStrings(box, "boundary", {"periodic", "none"});
+  Handle edges = h5::CreateGroup(box, "edges");
+  h5::HardLink(group, "position/step", edges, "step");
+  h5::HardLink(group, "position/time", edges, "time");
+  std::vector<double> value;
+  for (const Snapshot& sn : a.snapshots) {
+    value.push_back(a.state.lx);
+    value.push_back(sn.gap);
+  }
+  h5::WriteDoubles(edges, "value", value, {static_cast<hsize_t>(a.snapshots.size()), 2});
+  unit(edges, "value", Dimension::kLength);
+}
+
+void WriteParticles(hid_t file, const RunArchive& a, const UnitLabeller& unit) {
   const SystemState& st = a.state;
   Handle particles = h5::CreateGroup(file, "particles");
   const std::size_t nsnap = a.snapshots.size();
@@ -114,10 +179,10 @@ void WriteParticles(hid_t file, const RunArchive& a) {
   }
   auto write_group = [&](const char* name, int first, int count) {
     Handle g = h5::CreateGroup(particles, name);
-    WriteBox(g, st);
     std::vector<double> diameter(count);
     for (int k = 0; k < count; ++k) diameter[k] = 2.0 * st.p.radius[first + k];
     h5::WriteDoubles(g, "diameter", diameter);
+    unit(g, "diameter", Dimension::kLength);
     std::vector<double> pos, angle, fric;
     pos.reserve(nsnap * count * 2);
     for (const auto& sn : a.snapshots) {
@@ -129,19 +194,22 @@ void WriteParticles(hid_t file, const RunArchive& a) {
       }
     }
     const hsize_t ns = nsnap, nc = static_cast<hsize_t>(count);
-    WriteElement(g, "position", step, time, pos, {ns, nc, 2});
+    WriteElement(g, "position", step, time, pos, {ns, nc, 2}, Dimension::kLength, unit);
     {
       Handle position = h5::OpenGroup(g, "position");
       h5::WriteDoubles(position, "strain", strain);
+      unit(position, "strain", Dimension::kNumber);
     }
-    WriteElement(g, "angle", step, time, angle, {ns, nc});
-    WriteElement(g, "frictional_contacts", step, time, fric, {ns, nc});
+    WriteBox(g, a, unit);
+    WriteElement(g, "angle", step, time, angle, {ns, nc}, Dimension::kAngle, unit);
+    WriteElement(g, "frictional_contacts", step, time, fric, {ns, nc}, Dimension::kNumber, unit);
     return g;
   };
   {
     Handle all = write_group("all", 0, st.n_free);
     std::vector<double> mu(st.p.mu.begin(), st.p.mu.begin() + st.n_free);
     h5::WriteDoubles(all, "friction_coefficient", mu);
+    unit(all, "friction_coefficient", Dimension::kNumber);
   }
   {
     Handle walls = write_group("walls", st.n_free, st.n_bottom + st.n_top);
@@ -149,16 +217,23 @@ void WriteParticles(hid_t file, const RunArchive& a) {
     for (int k = st.n_free; k < st.total(); ++k)
       which.push_back(st.p.kind[k] == ParticleKind::kTopWall ? 1 : 0);
     h5::WriteInts(walls, "top", which);
+    unit(walls, "top", Dimension::kNumber);
   }
 }
 
-void WriteObservables(hid_t file, const RunArchive& a) {
+void WriteObservables(hid_t file, const RunArchive& a, const UnitLabeller& unit) {
   Handle obs = h5::CreateGroup(file, "observables");
   const Series& s = a.series;
   const std::vector<long long>& step = s.step;
-  WriteElement(obs, "strain", step, s.time, s.strain, {});
-  for (const auto& [name, values] : s.values) WriteElement(obs, name, step, s.time, values, {});
+  WriteElement(obs, "strain", step, s.time, s.strain, {}, ObservableDimension("strain"), unit);
+  for (const auto& [name, values] : s.values)
+    WriteElement(obs, name, step, s.time, values, {}, ObservableDimension(name), unit);
+  // Time-independent H5MD elements (datasets, no step/time): the profile is one
+  // average over every sample so far, the samples named by the group's attributes.
   Handle prof = h5::CreateGroup(obs, "velocity_profile");
+  h5::AttrInt(prof, "samples", static_cast<long long>(s.size()));
+  h5::AttrInts(prof, "step_range", s.size() > 0 ? std::vector<long long>{step.front(), step.back()}
+                                                 : std::vector<long long>{-1, -1});
   std::vector<double> mean(a.velocity_profile_sum.size(), 0.0), rel(mean.size());
   for (std::size_t b = 0; b < mean.size(); ++b) {
     mean[b] = a.velocity_profile_count[b] > 0 ? a.velocity_profile_sum[b] / a.velocity_profile_count[b] : 0.0;
@@ -168,6 +243,10 @@ void WriteObservables(hid_t file, const RunArchive& a) {
   h5::WriteDoubles(prof, "value", mean);
   h5::WriteDoubles(prof, "sum", a.velocity_profile_sum);
   h5::WriteDoubles(prof, "count", a.velocity_profile_count);
+  unit(prof, "relative_height", Dimension::kNumber);
+  unit(prof, "value", Dimension::kVelocity);
+  unit(prof, "sum", Dimension::kVelocity);
+  unit(prof, "count", Dimension::kNumber);
 }
 
 void WriteParameters(hid_t file, const Provenance& p) {
@@ -189,6 +268,7 @@ struct CheckpointField {
   // An attribute added after older checkpoints were written reads as this when
   // absent; without one a missing field is an error.
   std::optional<double> if_absent = std::nullopt;
+  Dimension dimension = Dimension::kNumber;  // the `unit` of a dataset field
 };
 
 // The one list of /checkpoint fields, in file order: WriteCheckpoint and
@@ -202,15 +282,15 @@ void ForEachCheckpointField(Archive& a, Visitor&& visit) {
   visit(CheckpointField{"n_free", S::kAttribute}, st.n_free);
   visit(CheckpointField{"n_bottom", S::kAttribute}, st.n_bottom);
   visit(CheckpointField{"n_top", S::kAttribute}, st.n_top);
-  visit(CheckpointField{"x", S::kPerParticle}, p.x);
-  visit(CheckpointField{"y", S::kPerParticle}, p.y);
-  visit(CheckpointField{"theta", S::kPerParticle}, p.theta);
-  visit(CheckpointField{"vx", S::kPerParticle}, p.vx);
-  visit(CheckpointField{"vy", S::kPerParticle}, p.vy);
-  visit(CheckpointField{"omega", S::kPerParticle}, p.omega);
-  visit(CheckpointField{"radius", S::kPerParticle}, p.radius);
-  visit(CheckpointField{"mu", S::kPerParticle}, p.mu);
-  visit(CheckpointField{"kind", S::kPerParticle}, p.kind);
+  visit(CheckpointField{"x", S::kPerParticle, std::nullopt, Dimension::kLength}, p.x);
+  visit(CheckpointField{"y", S::kPerParticle, std::nullopt, Dimension::kLength}, p.y);
+  visit(CheckpointField{"theta", S::kPerParticle, std::nullopt, Dimension::kAngle}, p.theta);
+  visit(CheckpointField{"vx", S::kPerParticle, std::nullopt, Dimension::kVelocity}, p.vx);
+  visit(CheckpointField{"vy", S::kPerParticle, std::nullopt, Dimension::kVelocity}, p.vy);
+  visit(CheckpointField{"omega", S::kPerParticle, std::nullopt, Dimension::kRate}, p.omega);
+  visit(CheckpointField{"radius", S::kPerParticle, std::nullopt, Dimension::kLength}, p.radius);
+  visit(CheckpointField{"mu", S::kPerParticle, std::nullopt, Dimension::kNumber}, p.mu);
+  visit(CheckpointField{"kind", S::kPerParticle, std::nullopt, Dimension::kNumber}, p.kind);
   visit(CheckpointField{"lx", S::kAttribute}, st.lx);
   visit(CheckpointField{"y_bottom", S::kAttribute}, st.y_bottom);
   visit(CheckpointField{"y_top", S::kAttribute}, st.y_top);
@@ -219,10 +299,10 @@ void ForEachCheckpointField(Archive& a, Visitor&& visit) {
   visit(CheckpointField{"wall_radius_top", S::kAttribute}, st.wall_radius_top);
   visit(CheckpointField{"free_area", S::kAttribute}, st.free_area);
   auto& h = a.history;
-  visit(CheckpointField{"history_i", S::kDataset}, h.i);
-  visit(CheckpointField{"history_j", S::kDataset}, h.j);
-  visit(CheckpointField{"history_xi_x", S::kDataset}, h.xi_x);
-  visit(CheckpointField{"history_xi_y", S::kDataset}, h.xi_y);
+  visit(CheckpointField{"history_i", S::kDataset, std::nullopt, Dimension::kNumber}, h.i);
+  visit(CheckpointField{"history_j", S::kDataset, std::nullopt, Dimension::kNumber}, h.j);
+  visit(CheckpointField{"history_xi_x", S::kDataset, std::nullopt, Dimension::kLength}, h.xi_x);
+  visit(CheckpointField{"history_xi_y", S::kDataset, std::nullopt, Dimension::kLength}, h.xi_y);
   auto& c = a.counters;
   visit(CheckpointField{"step", S::kAttribute}, c.step);
   visit(CheckpointField{"compaction_steps", S::kAttribute}, c.compaction_steps);
@@ -240,15 +320,18 @@ void ForEachCheckpointField(Archive& a, Visitor&& visit) {
 
 struct CheckpointWriter {
   hid_t group;
+  UnitLabeller unit;
   template <class T>
   void operator()(const CheckpointField& f, const T& value) const {
     if constexpr (std::is_same_v<T, std::vector<double>>) {
       h5::WriteDoubles(group, f.name, value);
+      unit(group, f.name, f.dimension);
     } else if constexpr (std::is_same_v<T, std::vector<int>> || std::is_same_v<T, std::vector<ParticleKind>>) {
       std::vector<long long> wide;
       wide.reserve(value.size());
       for (auto v : value) wide.push_back(static_cast<long long>(v));
       h5::WriteInts(group, f.name, wide);
+      unit(group, f.name, f.dimension);
     } else if constexpr (std::is_integral_v<T>) {
       h5::AttrInt(group, f.name, value);
     } else {
@@ -292,15 +375,37 @@ struct CheckpointReader {
   }
 };
 
-void WriteCheckpoint(hid_t file, const RunArchive& a) {
+void WriteCheckpoint(hid_t file, const RunArchive& a, const UnitLabeller& unit) {
   Handle g = h5::CreateGroup(file, "checkpoint");
-  ForEachCheckpointField(a, CheckpointWriter{g});
+  ForEachCheckpointField(a, CheckpointWriter{g, unit});
 }
 
 void ReadCheckpoint(hid_t file, RunArchive& a) {
   if (!h5::Exists(file, "checkpoint")) throw std::runtime_error("has no /checkpoint group (written by an older dst?)");
   Handle g = h5::OpenGroup(file, "checkpoint");
   ForEachCheckpointField(a, CheckpointReader{g, &a.state});
+}
+
+// The gap of each snapshot: the box time series of files since it was one; in
+// older files (box/edges a dataset: the final box only) the wall rows' mean
+// heights, since every disk of a wall moves with it.
+void ReadSnapshotGaps(hid_t all, const SystemState& st, std::vector<Snapshot>* snapshots) {
+  if (h5::IsGroup(all, "box/edges")) {
+    Handle edges = h5::OpenGroup(all, "box/edges");
+    const std::vector<double> value = h5::ReadDoubles(edges, "value");
+    if (value.size() != 2 * snapshots->size())
+      throw std::runtime_error(fmt::format("/particles/all/box/edges/value has {} numbers for {} snapshots",
+                                           value.size(), snapshots->size()));
+    for (std::size_t k = 0; k < snapshots->size(); ++k) (*snapshots)[k].gap = value[2 * k + 1];
+    return;
+  }
+  const int nb = st.n_bottom, nt = st.n_top;
+  for (Snapshot& sn : *snapshots) {
+    double bottom = 0.0, top = 0.0;
+    for (int k = 0; k < nb; ++k) bottom += sn.y[st.n_free + k];
+    for (int k = 0; k < nt; ++k) top += sn.y[st.n_free + nb + k];
+    sn.gap = (nt > 0 ? top / nt : st.y_top) - (nb > 0 ? bottom / nb : st.y_bottom);
+  }
 }
 
 }  // namespace
@@ -360,16 +465,17 @@ void WriteRunArchive(const std::string& path, const RunArchive& a, bool with_che
         Handle h5md = h5::CreateGroup(file, "h5md");
         h5::AttrInts(h5md, "version", {1, 1});
         Handle author = h5::CreateGroup(h5md, "author");
-        h5::AttrString(author, "name", "dst user");
+        h5::AttrString(author, "name", a.provenance.author.empty() ? kUnknownAuthor : a.provenance.author);
         Handle creator = h5::CreateGroup(h5md, "creator");
         h5::AttrString(creator, "name", "dst");
         h5::AttrString(creator, "version", kGitDescribe);
       }
-      WriteParticles(file, a);
-      WriteObservables(file, a);
+      const UnitLabeller unit{a.control_mode};
+      WriteParticles(file, a, unit);
+      WriteObservables(file, a, unit);
       WriteParameters(file, a.provenance);
       if (a.has_summary) WriteSummaryGroup(file, a.summary);
-      if (with_checkpoint) WriteCheckpoint(file, a);
+      if (with_checkpoint) WriteCheckpoint(file, a, unit);
       // Last, over everything above: a reader recomputes it (VerifyContentChecksum).
       h5::AttrString(file, kContentChecksumAttribute, h5::ContentDigest(file, kContentChecksumAttribute));
       image = h5::FileImage(file);
@@ -517,6 +623,11 @@ RunArchive ReadRunArchive(const std::string& path) {
     {
       const auto ss = h5::ReadDoubles(all_pos, "strain");
       for (std::size_t k = 0; k < ss.size() && k < a.snapshots.size(); ++k) a.snapshots[k].strain = ss[k];
+    }
+    ReadSnapshotGaps(all, st, &a.snapshots);
+    if (h5::Exists(file, "h5md/author")) {
+      Handle author = h5::OpenGroup(file, "h5md/author");
+      if (h5::HasAttr(author, "name")) a.provenance.author = h5::ReadAttrString(author, "name");
     }
     if (h5::Exists(file, "summary")) {
       a.summary = ReadSummaryGroup(file);

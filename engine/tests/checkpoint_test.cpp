@@ -6,6 +6,7 @@
 
 #include "checkpoint.hpp"
 #include "dst/engine/packing.hpp"
+#include "h5.hpp"
 #include "sampler.hpp"
 #include "test_util.hpp"
 
@@ -47,10 +48,12 @@ TEST(Checkpoint, ResumeKeepsThisSessionsProvenanceAndFillsMissingObservables) {
   now.config_hash = "h";
   now.command_line = "second session";
   now.git_describe = "new build";
+  now.author = "second author";
   const std::optional<RunArchive> back = ReadCheckpointToResume(path, now);
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->provenance.command_line, "second session");
   EXPECT_EQ(back->provenance.git_describe, "new build");
+  EXPECT_EQ(back->provenance.author, "second author");  // who continues the run
   EXPECT_EQ(back->provenance.resolved_yaml, "test: h\n");
   EXPECT_FALSE(back->has_summary);
   EXPECT_EQ(back->state.p.x, a.state.p.x);
@@ -135,6 +138,75 @@ TEST(Checkpoint, EveryFieldRoundTrips) {
   EXPECT_EQ(d.wall_seconds, c.wall_seconds);
   EXPECT_EQ(d.cpu_seconds, c.cpu_seconds);
   EXPECT_EQ(d.list_builds, c.list_builds);
+}
+
+// Two frames of the box: the gap each snapshot had (it moves under pressure control).
+RunArchive ArchiveWithTwoFrames() {
+  RunArchive a = SmallArchive("frames");
+  a.provenance.author = "A. Author";
+  for (int frame = 0; frame < 2; ++frame) {
+    Snapshot sn;
+    sn.step = 10 * frame;
+    sn.time = 0.5 * frame;
+    sn.strain = 0.1 * frame;
+    sn.gap = a.state.gap() + 0.25 * frame;
+    sn.x = a.state.p.x;
+    sn.y = a.state.p.y;
+    for (int k = a.state.first_top(); k < a.state.total(); ++k) sn.y[k] += 0.25 * frame;  // the top row moved
+    sn.theta = a.state.p.theta;
+    sn.frictional_contacts.assign(a.state.total(), 0);
+    a.snapshots.push_back(sn);
+  }
+  return a;
+}
+
+TEST(RunFile, BoxIsATimeSeriesOfTheSnapshotsAndTheAuthorIsWritten) {
+  const std::string path = testing::TempDir("run_file_box") + "/run.h5";
+  const RunArchive a = ArchiveWithTwoFrames();
+  WriteRunArchive(path, a, /*with_checkpoint=*/true);
+  const RunArchive b = ReadRunArchive(path);
+  ASSERT_EQ(b.snapshots.size(), 2u);
+  EXPECT_EQ(b.snapshots[0].gap, a.snapshots[0].gap);
+  EXPECT_EQ(b.snapshots[1].gap, a.snapshots[1].gap);
+  EXPECT_NE(b.snapshots[0].gap, b.snapshots[1].gap);
+  EXPECT_EQ(b.provenance.author, "A. Author");
+  h5::Handle file = h5::OpenFileReadOnly(path);
+  EXPECT_TRUE(h5::IsGroup(file, "particles/all/box/edges"));
+  EXPECT_TRUE(h5::IsGroup(file, "particles/walls/box/edges"));
+  h5::Handle author = h5::OpenGroup(file, "h5md/author");
+  EXPECT_EQ(h5::ReadAttrString(author, "name"), "A. Author");
+}
+
+TEST(RunFile, AWriterNotToldTheAuthorSaysUnknown) {
+  const std::string path = testing::TempDir("run_file_no_author") + "/run.h5";
+  RunArchive a = ArchiveWithTwoFrames();
+  a.provenance.author.clear();
+  WriteRunArchive(path, a, /*with_checkpoint=*/true);
+  h5::Handle file = h5::OpenFileReadOnly(path);
+  h5::Handle author = h5::OpenGroup(file, "h5md/author");
+  EXPECT_EQ(h5::ReadAttrString(author, "name"), "unknown");
+}
+
+// A file of a build before the box was a time series (box/edges the final [Lx, h],
+// no checksum either) still reads, each snapshot's gap from its wall rows.
+TEST(RunFile, OlderFileWithAFixedBoxReadsGapsFromTheWallRows) {
+  const std::string path = testing::TempDir("run_file_old_box") + "/run.h5";
+  const RunArchive a = ArchiveWithTwoFrames();
+  WriteRunArchive(path, a, /*with_checkpoint=*/true);
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    ASSERT_GE(H5Adelete(file, "content_checksum"), 0);
+    ASSERT_GE(H5Ldelete(file, "particles/all/box/edges", H5P_DEFAULT), 0);
+    {
+      h5::Handle box = h5::OpenGroup(file, "particles/all/box");
+      h5::WriteDoubles(box, "edges", {a.state.lx, a.state.gap()});
+    }
+    H5Fclose(file);
+  }
+  const RunArchive b = ReadRunArchive(path);
+  ASSERT_EQ(b.snapshots.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) EXPECT_NEAR(b.snapshots[k].gap, a.snapshots[k].gap, 1e-12) << k;
 }
 
 TEST(SessionClock, BankMovesTheSessionIntoTheCounters) {

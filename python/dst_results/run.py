@@ -89,7 +89,9 @@ class Run:
                       frictional_contacts (nsnap, n), diameter and friction_coefficient (n,)
     walls             the wall disks: position, angle, frictional_contacts as above,
                       diameter (nw,), top (nw,) 1 for the top wall
-    box               edges [lx, gap] (final), boundary ['periodic', 'none']
+    box               edges [lx, gap] (final), boundary ['periodic', 'none']; for files
+                      with a time-dependent box also step, time and edges_value (F, 2):
+                      [lx, gap] of each snapshot
     final_state       the /checkpoint group (final positions, velocities...) or None
     summary           /summary attributes; parameters: /parameters (resolved_yaml...)
     units             name -> unit of series columns, summary keys and profile fields
@@ -134,6 +136,22 @@ def _particle_group(g):
     return out
 
 
+def _box(box):
+    """The box: edges [lx, gap] at the end, and for files that keep the box as an
+    H5MD time series (edges/{step,time,value}: the gap moves under pressure control)
+    that series per snapshot as step, time and edges_value (F, 2). Older files
+    hold the final box only (edges a dataset)."""
+    out = {"dimension": int(box.attrs["dimension"]), "boundary": _text(box.attrs["boundary"])}
+    edges = box["edges"]
+    if hasattr(edges, "keys"):  # a group: the time-dependent element
+        value = edges["value"][()]
+        out.update({"step": edges["step"][()], "time": edges["time"][()], "edges_value": value,
+                    "edges": value[-1] if len(value) else np.full(2, np.nan)})
+    else:
+        out["edges"] = edges[()]
+    return out
+
+
 def load_run(path, pandas=None):
     """A run file (run.h5 or checkpoint.h5) as a Run; raises ValueError for a file
     that is not a dst run file."""
@@ -160,9 +178,7 @@ def load_run(path, pandas=None):
         snapshots = _particle_group(f["particles/all"])
         walls = _particle_group(f["particles/walls"])
         run.snapshots, run.walls = snapshots, walls
-        box = f["particles/all/box"]
-        run.box = {"dimension": int(box.attrs["dimension"]), "boundary": _text(box.attrs["boundary"]),
-                   "edges": box["edges"][()]}
+        run.box = _box(f["particles/all/box"])
 
         prof = f["observables/velocity_profile"]
         profile = {k: prof[k][()] for k in ("relative_height", "value", "count", "sum")}
@@ -194,5 +210,6 @@ def load_run(path, pandas=None):
         "snapshots.position": "d", "snapshots.angle": "rad", "snapshots.diameter": "d",
         "snapshots.frictional_contacts": "", "snapshots.friction_coefficient": "1",
         "snapshots.time": u["time"], "snapshots.strain": "1", "box.edges": "d",
+        "box.edges_value": "d", "box.time": u["time"], "box.step": "",
     })
     return run

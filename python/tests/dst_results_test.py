@@ -165,6 +165,31 @@ class TinyRun(unittest.TestCase):
         # the last frame is the final state, which the checkpoint group holds too
         np.testing.assert_array_equal(s["position"][-1, :, 0], self.loaded.final_state["x"][:40])
 
+    def test_box_is_a_time_series_of_the_snapshots(self):
+        box, s, final = self.loaded.box, self.loaded.snapshots, self.loaded.final_state
+        np.testing.assert_array_equal(box["step"], s["step"])
+        np.testing.assert_array_equal(box["time"], s["time"])
+        self.assertEqual(box["edges_value"].shape, (len(s["step"]), 2))
+        self.assertTrue(np.all(box["edges_value"][:, 0] == 8.0))
+        np.testing.assert_array_equal(box["edges"], box["edges_value"][-1])
+        self.assertEqual(box["edges"][1], final["y_top"] - final["y_bottom"])
+        self.assertGreater(len(set(box["edges_value"][:, 1].tolist())), 1)  # pressure control: the gap moves
+
+    def test_a_file_with_the_older_fixed_box_still_loads(self):
+        import h5py
+        import shutil
+
+        old = os.path.join(self.work.name, "old_box.h5")
+        shutil.copy(self.path, old)
+        final_box = self.loaded.box["edges"]
+        with h5py.File(old, "r+") as f:
+            for group in ("all", "walls"):
+                del f[f"particles/{group}/box/edges"]
+                f[f"particles/{group}/box/edges"] = final_box
+        box = dst_results.load_run(old, pandas=False).box
+        np.testing.assert_array_equal(box["edges"], final_box)
+        self.assertNotIn("edges_value", box)
+
     def test_summary_and_velocity_profile(self):
         self.assertEqual(self.loaded.summary["termination"], "completed")
         self.assertEqual(self.loaded.summary["gammadot"], 0.01)

@@ -1,10 +1,13 @@
 // The run file (H5MD 1.1 layout, schema "dst.run") and the checkpoint, which is the
 // same file plus a /checkpoint group holding everything needed to continue exactly.
 //   /h5md                      version [1,1], author, creator (dst + git describe)
-//   /particles/all             box, diameter, position/angle/frictional_contacts {step,time,value}
-//   /particles/walls           box, diameter, position {step,time,value}
+//   /particles/all             box (edges {step,time,value}), diameter,
+//                              position/angle/frictional_contacts {step,time,value}
+//   /particles/walls           the same for the wall disks
 //   /observables/<name>        {step,time,value} for every sampled quantity, plus strain
-//   /observables/velocity_profile  time-averaged v_x per relative height bin
+//   /observables/velocity_profile  time-independent: v_x per relative height bin,
+//                              averaged over every sample
+// Every numeric dataset carries an H5MD `unit` attribute (docs/run-file.md).
 //   /parameters                resolved YAML, its hash, seed, git describe, command line
 //   /summary                   steady-state means and errors (attributes), termination
 //   /checkpoint                (checkpoint and final state) positions, velocities,
@@ -15,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "dst/engine/config.hpp"
 #include "dst/engine/state.hpp"
 #include "dst/engine/summary.hpp"
 
@@ -28,12 +32,16 @@ struct Provenance {
   std::string config_hash;    // hash of resolved_yaml
   std::string command_line;
   std::string git_describe;   // filled by the engine if empty
+  // The person responsible for the run (/h5md/author): resolved by the caller (the
+  // engine reads no environment); empty is written as "unknown".
+  std::string author;
   std::uint64_t seed = 0;
 };
 
 struct Snapshot {
   long step = 0;
   double time = 0.0, strain = 0.0;
+  double gap = 0.0;                    // y_top - y_bottom then (the box moves under pressure control)
   std::vector<double> x, y, theta;     // all particles (free then walls)
   std::vector<int> frictional_contacts;
 };
@@ -68,6 +76,9 @@ struct ContactHistory {
 };
 
 struct RunArchive {
+  // Which internal units the numbers are in (P = 1 or f_cl = 1): only the `unit`
+  // attributes of the file depend on it. Not read back from a file: the run sets it.
+  ControlMode control_mode = ControlMode::kPressure;
   Provenance provenance;
   SystemState state;
   ContactHistory history;
