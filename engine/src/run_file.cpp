@@ -17,6 +17,7 @@
 
 #include "dst/version.hpp"
 #include "h5.hpp"
+#include "run_file_units.hpp"
 
 namespace dst {
 
@@ -84,54 +85,6 @@ RunSummary ReadSummaryGroup(hid_t file) {
   s.termination = TerminationFromString(h5::ReadAttrString(g, "termination"));
   s.message = h5::ReadAttrString(g, "message");
   return s;
-}
-
-// What a number measures, for its H5MD `unit` attribute.
-enum class Dimension { kNumber, kLength, kAngle, kTime, kRate, kVelocity, kStress, kViscosity };
-
-// H5MD unit strings (space-separated unit symbols, each with an optional signed
-// power) over dst's internal units d, eta_0 and P or f_cl: docs/run-file.md, "The
-// unit attribute". Counts, steps, indices and ratios are "1".
-std::string UnitString(Dimension d, ControlMode mode) {
-  const bool pressure = mode == ControlMode::kPressure;
-  switch (d) {
-    case Dimension::kNumber: return "1";
-    case Dimension::kLength: return "d";
-    case Dimension::kAngle: return "rad";
-    case Dimension::kTime: return pressure ? "eta_0 P-1" : "eta_0 d f_cl-1";
-    case Dimension::kRate: return pressure ? "P eta_0-1" : "f_cl eta_0-1 d-1";
-    case Dimension::kVelocity: return pressure ? "d P eta_0-1" : "f_cl eta_0-1";
-    case Dimension::kStress: return pressure ? "P" : "f_cl d-1";
-    case Dimension::kViscosity: return "eta_0";
-  }
-  throw std::logic_error("UnitString: unknown dimension");
-}
-
-// Labels datasets with the unit strings of one control mode.
-struct UnitLabeller {
-  ControlMode mode;
-  void operator()(hid_t loc, const std::string& dataset, Dimension d) const {
-    h5::DatasetUnit(loc, dataset, UnitString(d, mode));
-  }
-};
-
-// The dimension of every sampled observable; a new observable without an entry
-// here cannot be written (the writer throws naming it).
-Dimension ObservableDimension(const std::string& name) {
-  static const std::map<std::string, Dimension> kDimensions = {
-      {"strain", Dimension::kNumber},           {"phi", Dimension::kNumber},
-      {"eta", Dimension::kViscosity},           {"mu", Dimension::kNumber},
-      {"sigma_xy", Dimension::kStress},         {"pressure", Dimension::kStress},
-      {"sigma_xx", Dimension::kStress},         {"chi_f", Dimension::kNumber},
-      {"chi_f_force", Dimension::kNumber},      {"z", Dimension::kNumber},
-      {"sliding_fraction", Dimension::kNumber}, {"mean_overlap", Dimension::kLength},
-      {"max_overlap", Dimension::kLength},      {"velocity_slope", Dimension::kNumber},  // over gammadot
-      {"wall_shear_stress", Dimension::kStress}, {"wall_normal_stress", Dimension::kStress},
-      {"gap", Dimension::kLength},
-  };
-  const auto it = kDimensions.find(name);
-  if (it == kDimensions.end()) throw std::logic_error("observable '" + name + "' has no unit (run_file.cpp)");
-  return it->second;
 }
 
 // H5MD time-dependent element: {step, time, value}.
