@@ -259,6 +259,22 @@ int PrintDag(const std::string& results, const Workflow& workflow, const std::ve
 
 namespace {
 
+// Whether `dst make --no-runs` would rewrite this family's table (BuildTargets):
+// not when it keeps a table of an older physics version, else when the table of the
+// runs that are done differs from the files on disk. An unreadable record counts as
+// a change (the make would report it).
+bool NoRunsTableWouldChange(const std::string& results, const Family& family) {
+  const std::string path = FamilyTablePath(results, family);
+  if (!FamilyComplete(results, family) && OlderPhysicsVersionOfTable(results, path) != 0) return false;
+  try {
+    const FamilyTable table = BuildFamilyTable(results, family, /*only_done=*/!FamilyComplete(results, family));
+    return ReadFileText(path).value_or("") != table.csv ||
+           ReadFileText(TableMetadataPath(path)).value_or("") != table.metadata;
+  } catch (const std::exception&) {
+    return true;
+  }
+}
+
 // --dry-run / --explain: what would run and why, and which targets would be built.
 void PrintPlan(const std::string& results, const Workflow& workflow, const std::vector<const Target*>& targets,
                const Plan& plan, const std::map<std::string, std::string>& forced, const MakeOptions& options) {
@@ -291,6 +307,12 @@ void PrintPlan(const std::string& results, const Workflow& workflow, const std::
   for (const RunTask& task : plan.to_run) ids_to_run.insert(task.run.id);
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) {
+      // Under --no-runs the runs left out change nothing: the family changes only
+      // if the table BuildTargets would write differs from the one on disk.
+      if (options.no_runs) {
+        if (NoRunsTableWouldChange(results, *t->family)) changing.insert(t->name);
+        continue;
+      }
       for (const PlannedRun& run : t->family->runs) {
         if (ids_to_run.count(run.id)) changing.insert(t->name);
       }

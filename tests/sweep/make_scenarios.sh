@@ -727,6 +727,9 @@ clone_up_to_date)
   if [ -d second/results/.stamps ]; then
     out=$(cd second && "$DST" make workflows/paper.yaml -n --no-runs --explain 2>&1) || fail "paper dry run in a clone: $out"
     expect_in "results folder: results (results: in workflows/paper.yaml:" "$out"
+    # The committed fits, predictions and figures are current (issue 22): runs
+    # --no-runs leaves out change no table, so nothing downstream "will change".
+    for t in binary_fit clm_fit flow_curves_pd figures; do expect_in "target $t is up to date" "$out"; done
   fi
   expect_calls 0
   ;;
