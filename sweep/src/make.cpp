@@ -152,11 +152,10 @@ bool FamilyComplete(const std::string& results_dir, const Family& family) {
   return true;
 }
 
-// The workflow and the targets named on the command line (all when none), or
-// false after printing the configuration error (file:line:col: key: message).
 // Loading checked every output's path below ./results; the folder used (--results,
-// or the workflow's results:) is checked here, before anything runs: its longest file is a run's set-aside
-// checkpoint (engine/src/checkpoint.cpp), and a target's output may be longer.
+// or the workflow's results:) is checked here, before anything runs: its longest
+// file is a run's set-aside checkpoint (engine/src/checkpoint.cpp), and a target's
+// output may be longer.
 bool ResultsFolderFits(const Workflow& workflow, const ResultsFolder& results) {
   std::vector<std::string> relative = {"runs/0123456789abcdef/checkpoint.h5.corrupt-20261223T193000Z-99"};
   for (const Target& t : workflow.targets) relative.push_back(TargetOutput(t));
@@ -175,6 +174,8 @@ bool ResultsFolderFits(const Workflow& workflow, const ResultsFolder& results) {
   return true;
 }
 
+// The workflow and the targets named on the command line (all when none), or
+// false after printing the configuration error (file:line:col: key: message).
 bool LoadSelected(const std::string& workflow_path, const MakeOptions& options, Workflow* workflow,
                   std::vector<const Target*>* targets) {
   try {
