@@ -163,7 +163,7 @@ int RunCommand(const RunArgs& args) {
                                   : args.out_dir;
   Provenance prov;
   prov.resolved_yaml = resolved.resolved_yaml;
-  prov.config_hash = resolved.config_hash;
+  prov.config_hash = resolved.config_hash();
   prov.command_line = JoinCommandLine();
   prov.git_describe = kGitDescribe;
   prov.author = ResolveAuthor();

@@ -360,6 +360,13 @@ std::vector<YAML::Mark> DocumentStartsOf(const std::string& text, const std::str
   return handler.starts;
 }
 
+// The machine's memory, read once: planning checks every run against it, and a
+// sysconf per run showed in the profile.
+double MachineMemoryBytes() {
+  static const double bytes = PhysicalMemoryBytes();
+  return bytes;
+}
+
 }  // namespace
 
 YAML::Node ParseYamlText(const std::string& text, const std::string& origin_file) {
@@ -412,14 +419,13 @@ ResolvedRun ResolveRunTree(const YAML::Node& root, const RunTreeSource& source) 
   std::string why;
   // Both say "key: value: constraint". The memory bound is this machine's: a run
   // that cannot fit is refused here, before anything is computed, not by bad_alloc.
-  if (!resolved.config.IsValid(&why) || !FitsInMemory(resolved.config, PhysicalMemoryBytes(), &why)) {
+  if (!resolved.config.IsValid(&why) || !FitsInMemory(resolved.config, MachineMemoryBytes(), &why)) {
     std::size_t colon = why.find(": ");
     std::string key = colon == std::string::npos ? "" : why.substr(0, colon);
     std::string message = colon == std::string::npos ? why : why.substr(colon + 2);
     throw ConfigError(LocationOfKey(source, root, key), key, message);
   }
   resolved.resolved_yaml = CanonicalYaml(resolved.config);
-  resolved.config_hash = Sha256Hex(resolved.resolved_yaml);
   return resolved;
 }
 

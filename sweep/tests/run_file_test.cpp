@@ -41,7 +41,7 @@ TEST(RunFile, EmptyMappingGivesDefaults) {
   EXPECT_EQ(r.resolved_yaml, CanonicalYaml(RunConfig{}));
   EXPECT_EQ(r.config.system.n, 948);
   EXPECT_EQ(r.config.friction.model, FrictionModel::kCriticalLoad);
-  EXPECT_EQ(r.config_hash, Sha256Hex(r.resolved_yaml));
+  EXPECT_EQ(r.config_hash(), Sha256Hex(r.resolved_yaml));
 }
 
 TEST(RunFile, CanonicalYamlRoundTrips) {
@@ -69,9 +69,9 @@ TEST(RunFile, KeyOrderAndSpellingDoNotChangeTheHash) {
   ScratchDir dir;
   auto a = LoadRunFile(dir.Write("a.yaml", "control: {J: 1.0e-2, mode: pressure}\nsystem: {n: 300}\n"));
   auto b = LoadRunFile(dir.Write("b.yaml", "system:\n  n: 300\ncontrol:\n  J: 0.01\n"));
-  EXPECT_EQ(a.config_hash, b.config_hash);
+  EXPECT_EQ(a.config_hash(), b.config_hash());
   auto c = LoadRunFile(dir.Write("c.yaml", "system:\n  n: 301\ncontrol:\n  J: 0.01\n"));
-  EXPECT_NE(a.config_hash, c.config_hash);
+  EXPECT_NE(a.config_hash(), c.config_hash());
 }
 
 TEST(RunFile, OverridesApplyAndAreValidated) {

@@ -16,7 +16,9 @@ namespace dst::sweep {
 struct ResolvedRun {
   dst::RunConfig config;
   std::string resolved_yaml;  // CanonicalYaml(config)
-  std::string config_hash;    // Sha256Hex(resolved_yaml)
+  // Sha256Hex(resolved_yaml), which dst run records: computed when asked, not for
+  // every run a family plans (one SHA-256 per run was ~6 % of planning).
+  std::string config_hash() const { return Sha256Hex(resolved_yaml); }
 };
 
 // Loads, applies `--set section.key=value` overrides (each parsed as a YAML
