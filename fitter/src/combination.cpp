@@ -19,30 +19,44 @@ struct CombinationResidual {
   }
 };
 
-// For fixed b the law is linear in (y_f, y_nf): scan b and solve 2x2 weighted
-// least squares to seed the nonlinear fit.
+// For fixed b the law is linear in (y_f, y_nf): 2x2 weighted least squares gives
+// them and the weighted chi^2; ok is false where the normal equations are singular.
+struct FixedBSolution {
+  double yf = 0, ynf = 0, chi2 = INFINITY;
+  bool ok = false;
+};
+FixedBSolution solve_at_fixed_b(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b) {
+  double a11 = 0, a12 = 0, a22 = 0, r1 = 0, r2 = 0;
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    const double g = combination_weight(pts[j].chi, b), h = 1 - g;
+    a11 += w[j] * g * g; a12 += w[j] * g * h; a22 += w[j] * h * h;
+    r1 += w[j] * g * pts[j].y; r2 += w[j] * h * pts[j].y;
+  }
+  const double det = a11 * a22 - a12 * a12;
+  if (!(std::abs(det) > 1e-300)) return {};
+  FixedBSolution out;
+  out.yf = (r1 * a22 - r2 * a12) / det;
+  out.ynf = (a11 * r2 - a12 * r1) / det;
+  out.chi2 = 0;
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    const double g = combination_weight(pts[j].chi, b);
+    const double r = pts[j].y - out.yf * g - out.ynf * (1 - g);
+    out.chi2 += w[j] * r * r;
+  }
+  out.ok = true;
+  return out;
+}
+
+// Scan b and solve at each to seed the nonlinear fit.
 std::array<double, 3> scan_seed(const std::vector<CombinationPoint>& pts,
                                 const std::vector<double>& w) {
   std::array<double, 3> best{pts.front().y, pts.back().y, 0.0};
   double best_rss = INFINITY;
   for (int i = 0; i <= 80; ++i) {
     const double b = std::pow(10.0, -2.0 + 3.5 * i / 80.0);  // 0.01 .. ~30
-    double a11 = 0, a12 = 0, a22 = 0, r1 = 0, r2 = 0;
-    for (std::size_t j = 0; j < pts.size(); ++j) {
-      const double g = combination_weight(pts[j].chi, b), h = 1 - g;
-      a11 += w[j] * g * g; a12 += w[j] * g * h; a22 += w[j] * h * h;
-      r1 += w[j] * g * pts[j].y; r2 += w[j] * h * pts[j].y;
-    }
-    const double det = a11 * a22 - a12 * a12;
-    if (!(std::abs(det) > 1e-300)) continue;
-    const double yf = (r1 * a22 - r2 * a12) / det, ynf = (a11 * r2 - a12 * r1) / det;
-    double rss = 0;
-    for (std::size_t j = 0; j < pts.size(); ++j) {
-      const double g = combination_weight(pts[j].chi, b);
-      const double r = pts[j].y - yf * g - ynf * (1 - g);
-      rss += w[j] * r * r;
-    }
-    if (rss < best_rss) { best_rss = rss; best = {yf, ynf, std::log(b)}; }
+    const FixedBSolution at = solve_at_fixed_b(pts, w, b);
+    if (!at.ok) continue;
+    if (at.chi2 < best_rss) { best_rss = at.chi2; best = {at.yf, at.ynf, std::log(b)}; }
   }
   return best;
 }
@@ -85,22 +99,7 @@ void set_profile_interval(CombinationFit& fit, const std::vector<CombinationPoin
 }  // namespace
 
 double combination_profile_chi2(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b) {
-  double a11 = 0, a12 = 0, a22 = 0, r1 = 0, r2 = 0;
-  for (std::size_t j = 0; j < pts.size(); ++j) {
-    const double g = combination_weight(pts[j].chi, b), h = 1 - g;
-    a11 += w[j] * g * g; a12 += w[j] * g * h; a22 += w[j] * h * h;
-    r1 += w[j] * g * pts[j].y; r2 += w[j] * h * pts[j].y;
-  }
-  const double det = a11 * a22 - a12 * a12;
-  if (!(std::abs(det) > 1e-300)) return INFINITY;
-  const double yf = (r1 * a22 - r2 * a12) / det, ynf = (a11 * r2 - a12 * r1) / det;
-  double chi2 = 0;
-  for (std::size_t j = 0; j < pts.size(); ++j) {
-    const double g = combination_weight(pts[j].chi, b);
-    const double r = pts[j].y - yf * g - ynf * (1 - g);
-    chi2 += w[j] * r * r;
-  }
-  return chi2;
+  return solve_at_fixed_b(pts, w, b).chi2;  // INFINITY where singular
 }
 
 double CombinationLaw::operator()(double chi) const {
