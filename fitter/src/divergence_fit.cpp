@@ -164,8 +164,7 @@ std::string worst_point(const LogPoints& d, const std::vector<DivergencePoint>& 
   std::size_t worst = points.size();
   double worst_r = -1;
   for (std::size_t j = 0; j < points.size(); ++j) {
-    const double gap = max_phi + std::exp(p[2]) - d.phi[j];
-    double r = std::abs(d.log_eta[j] - (p[0] - p[1] * std::log(gap)));
+    double r = std::abs(d.log_eta[j] - divergence_log_eta(d.phi[j], max_phi + std::exp(p[2]), p[0], p[1]));
     if (d.weighted) r /= d.sigma[j];
     if (!std::isfinite(r)) r = INFINITY;  // an overflowed residual is the worst
     if (r > worst_r) worst_r = r, worst = j;
