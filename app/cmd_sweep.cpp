@@ -175,7 +175,7 @@ void register_clean_command(CLI::App& app) {
   cmd->add_flag("--superseded", *superseded, "run folders no workflow refers to (required: the only kind so far)")
       ->required();
   cmd->add_option("workflows", options->workflows, "the workflows whose runs are kept (default: workflows/*.yaml)");
-  cmd->add_option("--results", options->results_dir, "results folder (default results/)");
+  cmd->add_option("--results", options->results_dir, "results folder to clean (default: each folder the workflows declare with results:, else results/)");
   cmd->add_flag("-n,--dry-run", options->dry_run, "list what would be removed, remove nothing");
   cmd->add_flag("--include-committed", options->include_committed,
                 "also remove folders holding git-tracked files (committed records)");

@@ -5,6 +5,7 @@
 # missing (about 22 CPU minutes); the figure and summary land in results/accuracy/.
 # The other regimes: accuracy_low_J.yaml (J = 1e-3), accuracy_near_jamming.yaml (1e-4).
 workflow: accuracy
+results: results   # the committed folder (run from the repository's root)
 targets:
   accuracy_reference: {family: accuracy_reference.yaml}
   accuracy_dt: {family: accuracy_dt.yaml}

@@ -3,6 +3,7 @@
 # `dst make workflows/accuracy_low_J.yaml -j 2` (about 30 CPU minutes) computes what is
 # missing; the figure and summary land in results/accuracy_low_J/.
 workflow: accuracy_low_J
+results: results   # the committed folder (run from the repository's root)
 targets:
   accuracy_low_J_reference: {family: accuracy_low_J_reference.yaml}
   accuracy_low_J_dt: {family: accuracy_low_J_dt.yaml}

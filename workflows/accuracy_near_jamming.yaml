@@ -5,6 +5,7 @@
 # `dst make workflows/accuracy_near_jamming.yaml -j 2` (about 1.4 CPU hours) computes
 # what is missing; the figure and summary land in results/accuracy_near_jamming/.
 workflow: accuracy_near_jamming
+results: results   # the committed folder (run from the repository's root)
 targets:
   accuracy_near_jamming_reference: {family: accuracy_near_jamming_reference.yaml}
   accuracy_near_jamming_dt: {family: accuracy_near_jamming_dt.yaml}

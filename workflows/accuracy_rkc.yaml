@@ -5,6 +5,7 @@
 # results/accuracy_rkc/summary.json with the CPU per strain of each integrator.
 #   dst make workflows/accuracy_rkc.yaml -j 2      (about an hour of CPU)
 workflow: accuracy_rkc
+results: results   # the committed folder (run from the repository's root)
 targets:
   accuracy_rkc_euler: {family: accuracy_rkc_euler.yaml}
   accuracy_rkc_s16: {family: accuracy_rkc_s16.yaml}

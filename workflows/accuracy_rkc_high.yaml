@@ -3,6 +3,7 @@
 # and CLM f_cl/(P d) = 1, two seeds, 50 strain each (400 disks, Lx = 16).
 #   dst make workflows/accuracy_rkc_high.yaml -j 2      (about 15 CPU minutes)
 workflow: accuracy_rkc_high
+results: results   # the committed folder (run from the repository's root)
 targets:
   accuracy_rkc_high_euler: {family: accuracy_rkc_high_euler.yaml}
   accuracy_rkc_high_s16: {family: accuracy_rkc_high_s16.yaml}

@@ -3,6 +3,7 @@
 # f_cl/(P d) = 0.1 and 1, two seeds, one strain each (400 disks, Lx = 16).
 #   dst make workflows/accuracy_rkc_low.yaml -j 2      (about an hour of CPU, most of it Euler)
 workflow: accuracy_rkc_low
+results: results   # the committed folder (run from the repository's root)
 targets:
   accuracy_rkc_low_ref_euler: {family: accuracy_rkc_low_ref_euler.yaml}
   accuracy_rkc_low_ref_s16: {family: accuracy_rkc_low_ref_s16.yaml}

@@ -571,6 +571,26 @@ clean_superseded)
   echo 'family: [' > workflows/broken.yaml
   out=$("$DST" clean --superseded --results res 2>&1); code=$?
   [ $code -eq 2 ] || fail "a broken workflow: exit $code"
+  rm workflows/broken.yaml
+  # Without --results, each workflow's declared folder (results: DIR) is the one
+  # cleaned, as dst make chooses it.
+  cat > workflows/declared.yaml <<YAML
+workflow: declared
+results: res2
+targets:
+  fam: {family: fam.yaml}
+YAML
+  "$DST" make workflows/declared.yaml >/dev/null || fail "make into the declared folder"
+  kept=$(id_of res2 0.01)
+  [ -n "$kept" ] && [ -d "res2/runs/$kept" ] || fail "no run in res2"
+  mkdir -p res2/runs/0000000000000000
+  out=$("$DST" clean --superseded -n workflows/declared.yaml) || fail "clean -n (declared folder): $out"
+  expect_in "results folder: res2 (results: in workflows/declared.yaml:2:10)" "$out"
+  expect_in "would remove res2/runs/0000000000000000" "$out"
+  out=$("$DST" clean --superseded workflows/declared.yaml) || fail "clean (declared folder): $out"
+  expect_in "removed res2/runs/0000000000000000" "$out"
+  [ -d "res2/runs/$kept" ] || fail "a referenced folder in res2 was removed"
+  [ ! -e res/runs/0000000000000000 ] && [ ! -e res2/runs/0000000000000000 ] || fail "the superseded folder is still there"
   ;;
 broken_folder)
   # Records that are not regular files (a FIFO, a directory) are rejected with

@@ -10,7 +10,9 @@
 namespace dst::sweep {
 
 struct CleanOptions {
-  std::string results_dir = "results";
+  // --results: the one folder to clean. Empty: every folder the workflows declare
+  // (`results: DIR`), results/ for a workflow that declares none, as `dst make` picks.
+  std::string results_dir;
   // The workflows whose runs are kept; empty: every *.yaml under workflows/.
   std::vector<std::string> workflows;
   bool dry_run = false;            // -n: list, remove nothing
