@@ -6,6 +6,10 @@ phi_c, k and m each against Eq. 3 with g = chi^b).
     replica_plan.py --table results/paper_binary/table.csv --fit results/fits/binary.json \\
         [--budget-hours 30] [--new-J 3e-5,1e-5] [--new-phi-err 0.002 --new-eta-rel-err 0.05] -o PLAN.json
 
+It is also the `replica_plan` target of workflows/paper.yaml, which `dst make` calls as
+a figure script (--results DIR --output DIR --input TABLE --input FIT): the plan is
+remade whenever the binary table or its fit changes, into DIR/plan.json.
+
 Stage 1, per group g (parameters phi_c, ln k, m of ln eta = ln k - m ln(phi_c - phi),
 at the fit's values): F_g = sum_i J_i J_i^T / s_i^2 with the fitter's effective
 variance s_i^2 = (eta_err/eta)^2 + (m/(phi_c - phi))^2 phi_err^2 (docs/fitting.md),
@@ -125,8 +129,10 @@ def run_cost_hours(results, row):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--table", required=True)
-    ap.add_argument("--fit", required=True)
+    ap.add_argument("--table", help="the binary table (default: the --input that is a table.csv)")
+    ap.add_argument("--fit", help="its two-stage fit (default: the --input that is a .json)")
+    ap.add_argument("--input", action="append", default=[],
+                    help="a workflow target's input (dst make passes the table and the fit this way)")
     ap.add_argument("--results", default=None, help="results folder holding runs/<id>/record.json (default: the table's parent's parent)")
     ap.add_argument("--budget-hours", type=float, default=30.0)
     ap.add_argument("--new-J", default="", help="comma-separated J not yet in the table, as candidates")
@@ -138,6 +144,14 @@ def main():
                          "misfit scale stays put, which many more replicas of one point would test)")
     ap.add_argument("-o", "--output", required=True)
     args = ap.parse_args()
+    args.table = args.table or next((p for p in args.input if p.endswith(".csv")), None)
+    args.fit = args.fit or next((p for p in args.input if p.endswith(".json")), None)
+    if not args.table or not args.fit:
+        ap.error("give --table and --fit (or, as dst make does, --input TABLE.csv --input FIT.json)")
+    output = args.output
+    if not output.endswith(".json"):  # a workflow target's output is a folder
+        os.makedirs(output, exist_ok=True)
+        output = os.path.join(output, "plan.json")
     results = args.results or os.path.dirname(os.path.dirname(os.path.abspath(args.table)))
     fit = json.load(open(args.fit))
     rows = dstfig.read_table(args.table)
@@ -158,6 +172,8 @@ def main():
             group_rows = sorted((r for r in rows if group_key(r[base.column]) == key), key=lambda r: r["J"])
             if not group_rows:
                 continue
+            if any(math.isclose(r["J"], J, rel_tol=1e-6) for r in group_rows):
+                continue  # in the table already: a candidate above, with its measured errors
             mu = group_rows[0]["mu"]
             eta = mu / J
             phi = g["phic"] - (g["k"] / eta) ** (1.0 / g["m"])
@@ -203,7 +219,7 @@ def main():
                     "err_fit": fit["two_stage"]["k"]["b"]["err"], "err_after_plan": math.sqrt(var1["k"])},
             "candidates": sorted(candidates, key=lambda c: -c["score_per_cpu_hour"]),
             "picks": picks}
-    with open(args.output, "w") as f:
+    with open(output, "w") as f:
         json.dump(plan, f, indent=1)
     print(f"replica plan: {len(picks)} runs, {spent:.1f} CPU h; b_m err {math.sqrt(var0['m']):.3g} -> "
           f"{math.sqrt(var1['m']):.3g} (fit reports {plan['b_m']['err_fit']:.3g}); b_k err "

@@ -42,6 +42,15 @@ targets:
   flow_curves_d: {predict: d_family, fit: clm_fit, output: predictions/d_family.csv, args: [--alpha, "-2,-1.5,-0.5,0.5,1", --D, "1", --J0, "1e-3"]}
   flow_curves_d_frictional: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictional.csv, args: [--alpha, "0", --D, "0"]}
   flow_curves_d_frictionless: {predict: d_family, fit: clm_fit, output: predictions/d_family_frictionless.csv, args: [--alpha, "0", --D, "inf"]}
+  # Which state points would narrow the two-stage b_m and b_k intervals most per CPU
+  # hour if they got one more seed replica (a Fisher estimate from the binary fit,
+  # scripts/replica_plan.py): remade whenever the binary table or its fit changes.
+  # J = 3e-5 and 1e-5 count as new points until the table has them.
+  replica_plan:
+    figure: ../scripts/replica_plan.py
+    inputs: [binary, binary_fit]
+    output: replica_plan
+    args: [--new-J, "3e-5,1e-5", --budget-hours, "30"]
   # The figures draw what exists (a missing fit or prediction skips its figure, listed
   # in manifest.json). They list the CLM fit and the predictions as inputs so that a
   # refit redraws them; where the binary combination laws are undetermined the fits
