@@ -149,7 +149,9 @@ def replica_plan_section(w, R):
     if not plan:
         w("No plan yet (`scripts/replica_plan.py`).\n")
         return
-    w(f"`{plan['command']}` (at {plan['git_describe']}) rebuilds the two stages of the binary fit's "
+    w(f"The `replica_plan` target of workflows/paper.yaml (`dst make workflows/paper.yaml replica_plan`, "
+      f"which runs `{plan['command']}`; made at {plan['git_describe']}, and remade whenever the binary table or "
+      "its fit changes) rebuilds the two stages of the binary fit's "
       "information matrix from the table and asks, for every state point and for new points at J = "
       "3e-5 and 1e-5 (φ from each group's law, the errors the paper issue asks for), how much one more "
       "run would shrink the variances of b_m and b_k, per CPU hour. Its errors before any new run "

@@ -19,6 +19,14 @@ with tempfile.TemporaryDirectory() as work:
                     "--fit", os.path.join(src, "results", "fits", "binary.json"),
                     "--results", os.path.join(src, "results"), "--budget-hours", "5", "-o", out], check=True)
     plan = json.load(open(out))
+    # As the workflow's replica_plan target calls it: inputs, an output folder, and a
+    # new J the table already has (1e-3: not a new candidate) beside one it lacks.
+    folder = os.path.join(work, "replica_plan")
+    subprocess.run([python, os.path.join(src, "scripts", "replica_plan.py"), "--results", os.path.join(src, "results"),
+                    "--output", folder, "--input", os.path.join(src, "results", "paper_binary", "table.csv"),
+                    "--input", os.path.join(src, "results", "fits", "binary.json"),
+                    "--new-J", "1e-3,1e-7", "--budget-hours", "5"], check=True)
+    target_plan = json.load(open(os.path.join(folder, "plan.json")))
 bad = []
 for q in ("b_m", "b_k"):
     now, fit = plan[q]["err_now"], plan[q]["err_fit"]
@@ -26,6 +34,11 @@ for q in ("b_m", "b_k"):
         bad.append(f"{q}: planner's error {now:.4g} vs the fit's {fit:.4g}")
     if not plan[q]["err_after_plan"] < now:
         bad.append(f"{q}: the plan does not narrow the interval ({now:.4g} -> {plan[q]['err_after_plan']:.4g})")
+new_J = sorted({c["J"] for c in target_plan["candidates"] if c["new"]})
+if new_J != [1e-7]:
+    bad.append(f"target form: new candidates at J = {new_J}, expected only 1e-7 (1e-3 is in the table)")
+if target_plan["b_m"]["err_now"] != plan["b_m"]["err_now"]:
+    bad.append("target form: another b_m error before any run than the --table/--fit form")
 if not plan["picks"]:
     bad.append("no pick within 5 CPU hours")
 for line in bad:
