@@ -375,6 +375,10 @@ bool BuildTargets(const std::string& results, const Workflow& workflow, const st
           fmt::print("kept {}: it holds runs of physics version {}, this dst is version {}; a table of the "
                      "runs done at version {} would drop them (re-run the family to rebuild it)\n",
                      path, older, dst::kPhysicsVersion, dst::kPhysicsVersion);
+          // Kept, but readable as plain CSV: the layout moves, the rows do not.
+          if (const auto converted = KeptTableInCurrentLayout(path, t->family->name, older);
+              converted && WriteFamilyTable(path, *converted))
+            fmt::print("rewrote {} header-first with its table.json (the same rows)\n", path);
           built.insert(t->name);
           continue;
         }

@@ -260,21 +260,28 @@ std::vector<std::string> ReplicaRow(const std::vector<const PlannedRun*>& runs,
 }
 
 // table.json: what each column of table.csv is, and whether the table lists every run.
-std::string TableMetadata(const Family& family, const std::string& csv, std::size_t runs_done) {
+// older_physics_version: the rows are an older physics version's (a kept table), 0: this one's.
+std::string TableMetadata(const std::string& family, const std::string& csv, std::size_t runs_done,
+                          std::size_t runs_total, int older_physics_version = 0) {
   nlohmann::ordered_json meta;
   meta["schema"] = kTableSchema;
   meta["schema_version"] = kTableSchemaVersion;
   meta["table"] = "table.csv";
   meta["table_sha256"] = Sha256Hex(csv);
-  meta["family"] = family.name;
-  const bool partial = runs_done < family.runs.size();
+  meta["family"] = family;
+  const bool partial = runs_done < runs_total;
   meta["partial"] = partial;
   meta["runs_done"] = runs_done;
-  meta["runs_total"] = family.runs.size();
-  if (partial)
-    meta["partial_reason"] =
-        fmt::format("{} of {} runs done (dst make --no-runs)", runs_done, family.runs.size());
+  meta["runs_total"] = runs_total;
+  if (partial) meta["partial_reason"] = fmt::format("{} of {} runs done (dst make --no-runs)", runs_done, runs_total);
+  if (older_physics_version != 0) meta["physics_version"] = older_physics_version;
   meta["notes"] = TableNotes();
+  if (older_physics_version != 0) {
+    meta["notes"].push_back(fmt::format(
+        "The rows are runs of physics version {}, kept until the family is re-run at version {} (dst make "
+        "--no-runs keeps such a table; it rewrote this one from the layout with leading '#' lines, rows unchanged).",
+        older_physics_version, dst::kPhysicsVersion));
+  }
   meta["columns"] = nlohmann::ordered_json::array();
   for (const TableColumn& c : TableColumnSpecs()) {
     meta["columns"].push_back(
@@ -317,7 +324,48 @@ FamilyTable BuildFamilyTable(const std::string& results_dir, const Family& famil
     const auto& [runs, summaries] = groups.at(key);
     text += fmt::format("{}\n", fmt::join(ReplicaRow(runs, summaries, family), ","));
   }
-  return {text, TableMetadata(family, text, done)};
+  return {text, TableMetadata(family.name, text, done, family.runs.size())};
+}
+
+std::optional<FamilyTable> KeptTableInCurrentLayout(const std::string& table_path, const std::string& family,
+                                                    int older_physics_version) {
+  const auto text = ReadFileText(table_path);
+  if (!text || text->empty() || (*text)[0] != '#') return std::nullopt;  // missing, or header-first already
+  std::istringstream lines(*text);
+  const std::string header = fmt::format("{}", fmt::join(TableColumns(), ","));
+  const auto replicas_column = static_cast<std::size_t>(
+      std::find(TableColumns().begin(), TableColumns().end(), "replicas") - TableColumns().begin());
+  std::string csv;
+  std::size_t runs = 0;
+  bool partial = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    if (csv.empty()) {
+      if (line[0] == '#') {
+        partial = partial || line.rfind("# partial", 0) == 0;
+        continue;
+      }
+      if (line != header) return std::nullopt;  // other columns: not this dst's table, left as it is
+      csv = line + "\n";
+      continue;
+    }
+    csv += line + "\n";
+    // a row stands for `replicas` runs (the count of its replica group)
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < replicas_column && start != std::string::npos; ++k) {
+      start = line.find(',', start);
+      if (start != std::string::npos) ++start;
+    }
+    if (start == std::string::npos) return std::nullopt;
+    std::size_t n = 0;
+    const char* first = line.data() + start;
+    const char* last = line.data() + std::min(line.find(',', start), line.size());
+    if (std::from_chars(first, last, n).ec != std::errc() || n == 0) return std::nullopt;
+    runs += n;
+  }
+  if (csv.empty()) return std::nullopt;
+  // An old partial table does not say how many runs its family had: one more than it holds keeps it partial.
+  return FamilyTable{csv, TableMetadata(family, csv, runs, partial ? runs + 1 : runs, older_physics_version)};
 }
 
 bool WriteFamilyTable(const std::string& table_path, const FamilyTable& table) {

@@ -7,6 +7,7 @@
 // every reader accepts both layouts.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,13 @@ bool WriteFamilyTable(const std::string& table_path, const FamilyTable& table);
 // runs done at the new version would drop every row of the old one. Reads both
 // layouts (leading '#' lines are skipped).
 int OlderPhysicsVersionOfTable(const std::string& results_dir, const std::string& table_path);
+
+// A table kept by OlderPhysicsVersionOfTable in the layout with leading '#' lines,
+// rewritten header-first with its table.json: the same header and rows, byte for
+// byte, and runs_done/runs_total from the rows' replica counts. nullopt when the
+// table is missing, header-first already, or has other columns than this dst's.
+std::optional<FamilyTable> KeptTableInCurrentLayout(const std::string& table_path, const std::string& family,
+                                                    int older_physics_version);
 
 // Path of the family's table below results_dir, and of its table.json beside it.
 std::string FamilyTablePath(const std::string& results_dir, const Family& family);

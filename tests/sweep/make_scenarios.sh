@@ -379,6 +379,24 @@ PY
   cmp -s res/fam/table.csv old_table.csv || fail "--no-runs rewrote the older version's table"
   cmp -s res/fam/table.json old_table.json || fail "--no-runs rewrote the older version's table.json"
   expect_calls 0
+  # A kept table in the layout before issue 22 (a leading '#' units line, no
+  # table.json) is rewritten header-first, the same rows byte for byte.
+  { echo "# J = eta0*gammadot/P; ..."; cat old_table.csv; } > res/fam/table.csv
+  rm res/fam/table.json
+  out=$("$DST" make fam.yaml --results res --no-runs 2>&1) || fail "--no-runs (old layout) failed: $out"
+  expect_in "rewrote res/fam/table.csv header-first with its table.json (the same rows)" "$out"
+  cmp -s res/fam/table.csv old_table.csv || fail "the rewritten table is not the old header and rows"
+  python3 - res/fam <<'PY' || fail "the kept table's table.json is wrong"
+import hashlib, json, sys
+meta = json.load(open(sys.argv[1] + "/table.json"))
+csv = open(sys.argv[1] + "/table.csv", "rb").read()
+assert meta["table_sha256"] == hashlib.sha256(csv).hexdigest(), meta["table_sha256"]
+assert meta["partial"] is False and meta["runs_done"] == 2 == meta["runs_total"], meta
+assert meta["physics_version"] >= 1 and "kept until the family is re-run" in meta["notes"][-1], meta
+PY
+  out=$("$DST" make fam.yaml --results res --no-runs 2>&1) || fail "second --no-runs failed: $out"
+  case "$out" in *rewrote*) fail "a header-first kept table was rewritten again: $out" ;; esac
+  expect_calls 0
   "$DST" make fam.yaml --results res >/dev/null 2>&1 || fail "re-run make"
   expect_calls 2
   [ "$(table_state res/fam)" = complete ] || fail "the re-run family's table is partial"
