@@ -30,24 +30,22 @@ TEST(Table, ReadsCommentsAndHeader) {
   EXPECT_DOUBLE_EQ(t.numeric_column("eta")[1], 12.0);
 }
 
-// dst make writes plain CSV (header first, issue 22); the committed tables under
-// results/ open with a units line (and some a '# partial' line). The fitter reads
-// both to the same columns and values; messages name the file's own line numbers.
+// dst make writes plain CSV (header first, issue 22); tables written before it open
+// with a units line (and some a '# partial' line). The fitter reads both to the same
+// columns and values; messages name the file's own line numbers. The committed table
+// is plain now; its old layout is rebuilt here as the writer of physics version 3 made it.
 TEST(Table, ReadsTheCommittedOldLayoutAndThePlainLayoutAlike) {
   const std::string committed = std::string(DST_SOURCE_DIR) + "/results/paper_binary/table.csv";
-  const Table old_layout = Table::read(committed);
+  const Table plain = Table::read(committed);
   std::ifstream in(committed);
-  std::string plain_text, line;
-  std::size_t comment_lines = 0;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] == '#') {
-      ++comment_lines;
-      continue;
-    }
-    plain_text += line + "\n";
-  }
-  ASSERT_GE(comment_lines, 1u) << "results/paper_binary/table.csv is no longer the old layout: pick another";
-  const Table plain = Table::parse(plain_text, "table.csv");
+  std::string plain_text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(plain_text.empty());
+  ASSERT_NE(plain_text[0], '#') << "results/paper_binary/table.csv should be plain CSV (header first)";
+  const std::string old_text =
+      "# J = eta0*gammadot/P; fcl = f_cl/(P d); eta = sigma_xy/(eta0*gammadot) in eta0\n"
+      "# partial: 3 of 9 runs done (dst make --no-runs)\n" +
+      plain_text;
+  const Table old_layout = Table::parse(old_text, "table.csv");
   EXPECT_EQ(plain.column_names(), old_layout.column_names());
   ASSERT_EQ(plain.rows(), old_layout.rows());
   EXPECT_GT(plain.rows(), 10u);
@@ -55,7 +53,7 @@ TEST(Table, ReadsTheCommittedOldLayoutAndThePlainLayoutAlike) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;
   EXPECT_EQ(plain.text_column("run_id"), old_layout.text_column("run_id"));
   EXPECT_EQ(plain.place(0, 0).line, 2u);
-  EXPECT_EQ(old_layout.place(0, 0).line, comment_lines + 2);
+  EXPECT_EQ(old_layout.place(0, 0).line, 4u);
 }
 
 // Each bad cell of a binary table is refused with file:line:column, the column's

@@ -16,6 +16,9 @@ DST, SOURCE = sys.argv[1], sys.argv[2]
 import dst_results  # noqa: E402  (python/ is on PYTHONPATH: tests/CMakeLists.txt)
 
 TABLE = os.path.join(SOURCE, "results", "paper_binary", "table.csv")
+# The layout before issue 22 (a '#' units line, then the header): the first rows of
+# results/paper_binary/table.csv as physics version 3's dst wrote it.
+OLD_LAYOUT_TABLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "old_layout_table.csv")
 FIT = os.path.join(SOURCE, "results", "fits", "binary.json")
 HAVE_PANDAS = importlib.util.find_spec("pandas") is not None
 
@@ -46,7 +49,14 @@ class CommittedTable(unittest.TestCase):
         self.assertEqual(list(self.table["run_id"]), [r["run_id"] for r in self.rows])
         self.assertEqual(self.table.attrs["columns"]["run_id"]["dtype"], "string")
 
-    def test_units_come_from_the_units_line(self):
+    def test_committed_tables_are_plain_csv_with_table_json(self):
+        for family in ("paper_binary", "paper_clm_pd", "paper_const_phi", "paper_d_family"):
+            path = os.path.join(SOURCE, "results", family, "table.csv")
+            with open(path) as f:
+                self.assertFalse(f.readline().startswith("#"), path)
+            self.assertTrue(os.path.exists(os.path.join(os.path.dirname(path), "table.json")), path)
+
+    def test_units_come_from_table_json(self):
         units = self.table.attrs["units"]
         self.assertEqual(units["eta"], "eta0")
         self.assertEqual(units["eta_err"], "eta0")
@@ -65,8 +75,20 @@ class CommittedTable(unittest.TestCase):
         np.testing.assert_array_equal(frame["eta"].to_numpy(), self.table["eta"])
         self.assertEqual(frame.attrs["units"]["eta"], "eta0")
 
+
+class OldLayout(unittest.TestCase):
+    """Tables written before issue 22: units in a leading '#' line, then the header."""
+
+    def test_units_come_from_the_units_line(self):
+        table = dst_results.load_table(OLD_LAYOUT_TABLE, pandas=False)
+        units = table.attrs["units"]
+        self.assertEqual(units["eta"], "eta0")
+        self.assertEqual(units["phi"], "1")
+        self.assertIsNone(table.attrs["partial"])
+        np.testing.assert_array_equal(table["eta"], [float(r["eta"]) for r in csv_rows(OLD_LAYOUT_TABLE)])
+
     def test_a_partial_line_is_reported(self):
-        with tempfile.TemporaryDirectory() as d, open(TABLE) as f:
+        with tempfile.TemporaryDirectory() as d, open(OLD_LAYOUT_TABLE) as f:
             lines = f.readlines()
             path = os.path.join(d, "table.csv")
             with open(path, "w") as out:
@@ -74,7 +96,14 @@ class CommittedTable(unittest.TestCase):
             table = dst_results.load_table(path, pandas=False)
             self.assertEqual(table.attrs["partial"], "3 of 9 runs done (dst make --no-runs)")
             self.assertEqual(dst_results.table_partial(path), "3 of 9 runs done (dst make --no-runs)")
-            self.assertEqual(len(table["eta"]), len(self.rows))
+            self.assertEqual(len(table["eta"]), len(lines) - 2)
+
+    def test_same_units_as_the_committed_table_json(self):
+        old = dst_results.load_table(OLD_LAYOUT_TABLE, pandas=False).attrs["units"]
+        new = dst_results.load_table(TABLE, pandas=False).attrs["units"]
+        self.assertEqual(list(old), list(new))
+        for name in new:
+            self.assertEqual(old[name], new[name], name)
 
 
 class SidecarLayout(unittest.TestCase):
@@ -190,8 +219,8 @@ class FreshTable(unittest.TestCase):
         self.assertIn("nan = not applicable to this protocol", table.attrs["notes"])
 
     def test_same_units_as_the_old_layout(self):
-        # The committed tables (old layout) and a fresh one agree on what each column is.
-        old = dst_results.load_table(TABLE, pandas=False).attrs["units"]
+        # A table of the old layout and a fresh one agree on what each column is.
+        old = dst_results.load_table(OLD_LAYOUT_TABLE, pandas=False).attrs["units"]
         new = dst_results.load_table(self.path, pandas=False).attrs["units"]
         self.assertEqual(list(old), list(new))
         for name in new:
