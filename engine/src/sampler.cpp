@@ -30,7 +30,25 @@ void RecordSample(RunArchive* a, const NeighborList& list, const RunConfig& conf
     a->velocity_profile_count.assign(config.output.velocity_bins, 0.0);
   }
   AccumulateVelocityProfile(a->state, a->velocity_profile_sum, a->velocity_profile_count);
+  // The same sample once more into its block (a second pass, so the all-sample sums
+  // keep the order of additions they always had).
+  const std::size_t bins = a->velocity_profile_sum.size();
+  VelocityProfileBlocks& blocks = a->velocity_profile_blocks;
+  const long long sample = static_cast<long long>(se.size()) - 1;
+  if (blocks.first_sample.empty() || sample % static_cast<long long>(kSamplesPerProfileBlock) == 0) {
+    blocks.first_sample.push_back(sample);
+    blocks.sum.resize(blocks.sum.size() + bins, 0.0);
+    blocks.count.resize(blocks.count.size() + bins, 0.0);
+  }
+  std::vector<double> sum(bins, 0.0), count(bins, 0.0);
+  AccumulateVelocityProfile(a->state, sum, count);
+  const std::size_t at = blocks.sum.size() - bins;
+  for (std::size_t b = 0; b < bins; ++b) {
+    blocks.sum[at + b] += sum[b];
+    blocks.count[at + b] += count[b];
+  }
 }
+
 
 std::size_t TransientSamples(const Series& se, double transient) {
   if (transient >= 0) {

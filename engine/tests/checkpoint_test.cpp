@@ -30,6 +30,24 @@ RunArchive SmallArchive(const std::string& hash) {
   return a;
 }
 
+// The profile's blocks come back from a checkpoint as written: a resumed run goes on
+// adding to them, and its measured-window profile covers both sessions.
+TEST(Checkpoint, VelocityProfileBlocksRoundTrip) {
+  const std::string path = testing::TempDir("checkpoint_profile_blocks") + "/checkpoint.h5";
+  RunArchive a = SmallArchive("h");
+  a.velocity_profile_blocks.first_sample = {0, 10};
+  a.velocity_profile_blocks.sum = {0.5, 1.5, -2.0, 3.25};
+  a.velocity_profile_blocks.count = {10.0, 20.0, 30.0, 40.0};
+  NeighborList list(0.3);
+  list.Build(a.state);
+  WriteCheckpointFile(path, &a, list);
+  const RunArchive b = ReadRunArchive(path);
+  EXPECT_EQ(b.velocity_profile_blocks.first_sample, a.velocity_profile_blocks.first_sample);
+  EXPECT_EQ(b.velocity_profile_blocks.sum, a.velocity_profile_blocks.sum);
+  EXPECT_EQ(b.velocity_profile_blocks.count, a.velocity_profile_blocks.count);
+  EXPECT_EQ(b.velocity_profile_sum, a.velocity_profile_sum);
+}
+
 TEST(Checkpoint, NoFileNothingToResume) {
   EXPECT_FALSE(ReadCheckpointToResume(testing::TempDir("no_checkpoint") + "/checkpoint.h5", Provenance{}));
 }

@@ -103,5 +103,46 @@ TEST(Sampler, RecordSampleAppendsEveryObservableAndTheProfile) {
   EXPECT_EQ(a.velocity_profile_sum.size(), static_cast<std::size_t>(c.output.velocity_bins));
 }
 
+// The profile is kept per block of kSamplesPerProfileBlock samples as well as over
+// every sample: the blocks together are the all-sample profile (same counts; sums
+// equal up to the order of additions), and each starts at a multiple of the block.
+TEST(Sampler, VelocityProfileBlocksAddUpToTheAllSampleProfile) {
+  const RunConfig c = testing::SmallPressureRun(1e-2, 60, 8.0);
+  RunArchive a;
+  a.state = CreateRandomPacking(c);
+  NeighborList list(0.3);
+  list.Build(a.state);
+  ForceParams fp;
+  fp.kn = c.contact.kn;
+  fp.keep_pair_forces = true;
+  ComputeContactForces(a.state, list, fp);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const std::size_t samples = 2 * kSamplesPerProfileBlock + 7;
+  for (std::size_t k = 0; k < samples; ++k) {
+    for (int i = 0; i < a.state.n_free; ++i) a.state.p.vx[i] = unit(rng);  // another velocity field per sample
+    RecordSample(&a, list, c, DeriveUnits(c));
+  }
+  const VelocityProfileBlocks& blocks = a.velocity_profile_blocks;
+  const auto bins = static_cast<std::size_t>(c.output.velocity_bins);
+  ASSERT_EQ(blocks.first_sample,
+            (std::vector<long long>{0, static_cast<long long>(kSamplesPerProfileBlock),
+                                    static_cast<long long>(2 * kSamplesPerProfileBlock)}));
+  ASSERT_EQ(blocks.sum.size(), 3 * bins);
+  ASSERT_EQ(blocks.count.size(), 3 * bins);
+  for (std::size_t b = 0; b < bins; ++b) {
+    double sum = 0.0, count = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      sum += blocks.sum[k * bins + b];
+      count += blocks.count[k * bins + b];
+    }
+    EXPECT_EQ(count, a.velocity_profile_count[b]) << b;
+    EXPECT_NEAR(sum, a.velocity_profile_sum[b], 1e-9 * (1.0 + std::abs(sum))) << b;
+  }
+  double last_block_count = 0.0;
+  for (std::size_t b = 0; b < bins; ++b) last_block_count += blocks.count[2 * bins + b];
+  EXPECT_EQ(last_block_count, 7.0 * a.state.n_free) << "7 samples in the last block";
+}
+
 }  // namespace
 }  // namespace dst

@@ -83,8 +83,12 @@ class Run:
 
     series            every sampled observable against step, time and strain: a
                       DataFrame where pandas is installed, else a Table (dict of arrays)
-    velocity_profile  relative_height, value (mean v_x per bin), count, sum,
-                      v_over_gammadot_h (value / (gammadot * mean gap)), gap, gammadot
+    velocity_profile  relative_height, value (mean v_x per bin over `window`: "measured",
+                      the samples after the transient, in a finished run), window_count,
+                      count and sum (every sample), v_over_gammadot_h (value / (gammadot *
+                      mean gap)), gap, gammadot
+    velocity_profile_blocks  step, time, value (K, B) block means, first_sample, sum and
+                      count (K, B) per block of 10 samples; None in older files
     snapshots         step, time, strain (nsnap,), position (nsnap, n, 2), angle and
                       frictional_contacts (nsnap, n), diameter and friction_coefficient (n,)
     walls             the wall disks: position, angle, frictional_contacts as above,
@@ -106,7 +110,7 @@ def _series(obs, units, pandas):
     strain = obs["strain"]
     data = {"step": strain["step"][()], "time": strain["time"][()], "strain": strain["value"][()]}
     for name in sorted(obs):
-        if name in ("strain", "velocity_profile"):
+        if name in ("strain", "velocity_profile", "velocity_profile_blocks"):
             continue
         data[name] = obs[name]["value"][()]
     attrs = {"units": {n: units.get(n) for n in data}}
@@ -182,6 +186,10 @@ def load_run(path, pandas=None):
 
         prof = f["observables/velocity_profile"]
         profile = {k: prof[k][()] for k in ("relative_height", "value", "count", "sum")}
+        # The window value averages (the measured one in a finished run); files made
+        # before the blocks averaged every sample, so their count is the window's.
+        profile["window"] = _text(prof.attrs.get("window", "all_samples"))
+        profile["window_count"] = prof["window_count"][()] if "window_count" in prof else profile["count"]
         # v_x is measured in the frame where the centre line is at rest, so the walls
         # move at about +-gammadot h/2: v / (gammadot h) runs from -1/2 to 1/2.
         gammadot = run.summary.get("gammadot", np.nan)
@@ -190,7 +198,13 @@ def load_run(path, pandas=None):
         profile["gammadot"], profile["gap"] = gammadot, gap
         # Bins no disk visited hold 0 in the file; NaN here, so they cannot pass for a measurement.
         with np.errstate(invalid="ignore", divide="ignore"):
-            profile["v_over_gammadot_h"] = np.where(profile["count"] > 0, profile["value"] / (gammadot * gap), np.nan)
+            profile["v_over_gammadot_h"] = np.where(profile["window_count"] > 0, profile["value"] / (gammadot * gap),
+                                                    np.nan)
+        if "velocity_profile_blocks" in f["observables"]:
+            blocks = f["observables/velocity_profile_blocks"]
+            run.velocity_profile_blocks = {k: blocks[k][()] for k in ("step", "time", "value", "first_sample", "sum", "count")}
+        else:
+            run.velocity_profile_blocks = None
         run.velocity_profile = profile
 
         run.final_state = None

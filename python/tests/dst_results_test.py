@@ -362,6 +362,25 @@ class TinyRun(unittest.TestCase):
         np.testing.assert_allclose(p["v_over_gammadot_h"][visited],
                                    p["value"][visited] / (0.01 * np.mean(self.loaded.series["gap"])))
 
+    def test_velocity_profile_is_the_measured_windows_from_its_blocks(self):
+        # value averages the blocks that start at or after the transient cut, and the
+        # blocks together are the every-sample sums.
+        p, blocks = self.loaded.velocity_profile, self.loaded.velocity_profile_blocks
+        self.assertEqual(p["window"], "measured")
+        self.assertIsNotNone(blocks)
+        np.testing.assert_array_equal(blocks["count"].sum(axis=0), p["count"])
+        np.testing.assert_allclose(blocks["sum"].sum(axis=0), p["sum"], rtol=1e-12, atol=1e-12)
+        strain = self.loaded.series["strain"]
+        cut = int(np.searchsorted(strain, self.loaded.summary["transient_strain"]))
+        inside = blocks["first_sample"] >= cut
+        self.assertTrue(inside.any())
+        window_count = blocks["count"][inside].sum(axis=0)
+        np.testing.assert_array_equal(p["window_count"], window_count)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            expect = np.where(window_count > 0, blocks["sum"][inside].sum(axis=0) / window_count, 0.0)
+        np.testing.assert_allclose(p["value"], expect, rtol=1e-12, atol=1e-15)
+        np.testing.assert_array_equal(blocks["step"], self.loaded.series["step"][blocks["first_sample"]])
+
     def test_not_a_run_file(self):
         with tempfile.NamedTemporaryFile(suffix=".h5") as f:
             import h5py

@@ -95,6 +95,9 @@ def check_run(dst, work, mode, datasets, attributes, unit_strings, failures):
         W = int(cp["n_bottom"] + cp["n_top"])
         symbols = {"N": N, "W": W, "M": N + W, "F": 4, "B": 20,
                    "S": f["observables/strain/step"].shape[0], "C": f["checkpoint/history_i"].shape[0]}
+        # one velocity-profile block per samples_per_block samples, the last one partial
+        per_block = int(f["observables/velocity_profile_blocks"].attrs["samples_per_block"])
+        symbols["K"] = -(-symbols["S"] // per_block)
         # 0.3 strain sampled every 0.01 from strain 0 (the last sample may fall either side of 0.3)
         if not 30 <= symbols["S"] <= 31:
             failures.append(f"{mode}: {symbols['S']} samples, expected 30 or 31")

@@ -75,6 +75,15 @@ struct ContactHistory {
   std::vector<double> xi_x, xi_y;
 };
 
+// The velocity profile's sums over consecutive blocks of samples. The transient is
+// detected only when the run ends, so the profile of the measured window (the
+// samples after it) is formed then, from the blocks that start inside the window.
+inline constexpr std::size_t kSamplesPerProfileBlock = 10;
+struct VelocityProfileBlocks {
+  std::vector<long long> first_sample;  // series index of each block's first sample
+  std::vector<double> sum, count;       // block-major: bins values per block
+};
+
 struct RunArchive {
   // Which internal units the numbers are in (P = 1 or f_cl = 1): only the `unit`
   // attributes of the file depend on it. Not read back from a file: the run sets it.
@@ -85,7 +94,8 @@ struct RunArchive {
   LoopCounters counters;
   Series series;
   std::vector<Snapshot> snapshots;
-  std::vector<double> velocity_profile_sum, velocity_profile_count;
+  std::vector<double> velocity_profile_sum, velocity_profile_count;  // over every sample
+  VelocityProfileBlocks velocity_profile_blocks;
   RunSummary summary;
   bool has_summary = false;
 };
