@@ -58,7 +58,8 @@ def plot_profile(ax, run):
     ax.set_xlabel(r"$v_x/(\dot\gamma h)$")
     ax.set_ylabel(r"$(y - y_\mathrm{bottom})/h$")
     ax.legend(loc="upper left", frameon=False)
-    ax.set_title("velocity profile (every sample)", fontsize=8)
+    window = {"measured": "measured window"}.get(prof.get("window"), "every sample, transient included")
+    ax.set_title(f"velocity profile ({window})", fontsize=8)
 
 
 def title_of(run, path):
