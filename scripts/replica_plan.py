@@ -127,7 +127,7 @@ def run_cost_hours(results, row):
     return (sum(costs) / len(costs) / 3600.0) if costs else float("nan")
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser()
     ap.add_argument("--table", help="the binary table (default: the --input that is a table.csv)")
     ap.add_argument("--fit", help="its two-stage fit (default: the --input that is a .json)")
@@ -148,15 +148,19 @@ def main():
     args.fit = args.fit or next((p for p in args.input if p.endswith(".json")), None)
     if not args.table or not args.fit:
         ap.error("give --table and --fit (or, as dst make does, --input TABLE.csv --input FIT.json)")
-    output = args.output
-    if not output.endswith(".json"):  # a workflow target's output is a folder
-        os.makedirs(output, exist_ok=True)
-        output = os.path.join(output, "plan.json")
-    results = args.results or os.path.dirname(os.path.dirname(os.path.abspath(args.table)))
-    fit = json.load(open(args.fit))
-    rows = dstfig.read_table(args.table)
-    base = Design(fit, rows)
-    var0 = {q: base.b_variance(q) for q in ("m", "k")}
+    return args
+
+
+def plan_path(output):
+    """PLAN.json, or OUTPUT/plan.json when output is a folder (a workflow target's)."""
+    if output.endswith(".json"):
+        return output
+    os.makedirs(output, exist_ok=True)
+    return os.path.join(output, "plan.json")
+
+
+def make_candidates(args, base, rows, results):
+    """Every tabled state point of a determined group, and the new-J points the table lacks."""
     candidates = []
     for r in rows:
         key = group_key(r[base.column])
@@ -180,21 +184,22 @@ def main():
             candidates.append({"group": key, "J": J, "phi": phi, "eta": eta, "new": True,
                                "phi_err": args.new_phi_err, "eta_err": args.new_eta_rel_err * eta,
                                "replicas": 0, "cost_hours": args.new_cost_hours})
+    return candidates
 
-    def gains(design, c):
-        trial = design.with_run(c)
-        return {q: 1.0 - trial.b_variance(q) / design.b_variance(q) for q in ("m", "k")}, trial
 
-    for c in candidates:
-        g, _ = gains(base, c)
-        c["gain_b_m"], c["gain_b_k"] = g["m"], g["k"]
-        c["score_per_cpu_hour"] = (g["m"] + g["k"]) / c["cost_hours"] if c["cost_hours"] > 0 else 0.0
+def gains(design, c):
+    trial = design.with_run(c)
+    return {q: 1.0 - trial.b_variance(q) / design.b_variance(q) for q in ("m", "k")}, trial
+
+
+def greedy_plan(base, candidates, budget_hours, max_per_point):
+    """Picks the best gain per CPU hour until the budget is spent, re-evaluating after each."""
     picks, spent, design = [], 0.0, base
     pool = [c for c in candidates if math.isfinite(c["cost_hours"]) and c["cost_hours"] > 0]
     while pool:
         scored = []
         for c in pool:
-            if sum(1 for p in picks if p["group"] == c["group"] and p["J"] == c["J"]) >= args.max_per_point:
+            if sum(1 for p in picks if p["group"] == c["group"] and p["J"] == c["J"]) >= max_per_point:
                 continue
             g, trial = gains(design, c)
             scored.append(((g["m"] + g["k"]) / c["cost_hours"], c, g, trial))
@@ -202,11 +207,28 @@ def main():
             break
         scored.sort(key=lambda t: -t[0])
         best, c, g, trial = scored[0]
-        if best <= 0 or spent + c["cost_hours"] > args.budget_hours:
+        if best <= 0 or spent + c["cost_hours"] > budget_hours:
             break
         picks.append(dict(c, pick_gain_b_m=g["m"], pick_gain_b_k=g["k"]))
         spent += c["cost_hours"]
         design = trial  # the same point may be picked again: each pick is one more run
+    return picks, spent, design
+
+
+def main():
+    args = parse_args()
+    output = plan_path(args.output)
+    results = args.results or os.path.dirname(os.path.dirname(os.path.abspath(args.table)))
+    fit = json.load(open(args.fit))
+    rows = dstfig.read_table(args.table)
+    base = Design(fit, rows)
+    var0 = {q: base.b_variance(q) for q in ("m", "k")}
+    candidates = make_candidates(args, base, rows, results)
+    for c in candidates:
+        g, _ = gains(base, c)
+        c["gain_b_m"], c["gain_b_k"] = g["m"], g["k"]
+        c["score_per_cpu_hour"] = (g["m"] + g["k"]) / c["cost_hours"] if c["cost_hours"] > 0 else 0.0
+    picks, spent, design = greedy_plan(base, candidates, args.budget_hours, args.max_per_point)
     var1 = {q: design.b_variance(q) for q in ("m", "k")}
     plan = {"schema": "dst.replica_plan", "schema_version": 1, "git_describe": dstfig.git_describe(),
             "table": dstfig.portable_path(args.table), "fit": dstfig.portable_path(args.fit),
