@@ -1,7 +1,9 @@
 """Writes results/README.md from the committed results: every number in it is read
 from a fit, table or record here, never typed by hand. The sections live in
-report_fits.py (the fits and the paper's claims) and report_checks.py (how far the
-numbers can be trusted); main() puts them in order.
+report_binary.py (the binary fit and the b exponents), report_clm.py (the CLM runs
+against the binary law and the prediction), report_thickening.py (cusps, negative
+compressibility, DST at constant phi) and report_checks.py (how far the numbers can
+be trusted); main() puts them in order.
 
     python3 scripts/report.py [--results results]      (or: make report)
 """
@@ -17,9 +19,10 @@ import dstfig  # noqa: E402
 from report_checks import (caveats_section, error_bar_section, pressure_balance_section,  # noqa: E402
                            replica_plan_section, rkc_section, seed_replica_pulls, version_change_section)
 from report_common import seeds_per_row, table_info  # noqa: E402
-from report_fits import (binary_fit_section, binary_fit_variants_section, clm_prediction_section,  # noqa: E402
-                         clm_shifted_section, clm_vs_binary_section, compressibility_section, constant_phi_section,
-                         state_variable_section)
+from report_binary import binary_fit_section, binary_fit_variants_section  # noqa: E402
+from report_clm import (clm_prediction_section, clm_shifted_section, clm_vs_binary_section,  # noqa: E402
+                        state_variable_section)
+from report_thickening import compressibility_section, constant_phi_section  # noqa: E402
 
 
 def claims_table(claims):
