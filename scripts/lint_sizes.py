@@ -4,23 +4,29 @@
     lint_sizes.py [--max-file-lines 600] [--max-function-lines 100]
                   [--allow PATH ...] [ROOT]
 
-Scans engine/, sweep/, fitter/, app/ and bench/ under ROOT (default: the
-repository holding this script), skipping tests/ folders (tests may be long).
-Prints one line per offender, "path:line: what", and exits 1 if any offender is
-outside the --allow list (paths relative to ROOT), 0 otherwise.
+Scans the C++ of engine/, sweep/, fitter/, common/, app/ and bench/ and the
+Python of scripts/ and python/ under ROOT (default: the repository holding this
+script), skipping tests/ folders (tests may be long). Prints one line per
+offender, "path:line: what", and exits 1 if any offender is outside the --allow
+list (paths relative to ROOT), 0 otherwise.
 
-Functions are found by brace matching with comments, strings and character
+C++ functions are found by brace matching with comments, strings and character
 literals and preprocessor lines removed: a '{' at namespace or class scope whose header has a '(' opens
 a function (lambdas and local blocks count toward the function that holds
 them). The count is the lines from the line of '{' to the line of its '}'.
+Python functions are found by the ast module: the lines from `def` to the end of
+the body (nested functions count toward the one that holds them, and are listed
+on their own when they are long too).
 """
 import argparse
+import ast
 import pathlib
 import re
 import sys
 
-SOURCE_DIRS = ("engine", "sweep", "fitter", "app", "bench")
+SOURCE_DIRS = ("engine", "sweep", "fitter", "common", "app", "bench")
 SUFFIXES = (".cpp", ".hpp", ".h", ".cc")
+PYTHON_DIRS = ("scripts", "python")
 
 
 def strip_comments_and_literals(text):
@@ -114,6 +120,22 @@ def functions(text):
     return found
 
 
+def python_functions(text):
+    """(name, first line, line count) of every function in a Python source."""
+    return [(node.name, node.lineno, node.end_lineno - node.lineno + 1)
+            for node in ast.walk(ast.parse(text))
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))]
+
+
+def sources(root):
+    """(path, function finder) of every file the limits apply to, outside tests/ folders."""
+    for folders, suffixes, finder in ((SOURCE_DIRS, SUFFIXES, functions), (PYTHON_DIRS, (".py",), python_functions)):
+        for folder in folders:
+            for path in sorted((root / folder).rglob("*")):
+                if path.suffix in suffixes and "tests" not in path.relative_to(root).parts:
+                    yield path, finder
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("root", nargs="?", default=str(pathlib.Path(__file__).resolve().parent.parent))
@@ -123,25 +145,22 @@ def main(argv):
     args = parser.parse_args(argv)
     root = pathlib.Path(args.root)
     failing = 0
-    for folder in SOURCE_DIRS:
-        for path in sorted((root / folder).rglob("*")):
-            if path.suffix not in SUFFIXES or "tests" in path.relative_to(root).parts:
-                continue
-            relative = path.relative_to(root).as_posix()
-            text = path.read_text(encoding="utf-8", errors="replace")
-            offences = []
-            lines = text.count("\n")
-            if lines > args.max_file_lines:
-                offences.append(f"{relative}:1: file has {lines} lines (limit {args.max_file_lines})")
-            for name, first, count in functions(text):
-                if count > args.max_function_lines:
-                    offences.append(f"{relative}:{first}: function {name} has {count} lines "
-                                    f"(limit {args.max_function_lines})")
-            allowed = relative in args.allow
-            for offence in offences:
-                print(offence + (" [allowed]" if allowed else ""))
-            if not allowed:
-                failing += len(offences)
+    for path, finder in sources(root):
+        relative = path.relative_to(root).as_posix()
+        text = path.read_text(encoding="utf-8", errors="replace")
+        offences = []
+        lines = text.count("\n")
+        if lines > args.max_file_lines:
+            offences.append(f"{relative}:1: file has {lines} lines (limit {args.max_file_lines})")
+        for name, first, count in sorted(finder(text), key=lambda f: f[1]):
+            if count > args.max_function_lines:
+                offences.append(f"{relative}:{first}: function {name} has {count} lines "
+                                f"(limit {args.max_function_lines})")
+        allowed = relative in args.allow
+        for offence in offences:
+            print(offence + (" [allowed]" if allowed else ""))
+        if not allowed:
+            failing += len(offences)
     if failing:
         print(f"{failing} offence(s) over the limits")
     return 1 if failing else 0

@@ -26,8 +26,6 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dstfig  # noqa: E402
 from dstfig import plt  # noqa: E402
 
-# The reference family of a chart: the input family whose name ends in _euler;
-# every family of the same prefix is compared with it.
 # Tolerances of the chart: phi absolute, the others relative (z: 1 %, the most
 # sensitive observable: weak contacts flicker inside a large step).
 TOLERANCES = {"phi": ("abs", 0.002), "eta": ("rel", 0.05), "mu": ("rel", 0.05),
@@ -111,32 +109,66 @@ def verdict(key, delta, sigma, ref):
     return "unresolved"
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--results", required=True)
-    ap.add_argument("--output", required=True)
-    ap.add_argument("--input", action="append", default=[])
-    args = ap.parse_args()
-    os.makedirs(args.output, exist_ok=True)
-    families = [os.path.basename(os.path.dirname(p)) for p in args.input]
+def reference_of(fam):
+    """The Euler family a variant family is compared with: the same prefix, ending in _euler."""
+    return fam.rsplit("_", 1)[0] + "_euler"
+
+
+def finished_runs_by_scene(results, families):
+    """family -> {(friction rule, J): [(record, resolved config), ...]} of the runs that finished."""
     by_family = {}
     for fam in families:
         grouped = {}
-        for r in records_of(args.results, fam):
+        for r in records_of(results, fam):
             if r["summary"].get("termination") not in DONE:
                 continue
             key, config = scene(r)
             grouped.setdefault(key, []).append((r, config))
         by_family[fam] = grouped
+    return by_family
+
+
+def compare_scene(fam, key, runs, ref_runs):
+    """One point of the chart: the variant's runs of a scene against the Euler runs of
+    the same seeds, each observable's delta, sigma and verdict; None without a pair."""
+    ref_seeds = {r["summary"]["seed"]: r for r, _ in ref_runs}
+    pairs = [(r, ref_seeds[r["summary"]["seed"]]) for r, _ in runs if r["summary"]["seed"] in ref_seeds]
+    if not pairs:
+        return None
+    config = runs[0][1]
+    ref_config = ref_runs[0][1]
+    point = {"family": fam, "reference_family": reference_of(fam), "model": key[0], "J": key[1], "seeds": sorted(p[0]["summary"]["seed"] for p in pairs),
+             "run_ids": [p[0]["id"] for p in pairs], "reference_run_ids": [p[1]["id"] for p in pairs],
+             "integrator": config["run"]["integrator"], "rkc_stages": config["run"].get("rkc_stages"),
+             "rkc_damping": config["run"].get("rkc_damping"),
+             "evaluations_per_strain": evaluations_per_strain(config, pairs[0][0]["summary"]),
+             "reference_evaluations_per_strain": evaluations_per_strain(ref_config, pairs[0][1]["summary"]),
+             "cpu_seconds": sum(p[0]["summary"]["cpu_seconds"] for p in pairs),
+             "reference_cpu_seconds": sum(p[1]["summary"]["cpu_seconds"] for p in pairs),
+             "observables": {}}
+    point["fewer_evaluations"] = point["reference_evaluations_per_strain"] / point["evaluations_per_strain"]
+    for obs in TOLERANCES:
+        if key[0] == "frictionless" and obs == "chi_f":  # no frictional contact at all
+            continue
+        a, ea = seed_mean([p[0] for p in pairs], obs)
+        b, eb = seed_mean([p[1] for p in pairs], obs)
+        sigma = math.hypot(ea, eb)
+        point["observables"][obs] = {"rkc": a, "rkc_err": ea, "euler": b, "euler_err": eb,
+                                     "delta": a - b, "sigma": sigma,
+                                     "z": (a - b) / sigma if sigma > 0 else math.inf,
+                                     "verdict": verdict(obs, a - b, sigma, b)}
+    return point
+
+
+def chart_summary(results, families):
+    """The content of summary.json: every variant's points against its Euler reference
+    and the runs of the chart that stopped."""
+    by_family = finished_runs_by_scene(results, families)
     summary = {"schema": "dst.accuracy_rkc_summary", "schema_version": 1, "git_describe": dstfig.git_describe(),
                "references": sorted(f for f in families if f.endswith("_euler")), "tolerances": {k: {"kind": v[0], "tol": v[1]} for k, v in TOLERANCES.items()},
                "points": [], "stopped": []}
-    def reference_of(fam):
-        prefix = fam.rsplit("_", 1)[0]
-        return prefix + "_euler"
-
     chart_J = {key[1] for fam in families if fam.endswith("_euler") for key in by_family[fam]}
-    summary["stopped"] = stopped_runs(args.results, families, chart_J)
+    summary["stopped"] = stopped_runs(results, families, chart_J)
     for fam in families:
         if fam.endswith("_euler"):
             continue
@@ -144,36 +176,14 @@ def main():
         for key, runs in sorted(by_family[fam].items()):
             if key not in ref:
                 continue
-            ref_seeds = {r["summary"]["seed"]: r for r, _ in ref[key]}
-            pairs = [(r, ref_seeds[r["summary"]["seed"]]) for r, _ in runs if r["summary"]["seed"] in ref_seeds]
-            if not pairs:
-                continue
-            config = runs[0][1]
-            ref_config = ref[key][0][1]
-            point = {"family": fam, "reference_family": reference_of(fam), "model": key[0], "J": key[1], "seeds": sorted(p[0]["summary"]["seed"] for p in pairs),
-                     "run_ids": [p[0]["id"] for p in pairs], "reference_run_ids": [p[1]["id"] for p in pairs],
-                     "integrator": config["run"]["integrator"], "rkc_stages": config["run"].get("rkc_stages"),
-                     "rkc_damping": config["run"].get("rkc_damping"),
-                     "evaluations_per_strain": evaluations_per_strain(config, pairs[0][0]["summary"]),
-                     "reference_evaluations_per_strain": evaluations_per_strain(ref_config, pairs[0][1]["summary"]),
-                     "cpu_seconds": sum(p[0]["summary"]["cpu_seconds"] for p in pairs),
-                     "reference_cpu_seconds": sum(p[1]["summary"]["cpu_seconds"] for p in pairs),
-                     "observables": {}}
-            point["fewer_evaluations"] = point["reference_evaluations_per_strain"] / point["evaluations_per_strain"]
-            for obs in TOLERANCES:
-                if key[0] == "frictionless" and obs == "chi_f":  # no frictional contact at all
-                    continue
-                a, ea = seed_mean([p[0] for p in pairs], obs)
-                b, eb = seed_mean([p[1] for p in pairs], obs)
-                sigma = math.hypot(ea, eb)
-                point["observables"][obs] = {"rkc": a, "rkc_err": ea, "euler": b, "euler_err": eb,
-                                             "delta": a - b, "sigma": sigma,
-                                             "z": (a - b) / sigma if sigma > 0 else math.inf,
-                                             "verdict": verdict(obs, a - b, sigma, b)}
-            summary["points"].append(point)
-    with open(os.path.join(args.output, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=1)
-    # One panel per observable: z-score of rkc - euler per variant and scene.
+            point = compare_scene(fam, key, runs, ref[key])
+            if point is not None:
+                summary["points"].append(point)
+    return summary
+
+
+def draw_z_chart(summary, families, output):
+    """One panel per observable: z-score of rkc - euler per variant and scene."""
     obs_list = list(TOLERANCES)
     fig, axes = plt.subplots(1, len(obs_list), figsize=(2.3 * len(obs_list), 3.0), sharey=True)
     variants = [f for f in families if not f.endswith("_euler")]
@@ -199,9 +209,12 @@ def main():
     fig.tight_layout()
     dstfig.check_text_fits(fig, "accuracy_rkc")
     for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(args.output, f"accuracy_rkc.{ext}"))
-    # Error against cost: per observable, |delta|/tol (with its 2 sigma bar) against
-    # the force evaluations per unit strain, Euler at 1 (|delta| = 0 by definition).
+        fig.savefig(os.path.join(output, f"accuracy_rkc.{ext}"))
+
+
+def draw_cost_chart(summary, output):
+    """Error against cost: per observable, |delta|/tol (with its 2 sigma bar) against
+    the force evaluations per unit strain, Euler at 1 (|delta| = 0 by definition)."""
     fig2, axes2 = plt.subplots(1, 3, figsize=(7.5, 2.6), sharey=True)
     for ax, obs in zip(axes2, ("phi", "eta", "z")):
         kind, tol = TOLERANCES[obs]
@@ -222,7 +235,22 @@ def main():
     fig2.tight_layout()
     dstfig.check_text_fits(fig2, "accuracy_rkc_cost")
     for ext in ("png", "pdf"):
-        fig2.savefig(os.path.join(args.output, f"accuracy_rkc_cost.{ext}"))
+        fig2.savefig(os.path.join(output, f"accuracy_rkc_cost.{ext}"))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--output", required=True)
+    ap.add_argument("--input", action="append", default=[])
+    args = ap.parse_args()
+    os.makedirs(args.output, exist_ok=True)
+    families = [os.path.basename(os.path.dirname(p)) for p in args.input]
+    summary = chart_summary(args.results, families)
+    with open(os.path.join(args.output, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+    draw_z_chart(summary, families, args.output)
+    draw_cost_chart(summary, args.output)
     print(f"accuracy_rkc: {len(summary['points'])} points, {len(summary['stopped'])} stopped runs")
     return 0
 
