@@ -131,3 +131,8 @@ add_test(NAME lint.sizes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/li
          --max-file-lines 600 --max-function-lines 100 ${CMAKE_SOURCE_DIR})
 add_test(NAME lint.sizes_finds_offenders COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/lint_sizes_test.py)
 set_tests_properties(lint.sizes lint.sizes_finds_offenders PROPERTIES LABELS unit)
+# ARCHITECTURE.md names every header, every dst subcommand (hidden ones too) and
+# every scripts/*.py, and no public header is used only inside its own library.
+add_test(NAME lint.architecture_lists_everything
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/architecture_test.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:dst>)
+set_tests_properties(lint.architecture_lists_everything PROPERTIES LABELS unit)
