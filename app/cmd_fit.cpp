@@ -52,14 +52,14 @@ std::string current_command_line() {
 // Write-then-rename so an interrupted run never leaves a file that looks complete.
 json provenance(const std::vector<std::string>& inputs) {
   json in = json::array();
-  for (const auto& path : inputs) in.push_back({{"path", path}, {"fnv1a64", fitter::file_fnv1a64_hex(path)}});
+  for (const auto& path : inputs) in.push_back({{"path", path}, {"fnv1a64", fitter::FileFnv1a64Hex(path)}});
   // One table: its own hash. Several: the hash of their hashes, in order.
   std::string joined;
   for (const auto& i : in) joined += i["fnv1a64"].get<std::string>();
   return {{"schema", "dst.fit"}, {"schema_version", 1}, {"command_line", current_command_line()},
           {"git_describe", kGitDescribe},
           {"inputs", in}, {"input_hash_algorithm", "fnv1a64"},
-          {"input_hash", in.size() == 1 ? in[0]["fnv1a64"].get<std::string>() : fitter::fnv1a64_hex(joined)}};
+          {"input_hash", in.size() == 1 ? in[0]["fnv1a64"].get<std::string>() : fitter::Fnv1a64Hex(joined)}};
 }
 
 // Runs a command body, mapping the three error tiers to exit codes.
@@ -95,27 +95,27 @@ void report_skipped(const std::vector<std::string>& skipped, json& out) {
 }
 
 int run_fit_binary(const BinaryArgs& a) {
-  auto table = fitter::Table::read(a.table);
+  auto table = fitter::Table::Read(a.table);
   std::size_t dropped_by_J = 0;
   if (a.max_J > 0) {
-    const std::vector<double> J = table.numeric_column("J");
+    const std::vector<double> J = table.NumericColumn("J");
     std::vector<bool> keep(J.size());
     for (std::size_t r = 0; r < J.size(); ++r) {
       keep[r] = J[r] <= a.max_J;
       dropped_by_J += !keep[r];
     }
-    table.retain_rows(keep);
+    table.RetainRows(keep);
   }
   fitter::BinaryFitOptions options;
-  options.group_column = fitter::resolve_group_column(table, a.group_column);
-  options.loss = fitter::parse_loss(a.loss);
+  options.group_column = fitter::ResolveGroupColumn(table, a.group_column);
+  options.loss = fitter::ParseLoss(a.loss);
   if (!(a.loss_scale > 0)) throw std::invalid_argument(fmt::format("--loss-scale: {} must be > 0", a.loss_scale));
   options.loss_scale = a.loss_scale;
   options.joint = !a.no_joint;
   options.divergence.use_phi_errors = !a.ignore_phi_err;
   std::vector<std::string> skipped;
-  const auto groups = fitter::read_binary_groups(table, options.group_column, {a.skip_invalid_rows, &skipped});
-  const auto fit = fitter::fit_binary(groups, options);
+  const auto groups = fitter::ReadBinaryGroups(table, options.group_column, {a.skip_invalid_rows, &skipped});
+  const auto fit = fitter::FitBinary(groups, options);
   json out = provenance({a.table});
   report_skipped(skipped, out);
   out["kind"] = "binary";
@@ -123,7 +123,7 @@ int run_fit_binary(const BinaryArgs& a) {
   if (a.max_J > 0) out["row_filter"] = {{"max_J", a.max_J}, {"rows_dropped", dropped_by_J}};
   out["phi_errors"] = a.ignore_phi_err ? "ignored (--ignore-phi-err)"
                                        : "propagated where the table has phi_err (effective variance, docs/fitting.md)";
-  out.update(fitter::to_json(fit));
+  out.update(fitter::ToJson(fit));
   sweep::WriteFileAtomically(a.output, out.dump(2) + "\n");
   int undetermined = 0;
   for (const auto& g : fit.groups)
@@ -189,8 +189,8 @@ void register_fit_synth(CLI::App& fit) {
       o.noise = args->noise;
       o.points_per_group = args->points;
       o.with_errors = !args->no_errors;
-      const auto groups = fitter::synthesize_binary(fitter::BinaryTruth{}, o, rng);
-      sweep::WriteFileAtomically(args->output, fitter::binary_table_csv(groups, o.with_errors));
+      const auto groups = fitter::SynthesizeBinary(fitter::BinaryTruth{}, o, rng);
+      sweep::WriteFileAtomically(args->output, fitter::BinaryTableCsv(groups, o.with_errors));
       return kExitOk;
     });
   });
@@ -219,7 +219,7 @@ int run_fit_clm(const ClmArgs& a) {
   std::vector<fitter::ClmRow> rows;
   std::vector<std::string> skipped;
   for (const auto& path : a.tables) {
-    const auto part = fitter::read_clm_rows(fitter::Table::read(path), a.fcl_column, {a.skip_invalid_rows, &skipped});
+    const auto part = fitter::ReadClmRows(fitter::Table::Read(path), a.fcl_column, {a.skip_invalid_rows, &skipped});
     rows.insert(rows.end(), part.begin(), part.end());
   }
   if (!(a.phi_exponent > 0)) throw std::invalid_argument(fmt::format("--phi-exponent: {} must be > 0", a.phi_exponent));
@@ -234,28 +234,28 @@ int run_fit_clm(const ClmArgs& a) {
     if (!binary.contains("laws") || !binary["laws"].is_object())
       throw std::invalid_argument(fmt::format("{}: key 'laws': missing (written by an older `dst fit binary`: rerun it)", a.binary));
     // Validate all three before fitting anything.
-    const auto laws = fitter::eta_laws_from_json(binary["laws"], a.binary);
+    const auto laws = fitter::EtaLawsFromJson(binary["laws"], a.binary);
     // Eq. phi takes phic(chi) from the binary series when it has the combination form.
     if (laws.phic.form == fitter::ChiLawForm::combination)
       phi_options.fixed_phic = laws.phic.combination;
     else
       phic_note = "the binary phic law is interpolated, so Eq. phi fits its own phic(chi)";
   }
-  const auto chi = fitter::fit_chi(rows);
-  const auto phi = fitter::fit_phi(rows, phi_options);
+  const auto chi = fitter::FitChi(rows);
+  const auto phi = fitter::FitPhi(rows, phi_options);
   json out = provenance(inputs);
   report_skipped(skipped, out);
   out["kind"] = "clm";
   out["fcl_column"] = a.fcl_column;
-  out["chi_f_model"] = fitter::to_json(chi);
-  out["phi_model"] = fitter::to_json(phi);
+  out["chi_f_model"] = fitter::ToJson(chi);
+  out["phi_model"] = fitter::ToJson(phi);
   out["solver"] = {{"chi_f", {{"termination", chi.method == "joint" ? chi.joint.solver.termination : "see chi_f_model.two_stage"},
                               {"iterations", chi.joint.solver.iterations}}},
                    {"phi", {{"termination", phi.solver.termination}, {"iterations", phi.solver.iterations}}}};
   out["reduced_chi2"] = {{"chi_f", chi.joint.solver.reduced_chi2}, {"phi", phi.solver.reduced_chi2}};
   if (!a.binary.empty()) {
     // Copy the binary laws so that `dst predict` needs this file only.
-    json copied{{"path", a.binary}, {"fnv1a64", fitter::file_fnv1a64_hex(a.binary)},
+    json copied{{"path", a.binary}, {"fnv1a64", fitter::FileFnv1a64Hex(a.binary)},
                 {"method", binary.value("method", "")}, {"input_hash", binary.value("input_hash", "")}};
     for (const char* key : {"phic_f", "phic_nf", "b_phic", "k_f", "k_nf", "b_k", "m_f", "m_nf", "b_m"}) {
       out[key] = binary[key];
@@ -314,7 +314,7 @@ constexpr int kMaxPredictPoints = 100'000;
 constexpr int kMaxPredictSamples = 100'000;
 
 int run_predict(const PredictArgs& a) {
-  const auto protocol = fitter::parse_protocol(a.protocol);
+  const auto protocol = fitter::ParseProtocol(a.protocol);
   const std::vector<double>& params = protocol == fitter::PredictionProtocol::const_fcl_pd   ? a.fcl
                                       : protocol == fitter::PredictionProtocol::const_fcl_gd ? a.fcl_gd
                                                                                    : a.alpha;
@@ -339,20 +339,20 @@ int run_predict(const PredictArgs& a) {
     throw std::invalid_argument(fmt::format("--samples: {} must be at most {}", a.samples, kMaxPredictSamples));
   if (a.points < 2 || a.points > kMaxPredictPoints)
     throw std::invalid_argument(fmt::format("--points: {} must be in [2, {}]", a.points, kMaxPredictPoints));
-  const auto J = fitter::log_spaced(a.J_min, a.J_max, a.points);
+  const auto J = fitter::LogSpaced(a.J_min, a.J_max, a.points);
   const double D = parse_D(a.D);
   // Options first, then the file: a usage error should not wait on a bad fit.
-  const auto model = fitter::load_prediction_model(read_json_file(a.fit), a.fit);
+  const auto model = fitter::LoadPredictionModel(read_json_file(a.fit), a.fit);
   fitter::PredictionUncertainty uncertainty;
-  const auto draws = fitter::draw_models(model, a.samples, a.seed, &uncertainty);
+  const auto draws = fitter::DrawModels(model, a.samples, a.seed, &uncertainty);
   std::vector<fitter::Curve> curves;
   for (double p : params) {
-    curves.push_back(fitter::predict_curve(model, {protocol, p, D, a.J0}, J));
-    fitter::add_bands(curves.back(), draws);
+    curves.push_back(fitter::PredictCurve(model, {protocol, p, D, a.J0}, J));
+    fitter::AddBands(curves.back(), draws);
   }
-  sweep::WriteFileAtomically(a.output, fitter::curves_csv(curves));
-  json side = fitter::curves_json(curves, uncertainty);
-  side["fit"] = {{"path", a.fit}, {"fnv1a64", fitter::file_fnv1a64_hex(a.fit)}};
+  sweep::WriteFileAtomically(a.output, fitter::CurvesCsv(curves));
+  json side = fitter::CurvesJson(curves, uncertainty);
+  side["fit"] = {{"path", a.fit}, {"fnv1a64", fitter::FileFnv1a64Hex(a.fit)}};
   side["command_line"] = current_command_line();
   side["git_describe"] = kGitDescribe;
   sweep::WriteFileAtomically(a.output + ".json", side.dump(2) + "\n");
@@ -397,7 +397,7 @@ void register_fit_synth_clm(CLI::App& fit) {
       std::mt19937_64 rng(args->seed);
       fitter::SyntheticClmOptions o;
       if (args->points != 20) o.points_per_group = args->points;
-      sweep::WriteFileAtomically(args->output, fitter::clm_table_csv(fitter::synthesize_clm(fitter::ClmTruth{}, o, rng)));
+      sweep::WriteFileAtomically(args->output, fitter::ClmTableCsv(fitter::SynthesizeClm(fitter::ClmTruth{}, o, rng)));
       return kExitOk;
     });
   });

@@ -14,12 +14,12 @@
 namespace dst::fitter {
 namespace {
 
-double mean(const std::vector<double>& v) {
+double Mean(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
-double standard_error_of_mean(const std::vector<double>& v) {
+double StandardErrorOfMean(const std::vector<double>& v) {
   if (v.size() < 2) return kNaN;
-  const double mu = mean(v);
+  const double mu = Mean(v);
   double ss = 0;
   for (double x : v) ss += (x - mu) * (x - mu);
   return std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
@@ -28,7 +28,7 @@ double standard_error_of_mean(const std::vector<double>& v) {
 // Stage two: each quantity of the determined groups, weighted by its error.
 // Within-group correlations of (phic, k, m) are ignored here; the joint fit
 // accounts for them by fitting the raw points.
-CombinationSet fit_two_stage(const std::vector<GroupFit>& groups) {
+CombinationSet FitTwoStage(const std::vector<GroupFit>& groups) {
   std::vector<CombinationPoint> phic, k, m;
   for (const auto& g : groups) {
     if (!g.determined) continue;
@@ -37,38 +37,38 @@ CombinationSet fit_two_stage(const std::vector<GroupFit>& groups) {
     m.push_back({g.chi, g.m.value, g.m.err});
   }
   CombinationSet set;
-  set.phic = fit_combination_with_systematics("phic", phic);
-  set.k = fit_combination_with_systematics("k", k);
-  set.m = fit_combination_with_systematics("m", m);
+  set.phic = FitCombinationWithSystematics("phic", phic);
+  set.k = FitCombinationWithSystematics("k", k);
+  set.m = FitCombinationWithSystematics("m", m);
   return set;
 }
 
-nlohmann::json top_level_estimate(const CombinationFit* fit, const Estimate CombinationFit::*which) {
+nlohmann::json TopLevelEstimate(const CombinationFit* fit, const Estimate CombinationFit::*which) {
   if (fit == nullptr || !fit->determined)
     return {{"value", nullptr}, {"err", nullptr}, {"determined", false}};
-  return to_json(fit->*which);
+  return ToJson(fit->*which);
 }
 
 }  // namespace
 
-const CombinationSet* BinaryFit::chosen() const {
+const CombinationSet* BinaryFit::Chosen() const {
   if (method == "joint") return &joint.laws;
   if (method == "two_stage") return &two_stage;
   return nullptr;
 }
 
-BinaryFit fit_binary(const std::vector<GroupData>& groups, const BinaryFitOptions& options) {
+BinaryFit FitBinary(const std::vector<GroupData>& groups, const BinaryFitOptions& options) {
   BinaryFit fit;
   fit.group_column = options.group_column;
   DivergenceOptions divergence = options.divergence;
   divergence.loss = options.loss;
   divergence.loss_scale = options.loss_scale;
   for (const auto& g : groups)
-    fit.groups.push_back(fit_divergence(g.label, mean(g.chi_f), standard_error_of_mean(g.chi_f),
+    fit.groups.push_back(FitDivergence(g.label, Mean(g.chi_f), StandardErrorOfMean(g.chi_f),
                                         g.points, divergence));
-  fit.two_stage = fit_two_stage(fit.groups);
+  fit.two_stage = FitTwoStage(fit.groups);
   if (options.joint && fit.two_stage.determined()) {
-    fit.joint = fit_joint(groups, fit.groups, fit.two_stage, options);
+    fit.joint = FitJoint(groups, fit.groups, fit.two_stage, options);
   } else {
     fit.joint.reason = options.joint ? "two-stage fit not determined: no seed for the joint fit"
                                      : "joint fit not requested";
@@ -94,7 +94,7 @@ struct Sensitivity {
 // A weighted combination fit y_g ~ y_f chi^b + y_nf (1 - chi^b) at its optimum:
 // S = (J^T W J)^-1 J^T W, J_g = (chi^b, 1 - chi^b, (y_f - y_nf) chi^b ln chi),
 // W = diag(1/err_g^2), the linearised map from the group values to (y_f, y_nf, b).
-Sensitivity combination_sensitivity(const CombinationFit& law, const std::vector<double>& chi,
+Sensitivity CombinationSensitivity(const CombinationFit& law, const std::vector<double>& chi,
                                     const std::vector<double>& err) {
   const int n = static_cast<int>(chi.size());
   Eigen::MatrixXd J(n, 3);
@@ -111,7 +111,7 @@ Sensitivity combination_sensitivity(const CombinationFit& law, const std::vector
 }
 
 // Interpolated knots are the groups' values sorted by chi.
-Sensitivity knot_sensitivity(const std::vector<double>& chi) {
+Sensitivity KnotSensitivity(const std::vector<double>& chi) {
   const int n = static_cast<int>(chi.size());
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -122,16 +122,16 @@ Sensitivity knot_sensitivity(const std::vector<double>& chi) {
 }
 
 // The groups' (phic, k, m) covariance, from their (phic, log k, m): d k = k d log k.
-double group_covariance(const GroupFit& g, int q, int r) {
+double GroupCovariance(const GroupFit& g, int q, int r) {
   const double unit[3] = {1.0, g.k.value, 1.0};
   return unit[q] * unit[r] * g.covariance[q * 3 + r];
 }
 
-std::vector<double> law_covariance(const BinaryFit& fit, const PredictionLaws& laws) {
+std::vector<double> LawCovariance(const BinaryFit& fit, const PredictionLaws& laws) {
   const ChiLaw* law[3] = {&*laws.phic, &*laws.k, &*laws.m};
   int size[3], offset[3], total = 0;
   for (int q = 0; q < 3; ++q) {
-    size[q] = static_cast<int>(law_parameters(*law[q]).size());
+    size[q] = static_cast<int>(LawParameters(*law[q]).size());
     offset[q] = total;
     total += size[q];
   }
@@ -154,11 +154,11 @@ std::vector<double> law_covariance(const BinaryFit& fit, const PredictionLaws& l
     Sensitivity sens[3];
     for (int q = 0; q < 3; ++q) {
       if (law[q]->form == ChiLawForm::interpolated) {
-        sens[q] = knot_sensitivity(chi);
+        sens[q] = KnotSensitivity(chi);
       } else if (law[q]->source == "two_stage") {
         std::vector<double> err;
         for (const auto* g : groups) err.push_back(((*g).*value[q]).err);
-        sens[q] = combination_sensitivity(*two_stage[q], chi, err);
+        sens[q] = CombinationSensitivity(*two_stage[q], chi, err);
       } else {
         return {};  // a joint law beside a two-stage one: no common linearisation
       }
@@ -168,7 +168,7 @@ std::vector<double> law_covariance(const BinaryFit& fit, const PredictionLaws& l
     for (int q = 0; q < 3; ++q)
       for (int r = 0; r < 3; ++r) {
         Eigen::VectorXd c(n);
-        for (int g = 0; g < n; ++g) c(g) = group_covariance(*groups[g], q, r);
+        for (int g = 0; g < n; ++g) c(g) = GroupCovariance(*groups[g], q, r);
         const double scale = sens[q].scale * sens[r].scale;
         cov.block(offset[q], offset[r], size[q], size[r]) = scale * sens[q].S * c.asDiagonal() * sens[r].S.transpose();
       }
@@ -181,9 +181,9 @@ std::vector<double> law_covariance(const BinaryFit& fit, const PredictionLaws& l
 
 }  // namespace
 
-PredictionLaws prediction_laws(const BinaryFit& fit) {
+PredictionLaws PredictionLawsOf(const BinaryFit& fit) {
   PredictionLaws out;
-  const CombinationSet* chosen = fit.chosen();
+  const CombinationSet* chosen = fit.Chosen();
   struct Quantity {
     const char* name;
     std::optional<ChiLaw> PredictionLaws::*slot;
@@ -206,7 +206,7 @@ PredictionLaws prediction_laws(const BinaryFit& fit) {
       for (const auto& g : fit.groups)
         if (g.determined) knots.push_back({g.chi, (g.*q.value).value, (g.*q.value).err});
       try {
-        auto law = interpolated_law(std::move(knots), fmt::format("combination law not determined: {}", two_stage.reason));
+        auto law = InterpolatedLaw(std::move(knots), fmt::format("combination law not determined: {}", two_stage.reason));
         // The groups are fitted separately, so their values are independent.
         const std::size_t n = law.knots.size();
         law.covariance.assign(n * n, 0.0);
@@ -217,18 +217,18 @@ PredictionLaws prediction_laws(const BinaryFit& fit) {
       }
     }
   }
-  if (out.complete()) out.covariance = law_covariance(fit, out);
+  if (out.complete()) out.covariance = LawCovariance(fit, out);
   return out;
 }
 
-nlohmann::json to_json(const PredictionLaws& laws) {
+nlohmann::json ToJson(const PredictionLaws& laws) {
   nlohmann::json j{{"complete", laws.complete()},
                    {"note", "the law of each quantity that `dst fit clm` and `dst predict` use: the chosen combination "
                             "law, else the two-stage one, else interpolation between the determined groups"}};
   if (!laws.reason.empty()) j["reason"] = laws.reason;
   const std::pair<const char*, const std::optional<ChiLaw>*> named[] = {
       {"phic", &laws.phic}, {"k", &laws.k}, {"m", &laws.m}};
-  for (const auto& [name, law] : named) j[name] = *law ? to_json(**law) : nlohmann::json();
+  for (const auto& [name, law] : named) j[name] = *law ? ToJson(**law) : nlohmann::json();
   if (!laws.covariance.empty()) {
     j["covariance"] = laws.covariance;
     j["covariance_order"] = "the numbers of laws phic, k, m in turn: (frictional, frictionless, b) of a combination "
@@ -237,21 +237,21 @@ nlohmann::json to_json(const PredictionLaws& laws) {
   return j;
 }
 
-nlohmann::json to_json(const CombinationSet& laws) {
-  return {{"phic", to_json(laws.phic)}, {"k", to_json(laws.k)}, {"m", to_json(laws.m)}};
+nlohmann::json ToJson(const CombinationSet& laws) {
+  return {{"phic", ToJson(laws.phic)}, {"k", ToJson(laws.k)}, {"m", ToJson(laws.m)}};
 }
 
-nlohmann::json to_json(const BinaryFit& fit) {
+nlohmann::json ToJson(const BinaryFit& fit) {
   nlohmann::json j;
   j["method"] = fit.method;
-  const CombinationSet* c = fit.chosen();
+  const CombinationSet* c = fit.Chosen();
   j["determined"] = c != nullptr;
   const std::pair<const char*, const CombinationFit*> laws[] = {
       {"phic", c ? &c->phic : nullptr}, {"k", c ? &c->k : nullptr}, {"m", c ? &c->m : nullptr}};
   for (const auto& [name, law] : laws) {
-    j[fmt::format("{}_f", name)] = top_level_estimate(law, &CombinationFit::frictional);
-    j[fmt::format("{}_nf", name)] = top_level_estimate(law, &CombinationFit::frictionless);
-    j[fmt::format("b_{}", name)] = top_level_estimate(law, &CombinationFit::b);
+    j[fmt::format("{}_f", name)] = TopLevelEstimate(law, &CombinationFit::frictional);
+    j[fmt::format("{}_nf", name)] = TopLevelEstimate(law, &CombinationFit::frictionless);
+    j[fmt::format("b_{}", name)] = TopLevelEstimate(law, &CombinationFit::b);
   }
   if (fit.method == "joint") {
     j["solver"] = {{"termination", fit.joint.solver.termination},
@@ -274,17 +274,17 @@ nlohmann::json to_json(const BinaryFit& fit) {
                                                              : fit.two_stage.m.reason,
                               fit.joint.reason);
   }
-  j["two_stage"] = to_json(fit.two_stage);
+  j["two_stage"] = ToJson(fit.two_stage);
   j["two_stage"]["determined"] = fit.two_stage.determined();
-  nlohmann::json joint = to_json(fit.joint.laws);
+  nlohmann::json joint = ToJson(fit.joint.laws);
   joint["determined"] = fit.joint.determined;
   if (!fit.joint.determined) joint["reason"] = fit.joint.reason;
-  joint["solver"] = to_json(fit.joint.solver);
+  joint["solver"] = ToJson(fit.joint.solver);
   j["joint"] = joint;
   j["groups"] = nlohmann::json::array();
-  for (const auto& g : fit.groups) j["groups"].push_back(to_json(g));
+  for (const auto& g : fit.groups) j["groups"].push_back(ToJson(g));
   j["group_column"] = fit.group_column;
-  j["laws"] = to_json(prediction_laws(fit));
+  j["laws"] = ToJson(PredictionLawsOf(fit));
   return j;
 }
 

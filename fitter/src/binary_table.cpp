@@ -10,49 +10,49 @@
 
 namespace dst::fitter {
 
-std::string resolve_group_column(const Table& table, const std::string& requested) {
+std::string ResolveGroupColumn(const Table& table, const std::string& requested) {
   if (!requested.empty()) {
-    table.require_column(requested);
+    table.RequireColumn(requested);
     return requested;
   }
-  if (table.has_column("group")) return "group";
-  if (table.has_column("frictional_fraction")) return "frictional_fraction";
-  table.require_column("group");  // throws the standard "missing" message
+  if (table.HasColumn("group")) return "group";
+  if (table.HasColumn("frictional_fraction")) return "frictional_fraction";
+  table.RequireColumn("group");  // throws the standard "missing" message
   return "group";
 }
 
-std::vector<GroupData> read_binary_groups(const Table& table, const std::string& group_column,
+std::vector<GroupData> ReadBinaryGroups(const Table& table, const std::string& group_column,
                                           const RowPolicy& policy) {
-  const std::string column = resolve_group_column(table, group_column);
+  const std::string column = ResolveGroupColumn(table, group_column);
   // Check presence of every required column first, in a fixed order, so the
   // message for a missing column does not depend on which cell is bad.
-  for (const char* name : {"chi_f", "phi", "eta"}) table.require_column(name);
-  const auto labels = table.text_column(column);
+  for (const char* name : {"chi_f", "phi", "eta"}) table.RequireColumn(name);
+  const auto labels = table.TextColumn(column);
   // Text that is not a number is always an error (a corrupt table); NaN and
   // out-of-range values are checked per row below, under the row policy.
-  const auto chi = table.numeric_column_allow_missing("chi_f");
-  const auto phi = table.numeric_column_allow_missing("phi");
-  const auto eta = table.numeric_column_allow_missing("eta");
+  const auto chi = table.NumericColumnAllowMissing("chi_f");
+  const auto phi = table.NumericColumnAllowMissing("phi");
+  const auto eta = table.NumericColumnAllowMissing("eta");
   std::vector<double> eta_err(table.rows(), kNaN);
-  if (table.has_column("eta_err")) eta_err = table.numeric_column_allow_missing("eta_err");
+  if (table.HasColumn("eta_err")) eta_err = table.NumericColumnAllowMissing("eta_err");
   std::vector<double> phi_err(table.rows(), kNaN);
-  if (table.has_column("phi_err")) phi_err = table.numeric_column_allow_missing("phi_err");
+  if (table.HasColumn("phi_err")) phi_err = table.NumericColumnAllowMissing("phi_err");
   if (table.rows() == 0) throw TableError(fmt::format("{}:1:1: table: no data rows", table.path()));
   // Error columns may be empty or nan (no error known); they only weight the fit.
 
   std::vector<std::string> run_ids;
-  if (table.has_column("run_id")) run_ids = table.text_column("run_id");
+  if (table.HasColumn("run_id")) run_ids = table.TextColumn("run_id");
   std::map<std::string, GroupData> by_label;
   for (std::size_t r = 0; r < table.rows(); ++r) {
-    if (labels[r].empty()) throw TableError(table.cell_message(r, column, "empty group label"));
+    if (labels[r].empty()) throw TableError(table.CellMessage(r, column, "empty group label"));
     std::optional<std::string> problem;
-    if (!problem) problem = table.check_cell(r, "chi_f", chi[r], chi[r] >= 0 && chi[r] <= 1, "must be in [0, 1]");
-    if (!problem) problem = table.check_cell(r, "phi", phi[r], phi[r] > 0 && phi[r] < 1, "must be in (0, 1)");
-    if (!problem) problem = table.check_cell(r, "eta", eta[r], eta[r] > 0, "must be > 0 (log eta is fitted)");
+    if (!problem) problem = table.CheckCell(r, "chi_f", chi[r], chi[r] >= 0 && chi[r] <= 1, "must be in [0, 1]");
+    if (!problem) problem = table.CheckCell(r, "phi", phi[r], phi[r] > 0 && phi[r] < 1, "must be in (0, 1)");
+    if (!problem) problem = table.CheckCell(r, "eta", eta[r], eta[r] > 0, "must be > 0 (log eta is fitted)");
     if (!problem && !std::isnan(eta_err[r]))
-      problem = table.check_cell(r, "eta_err", eta_err[r], eta_err[r] > 0, "must be > 0 or empty");
+      problem = table.CheckCell(r, "eta_err", eta_err[r], eta_err[r] > 0, "must be > 0 or empty");
     if (!problem && !std::isnan(phi_err[r]))
-      problem = table.check_cell(r, "phi_err", phi_err[r], phi_err[r] >= 0, "must be >= 0 or empty");
+      problem = table.CheckCell(r, "phi_err", phi_err[r], phi_err[r] >= 0, "must be >= 0 or empty");
     if (problem) {
       if (!policy.skip_invalid_rows) throw TableError(*problem);
       if (policy.skipped) policy.skipped->push_back(*problem);
@@ -61,7 +61,7 @@ std::vector<GroupData> read_binary_groups(const Table& table, const std::string&
     auto& g = by_label[labels[r]];
     g.label = labels[r];
     g.chi_f.push_back(chi[r]);
-    std::string where = fmt::format("{}:{}", table.path(), table.place(r, table.require_column("eta")).line);
+    std::string where = fmt::format("{}:{}", table.path(), table.Place(r, table.RequireColumn("eta")).line);
     if (!run_ids.empty() && !run_ids[r].empty()) where += fmt::format(" (run {})", run_ids[r]);
     g.points.push_back({phi[r], eta[r], eta_err[r], phi_err[r], std::move(where)});
   }

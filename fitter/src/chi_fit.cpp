@@ -17,7 +17,7 @@ struct ChiShapeModel {
   template <typename T>
   T operator()(const T* p, const double& J) const {
     using std::exp;
-    return chi_shape(p[0], p[1], T(exp(p[2])), J);
+    return ChiShapeAt(p[0], p[1], T(exp(p[2])), J);
   }
 };
 // k1(x) = 1 / (1 + exp(p1 (ln x - ln x1))), p = (ln x1, p1); sample = ln x.
@@ -38,11 +38,11 @@ struct XJ {
 };
 struct JointChiModel {
   template <typename T>
-  T operator()(const T* p, const XJ& s) const { return chi_model(p, s.x, s.J); }
+  T operator()(const T* p, const XJ& s) const { return ChiModelAt(p, s.x, s.J); }
 };
 
 // Grid seed: for fixed (k2, J*), with k3 = J*^k2, chi is linear in k1.
-std::array<double, 3> seed_shape(const std::vector<double>& J, const std::vector<double>& chi) {
+std::array<double, 3> SeedShape(const std::vector<double>& J, const std::vector<double>& chi) {
   const double lo = std::log(*std::min_element(J.begin(), J.end())) - 3.0;
   const double hi = std::log(*std::max_element(J.begin(), J.end())) + 3.0;
   std::array<double, 3> best{0.5, 1.0, 0.0};
@@ -71,7 +71,7 @@ std::array<double, 3> seed_shape(const std::vector<double>& J, const std::vector
 }
 
 template <int N>
-NamedFit named(const SmallFit<N>& fit, std::string form, std::vector<std::string> names) {
+NamedFit Named(const SmallFit<N>& fit, std::string form, std::vector<std::string> names) {
   NamedFit out;
   out.form = std::move(form);
   out.names = std::move(names);
@@ -85,7 +85,7 @@ NamedFit named(const SmallFit<N>& fit, std::string form, std::vector<std::string
 
 }  // namespace
 
-ChiGroupFit fit_chi_group(const std::string& label, double fcl, const std::vector<ClmRow>& rows) {
+ChiGroupFit FitChiGroup(const std::string& label, double fcl, const std::vector<ClmRow>& rows) {
   ChiGroupFit g;
   g.label = label;
   g.fcl = fcl;
@@ -102,7 +102,7 @@ ChiGroupFit fit_chi_group(const std::string& label, double fcl, const std::vecto
     g.solver.parameters = 3;
     return g;
   }
-  const auto fit = least_squares<3>(ChiShapeModel{}, J, chi, err, seed_shape(J, chi));
+  const auto fit = LeastSquares<3>(ChiShapeModel{}, J, chi, err, SeedShape(J, chi));
   g.solver = fit.solver;
   g.reason = fit.problem();
   g.k1 = {fit.p[0], fit.err(0)};
@@ -114,13 +114,13 @@ ChiGroupFit fit_chi_group(const std::string& label, double fcl, const std::vecto
   return g;
 }
 
-ChiFit fit_chi(const std::vector<ClmRow>& rows) {
+ChiFit FitChi(const std::vector<ClmRow>& rows) {
   ChiFit out;
   std::map<double, std::vector<ClmRow>> by_fcl;
   for (const auto& r : rows) by_fcl[r.fcl].push_back(r);
   std::vector<double> lx, k1, k1_err, k2, k2_err, lk3, lk3_err;
   for (const auto& [fcl, group] : by_fcl) {
-    out.groups.push_back(fit_chi_group(fmt::format("{:g}", fcl), fcl, group));
+    out.groups.push_back(FitChiGroup(fmt::format("{:g}", fcl), fcl, group));
     const auto& g = out.groups.back();
     if (!g.determined) continue;
     lx.push_back(std::log(fcl));
@@ -142,9 +142,9 @@ ChiFit fit_chi(const std::vector<ClmRow>& rows) {
       if (std::abs(slope) > 1e-6) k1_seed = {-intercept / slope, slope};
     }
   }
-  out.k1_law = named(least_squares<2>(K1Law{}, lx, k1, k1_err, k1_seed), "k1 = 1/(1 + (x/x1)^p1)", {"ln_x1", "p1"});
-  out.k2_law = named(least_squares<2>(LinearInLogX{}, lx, k2, k2_err, {0.0, 0.0}), "k2 = a2 + c2 ln x", {"a2", "c2"});
-  out.k3_law = named(least_squares<2>(LinearInLogX{}, lx, lk3, lk3_err, {0.0, 0.0}), "k3 = exp(a3 + c3 ln x)", {"a3", "c3"});
+  out.k1_law = Named(LeastSquares<2>(K1Law{}, lx, k1, k1_err, k1_seed), "k1 = 1/(1 + (x/x1)^p1)", {"ln_x1", "p1"});
+  out.k2_law = Named(LeastSquares<2>(LinearInLogX{}, lx, k2, k2_err, {0.0, 0.0}), "k2 = a2 + c2 ln x", {"a2", "c2"});
+  out.k3_law = Named(LeastSquares<2>(LinearInLogX{}, lx, lk3, lk3_err, {0.0, 0.0}), "k3 = exp(a3 + c3 ln x)", {"a3", "c3"});
   const bool two_stage = out.k1_law.determined && out.k2_law.determined && out.k3_law.determined;
   ChiModel two_stage_model{out.k1_law.params[0].value, out.k1_law.params[1].value, out.k2_law.params[0].value,
                            out.k2_law.params[1].value, out.k3_law.params[0].value, out.k3_law.params[1].value};
@@ -158,7 +158,7 @@ ChiFit fit_chi(const std::vector<ClmRow>& rows) {
     }
     const std::array<double, 6> seed{two_stage_model.ln_x1, two_stage_model.p1, two_stage_model.a2,
                                      two_stage_model.c2,    two_stage_model.a3, two_stage_model.c3};
-    out.joint = named(least_squares<6>(JointChiModel{}, samples, chi, err, seed),
+    out.joint = Named(LeastSquares<6>(JointChiModel{}, samples, chi, err, seed),
                       "chi_f = k1 + (1-k1) J^k2/(k3 + J^k2), k1, k2, k3 as above",
                       {"ln_x1", "p1", "a2", "c2", "a3", "c3"});
   } else {
@@ -186,32 +186,32 @@ ChiFit fit_chi(const std::vector<ClmRow>& rows) {
   return out;
 }
 
-nlohmann::json to_json(const ChiGroupFit& g) {
+nlohmann::json ToJson(const ChiGroupFit& g) {
   nlohmann::json j{{"group", g.label}, {"fcl", g.fcl}, {"points", g.points}, {"determined", g.determined}};
   if (g.determined) {
-    j["k1"] = to_json(g.k1);
-    j["k2"] = to_json(g.k2);
-    j["k3"] = to_json(g.k3);
-    j["ln_k3"] = to_json(g.ln_k3);
+    j["k1"] = ToJson(g.k1);
+    j["k2"] = ToJson(g.k2);
+    j["k3"] = ToJson(g.k3);
+    j["ln_k3"] = ToJson(g.ln_k3);
   } else {
     j["reason"] = g.reason;
   }
-  j["solver"] = to_json(g.solver);
+  j["solver"] = ToJson(g.solver);
   return j;
 }
 
-nlohmann::json to_json(const NamedFit& f) {
+nlohmann::json ToJson(const NamedFit& f) {
   nlohmann::json j{{"form", f.form}, {"determined", f.determined}};
   if (f.determined) {
-    for (std::size_t i = 0; i < f.names.size(); ++i) j[f.names[i]] = to_json(f.params[i]);
+    for (std::size_t i = 0; i < f.names.size(); ++i) j[f.names[i]] = ToJson(f.params[i]);
     if (!f.covariance.empty()) j["covariance"] = f.covariance;
   } else
     j["reason"] = f.reason;
-  j["solver"] = to_json(f.solver);
+  j["solver"] = ToJson(f.solver);
   return j;
 }
 
-nlohmann::json to_json(const ChiFit& f) {
+nlohmann::json ToJson(const ChiFit& f) {
   nlohmann::json j;
   j["form"] = "chi_f = k1 + (1 - k1) J^k2 / (k3 + J^k2), x = f_cl/(P d)";
   j["method"] = f.method;
@@ -224,10 +224,10 @@ nlohmann::json to_json(const ChiFit& f) {
       j["model_covariance_order"] = {"ln_x1", "p1", "a2", "c2", "a3", "c3"};
     }
   }
-  j["two_stage"] = {{"k1", to_json(f.k1_law)}, {"k2", to_json(f.k2_law)}, {"k3", to_json(f.k3_law)}};
-  j["joint"] = to_json(f.joint);
+  j["two_stage"] = {{"k1", ToJson(f.k1_law)}, {"k2", ToJson(f.k2_law)}, {"k3", ToJson(f.k3_law)}};
+  j["joint"] = ToJson(f.joint);
   j["groups"] = nlohmann::json::array();
-  for (const auto& g : f.groups) j["groups"].push_back(to_json(g));
+  for (const auto& g : f.groups) j["groups"].push_back(ToJson(g));
   return j;
 }
 

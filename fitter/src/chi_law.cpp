@@ -9,7 +9,7 @@
 
 namespace dst::fitter {
 
-std::string chi_law_form_name(ChiLawForm form) {
+std::string ChiLawFormName(ChiLawForm form) {
   return form == ChiLawForm::combination ? "combination" : "interpolated";
 }
 
@@ -25,7 +25,7 @@ double ChiLaw::operator()(double chi) const {
   return lo.y + t * (hi.y - lo.y);
 }
 
-ChiLaw interpolated_law(std::vector<ChiLawKnot> knots, std::string reason) {
+ChiLaw InterpolatedLaw(std::vector<ChiLawKnot> knots, std::string reason) {
   std::sort(knots.begin(), knots.end(), [](const ChiLawKnot& a, const ChiLawKnot& b) { return a.chi < b.chi; });
   for (std::size_t i = 1; i < knots.size(); ++i)
     if (!(knots[i].chi > knots[i - 1].chi))
@@ -40,7 +40,7 @@ ChiLaw interpolated_law(std::vector<ChiLawKnot> knots, std::string reason) {
   return law;
 }
 
-std::vector<double> law_parameters(const ChiLaw& law) {
+std::vector<double> LawParameters(const ChiLaw& law) {
   if (law.form == ChiLawForm::combination)
     return {law.combination.frictional, law.combination.frictionless, law.combination.b};
   std::vector<double> values;
@@ -48,8 +48,8 @@ std::vector<double> law_parameters(const ChiLaw& law) {
   return values;
 }
 
-void set_law_parameters(ChiLaw& law, const std::vector<double>& values) {
-  assert(values.size() == law_parameters(law).size());
+void SetLawParameters(ChiLaw& law, const std::vector<double>& values) {
+  assert(values.size() == LawParameters(law).size());
   if (law.form == ChiLawForm::combination) {
     law.combination = {values[0], values[1], values[2]};
     return;
@@ -57,8 +57,8 @@ void set_law_parameters(ChiLaw& law, const std::vector<double>& values) {
   for (std::size_t i = 0; i < law.knots.size(); ++i) law.knots[i].y = values[i];
 }
 
-nlohmann::json to_json(const ChiLaw& law) {
-  nlohmann::json j{{"form", chi_law_form_name(law.form)}, {"source", law.source}};
+nlohmann::json ToJson(const ChiLaw& law) {
+  nlohmann::json j{{"form", ChiLawFormName(law.form)}, {"source", law.source}};
   if (law.form == ChiLawForm::combination) {
     j["frictional"] = law.combination.frictional;
     j["frictionless"] = law.combination.frictionless;
@@ -75,14 +75,14 @@ nlohmann::json to_json(const ChiLaw& law) {
 
 namespace {
 // `where` is "FILE: key 'PREFIX" and every message closes the quote.
-double number(const nlohmann::json& j, const char* key, const std::string& where) {
+double RequiredNumber(const nlohmann::json& j, const char* key, const std::string& where) {
   if (!j.is_object() || !j.contains(key)) throw std::invalid_argument(fmt::format("{}.{}': missing", where, key));
   if (!j[key].is_number()) throw std::invalid_argument(fmt::format("{}.{}': not a number", where, key));
   return j[key].get<double>();
 }
 }  // namespace
 
-std::vector<double> read_covariance(const nlohmann::json& j, std::size_t n, const std::string& where) {
+std::vector<double> ReadCovariance(const nlohmann::json& j, std::size_t n, const std::string& where) {
   if (!j.is_object() || !j.contains("covariance") || j["covariance"].is_null()) return {};
   const auto& c = j["covariance"];
   if (!c.is_array() || c.size() != n * n)
@@ -102,16 +102,16 @@ std::vector<double> read_covariance(const nlohmann::json& j, std::size_t n, cons
   return cov;
 }
 
-ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const std::string& key) {
+ChiLaw ChiLawFromJson(const nlohmann::json& j, const std::string& path, const std::string& key) {
   const std::string where = fmt::format("{}: key '{}", path, key);
   if (!j.is_object() || !j.contains("form") || !j["form"].is_string())
     throw std::invalid_argument(fmt::format("{}.form': missing (expected \"combination\" or \"interpolated\")", where));
   const std::string form = j["form"].get<std::string>();
   if (form == "combination") {
-    ChiLaw law({number(j, "frictional", where), number(j, "frictionless", where), number(j, "b", where)},
+    ChiLaw law({RequiredNumber(j, "frictional", where), RequiredNumber(j, "frictionless", where), RequiredNumber(j, "b", where)},
                j.value("source", ""));
     if (!(law.combination.b > 0)) throw std::invalid_argument(fmt::format("{}.b': {} must be > 0", where, law.combination.b));
-    law.covariance = read_covariance(j, 3, where);
+    law.covariance = ReadCovariance(j, 3, where);
     return law;
   }
   if (form != "interpolated")
@@ -122,27 +122,27 @@ ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const
   for (std::size_t i = 0; i < j["knots"].size(); ++i) {
     const auto& k = j["knots"][i];
     const std::string at = fmt::format("{}.knots[{}]", where, i);
-    knots.push_back({number(k, "chi", at), number(k, "value", at),
+    knots.push_back({RequiredNumber(k, "chi", at), RequiredNumber(k, "value", at),
                      k.contains("err") && k["err"].is_number() ? k["err"].get<double>() : kNaN});
   }
   const std::size_t n = knots.size();
   ChiLaw law;
   try {
-    law = interpolated_law(std::move(knots), j.value("reason", ""));
+    law = InterpolatedLaw(std::move(knots), j.value("reason", ""));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(fmt::format("{}': {}", where, e.what()));
   }
   law.source = j.value("source", law.source);
-  law.covariance = read_covariance(j, n, where);
+  law.covariance = ReadCovariance(j, n, where);
   return law;
 }
 
-EtaLaws eta_laws_from_json(const nlohmann::json& laws, const std::string& path) {
+EtaLaws EtaLawsFromJson(const nlohmann::json& laws, const std::string& path) {
   if (!laws.is_object()) throw std::invalid_argument(fmt::format("{}: key 'laws': not an object", path));
   if (!laws.value("complete", false))
     throw std::invalid_argument(fmt::format("{}: key 'laws.complete': false: {}", path, laws.value("reason", "")));
-  return {chi_law_from_json(laws["phic"], path, "laws.phic"), chi_law_from_json(laws["k"], path, "laws.k"),
-          chi_law_from_json(laws["m"], path, "laws.m")};
+  return {ChiLawFromJson(laws["phic"], path, "laws.phic"), ChiLawFromJson(laws["k"], path, "laws.k"),
+          ChiLawFromJson(laws["m"], path, "laws.m")};
 }
 
 }  // namespace dst::fitter

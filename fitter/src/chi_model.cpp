@@ -2,7 +2,7 @@
 
 namespace dst::fitter {
 
-ChiShape ChiModel::shape(double x) const {
+ChiShape ChiModel::Shape(double x) const {
   const double lx = std::log(x);
   return {1.0 / (1.0 + std::exp(p1 * (lx - ln_x1))), a2 + c2 * lx, std::exp(a3 + c3 * lx)};
 }
@@ -11,7 +11,7 @@ double ChiModel::operator()(double x, double J) const {
   if (x <= 0) return 1.0;           // f_cl = 0: the CLM is fully frictional
   if (std::isinf(x)) return 0.0;    // f_cl = inf: fully frictionless
   const double p[6] = {ln_x1, p1, a2, c2, a3, c3};
-  return chi_model(p, x, J);
+  return ChiModelAt(p, x, J);
 }
 
 }  // namespace dst::fitter

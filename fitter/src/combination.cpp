@@ -13,7 +13,7 @@ struct CombinationResidual {
   double chi, y, sigma;
   template <typename T>
   bool operator()(const T* p, T* residual) const {
-    const T g = combination_weight(chi, T(exp(p[2])));
+    const T g = CombinationWeight(chi, T(exp(p[2])));
     residual[0] = (y - (p[0] * g + p[1] * (T(1.0) - g))) / sigma;
     return true;
   }
@@ -25,10 +25,10 @@ struct FixedBSolution {
   double yf = 0, ynf = 0, chi2 = INFINITY;
   bool ok = false;
 };
-FixedBSolution solve_at_fixed_b(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b) {
+FixedBSolution SolveAtFixedB(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b) {
   double a11 = 0, a12 = 0, a22 = 0, r1 = 0, r2 = 0;
   for (std::size_t j = 0; j < pts.size(); ++j) {
-    const double g = combination_weight(pts[j].chi, b), h = 1 - g;
+    const double g = CombinationWeight(pts[j].chi, b), h = 1 - g;
     a11 += w[j] * g * g; a12 += w[j] * g * h; a22 += w[j] * h * h;
     r1 += w[j] * g * pts[j].y; r2 += w[j] * h * pts[j].y;
   }
@@ -39,7 +39,7 @@ FixedBSolution solve_at_fixed_b(const std::vector<CombinationPoint>& pts, const 
   out.ynf = (a11 * r2 - a12 * r1) / det;
   out.chi2 = 0;
   for (std::size_t j = 0; j < pts.size(); ++j) {
-    const double g = combination_weight(pts[j].chi, b);
+    const double g = CombinationWeight(pts[j].chi, b);
     const double r = pts[j].y - out.yf * g - out.ynf * (1 - g);
     out.chi2 += w[j] * r * r;
   }
@@ -48,13 +48,13 @@ FixedBSolution solve_at_fixed_b(const std::vector<CombinationPoint>& pts, const 
 }
 
 // Scan b and solve at each to seed the nonlinear fit.
-std::array<double, 3> scan_seed(const std::vector<CombinationPoint>& pts,
+std::array<double, 3> ScanSeed(const std::vector<CombinationPoint>& pts,
                                 const std::vector<double>& w) {
   std::array<double, 3> best{pts.front().y, pts.back().y, 0.0};
   double best_rss = INFINITY;
   for (int i = 0; i <= 80; ++i) {
     const double b = std::pow(10.0, -2.0 + 3.5 * i / 80.0);  // 0.01 .. ~30
-    const FixedBSolution at = solve_at_fixed_b(pts, w, b);
+    const FixedBSolution at = SolveAtFixedB(pts, w, b);
     if (!at.ok) continue;
     if (at.chi2 < best_rss) { best_rss = at.chi2; best = {at.yf, at.ynf, std::log(b)}; }
   }
@@ -63,12 +63,12 @@ std::array<double, 3> scan_seed(const std::vector<CombinationPoint>& pts,
 
 // Where the profile crosses `threshold` between b_in (below it) and b_out (above it):
 // bisection in log b.
-double profile_crossing(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b_in,
+double ProfileCrossing(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b_in,
                         double b_out, double threshold) {
   double lo = std::log(b_in), hi = std::log(b_out);
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (combination_profile_chi2(pts, w, std::exp(mid)) <= threshold ? lo : hi) = mid;
+    (CombinationProfileChi2(pts, w, std::exp(mid)) <= threshold ? lo : hi) = mid;
   }
   return std::exp(0.5 * (lo + hi));
 }
@@ -76,17 +76,17 @@ double profile_crossing(const std::vector<CombinationPoint>& pts, const std::vec
 // The 95 % profile interval of b (CombinationFit::b_profile_low/high): walk out
 // from the fitted b on a log grid of 1 % steps until the profile passes the
 // threshold, then bisect; a side that never passes it before 1e-3 or 1e3 is NaN.
-void set_profile_interval(CombinationFit& fit, const std::vector<CombinationPoint>& pts, const std::vector<double>& w,
+void SetProfileInterval(CombinationFit& fit, const std::vector<CombinationPoint>& pts, const std::vector<double>& w,
                           double scale) {
   constexpr double kChi2OneDof95 = 3.841459;
   constexpr double kStep = 1.01, kBMin = 1e-3, kBMax = 1e3;
   const double b_fit = fit.b.value;
-  const double chi2_min = combination_profile_chi2(pts, w, b_fit);
+  const double chi2_min = CombinationProfileChi2(pts, w, b_fit);
   const double threshold = chi2_min + kChi2OneDof95 * scale;
   auto walk = [&](double direction_step) {
     double inside = b_fit;
     for (double b = b_fit * direction_step; b >= kBMin && b <= kBMax; b *= direction_step) {
-      if (combination_profile_chi2(pts, w, b) > threshold) return profile_crossing(pts, w, inside, b, threshold);
+      if (CombinationProfileChi2(pts, w, b) > threshold) return ProfileCrossing(pts, w, inside, b, threshold);
       inside = b;
     }
     return kNaN;
@@ -98,16 +98,16 @@ void set_profile_interval(CombinationFit& fit, const std::vector<CombinationPoin
 
 }  // namespace
 
-double combination_profile_chi2(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b) {
-  return solve_at_fixed_b(pts, w, b).chi2;  // INFINITY where singular
+double CombinationProfileChi2(const std::vector<CombinationPoint>& pts, const std::vector<double>& w, double b) {
+  return SolveAtFixedB(pts, w, b).chi2;  // INFINITY where singular
 }
 
 double CombinationLaw::operator()(double chi) const {
-  const double g = combination_weight(chi, b);
+  const double g = CombinationWeight(chi, b);
   return frictional * g + frictionless * (1 - g);
 }
 
-CombinationFit fit_combination(const std::string& quantity,
+CombinationFit FitCombination(const std::string& quantity,
                                const std::vector<CombinationPoint>& points, Loss loss,
                                double loss_scale) {
   CombinationFit fit;
@@ -124,7 +124,7 @@ CombinationFit fit_combination(const std::string& quantity,
   std::vector<double> w(points.size(), 1.0);
   if (weighted)
     for (std::size_t j = 0; j < points.size(); ++j) w[j] = 1 / (points[j].err * points[j].err);
-  auto seed = scan_seed(points, w);
+  auto seed = ScanSeed(points, w);
   double sigma_unweighted = 1.0;
   if (!weighted) {
     double rss = 0;
@@ -139,11 +139,11 @@ CombinationFit fit_combination(const std::string& quantity,
   for (const auto& pt : points) {
     auto* cost = new ceres::AutoDiffCostFunction<CombinationResidual, 1, kParams>(
         new CombinationResidual{pt.chi, pt.y, weighted ? pt.err : sigma_unweighted});
-    problem.AddResidualBlock(cost, make_loss(loss, loss_scale), p);
+    problem.AddResidualBlock(cost, MakeLoss(loss, loss_scale), p);
   }
   ceres::Solver::Summary summary;
-  ceres::Solve(small_problem_options(), &problem, &summary);
-  fit.solver = make_report(summary, n, kParams, weighted);
+  ceres::Solve(SmallProblemOptions(), &problem, &summary);
+  fit.solver = MakeReport(summary, n, kParams, weighted);
   const double b = std::exp(p[2]);
   fit.frictional.value = p[0];
   fit.frictionless.value = p[1];
@@ -153,13 +153,13 @@ CombinationFit fit_combination(const std::string& quantity,
     fit.reason = std::move(why);
     return fit;
   };
-  if (!converged(fit.solver))
+  if (!Converged(fit.solver))
     return undetermined(fmt::format("solver did not converge: {} ({})", fit.solver.termination,
                                     fit.solver.message));
   std::vector<double> cov;
-  if (!block_covariance(problem, p, kParams, cov))
+  if (!BlockCovariance(problem, p, kParams, cov))
     return undetermined("covariance rank-deficient: chi values do not separate y_f, y_nf and b");
-  const double scale = covariance_scale(fit.solver);
+  const double scale = CovarianceScale(fit.solver);
   // (y_f, y_nf, beta) -> (y_f, y_nf, b): db/dbeta = b.
   const double jac[3] = {1, 1, b};
   fit.covariance.assign(9, 0.0);
@@ -175,14 +175,14 @@ CombinationFit fit_combination(const std::string& quantity,
     // The chi^2 Ceres minimised: weights 1/err^2, or 1/sigma_unweighted^2.
     std::vector<double> chi2_weights(points.size(), 1.0 / (sigma_unweighted * sigma_unweighted));
     if (weighted) chi2_weights = w;
-    set_profile_interval(fit, points, chi2_weights, scale);
+    SetProfileInterval(fit, points, chi2_weights, scale);
   }
   return fit;
 }
 
-CombinationFit fit_combination_with_systematics(const std::string& quantity,
+CombinationFit FitCombinationWithSystematics(const std::string& quantity,
                                                 const std::vector<CombinationPoint>& points) {
-  CombinationFit fit = fit_combination(quantity, points, Loss::none, 1.0);
+  CombinationFit fit = FitCombination(quantity, points, Loss::none, 1.0);
   if (!fit.determined) return fit;
   double spread = -1;
   auto consider = [&](const CombinationFit& variant) {
@@ -191,26 +191,26 @@ CombinationFit fit_combination_with_systematics(const std::string& quantity,
     return variant.b.value;
   };
   std::vector<CombinationPoint> unweighted = points;
-  for (auto& p : unweighted) p.err = kNaN;  // no errors: equal weights (fit_combination)
-  fit.b_unweighted = consider(fit_combination(quantity, unweighted, Loss::none, 1.0));
+  for (auto& p : unweighted) p.err = kNaN;  // no errors: equal weights (FitCombination)
+  fit.b_unweighted = consider(FitCombination(quantity, unweighted, Loss::none, 1.0));
   for (std::size_t drop = 0; drop < points.size(); ++drop) {
     std::vector<CombinationPoint> rest;
     for (std::size_t j = 0; j < points.size(); ++j)
       if (j != drop) rest.push_back(points[j]);
-    fit.b_leave_one_out.push_back(consider(fit_combination(quantity, rest, Loss::none, 1.0)));
+    fit.b_leave_one_out.push_back(consider(FitCombination(quantity, rest, Loss::none, 1.0)));
   }
   fit.b_systematic = spread >= 0 ? spread : kNaN;
   return fit;
 }
 
-nlohmann::json to_json(const CombinationFit& fit) {
+nlohmann::json ToJson(const CombinationFit& fit) {
   nlohmann::json j;
   j["quantity"] = fit.quantity;
   j["determined"] = fit.determined;
   if (fit.determined) {
-    j["frictional"] = to_json(fit.frictional);
-    j["frictionless"] = to_json(fit.frictionless);
-    j["b"] = to_json(fit.b);
+    j["frictional"] = ToJson(fit.frictional);
+    j["frictionless"] = ToJson(fit.frictionless);
+    j["b"] = ToJson(fit.b);
     j["covariance_f_nf_b"] = fit.covariance;
     if (fit.b_profile_computed) {
       auto bound = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
@@ -230,7 +230,7 @@ nlohmann::json to_json(const CombinationFit& fit) {
   } else {
     j["reason"] = fit.reason;
   }
-  j["solver"] = to_json(fit.solver);
+  j["solver"] = ToJson(fit.solver);
   return j;
 }
 

@@ -30,7 +30,7 @@ struct DivergenceResidual {
 struct Seed {
   double log_k = 0, m = 2, u = std::log(0.01), rss = INFINITY;
 };
-Seed scan_seed(const std::vector<double>& phi, const std::vector<double>& log_eta,
+Seed ScanSeed(const std::vector<double>& phi, const std::vector<double>& log_eta,
                const std::vector<double>& w, double max_phi) {
   Seed best;
   for (int i = 0; i <= 60; ++i) {
@@ -57,13 +57,13 @@ Seed scan_seed(const std::vector<double>& phi, const std::vector<double>& log_et
 
 }  // namespace
 
-double effective_sigma_log_eta(double sigma_log_eta, double phi_err, double m, double gap) {
+double EffectiveSigmaLogEta(double sigma_log_eta, double phi_err, double m, double gap) {
   if (!(phi_err > 0) || !std::isfinite(phi_err) || !(gap > 0)) return sigma_log_eta;
   const double slope = m / gap;  // |d log eta / d phi| of Eq. eta-phi
   return std::sqrt(sigma_log_eta * sigma_log_eta + slope * slope * phi_err * phi_err);
 }
 
-double divergence_log_eta(double phi, double phic, double log_k, double m) {
+double DivergenceLogEta(double phi, double phic, double log_k, double m) {
   return log_k - m * std::log(phic - phi);
 }
 
@@ -75,7 +75,7 @@ struct LogPoints {
   bool weighted = true;  // every point has a positive, finite relative error of eta
 };
 
-LogPoints log_points(const std::vector<DivergencePoint>& points) {
+LogPoints LogPointsOf(const std::vector<DivergencePoint>& points) {
   LogPoints d;
   for (const auto& p : points) {
     assert(p.eta > 0 && "the table reader rejects non-positive eta");
@@ -92,7 +92,7 @@ LogPoints log_points(const std::vector<DivergencePoint>& points) {
 // Solves for p = (log k, m, u) from the seed in p; with phi errors, repeats with
 // the effective variance of each point until m settles. One problem per solve:
 // its residuals hold the weights, and the last one (returned) gives the covariance.
-std::unique_ptr<ceres::Problem> solve_divergence(const LogPoints& d, const std::vector<DivergencePoint>& points,
+std::unique_ptr<ceres::Problem> SolveDivergence(const LogPoints& d, const std::vector<DivergencePoint>& points,
                                                  double max_phi, bool with_phi_errors,
                                                  const DivergenceOptions& options, double* p,
                                                  ceres::Solver::Summary* summary, int* solves) {
@@ -102,16 +102,16 @@ std::unique_ptr<ceres::Problem> solve_divergence(const LogPoints& d, const std::
     if (solve > 0) {
       const double gap_now = std::exp(p[2]);
       for (std::size_t j = 0; j < d.phi.size(); ++j)
-        sigma_used[j] = effective_sigma_log_eta(d.sigma[j], points[j].phi_err, p[1], max_phi + gap_now - d.phi[j]);
+        sigma_used[j] = EffectiveSigmaLogEta(d.sigma[j], points[j].phi_err, p[1], max_phi + gap_now - d.phi[j]);
     }
     const double m_before = p[1];
     problem = std::make_unique<ceres::Problem>();
     for (std::size_t j = 0; j < d.phi.size(); ++j) {
       auto* cost = new ceres::AutoDiffCostFunction<DivergenceResidual, 1, kParams>(
           new DivergenceResidual{d.phi[j], d.log_eta[j], sigma_used[j], max_phi});
-      problem->AddResidualBlock(cost, make_loss(options.loss, options.loss_scale), p);
+      problem->AddResidualBlock(cost, MakeLoss(options.loss, options.loss_scale), p);
     }
-    ceres::Solve(small_problem_options(), problem.get(), summary);
+    ceres::Solve(SmallProblemOptions(), problem.get(), summary);
     *solves = solve + 1;
     if (solve > 0 && std::abs(p[1] - m_before) <= 1e-6 * std::max(1.0, std::abs(p[1]))) break;
   }
@@ -120,14 +120,14 @@ std::unique_ptr<ceres::Problem> solve_divergence(const LogPoints& d, const std::
 
 // Fills the covariance of (phic, log k, m) and the standard errors from the last
 // solve's problem; returns why they are not determined, or an empty string.
-std::string set_standard_errors(GroupFit& fit, ceres::Problem& problem, double* p, double gap,
+std::string SetStandardErrors(GroupFit& fit, ceres::Problem& problem, double* p, double gap,
                                 const DivergenceOptions& options) {
   std::vector<double> cov;
-  if (!block_covariance(problem, p, kParams, cov))
+  if (!BlockCovariance(problem, p, kParams, cov))
     return "covariance rank-deficient: phic, k and m are not separately determined";
   // Ceres assumes unit-variance residuals: scale by the residual variance
-  // without data errors, by the Birge ratio with them (covariance_scale).
-  const double scale = covariance_scale(fit.solver);
+  // without data errors, by the Birge ratio with them (CovarianceScale).
+  const double scale = CovarianceScale(fit.solver);
   for (double& c : cov) c *= scale;
   // Map (log k, m, u) -> (phic, log k, m): d phic / d u = exp(u) = gap.
   const double jac[3][3] = {{0, 0, gap}, {1, 0, 0}, {0, 1, 0}};
@@ -159,12 +159,12 @@ std::string set_standard_errors(GroupFit& fit, ceres::Problem& problem, double* 
 // fitted: an outlier such as eta = 1e308 or an eta_err of 1e-300 (whose residual
 // overflows) stops the solver, and the user needs its row, not only its group.
 // Residuals are in units of each point's error, or of log eta without errors.
-std::string worst_point(const LogPoints& d, const std::vector<DivergencePoint>& points, double max_phi,
+std::string WorstPoint(const LogPoints& d, const std::vector<DivergencePoint>& points, double max_phi,
                         const double* p) {
   std::size_t worst = points.size();
   double worst_r = -1;
   for (std::size_t j = 0; j < points.size(); ++j) {
-    double r = std::abs(d.log_eta[j] - divergence_log_eta(d.phi[j], max_phi + std::exp(p[2]), p[0], p[1]));
+    double r = std::abs(d.log_eta[j] - DivergenceLogEta(d.phi[j], max_phi + std::exp(p[2]), p[0], p[1]));
     if (d.weighted) r /= d.sigma[j];
     if (!std::isfinite(r)) r = INFINITY;  // an overflowed residual is the worst
     if (r > worst_r) worst_r = r, worst = j;
@@ -180,7 +180,7 @@ std::string worst_point(const LogPoints& d, const std::vector<DivergencePoint>& 
 
 }  // namespace
 
-GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
+GroupFit FitDivergence(const std::string& label, double chi, double chi_err,
                         const std::vector<DivergencePoint>& points,
                         const DivergenceOptions& options) {
   GroupFit fit;
@@ -194,7 +194,7 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
     fit.reason = fmt::format("{} points, fewer than parameters+1 = {}", fit.points, kParams + 1);
     return fit;
   }
-  LogPoints d = log_points(points);
+  LogPoints d = LogPointsOf(points);
   const std::vector<double>& phi = d.phi;
   const std::vector<double>& log_eta = d.log_eta;
   const bool weighted = d.weighted;
@@ -214,7 +214,7 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
         return fit;
       }
     }
-  const Seed seed = scan_seed(phi, log_eta, w, fit.max_phi);
+  const Seed seed = ScanSeed(phi, log_eta, w, fit.max_phi);
   if (!weighted) {
     // Without data errors, normalise residuals by the seed's RMS so that the
     // robust-loss scale means "so many typical residuals"; the covariance is
@@ -231,9 +231,9 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   double p[kParams] = {seed.log_k, seed.m, seed.u};
   ceres::Solver::Summary summary;
   std::unique_ptr<ceres::Problem> problem =
-      solve_divergence(d, points, fit.max_phi, with_phi_errors, options, p, &summary, &fit.solves);
+      SolveDivergence(d, points, fit.max_phi, with_phi_errors, options, p, &summary, &fit.solves);
   fit.phi_errors_used = with_phi_errors;
-  fit.solver = make_report(summary, fit.points, kParams, weighted);
+  fit.solver = MakeReport(summary, fit.points, kParams, weighted);
 
   const double gap = std::exp(p[2]);
   const double phic = fit.max_phi + gap;
@@ -243,7 +243,7 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
   fit.m.value = p[1];
   double ss = 0;
   for (std::size_t j = 0; j < phi.size(); ++j) {
-    const double r = log_eta[j] - divergence_log_eta(phi[j], phic, p[0], p[1]);
+    const double r = log_eta[j] - DivergenceLogEta(phi[j], phic, p[0], p[1]);
     ss += r * r;
   }
   fit.residual_rms_log_eta = std::sqrt(ss / fit.points);
@@ -254,40 +254,40 @@ GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
     fit.phic.err = fit.k.err = fit.m.err = fit.log_k.err = kNaN;
     return fit;
   };
-  if (!converged(fit.solver))
+  if (!Converged(fit.solver))
     return undetermined(fmt::format("solver did not converge: {} ({}){}", fit.solver.termination,
-                                    fit.solver.message, worst_point(d, points, fit.max_phi, p)));
+                                    fit.solver.message, WorstPoint(d, points, fit.max_phi, p)));
   if (gap < options.min_gap)
     return undetermined(fmt::format("phic sits on its bound max(phi) = {:.6g} (gap {:.3g} < {:.3g})",
                                     fit.max_phi, gap, options.min_gap));
   if (phic > options.max_phic)
     return undetermined(fmt::format("phic = {:.6g} above {:.3g}: data too far from the divergence",
                                     phic, options.max_phic));
-  if (std::string why = set_standard_errors(fit, *problem, p, gap, options); !why.empty())
+  if (std::string why = SetStandardErrors(fit, *problem, p, gap, options); !why.empty())
     return undetermined(std::move(why));
   fit.determined = true;
   fit.reason.clear();
   return fit;
 }
 
-nlohmann::json to_json(const GroupFit& g) {
+nlohmann::json ToJson(const GroupFit& g) {
   nlohmann::json j;
   j["group"] = g.label;
-  j["chi"] = to_json(Estimate{g.chi, g.chi_err});
+  j["chi"] = ToJson(Estimate{g.chi, g.chi_err});
   j["points"] = g.points;
   j["max_phi"] = std::isfinite(g.max_phi) ? nlohmann::json(g.max_phi) : nlohmann::json(nullptr);
   j["determined"] = g.determined;
   if (g.determined) {
-    j["phic"] = to_json(g.phic);
-    j["k"] = to_json(g.k);
-    j["log_k"] = to_json(g.log_k);
-    j["m"] = to_json(g.m);
+    j["phic"] = ToJson(g.phic);
+    j["k"] = ToJson(g.k);
+    j["log_k"] = ToJson(g.log_k);
+    j["m"] = ToJson(g.m);
     j["covariance_phic_logk_m"] = g.covariance;
   } else {
     j["reason"] = g.reason;
   }
   j["residual_rms_log_eta"] = std::isfinite(g.residual_rms_log_eta) ? nlohmann::json(g.residual_rms_log_eta) : nlohmann::json(nullptr);
-  j["solver"] = to_json(g.solver);
+  j["solver"] = ToJson(g.solver);
   j["phi_errors"] = g.phi_errors_used ? "effective variance: sigma_eff^2 = sigma_log_eta^2 + (m/(phic-phi))^2 phi_err^2"
                                       : "not used";
   j["solves"] = g.solves;

@@ -8,14 +8,14 @@
 
 namespace dst::fitter {
 
-Loss parse_loss(const std::string& name) {
+Loss ParseLoss(const std::string& name) {
   if (name == "none" || name.empty()) return Loss::none;
   if (name == "huber") return Loss::huber;
   if (name == "cauchy") return Loss::cauchy;
   throw std::invalid_argument("loss: '" + name + "' is not one of none, huber, cauchy");
 }
 
-std::string loss_name(Loss loss) {
+std::string LossName(Loss loss) {
   switch (loss) {
     case Loss::none: return "none";
     case Loss::huber: return "huber";
@@ -24,7 +24,7 @@ std::string loss_name(Loss loss) {
   return "none";
 }
 
-ceres::LossFunction* make_loss(Loss loss, double scale) {
+ceres::LossFunction* MakeLoss(Loss loss, double scale) {
   switch (loss) {
     case Loss::none: return nullptr;
     case Loss::huber: return new ceres::HuberLoss(scale);
@@ -33,7 +33,7 @@ ceres::LossFunction* make_loss(Loss loss, double scale) {
   return nullptr;
 }
 
-ceres::Solver::Options small_problem_options() {
+ceres::Solver::Options SmallProblemOptions() {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 500;
@@ -46,7 +46,7 @@ ceres::Solver::Options small_problem_options() {
   return options;
 }
 
-SolverReport make_report(const ceres::Solver::Summary& summary, int points, int parameters,
+SolverReport MakeReport(const ceres::Solver::Summary& summary, int points, int parameters,
                          bool weighted) {
   SolverReport r;
   r.termination = ceres::TerminationTypeToString(summary.termination_type);
@@ -60,16 +60,16 @@ SolverReport make_report(const ceres::Solver::Summary& summary, int points, int 
   return r;
 }
 
-bool converged(const SolverReport& report) { return report.termination == "CONVERGENCE"; }
+bool Converged(const SolverReport& report) { return report.termination == "CONVERGENCE"; }
 
-double covariance_scale(SolverReport& report) {
+double CovarianceScale(SolverReport& report) {
   double scale = report.reduced_chi2;
   if (report.weighted) scale = std::isfinite(report.reduced_chi2) ? std::max(1.0, report.reduced_chi2) : 1.0;
   report.error_scale = std::sqrt(scale);
   return scale;
 }
 
-bool block_covariance(ceres::Problem& problem, double* block, int n, std::vector<double>& cov) {
+bool BlockCovariance(ceres::Problem& problem, double* block, int n, std::vector<double>& cov) {
   // A rank-deficient covariance is an expected outcome here, reported as
   // "not determined"; silence glog's ERROR line about it.
   FLAGS_minloglevel = google::GLOG_FATAL;
@@ -92,20 +92,20 @@ bool block_covariance(ceres::Problem& problem, double* block, int n, std::vector
   return true;
 }
 
-static nlohmann::json number_or_null(double x) {
+static nlohmann::json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
-nlohmann::json to_json(const Estimate& e) {
-  return {{"value", number_or_null(e.value)}, {"err", number_or_null(e.err)}};
+nlohmann::json ToJson(const Estimate& e) {
+  return {{"value", NumberOrNull(e.value)}, {"err", NumberOrNull(e.err)}};
 }
 
-nlohmann::json to_json(const SolverReport& r) {
+nlohmann::json ToJson(const SolverReport& r) {
   return {{"termination", r.termination}, {"message", r.message},
-          {"iterations", r.iterations},   {"final_cost", number_or_null(r.final_cost)},
+          {"iterations", r.iterations},   {"final_cost", NumberOrNull(r.final_cost)},
           {"points", r.points},           {"parameters", r.parameters},
-          {"weighted", r.weighted},       {"reduced_chi2", number_or_null(r.reduced_chi2)},
-          {"error_scale", number_or_null(r.error_scale)}};
+          {"weighted", r.weighted},       {"reduced_chi2", NumberOrNull(r.reduced_chi2)},
+          {"error_scale", NumberOrNull(r.error_scale)}};
 }
 
 }  // namespace dst::fitter

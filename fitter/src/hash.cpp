@@ -8,7 +8,7 @@
 
 namespace dst::fitter {
 
-std::uint64_t fnv1a64(std::string_view bytes) {
+std::uint64_t Fnv1a64(std::string_view bytes) {
   // Offset basis and prime from the FNV specification (Fowler, Noll, Vo).
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   for (unsigned char byte : bytes) {
@@ -18,14 +18,14 @@ std::uint64_t fnv1a64(std::string_view bytes) {
   return hash;
 }
 
-std::string fnv1a64_hex(std::string_view bytes) { return fmt::format("{:016x}", fnv1a64(bytes)); }
+std::string Fnv1a64Hex(std::string_view bytes) { return fmt::format("{:016x}", Fnv1a64(bytes)); }
 
-std::string file_fnv1a64_hex(const std::string& path) {
+std::string FileFnv1a64Hex(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("{}:1:1: file: cannot open for hashing", path));
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  return fnv1a64_hex(buffer.str());
+  return Fnv1a64Hex(buffer.str());
 }
 
 }  // namespace dst::fitter

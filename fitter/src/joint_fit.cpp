@@ -16,8 +16,8 @@ constexpr int kParams = 9;
 constexpr int kPhic = 0, kK = 3, kM = 6;
 
 template <typename T>
-T law(const T* p, int offset, double chi) {
-  const T g = combination_weight(chi, T(exp(p[offset + 2])));
+T JointLaw(const T* p, int offset, double chi) {
+  const T g = CombinationWeight(chi, T(exp(p[offset + 2])));
   return p[offset] * g + p[offset + 1] * (T(1.0) - g);
 }
 
@@ -25,7 +25,7 @@ struct JointResidual {
   double chi, phi, log_eta, sigma;
   template <typename T>
   bool operator()(const T* p, T* residual) const {
-    const T phic = law(p, kPhic, chi), k = law(p, kK, chi), m = law(p, kM, chi);
+    const T phic = JointLaw(p, kPhic, chi), k = JointLaw(p, kK, chi), m = JointLaw(p, kM, chi);
     // Outside the model's domain: tell Ceres the step is infeasible instead of
     // returning the NaN of log(negative).
     if (!(phic - phi > T(0.0)) || !(k > T(0.0))) return false;
@@ -34,7 +34,7 @@ struct JointResidual {
   }
 };
 
-CombinationFit unpack(const char* name, const double* p, int offset, const std::vector<double>& cov,
+CombinationFit Unpack(const char* name, const double* p, int offset, const std::vector<double>& cov,
                       double scale) {
   CombinationFit f;
   f.quantity = name;
@@ -57,7 +57,7 @@ CombinationFit unpack(const char* name, const double* p, int offset, const std::
 
 }  // namespace
 
-JointFit fit_joint(const std::vector<GroupData>& groups, const std::vector<GroupFit>& group_fits,
+JointFit FitJoint(const std::vector<GroupData>& groups, const std::vector<GroupFit>& group_fits,
                    const CombinationSet& seed, const BinaryFitOptions& options) {
   JointFit fit;
   double p[kParams] = {seed.phic.frictional.value, seed.phic.frictionless.value, std::log(seed.phic.b.value),
@@ -69,7 +69,7 @@ JointFit fit_joint(const std::vector<GroupData>& groups, const std::vector<Group
   for (std::size_t g = 0; g < groups.size(); ++g) {
     double max_phi = 0;
     for (const auto& pt : groups[g].points) max_phi = std::max(max_phi, pt.phi);
-    deficit = std::max(deficit, max_phi - law(p, kPhic, group_fits[g].chi));
+    deficit = std::max(deficit, max_phi - JointLaw(p, kPhic, group_fits[g].chi));
   }
   if (deficit >= 0) {
     p[kPhic] += deficit + 1e-4;
@@ -104,37 +104,37 @@ JointFit fit_joint(const std::vector<GroupData>& groups, const std::vector<Group
       const auto& gf = group_fits[g];
       double sigma = weighted ? pt.eta_err / pt.eta : pooled_sigma;
       if (weighted && options.divergence.use_phi_errors && gf.determined)
-        sigma = effective_sigma_log_eta(sigma, pt.phi_err, gf.m.value, gf.phic.value - pt.phi);
+        sigma = EffectiveSigmaLogEta(sigma, pt.phi_err, gf.m.value, gf.phic.value - pt.phi);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JointResidual, 1, kParams>(
                                    new JointResidual{group_fits[g].chi, pt.phi, std::log(pt.eta), sigma}),
-                               make_loss(options.loss, options.loss_scale), p);
+                               MakeLoss(options.loss, options.loss_scale), p);
       ++n;
     }
   }
   ceres::Solver::Summary summary;
-  ceres::Solve(small_problem_options(), &problem, &summary);
-  fit.solver = make_report(summary, n, kParams, weighted);
+  ceres::Solve(SmallProblemOptions(), &problem, &summary);
+  fit.solver = MakeReport(summary, n, kParams, weighted);
   auto fail = [&](std::string why) {
     fit.determined = false;
     fit.reason = std::move(why);
     return fit;
   };
   if (n < kParams + 1) return fail(fmt::format("{} points, fewer than parameters+1 = {}", n, kParams + 1));
-  if (!converged(fit.solver))
+  if (!Converged(fit.solver))
     return fail(fmt::format("solver did not converge: {} ({})", fit.solver.termination, fit.solver.message));
   for (std::size_t g = 0; g < groups.size(); ++g) {
     double max_phi = 0;
     for (const auto& pt : groups[g].points) max_phi = std::max(max_phi, pt.phi);
-    if (law(p, kPhic, group_fits[g].chi) - max_phi < options.divergence.min_gap)
+    if (JointLaw(p, kPhic, group_fits[g].chi) - max_phi < options.divergence.min_gap)
       return fail(fmt::format("phic(chi) sits on the largest phi of group {}", groups[g].label));
   }
   std::vector<double> cov;
-  if (!block_covariance(problem, p, kParams, cov))
+  if (!BlockCovariance(problem, p, kParams, cov))
     return fail("covariance rank-deficient: the groups do not separate the nine parameters");
-  const double scale = covariance_scale(fit.solver);
-  fit.laws.phic = unpack("phic", p, kPhic, cov, scale);
-  fit.laws.k = unpack("k", p, kK, cov, scale);
-  fit.laws.m = unpack("m", p, kM, cov, scale);
+  const double scale = CovarianceScale(fit.solver);
+  fit.laws.phic = Unpack("phic", p, kPhic, cov, scale);
+  fit.laws.k = Unpack("k", p, kK, cov, scale);
+  fit.laws.m = Unpack("m", p, kM, cov, scale);
   // All nine in (y_f, y_nf, b): b = exp(beta) at offsets 2, 5, 8.
   fit.covariance.assign(kParams * kParams, 0.0);
   double jac[kParams];

@@ -3,7 +3,7 @@
 // whose models are functors `template <T> T operator()(const T* p, const Sample&)`.
 //
 // Residuals are (y - model) / err. Without data errors (err NaN) every residual
-// is divided by 1. The covariance is scaled by covariance_scale (estimate.hpp),
+// is divided by 1. The covariance is scaled by CovarianceScale (estimate.hpp),
 // because ceres::Covariance assumes unit-variance residuals.
 #pragma once
 
@@ -29,7 +29,7 @@ struct SmallFit {
   std::string problem() const {
     if (solver.points < solver.parameters + 1)
       return fmt::format("{} points, fewer than parameters+1 = {}", solver.points, solver.parameters + 1);
-    if (!converged(solver)) return fmt::format("solver did not converge: {} ({})", solver.termination, solver.message);
+    if (!Converged(solver)) return fmt::format("solver did not converge: {} ({})", solver.termination, solver.message);
     if (!covariance_ok) return "covariance rank-deficient";
     return {};
   }
@@ -50,7 +50,7 @@ struct ModelResidual {
 };
 
 template <int N, typename Model, typename Sample>
-SmallFit<N> least_squares(const Model& model, const std::vector<Sample>& samples,
+SmallFit<N> LeastSquares(const Model& model, const std::vector<Sample>& samples,
                           const std::vector<double>& y, const std::vector<double>& err,
                           const std::array<double, N>& seed, const std::vector<int>& constant = {},
                           Loss loss = Loss::none, double loss_scale = 1.0) {
@@ -68,16 +68,16 @@ SmallFit<N> least_squares(const Model& model, const std::vector<Sample>& samples
     using Residual = ModelResidual<Model, Sample>;
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 1, N>(
                                  new Residual{&model, samples[i], y[i], weighted ? err[i] : 1.0}),
-                             make_loss(loss, loss_scale), fit.p.data());
+                             MakeLoss(loss, loss_scale), fit.p.data());
   }
   if (!constant.empty()) problem.SetManifold(fit.p.data(), new ceres::SubsetManifold(N, constant));
   ceres::Solver::Summary summary;
-  ceres::Solve(small_problem_options(), &problem, &summary);
-  fit.solver = make_report(summary, n, free_parameters, weighted);
-  if (!converged(fit.solver)) return fit;
+  ceres::Solve(SmallProblemOptions(), &problem, &summary);
+  fit.solver = MakeReport(summary, n, free_parameters, weighted);
+  if (!Converged(fit.solver)) return fit;
   std::vector<double> cov;
-  if (!block_covariance(problem, fit.p.data(), N, cov)) return fit;
-  const double scale = covariance_scale(fit.solver);
+  if (!BlockCovariance(problem, fit.p.data(), N, cov)) return fit;
+  const double scale = CovarianceScale(fit.solver);
   for (double& c : cov) c *= scale;
   fit.covariance = cov;
   fit.covariance_ok = true;

@@ -25,8 +25,8 @@ struct PhiModel {
   template <typename T>
   T operator()(const T* p, const ChiJ& s) const {
     using std::exp;
-    const T g_kprime = combination_weight(s.chi, T(exp(p[2])));
-    const T g_phic = combination_weight(s.chi, T(exp(p[5])));
+    const T g_kprime = CombinationWeight(s.chi, T(exp(p[2])));
+    const T g_phic = CombinationWeight(s.chi, T(exp(p[5])));
     const T kprime = p[0] * g_kprime + p[1] * (T(1.0) - g_kprime);
     const T phic = p[3] * g_phic + p[4] * (T(1.0) - g_phic);
     return phic + kprime * exp(p[6] * std::log(s.J));
@@ -35,7 +35,7 @@ struct PhiModel {
 
 // For fixed exponents the model is linear in (k'_f, k'_nf[, phic_f, phic_nf]):
 // scan the exponents and solve the linear problem to seed the fit.
-std::array<double, kParams> seed_phi(const std::vector<ChiJ>& s, const std::vector<double>& phi,
+std::array<double, kParams> SeedPhi(const std::vector<ChiJ>& s, const std::vector<double>& phi,
                                      const PhiFitOptions& o) {
   std::array<double, kParams> best{-0.5, -0.5, 0.0, 0.8, 0.8, 0.0, o.exponent};
   if (o.fixed_phic) best = {-0.5, -0.5, 0.0, o.fixed_phic->frictional, o.fixed_phic->frictionless,
@@ -51,14 +51,14 @@ std::array<double, kParams> seed_phi(const std::vector<ChiJ>& s, const std::vect
         Eigen::MatrixXd A(s.size(), cols);
         Eigen::VectorXd y(s.size());
         for (std::size_t i = 0; i < s.size(); ++i) {
-          const double g = combination_weight(s[i].chi, b_kp), je = std::pow(s[i].J, e);
+          const double g = CombinationWeight(s[i].chi, b_kp), je = std::pow(s[i].J, e);
           A(i, 0) = g * je;
           A(i, 1) = (1 - g) * je;
           y(i) = phi[i];
           if (o.fixed_phic) {
             y(i) -= (*o.fixed_phic)(s[i].chi);
           } else {
-            const double h = combination_weight(s[i].chi, b_pc);
+            const double h = CombinationWeight(s[i].chi, b_pc);
             A(i, 2) = h;
             A(i, 3) = 1 - h;
           }
@@ -77,7 +77,7 @@ std::array<double, kParams> seed_phi(const std::vector<ChiJ>& s, const std::vect
 //   phi_i - phic(chi_i) = sum_j hat_j(chi_i) k'_j J_i^e,
 // hat_j the piecewise-linear hat functions on kKprimeKnots. Errors scaled by
 // sqrt(reduced chi2), as the other fits do, so a poor model widens them.
-ChiLaw fit_kprime_piecewise(const std::vector<ChiJ>& s, const std::vector<double>& phi,
+ChiLaw FitKprimePiecewise(const std::vector<ChiJ>& s, const std::vector<double>& phi,
                             const std::vector<double>& err, const CombinationLaw& phic, double e,
                             SolverReport& report, std::string& problem) {
   constexpr int kKnots = static_cast<int>(std::size(kKprimeKnots));
@@ -112,11 +112,11 @@ ChiLaw fit_kprime_piecewise(const std::vector<ChiJ>& s, const std::vector<double
   const double rss = (A * c - y).squaredNorm();
   report.final_cost = 0.5 * rss;
   report.reduced_chi2 = rss / (n - kKnots);
-  const double scale = covariance_scale(report);
+  const double scale = CovarianceScale(report);
   const Eigen::MatrixXd cov = (A.transpose() * A).inverse() * scale;
   std::vector<ChiLawKnot> knots;
   for (int j = 0; j < kKnots; ++j) knots.push_back({kKprimeKnots[j], c(j), std::sqrt(cov(j, j))});
-  ChiLaw law = interpolated_law(std::move(knots), "");
+  ChiLaw law = InterpolatedLaw(std::move(knots), "");
   law.source = "clm_piecewise_linear";
   law.covariance.assign(kKnots * kKnots, 0.0);
   for (int a = 0; a < kKnots; ++a)
@@ -126,7 +126,7 @@ ChiLaw fit_kprime_piecewise(const std::vector<ChiJ>& s, const std::vector<double
 
 }  // namespace
 
-PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options) {
+PhiFit FitPhi(const std::vector<ClmRow>& rows, const PhiFitOptions& options) {
   PhiFit out;
   out.phic_source = options.fixed_phic ? "binary" : "clm";
   out.exponent_fitted = options.fit_exponent;
@@ -140,7 +140,7 @@ PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options) {
   std::vector<int> constant;
   if (options.fixed_phic) constant = {3, 4, 5};
   if (!options.fit_exponent) constant.push_back(6);
-  const auto fit = least_squares<kParams>(PhiModel{}, samples, phi, err, seed_phi(samples, phi, options), constant);
+  const auto fit = LeastSquares<kParams>(PhiModel{}, samples, phi, err, SeedPhi(samples, phi, options), constant);
   out.solver = fit.solver;
   const double b_kp = std::exp(fit.p[2]), b_pc = std::exp(fit.p[5]);
   out.kprime_f = {fit.p[0], fit.err(0)};
@@ -167,7 +167,7 @@ PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options) {
   } else if (options.fixed_phic) {
     SolverReport linear;
     std::string problem;
-    ChiLaw law = fit_kprime_piecewise(samples, phi, err, *options.fixed_phic, options.exponent, linear, problem);
+    ChiLaw law = FitKprimePiecewise(samples, phi, err, *options.fixed_phic, options.exponent, linear, problem);
     if (problem.empty()) {
       law.reason = fmt::format("combination k' not determined: {}", out.reason);
       out.combination_reason = out.reason;
@@ -184,33 +184,33 @@ PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options) {
   return out;
 }
 
-nlohmann::json to_json(const PhiFit& f) {
+nlohmann::json ToJson(const PhiFit& f) {
   nlohmann::json j;
   j["form"] = "phi = phic(chi_f) + kprime(chi_f) J^exponent, kprime(chi) = kprime_f chi^b_kprime + kprime_nf (1 - chi^b_kprime)";
   j["determined"] = f.determined;
   j["phic_source"] = f.phic_source;
   j["exponent_fitted"] = f.exponent_fitted;
   if (f.determined && f.kprime_law.form == ChiLawForm::interpolated) {
-    j["kprime_law"] = to_json(f.kprime_law);
+    j["kprime_law"] = ToJson(f.kprime_law);
     j["combination_reason"] = f.combination_reason;
-    j["exponent"] = to_json(f.exponent);
-    j["phic_f"] = to_json(f.phic_f);
-    j["phic_nf"] = to_json(f.phic_nf);
-    j["b_phic"] = to_json(f.b_phic);
+    j["exponent"] = ToJson(f.exponent);
+    j["phic_f"] = ToJson(f.phic_f);
+    j["phic_nf"] = ToJson(f.phic_nf);
+    j["b_phic"] = ToJson(f.b_phic);
   } else if (f.determined) {
-    j["kprime_law"] = to_json(f.kprime_law);
-    j["kprime_f"] = to_json(f.kprime_f);
-    j["kprime_nf"] = to_json(f.kprime_nf);
-    j["b_kprime"] = to_json(f.b_kprime);
-    j["exponent"] = to_json(f.exponent);
-    j["phic_f"] = to_json(f.phic_f);
-    j["phic_nf"] = to_json(f.phic_nf);
-    j["b_phic"] = to_json(f.b_phic);
+    j["kprime_law"] = ToJson(f.kprime_law);
+    j["kprime_f"] = ToJson(f.kprime_f);
+    j["kprime_nf"] = ToJson(f.kprime_nf);
+    j["b_kprime"] = ToJson(f.b_kprime);
+    j["exponent"] = ToJson(f.exponent);
+    j["phic_f"] = ToJson(f.phic_f);
+    j["phic_nf"] = ToJson(f.phic_nf);
+    j["b_phic"] = ToJson(f.b_phic);
   } else {
     j["reason"] = f.reason;
-    if (!f.exponent_fitted) j["exponent"] = to_json(f.exponent);
+    if (!f.exponent_fitted) j["exponent"] = ToJson(f.exponent);
   }
-  j["solver"] = to_json(f.solver);
+  j["solver"] = ToJson(f.solver);
   return j;
 }
 

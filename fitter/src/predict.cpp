@@ -16,7 +16,7 @@
 namespace dst::fitter {
 namespace {
 
-double number_at(const nlohmann::json& root, const std::string& dotted, const std::string& path) {
+double NumberAt(const nlohmann::json& root, const std::string& dotted, const std::string& path) {
   const nlohmann::json* node = &root;
   std::size_t start = 0;
   while (true) {
@@ -34,44 +34,44 @@ double number_at(const nlohmann::json& root, const std::string& dotted, const st
   return node->get<double>();
 }
 
-CombinationLaw law_at(const nlohmann::json& j, const std::string& prefix, const std::string& name,
+CombinationLaw LawAt(const nlohmann::json& j, const std::string& prefix, const std::string& name,
                       const std::string& path) {
-  return {number_at(j, prefix + name + "_f", path), number_at(j, prefix + name + "_nf", path),
-          number_at(j, prefix + "b_" + name, path)};
+  return {NumberAt(j, prefix + name + "_f", path), NumberAt(j, prefix + name + "_nf", path),
+          NumberAt(j, prefix + "b_" + name, path)};
 }
 
 }  // namespace
 
-PredictionModel load_prediction_model(const nlohmann::json& fit, const std::string& path) {
+PredictionModel LoadPredictionModel(const nlohmann::json& fit, const std::string& path) {
   if (fit.value("schema", "") != "dst.fit")
     throw std::invalid_argument(fmt::format("{}: key 'schema': expected \"dst.fit\"", path));
   PredictionModel m;
   if (fit.contains("laws")) {
-    auto laws = eta_laws_from_json(fit["laws"], path);
+    auto laws = EtaLawsFromJson(fit["laws"], path);
     m.phic = std::move(laws.phic);
     m.k = std::move(laws.k);
     m.m = std::move(laws.m);
   } else {
-    m.phic = law_at(fit, "", "phic", path);
-    m.k = law_at(fit, "", "k", path);
-    m.m = law_at(fit, "", "m", path);
+    m.phic = LawAt(fit, "", "phic", path);
+    m.k = LawAt(fit, "", "k", path);
+    m.m = LawAt(fit, "", "m", path);
   }
   if (fit.contains("phi_model") && fit["phi_model"].contains("kprime_law"))
-    m.kprime = chi_law_from_json(fit["phi_model"]["kprime_law"], path, "phi_model.kprime_law");
+    m.kprime = ChiLawFromJson(fit["phi_model"]["kprime_law"], path, "phi_model.kprime_law");
   else
-    m.kprime = law_at(fit, "phi_model.", "kprime", path);
-  m.phi_phic = law_at(fit, "phi_model.", "phic", path);
-  m.phi_exponent = number_at(fit, "phi_model.exponent", path);
-  m.chi = {number_at(fit, "chi_f_model.model.ln_x1", path), number_at(fit, "chi_f_model.model.p1", path),
-           number_at(fit, "chi_f_model.model.a2", path),    number_at(fit, "chi_f_model.model.c2", path),
-           number_at(fit, "chi_f_model.model.a3", path),    number_at(fit, "chi_f_model.model.c3", path)};
+    m.kprime = LawAt(fit, "phi_model.", "kprime", path);
+  m.phi_phic = LawAt(fit, "phi_model.", "phic", path);
+  m.phi_exponent = NumberAt(fit, "phi_model.exponent", path);
+  m.chi = {NumberAt(fit, "chi_f_model.model.ln_x1", path), NumberAt(fit, "chi_f_model.model.p1", path),
+           NumberAt(fit, "chi_f_model.model.a2", path),    NumberAt(fit, "chi_f_model.model.c2", path),
+           NumberAt(fit, "chi_f_model.model.a3", path),    NumberAt(fit, "chi_f_model.model.c3", path)};
   if (fit.contains("laws") && fit["laws"].contains("covariance") && !fit["laws"]["covariance"].is_null()) {
-    const std::size_t n = law_parameters(m.phic).size() + law_parameters(m.k).size() + law_parameters(m.m).size();
-    m.eta_laws_covariance = read_covariance(fit["laws"], n, fmt::format("{}: key 'laws", path));
+    const std::size_t n = LawParameters(m.phic).size() + LawParameters(m.k).size() + LawParameters(m.m).size();
+    m.eta_laws_covariance = ReadCovariance(fit["laws"], n, fmt::format("{}: key 'laws", path));
   }
   if (fit["chi_f_model"].contains("model_covariance")) {
     nlohmann::json holder{{"covariance", fit["chi_f_model"]["model_covariance"]}};
-    m.chi_covariance = read_covariance(holder, 6, fmt::format("{}: key 'chi_f_model.model_", path));
+    m.chi_covariance = ReadCovariance(holder, 6, fmt::format("{}: key 'chi_f_model.model_", path));
   }
   // `dst fit clm --binary` copies the binary phic law into phi_model: the same
   // numbers mean the same law, so a draw moves both.
@@ -114,36 +114,36 @@ class LawsDraw {
  public:
   LawsDraw(std::vector<ChiLaw PredictionModel::*> slots, const PredictionModel& model,
            const std::vector<double>& covariance)
-      : slots_(std::move(slots)), model_(model), draw_(mean(), log_b_covariance(covariance)) {}
+      : slots_(std::move(slots)), model_(model), draw_(Mean(), LogBCovariance(covariance)) {}
   void operator()(PredictionModel& into, std::mt19937_64& rng) const {
     const auto values = draw_(rng);
     std::size_t at = 0;
     for (const auto slot : slots_) {
       ChiLaw law = model_.*slot;
-      std::vector<double> v(values.begin() + at, values.begin() + at + law_parameters(law).size());
+      std::vector<double> v(values.begin() + at, values.begin() + at + LawParameters(law).size());
       at += v.size();
       if (law.form == ChiLawForm::combination) v[2] = std::exp(v[2]);
-      set_law_parameters(law, v);
+      SetLawParameters(law, v);
       into.*slot = std::move(law);
     }
   }
 
  private:
-  std::vector<double> mean() const {
+  std::vector<double> Mean() const {
     std::vector<double> out;
     for (const auto slot : slots_) {
-      auto v = law_parameters(model_.*slot);
+      auto v = LawParameters(model_.*slot);
       if ((model_.*slot).form == ChiLawForm::combination) v[2] = std::log(v[2]);
       out.insert(out.end(), v.begin(), v.end());
     }
     return out;
   }
   // From b to ln b: d ln b / d b = 1/b on the b entries.
-  std::vector<double> log_b_covariance(std::vector<double> c) const {
+  std::vector<double> LogBCovariance(std::vector<double> c) const {
     std::vector<double> jac;
     for (const auto slot : slots_) {
       const ChiLaw& law = model_.*slot;
-      const auto n = law_parameters(law).size();
+      const auto n = LawParameters(law).size();
       for (std::size_t i = 0; i < n; ++i)
         jac.push_back(law.form == ChiLawForm::combination && i == 2 ? 1.0 / law.combination.b : 1.0);
     }
@@ -159,7 +159,7 @@ class LawsDraw {
 
 }  // namespace
 
-std::vector<PredictionModel> draw_models(const PredictionModel& model, int samples, std::uint64_t seed,
+std::vector<PredictionModel> DrawModels(const PredictionModel& model, int samples, std::uint64_t seed,
                                          PredictionUncertainty* report) {
   PredictionUncertainty local;
   PredictionUncertainty& r = report != nullptr ? *report : local;
@@ -187,7 +187,7 @@ std::vector<PredictionModel> draw_models(const PredictionModel& model, int sampl
   for (std::size_t i = first; i < std::size(slots); ++i) {
     const auto& s = slots[i];
     const ChiLaw& law = model.*s.law;
-    const auto n = law_parameters(law).size();
+    const auto n = LawParameters(law).size();
     if (!law.covariance.empty() && law.covariance.size() == n * n) {
       laws.emplace_back(std::vector{s.law}, model, law.covariance);
       r.drawn.push_back(s.name);
@@ -231,23 +231,23 @@ std::vector<PredictionModel> draw_models(const PredictionModel& model, int sampl
   return out;
 }
 
-Protocol family_protocol(PredictionProtocol p) {
+Protocol FamilyProtocol(PredictionProtocol p) {
   for (const auto& [prediction, family] : kPredictionProtocols)
     if (prediction == p) return family;
   assert(false && "kPredictionProtocols has a row per PredictionProtocol");
   return Protocol::kGrid;
 }
-PredictionProtocol parse_protocol(const std::string& name) {
+PredictionProtocol ParseProtocol(const std::string& name) {
   const std::optional<Protocol> family = ProtocolFromKeyword(name);
   std::string known;
   for (const auto& [prediction, f] : kPredictionProtocols) {
     if (family == f) return prediction;
-    known += (known.empty() ? "" : ", ") + protocol_name(prediction);
+    known += (known.empty() ? "" : ", ") + ProtocolName(prediction);
   }
   throw std::invalid_argument(fmt::format("--protocol: '{}' is not one of {}", name, known));
 }
-std::string protocol_name(PredictionProtocol p) { return KeywordOf(family_protocol(p)); }
-std::string protocol_parameter_name(PredictionProtocol p) {
+std::string ProtocolName(PredictionProtocol p) { return KeywordOf(FamilyProtocol(p)); }
+std::string ProtocolParameterName(PredictionProtocol p) {
   switch (p) {
     case PredictionProtocol::const_fcl_pd: return "fcl_pd";
     case PredictionProtocol::const_fcl_gd: return "fcl_gd";
@@ -256,7 +256,7 @@ std::string protocol_parameter_name(PredictionProtocol p) {
   return "";
 }
 
-double fcl_pd(const CurveSpec& spec, double J) {
+double FclPd(const CurveSpec& spec, double J) {
   switch (spec.protocol) {
     case PredictionProtocol::const_fcl_pd: return spec.parameter;
     case PredictionProtocol::const_fcl_gd: return spec.parameter * J;  // f_cl/(gamma-dot eta0 d) * J
@@ -267,7 +267,7 @@ double fcl_pd(const CurveSpec& spec, double J) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-std::vector<double> log_spaced(double lo, double hi, int n) {
+std::vector<double> LogSpaced(double lo, double hi, int n) {
   if (!(lo > 0) || !(hi > lo) || n < 2)
     throw std::invalid_argument(fmt::format("J grid: need 0 < J-min < J-max and points >= 2 (got {}, {}, {})", lo, hi, n));
   std::vector<double> J(static_cast<std::size_t>(n));
@@ -275,7 +275,7 @@ std::vector<double> log_spaced(double lo, double hi, int n) {
   return J;
 }
 
-StatePoint model_state(const PredictionModel& model, double x, double J) {
+StatePoint ModelState(const PredictionModel& model, double x, double J) {
   const double chi = model.chi(x, J);
   return {chi, model.phi_phic(chi) + model.kprime(chi) * std::pow(J, model.phi_exponent)};
 }
@@ -285,7 +285,7 @@ namespace {
 // Contiguous runs of flagged segments -> ranges.
 class RangeCollector {
  public:
-  void add(bool flagged, const CurvePoint& q, const CurvePoint& p) {
+  void Add(bool flagged, const CurvePoint& q, const CurvePoint& p) {
     if (flagged) {
       if (!open_) current_ = {q.J, p.J, std::min(q.phi, p.phi), std::max(q.phi, p.phi),
                               std::min(q.pressure, p.pressure), std::max(q.pressure, p.pressure)};
@@ -296,10 +296,10 @@ class RangeCollector {
       current_.pressure_hi = std::max(current_.pressure_hi, p.pressure);
       open_ = true;
     } else {
-      close();
+      Close();
     }
   }
-  void close() {
+  void Close() {
     if (open_) ranges.push_back(current_);
     open_ = false;
   }
@@ -312,15 +312,15 @@ class RangeCollector {
 
 }  // namespace
 
-Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const std::vector<double>& J) {
+Curve PredictCurve(const PredictionModel& model, const CurveSpec& spec, const std::vector<double>& J) {
   Curve curve;
   curve.spec = spec;
   for (double j : J) {
     CurvePoint p;
     p.J = j;
-    p.fcl = fcl_pd(spec, j);
+    p.fcl = FclPd(spec, j);
     p.pressure = 1.0 / p.fcl;
-    const auto state = model_state(model, p.fcl, j);
+    const auto state = ModelState(model, p.fcl, j);
     p.chi_f = state.chi_f;
     p.phi = state.phi;
     const double gap = model.phic(p.chi_f) - p.phi;
@@ -329,8 +329,8 @@ Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const s
     if (!p.valid) ++curve.invalid_points;
     // Fixed gamma-dot: log J and log x both fall by d log P (central difference).
     const double h = 1e-4;
-    const double up = model_state(model, p.fcl * std::exp(-h), j * std::exp(-h)).phi;
-    const double down = model_state(model, p.fcl * std::exp(h), j * std::exp(h)).phi;
+    const double up = ModelState(model, p.fcl * std::exp(-h), j * std::exp(-h)).phi;
+    const double down = ModelState(model, p.fcl * std::exp(h), j * std::exp(h)).phi;
     p.dphi_dlogP = (up - down) / (2 * h);
     p.negative_compressibility = p.dphi_dlogP < 0 ? 1 : 0;
     curve.points.push_back(p);
@@ -347,7 +347,7 @@ Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const s
     p.phi_falls_as_P_rises = curve.along_curve_applicable ? 0 : -1;
     if (i == 0) continue;
     const auto& q = curve.points[i - 1];
-    fixed_rate.add(p.negative_compressibility == 1 && q.negative_compressibility == 1, q, p);
+    fixed_rate.Add(p.negative_compressibility == 1 && q.negative_compressibility == 1, q, p);
     if (!p.valid || !q.valid) {
       p.branch = branch;
       continue;
@@ -365,11 +365,11 @@ Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const s
     if (curve.along_curve_applicable) {
       const double dlogP = std::log(p.pressure) - std::log(q.pressure);
       p.phi_falls_as_P_rises = dlogP != 0 && dphi / dlogP < 0 ? 1 : 0;
-      along.add(p.phi_falls_as_P_rises == 1, q, p);
+      along.Add(p.phi_falls_as_P_rises == 1, q, p);
     }
   }
-  fixed_rate.close();
-  along.close();
+  fixed_rate.Close();
+  along.Close();
   curve.negative_compressibility = fixed_rate.ranges;
   curve.phi_falls_as_P_rises = along.ranges;
   return curve;
@@ -377,7 +377,7 @@ Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const s
 
 namespace {
 // The q-quantile (0 < q < 1) of values, linear between order statistics.
-double quantile(std::vector<double>& values, double q) {
+double Quantile(std::vector<double>& values, double q) {
   std::sort(values.begin(), values.end());
   const double pos = q * static_cast<double>(values.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));
@@ -388,13 +388,13 @@ double quantile(std::vector<double>& values, double q) {
 constexpr double kLowQuantile = 0.15865525393145707;  // Phi(-1)
 }  // namespace
 
-void add_bands(Curve& curve, const std::vector<PredictionModel>& draws) {
+void AddBands(Curve& curve, const std::vector<PredictionModel>& draws) {
   if (draws.empty()) return;
   std::vector<double> chi(draws.size()), phi(draws.size()), ln_eta(draws.size());
   for (auto& p : curve.points) {
     for (std::size_t i = 0; i < draws.size(); ++i) {
       const auto& d = draws[i];
-      const auto state = model_state(d, p.fcl, p.J);
+      const auto state = ModelState(d, p.fcl, p.J);
       chi[i] = state.chi_f;
       phi[i] = state.phi;
       const double gap = d.phic(state.chi_f) - state.phi;
@@ -403,23 +403,23 @@ void add_bands(Curve& curve, const std::vector<PredictionModel>& draws) {
                           : std::numeric_limits<double>::infinity();
       if (!std::isfinite(state.phi)) ln_eta[i] = std::numeric_limits<double>::infinity();
     }
-    p.chi_f_lo = quantile(chi, kLowQuantile);
-    p.chi_f_hi = quantile(chi, 1 - kLowQuantile);
-    p.phi_lo = quantile(phi, kLowQuantile);
-    p.phi_hi = quantile(phi, 1 - kLowQuantile);
-    const double lo = quantile(ln_eta, kLowQuantile), hi = quantile(ln_eta, 1 - kLowQuantile);
+    p.chi_f_lo = Quantile(chi, kLowQuantile);
+    p.chi_f_hi = Quantile(chi, 1 - kLowQuantile);
+    p.phi_lo = Quantile(phi, kLowQuantile);
+    p.phi_hi = Quantile(phi, 1 - kLowQuantile);
+    const double lo = Quantile(ln_eta, kLowQuantile), hi = Quantile(ln_eta, 1 - kLowQuantile);
     p.eta_lo = std::exp(lo);
     p.eta_hi = std::exp(hi);
     p.ln_eta_err = (hi - lo) / 2;
   }
 }
 
-std::string curves_csv(const std::vector<Curve>& curves) {
+std::string CurvesCsv(const std::vector<Curve>& curves) {
   if (curves.empty()) return {};
   std::string out = fmt::format(
       "{},J,fcl,chi_f,phi,eta,pressure,branch,dphi_dlogP,negative_compressibility,phi_falls_as_P_rises,valid,"
       "chi_f_lo,chi_f_hi,phi_lo,phi_hi,eta_lo,eta_hi,ln_eta_err\n",
-      protocol_parameter_name(curves.front().spec.protocol));
+      ProtocolParameterName(curves.front().spec.protocol));
   for (const auto& c : curves)
     for (const auto& p : c.points)
       out += fmt::format(
@@ -431,20 +431,20 @@ std::string curves_csv(const std::vector<Curve>& curves) {
   return out;
 }
 
-static nlohmann::json finite_or_string(double x) {
+static nlohmann::json FiniteOrString(double x) {
   if (std::isfinite(x)) return x;
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   return nullptr;
 }
 
-nlohmann::json curves_json(const std::vector<Curve>& curves, const PredictionUncertainty& uncertainty) {
+nlohmann::json CurvesJson(const std::vector<Curve>& curves, const PredictionUncertainty& uncertainty) {
   nlohmann::json list = nlohmann::json::array();
   for (const auto& c : curves) {
     nlohmann::json j;
-    j["protocol"] = protocol_name(c.spec.protocol);
-    j[protocol_parameter_name(c.spec.protocol)] = c.spec.parameter;
+    j["protocol"] = ProtocolName(c.spec.protocol);
+    j[ProtocolParameterName(c.spec.protocol)] = c.spec.parameter;
     if (c.spec.protocol == PredictionProtocol::d_family) {
-      j["D"] = finite_or_string(c.spec.D);
+      j["D"] = FiniteOrString(c.spec.D);
       j["J0"] = c.spec.J0;
     }
     j["points"] = c.points.size();
@@ -462,7 +462,7 @@ nlohmann::json curves_json(const std::vector<Curve>& curves, const PredictionUnc
       for (const auto& r : rs)
         out.push_back({{"J", {r.J_lo, r.J_hi}},
                        {"phi", {r.phi_lo, r.phi_hi}},
-                       {"pressure", {finite_or_string(r.pressure_lo), finite_or_string(r.pressure_hi)}}});
+                       {"pressure", {FiniteOrString(r.pressure_lo), FiniteOrString(r.pressure_hi)}}});
       return out;
     };
     j["negative_compressibility"] = ranges(c.negative_compressibility);

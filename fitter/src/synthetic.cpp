@@ -7,7 +7,7 @@
 
 namespace dst::fitter {
 
-std::vector<GroupData> synthesize_binary(const BinaryTruth& truth, const SyntheticBinaryOptions& options,
+std::vector<GroupData> SynthesizeBinary(const BinaryTruth& truth, const SyntheticBinaryOptions& options,
                                          std::mt19937_64& rng) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::vector<GroupData> groups;
@@ -32,7 +32,7 @@ std::vector<GroupData> synthesize_binary(const BinaryTruth& truth, const Synthet
   return groups;
 }
 
-std::string binary_table_csv(const std::vector<GroupData>& groups, bool with_errors) {
+std::string BinaryTableCsv(const std::vector<GroupData>& groups, bool with_errors) {
   std::string out = "# synthetic binary series: eta in units of eta0\n";
   out += with_errors ? "group,chi_f,phi,eta,eta_err\n" : "group,chi_f,phi,eta\n";
   for (const auto& g : groups)
@@ -44,7 +44,7 @@ std::string binary_table_csv(const std::vector<GroupData>& groups, bool with_err
   return out;
 }
 
-std::vector<ClmRow> synthesize_clm(const ClmTruth& truth, const SyntheticClmOptions& options, std::mt19937_64& rng) {
+std::vector<ClmRow> SynthesizeClm(const ClmTruth& truth, const SyntheticClmOptions& options, std::mt19937_64& rng) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::vector<ClmRow> rows;
   for (double x : options.fcl)
@@ -66,7 +66,7 @@ std::vector<ClmRow> synthesize_clm(const ClmTruth& truth, const SyntheticClmOpti
   return rows;
 }
 
-std::string clm_table_csv(const std::vector<ClmRow>& rows) {
+std::string ClmTableCsv(const std::vector<ClmRow>& rows) {
   std::string out = "# synthetic CLM series: fcl = f_cl/(P d), eta in units of eta0\nfcl,J,chi_f,phi,eta\n";
   for (const auto& r : rows)
     out += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", r.fcl, r.J, r.chi_f, r.phi, r.eta);

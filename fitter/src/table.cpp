@@ -15,7 +15,7 @@
 namespace dst::fitter {
 namespace {
 
-std::string trim(const std::string& s) {
+std::string Trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r");
   if (first == std::string::npos) return {};
   const auto last = s.find_last_not_of(" \t\r");
@@ -30,7 +30,7 @@ struct Field {
   std::size_t column;
   bool padded;  // blanks before or after a non-empty text
 };
-std::vector<Field> split_line(const std::string& line) {
+std::vector<Field> SplitLine(const std::string& line) {
   std::vector<Field> fields;
   std::size_t start = 0;
   while (true) {
@@ -39,7 +39,7 @@ std::vector<Field> split_line(const std::string& line) {
     const std::string raw = line.substr(start, end - start);
     const auto lead = raw.find_first_not_of(" \t");
     const std::size_t col = start + 1 + (lead == std::string::npos ? 0 : lead);
-    const std::string text = trim(raw);
+    const std::string text = Trim(raw);
     fields.push_back({text, col, !text.empty() && text.size() != raw.size()});
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -47,18 +47,18 @@ std::vector<Field> split_line(const std::string& line) {
   return fields;
 }
 
-bool is_blank_or_comment(const std::string& line) {
-  const std::string t = trim(line);
+bool IsBlankOrComment(const std::string& line) {
+  const std::string t = Trim(line);
   return t.empty() || t[0] == '#';
 }
 
 // Strict number parse, the run loader's rules (sweep/src/yaml_scalar.cpp): the
 // whole cell is a decimal number, [-+]?(.d+|d+(.d*)?)([eE][-+]?d+)?, or a word for
-// NaN or infinity (which check_cell then names). strtod's extras are refused: hex
+// NaN or infinity (which CheckCell then names). strtod's extras are refused: hex
 // (0x1p3), blanks around the digits, "infinity" spelled in parts. A value beyond
 // the double range is infinite (named as not finite); below it, a subnormal such
 // as 4.9e-324 is a valid number, and what underflows even those is 0.
-bool parse_double(const std::string& text, double& out) {
+bool ParseDouble(const std::string& text, double& out) {
   static const std::regex kDecimal("[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?");
   static const std::regex kNonFinite("[-+]?(inf|infinity|nan)", std::regex::icase);
   if (std::regex_match(text, kNonFinite)) {
@@ -86,15 +86,15 @@ bool parse_double(const std::string& text, double& out) {
 
 }  // namespace
 
-Table Table::read(const std::string& path) {
+Table Table::Read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw TableError(fmt::format("{}:1:1: file: cannot open for reading", path));
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  return parse(buffer.str(), path);
+  return Parse(buffer.str(), path);
 }
 
-Table Table::parse(const std::string& text, const std::string& path) {
+Table Table::Parse(const std::string& text, const std::string& path) {
   Table table;
   table.path_ = path;
   std::istringstream in(text);
@@ -104,11 +104,11 @@ Table Table::parse(const std::string& text, const std::string& path) {
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files: the ending, not padding
-    if (is_blank_or_comment(line)) continue;
+    if (IsBlankOrComment(line)) continue;
     if (line.find('"') != std::string::npos)
       throw TableError(fmt::format("{}:{}:{}: csv: quoted fields are not supported", path,
                                    line_number, line.find('"') + 1));
-    auto fields = split_line(line);
+    auto fields = SplitLine(line);
     if (!have_header) {
       have_header = true;
       table.header_line_ = line_number;
@@ -140,83 +140,83 @@ Table Table::parse(const std::string& text, const std::string& path) {
   return table;
 }
 
-bool Table::has_column(const std::string& name) const {
+bool Table::HasColumn(const std::string& name) const {
   for (const auto& n : names_)
     if (n == name) return true;
   return false;
 }
 
-std::size_t Table::require_column(const std::string& name) const {
+std::size_t Table::RequireColumn(const std::string& name) const {
   for (std::size_t i = 0; i < names_.size(); ++i)
     if (names_[i] == name) return i;
   throw TableError(fmt::format("{}:{}:1: column '{}': missing", path_, header_line_, name));
 }
 
-const std::string& Table::cell_text(std::size_t row, const std::string& column) const {
-  return cells_.at(row).at(require_column(column));
+const std::string& Table::CellText(std::size_t row, const std::string& column) const {
+  return cells_.at(row).at(RequireColumn(column));
 }
 
-std::optional<std::string> Table::check_cell(std::size_t row, const std::string& column, double value, bool ok,
+std::optional<std::string> Table::CheckCell(std::size_t row, const std::string& column, double value, bool ok,
                                              const std::string& constraint) const {
   if (!std::isfinite(value))
-    return cell_message(row, column, fmt::format("'{}' is not a finite number", cell_text(row, column)));
-  if (!ok) return cell_message(row, column, fmt::format("{} {}", value, constraint));
+    return CellMessage(row, column, fmt::format("'{}' is not a finite number", CellText(row, column)));
+  if (!ok) return CellMessage(row, column, fmt::format("{} {}", value, constraint));
   return std::nullopt;
 }
 
-CellPlace Table::place(std::size_t row, std::size_t column) const { return places_.at(row).at(column); }
+CellPlace Table::Place(std::size_t row, std::size_t column) const { return places_.at(row).at(column); }
 
-std::string Table::cell_message(std::size_t row, const std::string& column,
+std::string Table::CellMessage(std::size_t row, const std::string& column,
                                 const std::string& message) const {
-  const auto c = require_column(column);
-  const auto p = place(row, c);
+  const auto c = RequireColumn(column);
+  const auto p = Place(row, c);
   return fmt::format("{}:{}:{}: column '{}': {}", path_, p.line, p.column, column, message);
 }
 
-void Table::require_unpadded(std::size_t row, std::size_t column) const {
+void Table::RequireUnpadded(std::size_t row, std::size_t column) const {
   if (!places_.at(row).at(column).padded) return;
-  throw TableError(cell_message(row, names_.at(column),
+  throw TableError(CellMessage(row, names_.at(column),
                                 fmt::format("'{}' has blanks around it: a number must fill its cell",
                                             cells_[row][column])));
 }
 
-std::vector<double> Table::numeric_column(const std::string& name) const {
-  const auto c = require_column(name);
+std::vector<double> Table::NumericColumn(const std::string& name) const {
+  const auto c = RequireColumn(name);
   std::vector<double> values(rows());
   for (std::size_t r = 0; r < rows(); ++r) {
     const std::string& cell = cells_[r][c];
-    require_unpadded(r, c);
-    if (!parse_double(cell, values[r]))
-      throw TableError(cell_message(r, name, fmt::format("'{}' is not a number", cell)));
+    RequireUnpadded(r, c);
+    if (!ParseDouble(cell, values[r]))
+      throw TableError(CellMessage(r, name, fmt::format("'{}' is not a number", cell)));
     if (!std::isfinite(values[r]))
-      throw TableError(cell_message(r, name, fmt::format("'{}' is not a finite number", cell)));
+      throw TableError(CellMessage(r, name, fmt::format("'{}' is not a finite number", cell)));
   }
   return values;
 }
 
-std::vector<double> Table::numeric_column_allow_missing(const std::string& name) const {
-  const auto c = require_column(name);
+std::vector<double> Table::NumericColumnAllowMissing(const std::string& name) const {
+  const auto c = RequireColumn(name);
   std::vector<double> values(rows(), std::numeric_limits<double>::quiet_NaN());
   for (std::size_t r = 0; r < rows(); ++r) {
     const std::string& cell = cells_[r][c];
     if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA") continue;
-    require_unpadded(r, c);
-    if (!parse_double(cell, values[r]))
-      throw TableError(cell_message(r, name, fmt::format("'{}' is not a number", cell)));
+    RequireUnpadded(r, c);
+    if (!ParseDouble(cell, values[r]))
+      throw TableError(CellMessage(r, name, fmt::format("'{}' is not a number", cell)));
   }
   return values;
 }
 
-std::vector<std::string> Table::text_column(const std::string& name) const {
-  const auto c = require_column(name);
+std::vector<std::string> Table::TextColumn(const std::string& name) const {
+  const auto c = RequireColumn(name);
   std::vector<std::string> values;
   values.reserve(rows());
   for (const auto& row : cells_) values.push_back(row[c]);
   return values;
 }
 
-void Table::retain_rows(const std::vector<bool>& keep) {
-  if (keep.size() != cells_.size()) throw std::logic_error("retain_rows: one flag per row");
+void Table::RetainRows(const std::vector<bool>& keep) {
+  if (keep.size() != cells_.size()) throw std::logic_error("RetainRows: one flag per row");
   std::size_t out = 0;
   for (std::size_t r = 0; r < cells_.size(); ++r) {
     if (!keep[r]) continue;

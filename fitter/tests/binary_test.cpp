@@ -10,7 +10,7 @@
 using namespace dst::fitter;
 
 namespace {
-void expect_law_within(const CombinationFit& fit, const CombinationLaw& truth, double sigmas) {
+void ExpectLawWithin(const CombinationFit& fit, const CombinationLaw& truth, double sigmas) {
   ASSERT_TRUE(fit.determined) << fit.quantity << ": " << fit.reason;
   EXPECT_LT(std::abs(fit.frictional.value - truth.frictional), sigmas * fit.frictional.err) << fit.quantity << "_f";
   EXPECT_LT(std::abs(fit.frictionless.value - truth.frictionless), sigmas * fit.frictionless.err) << fit.quantity << "_nf";
@@ -23,13 +23,13 @@ class BinaryRecovery : public ::testing::TestWithParam<BinaryTruth> {};
 TEST_P(BinaryRecovery, JointAndTwoStageWithinThreeSigma) {
   std::mt19937_64 rng(2024);
   const auto truth = GetParam();
-  const auto groups = synthesize_binary(truth, {}, rng);
-  const auto fit = fit_binary(groups, {});
+  const auto groups = SynthesizeBinary(truth, {}, rng);
+  const auto fit = FitBinary(groups, {});
   ASSERT_EQ(fit.method, "joint") << fit.joint.reason;
   for (const auto* set : {&fit.joint.laws, &fit.two_stage}) {
-    expect_law_within(set->phic, truth.phic, 3);
-    expect_law_within(set->k, truth.k, 3);
-    expect_law_within(set->m, truth.m, 3);
+    ExpectLawWithin(set->phic, truth.phic, 3);
+    ExpectLawWithin(set->k, truth.k, 3);
+    ExpectLawWithin(set->m, truth.m, 3);
   }
 }
 
@@ -43,12 +43,12 @@ TEST(BinaryFit, OneGroupCombinationNotDetermined) {
   std::mt19937_64 rng(5);
   SyntheticBinaryOptions o;
   o.chi = {0.5};
-  const auto fit = fit_binary(synthesize_binary({}, o, rng), {});
+  const auto fit = FitBinary(SynthesizeBinary({}, o, rng), {});
   ASSERT_EQ(fit.groups.size(), 1u);
   EXPECT_TRUE(fit.groups[0].determined);
   EXPECT_EQ(fit.method, "none");
-  EXPECT_EQ(fit.chosen(), nullptr);
-  const auto j = to_json(fit);
+  EXPECT_EQ(fit.Chosen(), nullptr);
+  const auto j = ToJson(fit);
   EXPECT_TRUE(j["phic_f"]["value"].is_null());
   EXPECT_FALSE(j["phic_f"]["determined"].get<bool>());
   EXPECT_FALSE(j["two_stage"]["determined"].get<bool>());
@@ -58,27 +58,27 @@ TEST(BinaryFit, ThreeGroupsTwoStageNotDetermined) {
   std::mt19937_64 rng(5);
   SyntheticBinaryOptions o;
   o.chi = {0.0, 0.5, 1.0};
-  const auto fit = fit_binary(synthesize_binary({}, o, rng), {});
+  const auto fit = FitBinary(SynthesizeBinary({}, o, rng), {});
   EXPECT_FALSE(fit.two_stage.phic.determined);
   EXPECT_NE(fit.two_stage.phic.reason.find("fewer than parameters+1"), std::string::npos);
 }
 
 TEST(BinaryFit, UndeterminedGroupIsSkippedNotUsed) {
   std::mt19937_64 rng(9);
-  auto groups = synthesize_binary({}, {}, rng);
+  auto groups = SynthesizeBinary({}, {}, rng);
   groups[2].points.resize(3);  // too few points
   groups[2].chi_f.resize(3);
-  const auto fit = fit_binary(groups, {});
+  const auto fit = FitBinary(groups, {});
   EXPECT_FALSE(fit.groups[2].determined);
   EXPECT_EQ(fit.two_stage.phic.solver.points, 5);
-  const auto j = to_json(fit);
+  const auto j = ToJson(fit);
   EXPECT_FALSE(j["groups"][2].contains("phic"));
   EXPECT_TRUE(j["groups"][2].contains("reason"));
 }
 
 TEST(BinaryFit, JsonHasTopLevelKeys) {
   std::mt19937_64 rng(1);
-  const auto j = to_json(fit_binary(synthesize_binary({}, {}, rng), {}));
+  const auto j = ToJson(FitBinary(SynthesizeBinary({}, {}, rng), {}));
   for (const char* key : {"phic_f", "phic_nf", "b_phic", "k_f", "k_nf", "b_k", "m_f", "m_nf", "b_m"}) {
     ASSERT_TRUE(j.contains(key)) << key;
     EXPECT_TRUE(j[key]["value"].is_number()) << key;
@@ -90,10 +90,10 @@ TEST(BinaryFit, JsonHasTopLevelKeys) {
 
 TEST(BinaryFit, PredictionLawsFallBackPerQuantity) {
   std::mt19937_64 rng(1);
-  auto fit = fit_binary(synthesize_binary({}, {}, rng), {});
+  auto fit = FitBinary(SynthesizeBinary({}, {}, rng), {});
   ASSERT_EQ(fit.method, "joint");
   {
-    const auto laws = prediction_laws(fit);
+    const auto laws = PredictionLawsOf(fit);
     ASSERT_TRUE(laws.complete());
     for (const auto* law : {&laws.phic, &laws.k, &laws.m}) {
       EXPECT_EQ((*law)->form, ChiLawForm::combination);
@@ -106,7 +106,7 @@ TEST(BinaryFit, PredictionLawsFallBackPerQuantity) {
   fit.two_stage.m.reason = "covariance rank-deficient";
   fit.joint.determined = false;
   fit.method = "none";
-  const auto laws = prediction_laws(fit);
+  const auto laws = PredictionLawsOf(fit);
   ASSERT_TRUE(laws.complete());
   EXPECT_EQ(laws.phic->source, "two_stage");
   EXPECT_EQ(laws.phic->combination.b, fit.two_stage.phic.b.value);
@@ -115,13 +115,13 @@ TEST(BinaryFit, PredictionLawsFallBackPerQuantity) {
   EXPECT_NE(laws.m->reason.find("rank-deficient"), std::string::npos);
   ASSERT_EQ(laws.m->knots.size(), fit.groups.size());
   for (const auto& g : fit.groups) EXPECT_DOUBLE_EQ((*laws.m)(g.chi), g.m.value);
-  const auto j = to_json(fit)["laws"];
+  const auto j = ToJson(fit)["laws"];
   EXPECT_TRUE(j["complete"].get<bool>());
   EXPECT_EQ(j["m"]["form"], "interpolated");
   EXPECT_EQ(j["phic"]["form"], "combination");
   // Fewer than two determined groups: no law to interpolate.
   for (std::size_t i = 1; i < fit.groups.size(); ++i) fit.groups[i].determined = false;
-  const auto sparse = prediction_laws(fit);
+  const auto sparse = PredictionLawsOf(fit);
   EXPECT_FALSE(sparse.complete());
   EXPECT_NE(sparse.reason.find("m:"), std::string::npos);
 }
@@ -137,9 +137,9 @@ TEST(BinaryFit, LawCovarianceBlocksAreTheLawsOwnAndCorrelateThem) {
     std::mt19937_64 rng(99);
     BinaryFitOptions options;
     options.joint = joint;
-    const auto fit = fit_binary(synthesize_binary(BinaryTruth{}, {}, rng), options);
+    const auto fit = FitBinary(SynthesizeBinary(BinaryTruth{}, {}, rng), options);
     ASSERT_EQ(fit.method, joint ? "joint" : "two_stage");
-    const auto laws = prediction_laws(fit);
+    const auto laws = PredictionLawsOf(fit);
     ASSERT_EQ(laws.covariance.size(), 81u);
     const ChiLaw* own[3] = {&*laws.phic, &*laws.k, &*laws.m};
     for (int q = 0; q < 3; ++q)
@@ -184,7 +184,7 @@ TEST_P(BinaryRecovery, ErrorsCoverTheTruthOverManyDraws) {
   };
   for (std::uint64_t seed = 1; seed <= kDraws; ++seed) {
     std::mt19937_64 rng(5000 + seed);
-    const auto fit = fit_binary(synthesize_binary(truth, {}, rng), {});
+    const auto fit = FitBinary(SynthesizeBinary(truth, {}, rng), {});
     ASSERT_EQ(fit.method, "joint") << "seed " << seed << ": " << fit.joint.reason;
     std::size_t slot = 0;
     for (const auto& [set_name, set] : {std::pair{"joint", &fit.joint.laws}, std::pair{"two-stage", &fit.two_stage}}) {

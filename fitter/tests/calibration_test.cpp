@@ -21,25 +21,25 @@ constexpr int kReplicas = 200;
 
 struct PullStats {
   std::vector<double> pulls;
-  void add(double fit, double truth, double err) { pulls.push_back((fit - truth) / err); }
-  double mean() const {
+  void Add(double fit, double truth, double err) { pulls.push_back((fit - truth) / err); }
+  double Mean() const {
     double s = 0;
     for (double p : pulls) s += p;
     return s / pulls.size();
   }
-  double std() const {
-    const double mu = mean();
+  double Std() const {
+    const double mu = Mean();
     double s = 0;
     for (double p : pulls) s += (p - mu) * (p - mu);
     return std::sqrt(s / (pulls.size() - 1));
   }
 };
 
-void expect_calibrated(const PullStats& s, const std::string& name) {
+void ExpectCalibrated(const PullStats& s, const std::string& name) {
   ASSERT_GE(s.pulls.size(), kReplicas * 9 / 10u) << name << ": too many replicas not determined";
-  EXPECT_GT(s.std(), 0.7) << name;
-  EXPECT_LT(s.std(), 1.4) << name;
-  EXPECT_LT(std::abs(s.mean()), 0.3) << name;
+  EXPECT_GT(s.Std(), 0.7) << name;
+  EXPECT_LT(s.Std(), 1.4) << name;
+  EXPECT_LT(std::abs(s.Mean()), 0.3) << name;
 }
 
 }  // namespace
@@ -53,17 +53,17 @@ TEST(Calibration, GroupFitErrorsWeightedAndUnweighted) {
     o.with_errors = with_errors;
     const BinaryTruth truth;
     for (int r = 0; r < kReplicas; ++r) {
-      const auto g = synthesize_binary(truth, o, rng).front();
-      const auto fit = fit_divergence("g", 0.5, 0, g.points, {});
+      const auto g = SynthesizeBinary(truth, o, rng).front();
+      const auto fit = FitDivergence("g", 0.5, 0, g.points, {});
       if (!fit.determined) continue;
-      phic.add(fit.phic.value, truth.phic(0.5), fit.phic.err);
-      m.add(fit.m.value, truth.m(0.5), fit.m.err);
-      log_k.add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
+      phic.Add(fit.phic.value, truth.phic(0.5), fit.phic.err);
+      m.Add(fit.m.value, truth.m(0.5), fit.m.err);
+      log_k.Add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
     }
     const std::string tag = with_errors ? " (eta_err)" : " (no eta_err)";
-    expect_calibrated(phic, "phic" + tag);
-    expect_calibrated(m, "m" + tag);
-    expect_calibrated(log_k, "log_k" + tag);
+    ExpectCalibrated(phic, "phic" + tag);
+    ExpectCalibrated(m, "m" + tag);
+    ExpectCalibrated(log_k, "log_k" + tag);
   }
 }
 
@@ -84,26 +84,26 @@ TEST(Calibration, GroupFitWithPhiErrorsIsCalibratedByEffectiveVariance) {
     DivergenceOptions d;
     d.use_phi_errors = use_phi_errors;
     for (int r = 0; r < kReplicas; ++r) {
-      const auto g = synthesize_binary(truth, o, rng).front();
-      const auto fit = fit_divergence("g", 0.5, 0, g.points, d);
+      const auto g = SynthesizeBinary(truth, o, rng).front();
+      const auto fit = FitDivergence("g", 0.5, 0, g.points, d);
       if (!fit.determined) continue;
       EXPECT_EQ(fit.phi_errors_used, use_phi_errors);
-      phic.add(fit.phic.value, truth.phic(0.5), fit.phic.err);
-      m.add(fit.m.value, truth.m(0.5), fit.m.err);
-      m_unscaled.add(fit.m.value, truth.m(0.5), fit.m.err / fit.solver.error_scale);
-      log_k.add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
+      phic.Add(fit.phic.value, truth.phic(0.5), fit.phic.err);
+      m.Add(fit.m.value, truth.m(0.5), fit.m.err);
+      m_unscaled.Add(fit.m.value, truth.m(0.5), fit.m.err / fit.solver.error_scale);
+      log_k.Add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
     }
     std::printf("phi errors %s: pull std phic %.2f m %.2f (before the Birge ratio %.2f) log_k %.2f\n",
-                use_phi_errors ? "used" : "ignored", phic.std(), m.std(), m_unscaled.std(), log_k.std());
+                use_phi_errors ? "used" : "ignored", phic.Std(), m.Std(), m_unscaled.Std(), log_k.Std());
     if (use_phi_errors) {
-      expect_calibrated(phic, "phic (effective variance)");
-      expect_calibrated(m, "m (effective variance)");
-      expect_calibrated(log_k, "log_k (effective variance)");
+      ExpectCalibrated(phic, "phic (effective variance)");
+      ExpectCalibrated(m, "m (effective variance)");
+      ExpectCalibrated(log_k, "log_k (effective variance)");
     } else {
       // The eta errors alone understate m's error; the Birge ratio sees the
       // excess scatter and recovers part of it, not all (chi^2 of 12 points is noisy).
-      EXPECT_GT(m_unscaled.std(), 1.4) << "ignoring phi errors should understate the error of m";
-      EXPECT_LT(m.std(), m_unscaled.std());
+      EXPECT_GT(m_unscaled.Std(), 1.4) << "ignoring phi errors should understate the error of m";
+      EXPECT_LT(m.Std(), m_unscaled.Std());
     }
   }
 }
@@ -117,7 +117,7 @@ TEST_P(CombinationCalibration, JointAndTwoStage) {
   SyntheticBinaryOptions options;
   options.with_errors = GetParam();
   for (int r = 0; r < kReplicas; ++r) {
-    const auto fit = fit_binary(synthesize_binary(truth, options, rng), {});
+    const auto fit = FitBinary(SynthesizeBinary(truth, options, rng), {});
     const std::pair<const char*, const CombinationSet*> sets[] = {{"joint", fit.joint.determined ? &fit.joint.laws : nullptr},
                                                                   {"two_stage", fit.two_stage.determined() ? &fit.two_stage : nullptr}};
     for (const auto& [method, set] : sets) {
@@ -125,17 +125,17 @@ TEST_P(CombinationCalibration, JointAndTwoStage) {
       const std::string p = std::string(method) + ".";
       for (const auto& [name, law, t] : {std::tuple{"phic", &set->phic, truth.phic}, std::tuple{"k", &set->k, truth.k},
                                          std::tuple{"m", &set->m, truth.m}}) {
-        pulls[p + name + "_f"].add(law->frictional.value, t.frictional, law->frictional.err);
-        pulls[p + name + "_nf"].add(law->frictionless.value, t.frictionless, law->frictionless.err);
-        pulls[p + "b_" + name].add(law->b.value, t.b, law->b.err);
+        pulls[p + name + "_f"].Add(law->frictional.value, t.frictional, law->frictional.err);
+        pulls[p + name + "_nf"].Add(law->frictionless.value, t.frictionless, law->frictionless.err);
+        pulls[p + "b_" + name].Add(law->b.value, t.b, law->b.err);
       }
     }
   }
   ASSERT_EQ(pulls.size(), 18u);
   for (const auto& [name, stats] : pulls) {
     SCOPED_TRACE(name);
-    RecordProperty(name + "_pull_std", std::to_string(stats.std()));
-    expect_calibrated(stats, name);
+    RecordProperty(name + "_pull_std", std::to_string(stats.Std()));
+    ExpectCalibrated(stats, name);
   }
 }
 
@@ -159,28 +159,28 @@ TEST(Calibration, ClmChiAndPhiErrors) {
   SyntheticClmOptions precise_chi = o;
   precise_chi.chi_noise = 0.001;
   for (int r = 0; r < kReplicas; ++r) {
-    const auto chi = fit_chi(synthesize_clm(truth, o, rng));
+    const auto chi = FitChi(SynthesizeClm(truth, o, rng));
     if (chi.method == "joint")
-      for (int i = 0; i < 6; ++i) pulls["chi." + chi.joint.names[i]].add(chi.joint.params[i].value, chi_truth[i], chi.joint.params[i].err);
-    const auto phi = fit_phi(synthesize_clm(truth, precise_chi, rng), phi_options);
+      for (int i = 0; i < 6; ++i) pulls["chi." + chi.joint.names[i]].Add(chi.joint.params[i].value, chi_truth[i], chi.joint.params[i].err);
+    const auto phi = FitPhi(SynthesizeClm(truth, precise_chi, rng), phi_options);
     if (phi.determined) {
-      pulls["phi.kprime_f"].add(phi.kprime_f.value, truth.kprime.frictional, phi.kprime_f.err);
-      pulls["phi.kprime_nf"].add(phi.kprime_nf.value, truth.kprime.frictionless, phi.kprime_nf.err);
-      pulls["phi.b_kprime"].add(phi.b_kprime.value, truth.kprime.b, phi.b_kprime.err);
+      pulls["phi.kprime_f"].Add(phi.kprime_f.value, truth.kprime.frictional, phi.kprime_f.err);
+      pulls["phi.kprime_nf"].Add(phi.kprime_nf.value, truth.kprime.frictionless, phi.kprime_nf.err);
+      pulls["phi.b_kprime"].Add(phi.b_kprime.value, truth.kprime.b, phi.b_kprime.err);
     }
   }
   ASSERT_EQ(pulls.size(), 9u);
   for (const auto& [name, stats] : pulls) {
     SCOPED_TRACE(name);
-    RecordProperty(name + "_pull_std", std::to_string(stats.std()));
-    RecordProperty(name + "_pull_mean", std::to_string(stats.mean()));
-    expect_calibrated(stats, name);
+    RecordProperty(name + "_pull_std", std::to_string(stats.Std()));
+    RecordProperty(name + "_pull_mean", std::to_string(stats.Mean()));
+    ExpectCalibrated(stats, name);
   }
 }
 
 // Stated errors three times smaller than the scatter (as when a run's blocking
 // error misses fluctuations slower than the run): the unscaled pulls would
-// have std ~3; the Birge ratio (covariance_scale) restores calibration and
+// have std ~3; the Birge ratio (CovarianceScale) restores calibration and
 // error_scale reports the factor. With honest errors error_scale stays near 1
 // (the calibrations above hold with the same scaling).
 TEST(Calibration, UnderstatedErrorsAreScaledByTheBirgeRatio) {
@@ -193,19 +193,19 @@ TEST(Calibration, UnderstatedErrorsAreScaledByTheBirgeRatio) {
   double error_scale_sum = 0;
   int fits = 0;
   for (int r = 0; r < kReplicas; ++r) {
-    auto g = synthesize_binary(truth, o, rng).front();
+    auto g = SynthesizeBinary(truth, o, rng).front();
     for (auto& p : g.points) p.eta_err /= kUnderstatement;
-    const auto fit = fit_divergence("g", 0.5, 0, g.points, {});
+    const auto fit = FitDivergence("g", 0.5, 0, g.points, {});
     if (!fit.determined) continue;
     ++fits;
     error_scale_sum += fit.solver.error_scale;
-    phic.add(fit.phic.value, truth.phic(0.5), fit.phic.err);
-    m.add(fit.m.value, truth.m(0.5), fit.m.err);
-    log_k.add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
+    phic.Add(fit.phic.value, truth.phic(0.5), fit.phic.err);
+    m.Add(fit.m.value, truth.m(0.5), fit.m.err);
+    log_k.Add(fit.log_k.value, std::log(truth.k(0.5)), fit.log_k.err);
   }
-  expect_calibrated(phic, "phic (understated eta_err)");
-  expect_calibrated(m, "m (understated eta_err)");
-  expect_calibrated(log_k, "log_k (understated eta_err)");
+  ExpectCalibrated(phic, "phic (understated eta_err)");
+  ExpectCalibrated(m, "m (understated eta_err)");
+  ExpectCalibrated(log_k, "log_k (understated eta_err)");
   ASSERT_GT(fits, 0);
   EXPECT_NEAR(error_scale_sum / fits, kUnderstatement, 0.5);
 
@@ -218,10 +218,10 @@ TEST(Calibration, UnderstatedErrorsAreScaledByTheBirgeRatio) {
       const double chi = i / 11.0, sigma = 0.002;
       points.push_back({chi, law(chi) + kUnderstatement * sigma * unit(rng), sigma});
     }
-    const auto fit = fit_combination("phic", points, Loss::none, 1.0);
-    if (fit.determined) combination_b.add(fit.b.value, law.b, fit.b.err);
+    const auto fit = FitCombination("phic", points, Loss::none, 1.0);
+    if (fit.determined) combination_b.Add(fit.b.value, law.b, fit.b.err);
   }
-  expect_calibrated(combination_b, "combination b (understated errors)");
+  ExpectCalibrated(combination_b, "combination b (understated errors)");
 }
 
 // The prediction bands of `dst predict` over noisy replicas of the whole chain
@@ -248,23 +248,23 @@ TEST_P(PredictionBandCalibration, CoversTheTruth) {
   int inside = 0, checked = 0;
   double actual2 = 0, band2 = 0;
   for (int r = 0; r < 60; ++r) {
-    const auto binary = fit_binary(synthesize_binary(truth.binary, {}, rng), binary_options);
-    const auto laws = prediction_laws(binary);
-    const auto chi = fit_chi(synthesize_clm(truth, chi_options, rng));
+    const auto binary = FitBinary(SynthesizeBinary(truth.binary, {}, rng), binary_options);
+    const auto laws = PredictionLawsOf(binary);
+    const auto chi = FitChi(SynthesizeClm(truth, chi_options, rng));
     if (!laws.complete() || laws.phic->form != ChiLawForm::combination || chi.method == "none") continue;
     ASSERT_EQ(binary.method, GetParam() ? "joint" : "two_stage");
     ASSERT_EQ(laws.covariance.size(), 81u);
     PhiFitOptions po;
     po.fixed_phic = laws.phic->combination;
-    const auto phi = fit_phi(synthesize_clm(truth, phi_options, rng), po);
+    const auto phi = FitPhi(SynthesizeClm(truth, phi_options, rng), po);
     if (!phi.determined) continue;
     PredictionModel model{*laws.phic, *laws.k,           *laws.m,   laws.phic->combination,
                           phi.kprime_law, truth.phi_exponent, chi.model, chi.model_covariance, laws.covariance, true};
-    const auto draws = draw_models(model, 200, 1000 + r, nullptr);
+    const auto draws = DrawModels(model, 200, 1000 + r, nullptr);
     for (const auto& spec : curves) {
-      auto curve = predict_curve(model, spec, J);
-      add_bands(curve, draws);
-      const auto reference = predict_curve(exact, spec, J);
+      auto curve = PredictCurve(model, spec, J);
+      AddBands(curve, draws);
+      const auto reference = PredictCurve(exact, spec, J);
       for (std::size_t i = 0; i < J.size(); ++i) {
         const auto &p = curve.points[i], &t = reference.points[i];
         if (!p.valid || !t.valid) continue;

@@ -10,7 +10,7 @@
 using namespace dst::fitter;
 
 namespace {
-std::vector<DivergencePoint> one_group(double phic, double k, double m, double noise, std::uint64_t seed,
+std::vector<DivergencePoint> OneGroup(double phic, double k, double m, double noise, std::uint64_t seed,
                                        bool with_errors = true, int n = 20, double phi_min = 0.6,
                                        double closest = 0.005) {
   BinaryTruth truth{{phic, phic, 1.0}, {k, k, 1.0}, {m, m, 1.0}};
@@ -22,7 +22,7 @@ std::vector<DivergencePoint> one_group(double phic, double k, double m, double n
   o.closest_gap = closest;
   o.with_errors = with_errors;
   std::mt19937_64 rng(seed);
-  return synthesize_binary(truth, o, rng).front().points;
+  return SynthesizeBinary(truth, o, rng).front().points;
 }
 }  // namespace
 
@@ -35,7 +35,7 @@ class DivergenceRecovery : public ::testing::TestWithParam<TruthCase> {};
 TEST_P(DivergenceRecovery, WithinThreeSigma) {
   const auto truth = GetParam();
   for (bool with_errors : {true, false}) {
-    const auto fit = fit_divergence("g", 0.5, 0.0, one_group(truth.phic, truth.k, truth.m, 0.03, 7, with_errors), {});
+    const auto fit = FitDivergence("g", 0.5, 0.0, OneGroup(truth.phic, truth.k, truth.m, 0.03, 7, with_errors), {});
     ASSERT_TRUE(fit.determined) << fit.reason;
     EXPECT_EQ(fit.solver.termination, "CONVERGENCE");
     EXPECT_LT(std::abs(fit.phic.value - truth.phic), 3 * fit.phic.err);
@@ -50,9 +50,9 @@ INSTANTIATE_TEST_SUITE_P(ParameterSets, DivergenceRecovery,
                                            TruthCase{0.81, 3.0, 2.6}, TruthCase{0.70, 0.2, 1.2}));
 
 TEST(DivergenceFit, TooFewPointsNotDetermined) {
-  auto pts = one_group(0.8, 1, 2, 0.03, 1);
+  auto pts = OneGroup(0.8, 1, 2, 0.03, 1);
   pts.resize(3);
-  const auto fit = fit_divergence("g", 0.5, 0, pts, {});
+  const auto fit = FitDivergence("g", 0.5, 0, pts, {});
   EXPECT_FALSE(fit.determined);
   EXPECT_NE(fit.reason.find("fewer than parameters+1"), std::string::npos) << fit.reason;
 }
@@ -61,8 +61,8 @@ TEST(DivergenceFit, FarFromDivergenceNotDetermined) {
   // phi in 0.5 .. 0.6 while phic = 0.84: a gap of 0.24 or more. Over many
   // replicas none may come out "determined" (a number would be wrong there).
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
-    const auto pts = one_group(0.84, 0.5, 1.5, 0.03, seed, true, 20, 0.5, 0.24);
-    const auto fit = fit_divergence("g", 0.5, 0, pts, {});
+    const auto pts = OneGroup(0.84, 0.5, 1.5, 0.03, seed, true, 20, 0.5, 0.24);
+    const auto fit = FitDivergence("g", 0.5, 0, pts, {});
     EXPECT_FALSE(fit.determined) << "seed " << seed << ": phic " << fit.phic.value << " +- " << fit.phic.err;
     EXPECT_FALSE(fit.reason.empty());
   }
@@ -76,18 +76,18 @@ TEST(DivergenceFit, PhicOnItsBoundNotDetermined) {
     const double phi = 0.70 + 0.01 * i;
     pts.push_back({phi, std::pow(0.79 + 1e-9 - phi, -2.0), kNaN, kNaN, ""});
   }
-  const auto fit = fit_divergence("g", 0.5, 0, pts, {});
+  const auto fit = FitDivergence("g", 0.5, 0, pts, {});
   EXPECT_FALSE(fit.determined);
   EXPECT_NE(fit.reason.find("bound"), std::string::npos) << fit.reason;
 }
 
 TEST(DivergenceFit, RobustLossResistsOutlier) {
-  auto pts = one_group(0.80, 1.0, 2.0, 0.02, 11);
+  auto pts = OneGroup(0.80, 1.0, 2.0, 0.02, 11);
   pts[10].eta *= 5;  // one wild point
   DivergenceOptions plain, cauchy;
   cauchy.loss = Loss::cauchy;
-  const auto a = fit_divergence("g", 0.5, 0, pts, plain);
-  const auto b = fit_divergence("g", 0.5, 0, pts, cauchy);
+  const auto a = FitDivergence("g", 0.5, 0, pts, plain);
+  const auto b = FitDivergence("g", 0.5, 0, pts, cauchy);
   ASSERT_TRUE(b.determined) << b.reason;
   EXPECT_LT(std::abs(b.m.value - 2.0), std::abs(a.m.value - 2.0));
   EXPECT_LT(std::abs(b.m.value - 2.0), 3 * b.m.err);
@@ -109,7 +109,7 @@ TEST_P(DivergenceRecovery, ErrorsCoverTheTruthOverManyDraws) {
   };
   Coverage phic{"phic"}, m{"m"}, log_k{"log_k"};
   for (std::uint64_t seed = 1; seed <= kDraws; ++seed) {
-    const auto fit = fit_divergence("g", 0.5, 0.0, one_group(truth.phic, truth.k, truth.m, 0.03, 1000 + seed), {});
+    const auto fit = FitDivergence("g", 0.5, 0.0, OneGroup(truth.phic, truth.k, truth.m, 0.03, 1000 + seed), {});
     ASSERT_TRUE(fit.determined) << "seed " << seed << ": " << fit.reason;
     const auto count = [](Coverage& c, double value, double exact, double err) {
       const double pull = std::abs(value - exact) / err;

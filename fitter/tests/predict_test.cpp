@@ -17,23 +17,23 @@ namespace {
 // protocol with no prediction (const_phi) is refused naming the ones there are.
 TEST(PredictionProtocol, NamesAreTheFamilyProtocolKeywords) {
   for (const auto& [prediction, family] : kPredictionProtocols) {
-    EXPECT_EQ(protocol_name(prediction), dst::KeywordOf(family));
-    EXPECT_EQ(parse_protocol(protocol_name(prediction)), prediction);
-    EXPECT_EQ(family_protocol(prediction), family);
+    EXPECT_EQ(ProtocolName(prediction), dst::KeywordOf(family));
+    EXPECT_EQ(ParseProtocol(ProtocolName(prediction)), prediction);
+    EXPECT_EQ(FamilyProtocol(prediction), family);
   }
-  EXPECT_EQ(protocol_name(PredictionProtocol::const_fcl_gd), "const_fcl_gd");
+  EXPECT_EQ(ProtocolName(PredictionProtocol::const_fcl_gd), "const_fcl_gd");
   try {
-    parse_protocol("const_phi");
+    ParseProtocol("const_phi");
     FAIL() << "const_phi has no prediction";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "--protocol: 'const_phi' is not one of const_fcl_pd, const_fcl_gd, d_family");
   }
 }
-PredictionModel truth_model() {
+PredictionModel TruthModel() {
   const ClmTruth t;
   return {t.binary.phic, t.binary.k, t.binary.m, t.binary.phic, t.kprime, t.phi_exponent, t.chi, {}, {}, false};
 }
-void expect_same_curve(const Curve& a, const Curve& b, double rel) {
+void ExpectSameCurve(const Curve& a, const Curve& b, double rel) {
   ASSERT_EQ(a.points.size(), b.points.size());
   for (std::size_t i = 0; i < a.points.size(); ++i) {
     const auto &p = a.points[i], &q = b.points[i];
@@ -53,32 +53,32 @@ void expect_same_curve(const Curve& a, const Curve& b, double rel) {
 }  // namespace
 
 TEST(Predict, DFamilyAlphaZeroIsConstantFclPd) {
-  const auto model = truth_model();
-  const auto J = log_spaced(1e-5, 1e-1, 50);
+  const auto model = TruthModel();
+  const auto J = LogSpaced(1e-5, 1e-1, 50);
   for (double D : {0.1, 1.0, 7.0}) {
     // alpha = 0: f_cl/Pd = D (J/J0)^0 = D exactly.
-    expect_same_curve(predict_curve(model, {PredictionProtocol::d_family, 0.0, D, 1e-3}, J),
-                      predict_curve(model, {PredictionProtocol::const_fcl_pd, D}, J), 0.0);
+    ExpectSameCurve(PredictCurve(model, {PredictionProtocol::d_family, 0.0, D, 1e-3}, J),
+                      PredictCurve(model, {PredictionProtocol::const_fcl_pd, D}, J), 0.0);
   }
 }
 
 TEST(Predict, DFamilyAlphaMinusOneIsConstantFclGd) {
-  const auto model = truth_model();
-  const auto J = log_spaced(1e-5, 1e-1, 50);
+  const auto model = TruthModel();
+  const auto J = LogSpaced(1e-5, 1e-1, 50);
   // alpha = -1: f_cl/Pd = D J / J0 = fcl_gd J with fcl_gd = D / J0. With J0 a
   // power of two both products round identically: the same numbers, bit for bit.
-  expect_same_curve(predict_curve(model, {PredictionProtocol::d_family, -1.0, 1.0, 0.0009765625}, J),
-                    predict_curve(model, {PredictionProtocol::const_fcl_gd, 1024.0}, J), 0.0);
+  ExpectSameCurve(PredictCurve(model, {PredictionProtocol::d_family, -1.0, 1.0, 0.0009765625}, J),
+                    PredictCurve(model, {PredictionProtocol::const_fcl_gd, 1024.0}, J), 0.0);
   // With the paper's J0 = 1e-3 they agree to rounding.
-  expect_same_curve(predict_curve(model, {PredictionProtocol::d_family, -1.0, 1.0, 1e-3}, J),
-                    predict_curve(model, {PredictionProtocol::const_fcl_gd, 1000.0}, J), 1e-12);
+  ExpectSameCurve(PredictCurve(model, {PredictionProtocol::d_family, -1.0, 1.0, 1e-3}, J),
+                    PredictCurve(model, {PredictionProtocol::const_fcl_gd, 1000.0}, J), 1e-12);
 }
 
 TEST(Predict, DZeroAndInfinityAreFrictionalAndFrictionless) {
-  const auto model = truth_model();
-  const auto J = log_spaced(1e-5, 1e-1, 30);
-  const auto frictional = predict_curve(model, {PredictionProtocol::d_family, 0.5, 0.0, 1e-3}, J);
-  const auto frictionless = predict_curve(model, {PredictionProtocol::d_family, 0.5, INFINITY, 1e-3}, J);
+  const auto model = TruthModel();
+  const auto J = LogSpaced(1e-5, 1e-1, 30);
+  const auto frictional = PredictCurve(model, {PredictionProtocol::d_family, 0.5, 0.0, 1e-3}, J);
+  const auto frictionless = PredictCurve(model, {PredictionProtocol::d_family, 0.5, INFINITY, 1e-3}, J);
   for (std::size_t i = 0; i < J.size(); ++i) {
     EXPECT_EQ(frictional.points[i].chi_f, 1.0);
     EXPECT_EQ(frictionless.points[i].chi_f, 0.0);
@@ -94,53 +94,53 @@ TEST(Predict, DZeroAndInfinityAreFrictionalAndFrictionless) {
 }
 
 TEST(Predict, HighFclGdHasCuspAndNegativeCompressibility) {
-  const auto model = truth_model();
-  const auto J = log_spaced(1e-5, 1e-1, 200);
-  const auto high = predict_curve(model, {PredictionProtocol::const_fcl_gd, 1000.0}, J);
+  const auto model = TruthModel();
+  const auto J = LogSpaced(1e-5, 1e-1, 200);
+  const auto high = PredictCurve(model, {PredictionProtocol::const_fcl_gd, 1000.0}, J);
   bool phi_turning = false;
   for (const auto& c : high.cusps) phi_turning = phi_turning || c.kind == "phi_turning";
   EXPECT_TRUE(phi_turning);
   EXPECT_FALSE(high.negative_compressibility.empty());
   EXPECT_FALSE(high.phi_falls_as_P_rises.empty());
-  const auto low = predict_curve(model, {PredictionProtocol::const_fcl_gd, 10.0}, J);
+  const auto low = PredictCurve(model, {PredictionProtocol::const_fcl_gd, 10.0}, J);
   EXPECT_TRUE(low.cusps.empty());
   EXPECT_TRUE(low.phi_falls_as_P_rises.empty());
   // Constant f_cl/Pd: P is constant along the curve.
-  EXPECT_FALSE(predict_curve(model, {PredictionProtocol::const_fcl_pd, 1.0}, J).along_curve_applicable);
+  EXPECT_FALSE(PredictCurve(model, {PredictionProtocol::const_fcl_pd, 1.0}, J).along_curve_applicable);
 }
 
 TEST(Predict, PhiAbovePhicIsFlaggedNotComputed) {
-  auto model = truth_model();
+  auto model = TruthModel();
   model.phi_phic = {0.86, 0.90, 2.0};  // phi model's phic above the divergence law's
-  const auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 1.0}, log_spaced(1e-5, 1e-1, 40));
+  const auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 1.0}, LogSpaced(1e-5, 1e-1, 40));
   EXPECT_GT(curve.invalid_points, 0);
   for (const auto& p : curve.points) {
     if (!p.valid) {
       EXPECT_TRUE(std::isnan(p.eta));
     }
   }
-  EXPECT_EQ(curves_json({curve})["curves"][0]["invalid_points"], curve.invalid_points);
+  EXPECT_EQ(CurvesJson({curve})["curves"][0]["invalid_points"], curve.invalid_points);
 }
 
 TEST(Predict, LoadRejectsMissingKeys) {
   nlohmann::json fit{{"schema", "dst.fit"}, {"phic_f", {{"value", 0.78}}}};
   try {
-    load_prediction_model(fit, "FIT.json");
+    LoadPredictionModel(fit, "FIT.json");
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "FIT.json: key 'phic_nf': missing");
   }
   fit["phic_nf"] = {{"value", nullptr}};
-  EXPECT_THROW(load_prediction_model(fit, "FIT.json"), std::invalid_argument);
+  EXPECT_THROW(LoadPredictionModel(fit, "FIT.json"), std::invalid_argument);
 }
 
 TEST(Predict, BadGridRejected) {
-  EXPECT_THROW(log_spaced(0.0, 1.0, 10), std::invalid_argument);
-  EXPECT_THROW(log_spaced(1e-3, 1e-4, 10), std::invalid_argument);
+  EXPECT_THROW(LogSpaced(0.0, 1.0, 10), std::invalid_argument);
+  EXPECT_THROW(LogSpaced(1e-3, 1e-4, 10), std::invalid_argument);
 }
 
 TEST(ChiLaw, InterpolationHitsKnotsAndIsLinearBetween) {
-  const auto law = interpolated_law({{1.0, 1.8, 0.02}, {0.0, 1.9, 0.02}, {0.5, 1.6, 0.02}}, "test");
+  const auto law = InterpolatedLaw({{1.0, 1.8, 0.02}, {0.0, 1.9, 0.02}, {0.5, 1.6, 0.02}}, "test");
   EXPECT_EQ(law.form, ChiLawForm::interpolated);
   EXPECT_EQ(law(0.0), 1.9);
   EXPECT_EQ(law(0.5), 1.6);
@@ -149,29 +149,29 @@ TEST(ChiLaw, InterpolationHitsKnotsAndIsLinearBetween) {
   EXPECT_DOUBLE_EQ(law(0.75), 1.7);
   EXPECT_EQ(law(-0.1), 1.9);  // constant beyond the end knots
   EXPECT_EQ(law(1.2), 1.8);
-  EXPECT_THROW(interpolated_law({{0.5, 1.0, kNaN}}, ""), std::invalid_argument);
-  EXPECT_THROW(interpolated_law({{0.5, 1.0, kNaN}, {0.5, 2.0, kNaN}}, ""), std::invalid_argument);
+  EXPECT_THROW(InterpolatedLaw({{0.5, 1.0, kNaN}}, ""), std::invalid_argument);
+  EXPECT_THROW(InterpolatedLaw({{0.5, 1.0, kNaN}, {0.5, 2.0, kNaN}}, ""), std::invalid_argument);
 }
 
 TEST(ChiLaw, JsonRoundTripAndErrorsNameTheKey) {
   const ChiLaw combination(CombinationLaw{0.78, 0.84, 2.0}, "two_stage");
-  const auto interpolated = interpolated_law({{0.0, 1.9, 0.02}, {1.0, 1.8, kNaN}}, "why");
+  const auto interpolated = InterpolatedLaw({{0.0, 1.9, 0.02}, {1.0, 1.8, kNaN}}, "why");
   for (const ChiLaw& law : {combination, interpolated}) {
-    const ChiLaw back = chi_law_from_json(to_json(law), "FIT.json", "laws.m");
+    const ChiLaw back = ChiLawFromJson(ToJson(law), "FIT.json", "laws.m");
     EXPECT_EQ(back.form, law.form);
     for (double chi : {0.0, 0.3, 0.7, 1.0}) EXPECT_EQ(back(chi), law(chi));
   }
-  auto j = to_json(interpolated);
+  auto j = ToJson(interpolated);
   j["knots"][1].erase("chi");
   try {
-    chi_law_from_json(j, "FIT.json", "laws.m");
+    ChiLawFromJson(j, "FIT.json", "laws.m");
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "FIT.json: key 'laws.m.knots[1].chi': missing");
   }
-  j = to_json(combination);
+  j = ToJson(combination);
   j["form"] = "spline";
-  EXPECT_THROW(chi_law_from_json(j, "FIT.json", "laws.m"), std::invalid_argument);
+  EXPECT_THROW(ChiLawFromJson(j, "FIT.json", "laws.m"), std::invalid_argument);
 }
 
 TEST(Predict, LoadPrefersTheLawsSection) {
@@ -179,21 +179,21 @@ TEST(Predict, LoadPrefersTheLawsSection) {
   const ClmTruth t;
   nlohmann::json fit{{"schema", "dst.fit"}, {"m_f", {{"value", nullptr}}}};
   fit["laws"] = {{"complete", true},
-                 {"phic", to_json(ChiLaw(t.binary.phic, "two_stage"))},
-                 {"k", to_json(ChiLaw(t.binary.k, "two_stage"))},
-                 {"m", to_json(interpolated_law({{0.0, 1.9, kNaN}, {0.5, 1.6, kNaN}, {1.0, 1.8, kNaN}}, "U-shaped"))}};
+                 {"phic", ToJson(ChiLaw(t.binary.phic, "two_stage"))},
+                 {"k", ToJson(ChiLaw(t.binary.k, "two_stage"))},
+                 {"m", ToJson(InterpolatedLaw({{0.0, 1.9, kNaN}, {0.5, 1.6, kNaN}, {1.0, 1.8, kNaN}}, "U-shaped"))}};
   fit["phi_model"] = {{"kprime_f", t.kprime.frictional}, {"kprime_nf", t.kprime.frictionless},
                       {"b_kprime", t.kprime.b}, {"phic_f", t.binary.phic.frictional},
                       {"phic_nf", t.binary.phic.frictionless}, {"b_phic", t.binary.phic.b},
                       {"exponent", t.phi_exponent}};
   fit["chi_f_model"]["model"] = {{"ln_x1", t.chi.ln_x1}, {"p1", t.chi.p1}, {"a2", t.chi.a2},
                                  {"c2", t.chi.c2},       {"a3", t.chi.a3}, {"c3", t.chi.c3}};
-  const auto model = load_prediction_model(fit, "FIT.json");
+  const auto model = LoadPredictionModel(fit, "FIT.json");
   EXPECT_EQ(model.m.form, ChiLawForm::interpolated);
   EXPECT_EQ(model.m(0.5), 1.6);
   EXPECT_EQ(model.phic(0.3), t.binary.phic(0.3));
   // The model predicts with the interpolated m: finite eta below phic.
-  const auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 0.1}, log_spaced(1e-4, 1e-1, 20));
+  const auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 0.1}, LogSpaced(1e-4, 1e-1, 20));
   for (const auto& p : curve.points) {
     if (p.valid) {
       EXPECT_NEAR(std::log(p.eta), std::log(model.k(p.chi_f)) - model.m(p.chi_f) * std::log(model.phic(p.chi_f) - p.phi), 1e-12);
@@ -201,22 +201,22 @@ TEST(Predict, LoadPrefersTheLawsSection) {
   }
 }
 
-// ---- Prediction bands (draw_models / add_bands) ----
+// ---- Prediction bands (DrawModels / AddBands) ----
 
 namespace {
 const CurveSpec kFrictionless{PredictionProtocol::d_family, 0.0, std::numeric_limits<double>::infinity(), 1e-3};
 }  // namespace
 
 TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
-  const auto model = truth_model();
+  const auto model = TruthModel();
   PredictionUncertainty report;
-  const auto draws = draw_models(model, 20, 7, &report);
+  const auto draws = DrawModels(model, 20, 7, &report);
   EXPECT_TRUE(draws.empty());
   EXPECT_EQ(report.samples, 0);
   EXPECT_TRUE(report.drawn.empty());
   EXPECT_EQ(report.fixed.size(), 6u);  // four laws, chi_f, phi_model.phic
-  auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
-  add_bands(curve, draws);
+  auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 0.3}, LogSpaced(1e-4, 1e-1, 12));
+  AddBands(curve, draws);
   for (const auto& p : curve.points) {
     EXPECT_TRUE(std::isnan(p.eta_lo));  // never a zero-width band
     EXPECT_TRUE(std::isnan(p.ln_eta_err));
@@ -226,10 +226,10 @@ TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
 // Held laws leave the band to the drawn ones: with only m drawn at zero
 // covariance the band collapses onto the curve.
 TEST(PredictBands, ZeroCovarianceGivesTheCurveItself) {
-  auto model = truth_model();
+  auto model = TruthModel();
   model.m.covariance.assign(9, 0.0);
-  auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 0.3}, log_spaced(1e-4, 1e-1, 12));
-  add_bands(curve, draw_models(model, 20, 7, nullptr));
+  auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 0.3}, LogSpaced(1e-4, 1e-1, 12));
+  AddBands(curve, DrawModels(model, 20, 7, nullptr));
   for (const auto& p : curve.points) {
     EXPECT_NEAR(p.eta_lo, p.eta, 1e-13 * p.eta);  // exp(ln eta): equal to rounding
     EXPECT_NEAR(p.eta_hi, p.eta, 1e-13 * p.eta);
@@ -242,13 +242,13 @@ TEST(PredictBands, ZeroCovarianceGivesTheCurveItself) {
 // with gap = -k'_nf J^e independent of phic (Eq. phi uses the same phic): the
 // delta method gives sigma_ln_eta^2 = (sigma_k/k_nf)^2 + (ln gap)^2 sigma_m^2.
 TEST(PredictBands, SmallCovariancesGiveTheDeltaMethodSpread) {
-  auto model = truth_model();
+  auto model = TruthModel();
   const double sk = 0.01 * model.k.combination.frictionless, sm = 0.01;
   model.k.covariance = {0, 0, 0, 0, sk * sk, 0, 0, 0, 0};
   model.m.covariance = {0, 0, 0, 0, sm * sm, 0, 0, 0, 0};
-  const auto draws = draw_models(model, 4000, 11, nullptr);
-  auto curve = predict_curve(model, kFrictionless, log_spaced(1e-4, 1e-1, 7));
-  add_bands(curve, draws);
+  const auto draws = DrawModels(model, 4000, 11, nullptr);
+  auto curve = PredictCurve(model, kFrictionless, LogSpaced(1e-4, 1e-1, 7));
+  AddBands(curve, draws);
   for (const auto& p : curve.points) {
     ASSERT_TRUE(p.valid);
     const double gap = model.phic(0.0) - p.phi;
@@ -261,13 +261,13 @@ TEST(PredictBands, SmallCovariancesGiveTheDeltaMethodSpread) {
 
 // chi_f's six numbers: the band of chi_f follows d chi_f / d a2 * sigma(a2).
 TEST(PredictBands, ChiCovariancePropagatesToChiF) {
-  auto model = truth_model();
+  auto model = TruthModel();
   const double sa = 0.02;
   model.chi_covariance.assign(36, 0.0);
   model.chi_covariance[2 * 6 + 2] = sa * sa;  // a2
-  const auto draws = draw_models(model, 4000, 3, nullptr);
-  auto curve = predict_curve(model, {PredictionProtocol::const_fcl_pd, 0.3}, log_spaced(1e-3, 1e-1, 5));
-  add_bands(curve, draws);
+  const auto draws = DrawModels(model, 4000, 3, nullptr);
+  auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 0.3}, LogSpaced(1e-3, 1e-1, 5));
+  AddBands(curve, draws);
   for (const auto& p : curve.points) {
     ChiModel up = model.chi, down = model.chi;
     up.a2 += 1e-6;
@@ -279,25 +279,25 @@ TEST(PredictBands, ChiCovariancePropagatesToChiF) {
 }
 
 TEST(PredictBands, ScalingTheCovarianceScalesTheBand) {
-  auto model = truth_model();
+  auto model = TruthModel();
   model.m.covariance = {1e-4, 0, 0, 0, 2e-4, 0, 0, 0, 0};
   auto wide = model;
   for (double& c : wide.m.covariance) c *= 4;
-  const auto J = log_spaced(1e-4, 1e-2, 5);
-  auto a = predict_curve(model, {PredictionProtocol::const_fcl_pd, 1.0}, J), b = a;
-  add_bands(a, draw_models(model, 3000, 5, nullptr));
-  add_bands(b, draw_models(wide, 3000, 5, nullptr));
+  const auto J = LogSpaced(1e-4, 1e-2, 5);
+  auto a = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 1.0}, J), b = a;
+  AddBands(a, DrawModels(model, 3000, 5, nullptr));
+  AddBands(b, DrawModels(wide, 3000, 5, nullptr));
   for (std::size_t i = 0; i < J.size(); ++i)
     EXPECT_NEAR(b.points[i].ln_eta_err / a.points[i].ln_eta_err, 2.0, 0.03);  // same draws, doubled: exactly 2 to first order
 }
 
 TEST(PredictBands, OneSeedOneResultAnotherSeedAnother) {
-  auto model = truth_model();
+  auto model = TruthModel();
   model.phic.covariance = {1e-6, 0, 0, 0, 1e-6, 0, 0, 0, 0.01};
   model.phi_phic_is_phic = true;
   PredictionUncertainty report;
-  const auto a = draw_models(model, 50, 9, &report), b = draw_models(model, 50, 9, nullptr),
-             c = draw_models(model, 50, 10, nullptr);
+  const auto a = DrawModels(model, 50, 9, &report), b = DrawModels(model, 50, 9, nullptr),
+             c = DrawModels(model, 50, 10, nullptr);
   EXPECT_NE(std::find(report.drawn.begin(), report.drawn.end(), "laws.phic"), report.drawn.end());
   ASSERT_EQ(a.size(), 50u);
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -313,15 +313,15 @@ TEST(PredictBands, OneSeedOneResultAnotherSeedAnother) {
 // 15.87 % of the draws jam the upper band is inf (never a finite number that
 // ignores them).
 TEST(PredictBands, JammedDrawsOpenTheUpperBand) {
-  auto model = truth_model();
-  const auto J = log_spaced(1e-4, 1e-1, 5);
-  const double gap = model.phic(0.0) - predict_curve(model, kFrictionless, J).points.front().phi;
+  auto model = TruthModel();
+  const auto J = LogSpaced(1e-4, 1e-1, 5);
+  const double gap = model.phic(0.0) - PredictCurve(model, kFrictionless, J).points.front().phi;
   // k'_nf (gap / J^e below zero) drawn with sigma four times that: about 40 %
   // of the draws have k'_nf > 0, i.e. phi above phic, at J = 1e-4.
   const double s = 4 * gap / std::pow(1e-4, model.phi_exponent);
   model.kprime.covariance = {0, 0, 0, 0, s * s, 0, 0, 0, 0};
-  auto curve = predict_curve(model, kFrictionless, J);
-  add_bands(curve, draw_models(model, 400, 2, nullptr));
+  auto curve = PredictCurve(model, kFrictionless, J);
+  AddBands(curve, DrawModels(model, 400, 2, nullptr));
   EXPECT_TRUE(std::isinf(curve.points.front().eta_hi));
   EXPECT_TRUE(std::isinf(curve.points.front().ln_eta_err));
   EXPECT_TRUE(std::isfinite(curve.points.front().eta_lo));
@@ -330,16 +330,16 @@ TEST(PredictBands, JammedDrawsOpenTheUpperBand) {
 TEST(PredictBands, CovarianceRoundTripsAndBadOnesNameTheKey) {
   ChiLaw law(CombinationLaw{0.8, 0.85, 2.0}, "two_stage");
   law.covariance = {1e-4, 1e-6, 0.001, 1e-6, 1e-5, 0.002, 0.001, 0.002, 0.09};
-  const auto back = chi_law_from_json(to_json(law), "fit.json", "laws.phic");
+  const auto back = ChiLawFromJson(ToJson(law), "fit.json", "laws.phic");
   EXPECT_EQ(back.covariance, law.covariance);
-  auto bad = to_json(law);
+  auto bad = ToJson(law);
   bad["covariance"] = {1.0, 2.0};
   try {
-    chi_law_from_json(bad, "fit.json", "laws.phic");
+    ChiLawFromJson(bad, "fit.json", "laws.phic");
     FAIL() << "a 2-number covariance of a 3-parameter law was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("fit.json: key 'laws.phic.covariance'"), std::string::npos) << e.what();
   }
   bad["covariance"] = {1e-4, 1e-6, 0.001, 1e-6, 1e-5, 0.002, 0.5, 0.002, 0.09};
-  EXPECT_THROW(chi_law_from_json(bad, "fit.json", "laws.phic"), std::invalid_argument);  // not symmetric
+  EXPECT_THROW(ChiLawFromJson(bad, "fit.json", "laws.phic"), std::invalid_argument);  // not symmetric
 }

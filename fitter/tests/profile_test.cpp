@@ -11,7 +11,7 @@
 using namespace dst::fitter;
 
 namespace {
-std::vector<CombinationPoint> noisy_law(const CombinationLaw& law, int groups, double sigma, std::mt19937_64& rng) {
+std::vector<CombinationPoint> NoisyLaw(const CombinationLaw& law, int groups, double sigma, std::mt19937_64& rng) {
   std::normal_distribution<double> unit(0.0, 1.0);
   std::vector<CombinationPoint> points;
   for (int i = 0; i < groups; ++i) {
@@ -26,8 +26,8 @@ std::vector<CombinationPoint> noisy_law(const CombinationLaw& law, int groups, d
 // covariance scale: checked against the profile itself, not against the code's walk.
 TEST(ProfileInterval, EndsSitWhereTheProfileRisesBy384) {
   std::mt19937_64 rng(11);
-  const auto points = noisy_law({0.78, 0.84, 2.0}, 10, 0.002, rng);
-  const auto fit = fit_combination("phic", points, Loss::none, 1.0);
+  const auto points = NoisyLaw({0.78, 0.84, 2.0}, 10, 0.002, rng);
+  const auto fit = FitCombination("phic", points, Loss::none, 1.0);
   ASSERT_TRUE(fit.determined) << fit.reason;
   ASSERT_TRUE(fit.b_profile_computed);
   ASSERT_TRUE(std::isfinite(fit.b_profile_low) && std::isfinite(fit.b_profile_high));
@@ -35,9 +35,9 @@ TEST(ProfileInterval, EndsSitWhereTheProfileRisesBy384) {
   EXPECT_GT(fit.b_profile_high, fit.b.value);
   std::vector<double> w(points.size(), 1.0 / (0.002 * 0.002));
   const double scale = fit.solver.error_scale * fit.solver.error_scale;
-  const double min = combination_profile_chi2(points, w, fit.b.value);
+  const double min = CombinationProfileChi2(points, w, fit.b.value);
   for (double end : {fit.b_profile_low, fit.b_profile_high})
-    EXPECT_NEAR(combination_profile_chi2(points, w, end) - min, 3.841459 * scale, 1e-6 * (1 + min)) << end;
+    EXPECT_NEAR(CombinationProfileChi2(points, w, end) - min, 3.841459 * scale, 1e-6 * (1 + min)) << end;
   // Well determined, the profile interval is close to b +- 1.96 err.
   EXPECT_NEAR(fit.b_profile_high - fit.b_profile_low, 2 * 1.959964 * fit.b.err, 0.25 * 2 * 1.959964 * fit.b.err);
 }
@@ -51,7 +51,7 @@ TEST(ProfileInterval, CoversTheTrueExponent) {
   const CombinationLaw law{0.78, 0.84, 2.0};
   int covered = 0, computed = 0;
   for (int r = 0; r < 200; ++r) {
-    const auto fit = fit_combination("phic", noisy_law(law, 10, 0.003, rng), Loss::none, 1.0);
+    const auto fit = FitCombination("phic", NoisyLaw(law, 10, 0.003, rng), Loss::none, 1.0);
     if (!fit.determined || !fit.b_profile_computed) continue;
     ++computed;
     const double low = std::isfinite(fit.b_profile_low) ? fit.b_profile_low : 0.0;
@@ -69,8 +69,8 @@ TEST(ProfileInterval, CoversTheTrueExponent) {
 // never rises by the threshold within [1e-3, 1e3] the side is NaN (unbounded).
 TEST(ProfileInterval, WeaklyDeterminedExponentGetsALopsidedInterval) {
   std::mt19937_64 rng(5);
-  const auto points = noisy_law({1.70, 1.78, 2.2}, 8, 0.03, rng);
-  const auto fit = fit_combination("m", points, Loss::none, 1.0);
+  const auto points = NoisyLaw({1.70, 1.78, 2.2}, 8, 0.03, rng);
+  const auto fit = FitCombination("m", points, Loss::none, 1.0);
   ASSERT_TRUE(fit.determined) << fit.reason;
   ASSERT_TRUE(fit.b_profile_computed);
   const double b = fit.b.value;
@@ -83,20 +83,20 @@ TEST(ProfileInterval, WeaklyDeterminedExponentGetsALopsidedInterval) {
 // A robust loss changes the likelihood: no profile interval is claimed.
 TEST(ProfileInterval, NotComputedUnderARobustLoss) {
   std::mt19937_64 rng(3);
-  const auto fit = fit_combination("phic", noisy_law({0.78, 0.84, 2.0}, 10, 0.002, rng), Loss::huber, 2.0);
+  const auto fit = FitCombination("phic", NoisyLaw({0.78, 0.84, 2.0}, 10, 0.002, rng), Loss::huber, 2.0);
   ASSERT_TRUE(fit.determined) << fit.reason;
   EXPECT_FALSE(fit.b_profile_computed);
   EXPECT_TRUE(std::isnan(fit.b_profile_low) && std::isnan(fit.b_profile_high));
 }
 
-// The systematic spread of b (fit_combination_with_systematics): one leave-one-out
+// The systematic spread of b (FitCombinationWithSystematics): one leave-one-out
 // fit per group and the unweighted fit; the systematic error is the largest shift.
 // One group pushed off the law by 10 errors: the fit leaving it out recovers the
 // clean b, so the spread covers the shift that group caused.
 TEST(Systematics, LeaveOneOutRecoversTheCleanExponent) {
   std::mt19937_64 rng(8);
-  auto points = noisy_law({0.78, 0.84, 2.0}, 10, 0.001, rng);
-  const auto clean = fit_combination_with_systematics("phic", points);
+  auto points = NoisyLaw({0.78, 0.84, 2.0}, 10, 0.001, rng);
+  const auto clean = FitCombinationWithSystematics("phic", points);
   ASSERT_TRUE(clean.determined) << clean.reason;
   ASSERT_EQ(clean.b_leave_one_out.size(), points.size());
   double largest = std::abs(clean.b_unweighted - clean.b.value);
@@ -104,7 +104,7 @@ TEST(Systematics, LeaveOneOutRecoversTheCleanExponent) {
   EXPECT_DOUBLE_EQ(clean.b_systematic, largest);
 
   points[7].y += 10 * points[7].err;
-  const auto pulled = fit_combination_with_systematics("phic", points);
+  const auto pulled = FitCombinationWithSystematics("phic", points);
   ASSERT_TRUE(pulled.determined) << pulled.reason;
   const double shift = std::abs(pulled.b.value - clean.b.value);
   ASSERT_GT(shift, clean.b.err) << "the pulled group must move b for this test to mean anything";

@@ -13,7 +13,7 @@
 using namespace dst::fitter;
 
 namespace {
-std::string error_of(const std::function<void()>& f) {
+std::string ErrorOf(const std::function<void()>& f) {
   try {
     f();
   } catch (const TableError& e) {
@@ -24,10 +24,10 @@ std::string error_of(const std::function<void()>& f) {
 }  // namespace
 
 TEST(Table, ReadsCommentsAndHeader) {
-  const auto t = Table::parse("# units: eta in eta0\ngroup, phi ,eta\n0,0.7,10\n# mid comment\n1,0.71,12\n", "T.csv");
+  const auto t = Table::Parse("# units: eta in eta0\ngroup, phi ,eta\n0,0.7,10\n# mid comment\n1,0.71,12\n", "T.csv");
   EXPECT_EQ(t.rows(), 2u);
   EXPECT_EQ(t.column_names()[1], "phi");
-  EXPECT_DOUBLE_EQ(t.numeric_column("eta")[1], 12.0);
+  EXPECT_DOUBLE_EQ(t.NumericColumn("eta")[1], 12.0);
 }
 
 // dst make writes plain CSV (header first, issue 22); the committed tables under
@@ -35,7 +35,7 @@ TEST(Table, ReadsCommentsAndHeader) {
 // both to the same columns and values; messages name the file's own line numbers.
 TEST(Table, ReadsTheCommittedOldLayoutAndThePlainLayoutAlike) {
   const std::string committed = std::string(DST_SOURCE_DIR) + "/results/paper_binary/table.csv";
-  const Table old_layout = Table::read(committed);
+  const Table old_layout = Table::Read(committed);
   std::ifstream in(committed);
   std::string plain_text, line;
   std::size_t comment_lines = 0;
@@ -47,15 +47,15 @@ TEST(Table, ReadsTheCommittedOldLayoutAndThePlainLayoutAlike) {
     plain_text += line + "\n";
   }
   ASSERT_GE(comment_lines, 1u) << "results/paper_binary/table.csv is no longer the old layout: pick another";
-  const Table plain = Table::parse(plain_text, "table.csv");
+  const Table plain = Table::Parse(plain_text, "table.csv");
   EXPECT_EQ(plain.column_names(), old_layout.column_names());
   ASSERT_EQ(plain.rows(), old_layout.rows());
   EXPECT_GT(plain.rows(), 10u);
-  const auto a = plain.numeric_column("eta"), b = old_layout.numeric_column("eta");
+  const auto a = plain.NumericColumn("eta"), b = old_layout.NumericColumn("eta");
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;
-  EXPECT_EQ(plain.text_column("run_id"), old_layout.text_column("run_id"));
-  EXPECT_EQ(plain.place(0, 0).line, 2u);
-  EXPECT_EQ(old_layout.place(0, 0).line, comment_lines + 2);
+  EXPECT_EQ(plain.TextColumn("run_id"), old_layout.TextColumn("run_id"));
+  EXPECT_EQ(plain.Place(0, 0).line, 2u);
+  EXPECT_EQ(old_layout.Place(0, 0).line, comment_lines + 2);
 }
 
 // Each bad cell of a binary table is refused with file:line:column, the column's
@@ -73,17 +73,17 @@ TEST(Table, BadBinaryCellsNameFileLineColumnAndConstraint) {
       {"group,chi_f,phi,eta\n0,0,abc,3\n", "T.csv", "T.csv:2:5: column 'phi': 'abc' is not a number"},
   };
   for (const auto& c : cases) {
-    const auto t = Table::parse(c.csv, c.file);
-    EXPECT_EQ(error_of([&] { read_binary_groups(t, ""); }), c.message) << c.csv;
+    const auto t = Table::Parse(c.csv, c.file);
+    EXPECT_EQ(ErrorOf([&] { ReadBinaryGroups(t, ""); }), c.message) << c.csv;
   }
 }
 
 TEST(Table, WrongFieldCountRejected) {
-  EXPECT_EQ(error_of([] { Table::parse("a,b\n1,2,3\n", "T.csv"); }), "T.csv:2:1: row: has 3 fields, header has 2");
+  EXPECT_EQ(ErrorOf([] { Table::Parse("a,b\n1,2,3\n", "T.csv"); }), "T.csv:2:1: row: has 3 fields, header has 2");
 }
 
 TEST(Table, EmptyFileRejected) {
-  EXPECT_EQ(error_of([] { Table::parse("# only a comment\n", "T.csv"); }), "T.csv:1:1: header: no header line (empty table)");
+  EXPECT_EQ(ErrorOf([] { Table::Parse("# only a comment\n", "T.csv"); }), "T.csv:1:1: header: no header line (empty table)");
 }
 
 TEST(Table, SweepFormatGroupsByFrictionalFraction) {
@@ -93,46 +93,46 @@ TEST(Table, SweepFormatGroupsByFrictionalFraction) {
       "0.5,1e-3,0,0.4,0.01,0.80,0.001,100,3,0.3\n"
       "0.5,1e-2,0,0.4,0.01,0.78,0.001,50,,0.3\n"
       "1,1e-3,0,1,0.01,0.76,0.001,90,3,0.4\n";
-  const auto t = Table::parse(text, "sweep.csv");
-  const auto groups = read_binary_groups(t, "");
+  const auto t = Table::Parse(text, "sweep.csv");
+  const auto groups = ReadBinaryGroups(t, "");
   ASSERT_EQ(groups.size(), 2u);
   EXPECT_EQ(groups[0].label, "0.5");
   EXPECT_EQ(groups[0].points.size(), 2u);
   EXPECT_TRUE(std::isnan(groups[0].points[1].eta_err));  // empty eta_err is "no error"
-  EXPECT_EQ(resolve_group_column(t, ""), "frictional_fraction");
+  EXPECT_EQ(ResolveGroupColumn(t, ""), "frictional_fraction");
 }
 
 TEST(Hash, Fnv1a64KnownVectors) {
   // Test vectors from the FNV reference implementation.
-  EXPECT_EQ(fnv1a64_hex(""), "cbf29ce484222325");
-  EXPECT_EQ(fnv1a64_hex("a"), "af63dc4c8601ec8c");
-  EXPECT_EQ(fnv1a64_hex("foobar"), "85944171f73967e8");
+  EXPECT_EQ(Fnv1a64Hex(""), "cbf29ce484222325");
+  EXPECT_EQ(Fnv1a64Hex("a"), "af63dc4c8601ec8c");
+  EXPECT_EQ(Fnv1a64Hex("foobar"), "85944171f73967e8");
 }
 
 TEST(Table, SkipInvalidRowsDropsAndRecords) {
-  const auto t = Table::parse("group,chi_f,phi,eta\n0,0,0.7,10\n0,0,0.71,nan\n0,0,0.72,inf\n0,0,0.73,12\n", "T.csv");
+  const auto t = Table::Parse("group,chi_f,phi,eta\n0,0,0.7,10\n0,0,0.71,nan\n0,0,0.72,inf\n0,0,0.73,12\n", "T.csv");
   std::vector<std::string> skipped;
-  const auto groups = read_binary_groups(t, "", {true, &skipped});
+  const auto groups = ReadBinaryGroups(t, "", {true, &skipped});
   ASSERT_EQ(groups.size(), 1u);
   EXPECT_EQ(groups[0].points.size(), 2u);
   ASSERT_EQ(skipped.size(), 2u);
   EXPECT_EQ(skipped[0], "T.csv:3:10: column 'eta': 'nan' is not a finite number");
   EXPECT_EQ(skipped[1], "T.csv:4:10: column 'eta': 'inf' is not a finite number");
   // Garbage text is never skipped: the table itself is broken.
-  const auto bad = Table::parse("group,chi_f,phi,eta\n0,0,0.7,ten\n", "B.csv");
-  EXPECT_THROW(read_binary_groups(bad, "", {true, &skipped}), TableError);
+  const auto bad = Table::Parse("group,chi_f,phi,eta\n0,0,0.7,ten\n", "B.csv");
+  EXPECT_THROW(ReadBinaryGroups(bad, "", {true, &skipped}), TableError);
 }
 
 TEST(Table, RetainRowsKeepsFileLinesInMessages) {
-  auto t = Table::parse("group,J,phi,eta\n0,0.1,0.7,10\n0,0.01,0.71,nan\n0,0.001,0.72,12\n", "T.csv");
-  t.retain_rows({false, true, true});
+  auto t = Table::Parse("group,J,phi,eta\n0,0.1,0.7,10\n0,0.01,0.71,nan\n0,0.001,0.72,12\n", "T.csv");
+  t.RetainRows({false, true, true});
   ASSERT_EQ(t.rows(), 2u);
-  EXPECT_EQ(t.numeric_column("J"), (std::vector<double>{0.01, 0.001}));
+  EXPECT_EQ(t.NumericColumn("J"), (std::vector<double>{0.01, 0.001}));
   // the NaN row keeps its file line (3) in the message
   EXPECT_THROW(
       {
         try {
-          t.numeric_column("eta");
+          t.NumericColumn("eta");
         } catch (const TableError& e) {
           EXPECT_NE(std::string(e.what()).find("T.csv:3:"), std::string::npos) << e.what();
           throw;
@@ -145,20 +145,20 @@ TEST(Table, RetainRowsKeepsFileLinesInMessages) {
 // itself emptied it (`dst fit binary --max-J` crashed when the first rows were kept).
 TEST(Table, RetainRowsKeepsLeadingAndAllRows) {
   const std::string csv = "group,J,phi,eta\n0,0.001,0.72,12\n0,0.01,0.71,11\n0,0.1,0.7,10\n";
-  auto prefix = Table::parse(csv, "T.csv");
-  prefix.retain_rows({true, true, false});
-  EXPECT_EQ(prefix.numeric_column("J"), (std::vector<double>{0.001, 0.01}));
-  EXPECT_EQ(prefix.text_column("group"), (std::vector<std::string>{"0", "0"}));
-  auto all = Table::parse(csv, "T.csv");
-  all.retain_rows({true, true, true});
-  EXPECT_EQ(all.numeric_column("eta"), (std::vector<double>{12, 11, 10}));
+  auto prefix = Table::Parse(csv, "T.csv");
+  prefix.RetainRows({true, true, false});
+  EXPECT_EQ(prefix.NumericColumn("J"), (std::vector<double>{0.001, 0.01}));
+  EXPECT_EQ(prefix.TextColumn("group"), (std::vector<std::string>{"0", "0"}));
+  auto all = Table::Parse(csv, "T.csv");
+  all.RetainRows({true, true, true});
+  EXPECT_EQ(all.NumericColumn("eta"), (std::vector<double>{12, 11, 10}));
 }
 
 // A group that cannot be fitted names its worst row (issue 21): one eta of 1e308
 // among points on the law eta = (0.8 - phi)^-2 stops the solver, and an eta_err of
 // 1e-300 makes its point's weight overflow. Either message gives file, line and run.
 namespace {
-std::string outlier_table(const std::string& bad_eta, const std::string& bad_eta_err) {
+std::string OutlierTable(const std::string& bad_eta, const std::string& bad_eta_err) {
   std::string text = "run_id,group,chi_f,phi,eta,eta_err\n";
   const double phis[] = {0.70, 0.72, 0.74, 0.75, 0.76, 0.77, 0.78};
   for (int i = 0; i < 7; ++i) {
@@ -172,20 +172,20 @@ std::string outlier_table(const std::string& bad_eta, const std::string& bad_eta
 }  // namespace
 
 TEST(Table, UnfittableGroupNamesItsWorstRow) {
-  const auto huge = read_binary_groups(Table::parse(outlier_table("1e308", "1"), "T.csv"), "");
+  const auto huge = ReadBinaryGroups(Table::Parse(OutlierTable("1e308", "1"), "T.csv"), "");
   ASSERT_EQ(huge.size(), 1u);
-  const GroupFit fit = fit_divergence("0.5", 0.4, 0.0, huge[0].points, {});
+  const GroupFit fit = FitDivergence("0.5", 0.4, 0.0, huge[0].points, {});
   EXPECT_FALSE(fit.determined);
   EXPECT_NE(fit.reason.find("T.csv:5 (run r3)"), std::string::npos) << fit.reason;
   EXPECT_NE(fit.reason.find("eta = 1e+308"), std::string::npos) << fit.reason;
 
-  const auto tiny = read_binary_groups(Table::parse(outlier_table("44.44", "1e-300"), "T.csv"), "");
-  const GroupFit tiny_fit = fit_divergence("0.5", 0.4, 0.0, tiny[0].points, {});
+  const auto tiny = ReadBinaryGroups(Table::Parse(OutlierTable("44.44", "1e-300"), "T.csv"), "");
+  const GroupFit tiny_fit = FitDivergence("0.5", 0.4, 0.0, tiny[0].points, {});
   EXPECT_FALSE(tiny_fit.determined);
   EXPECT_NE(tiny_fit.reason.find("weight of a point overflows: T.csv:5 (run r3)"), std::string::npos)
       << tiny_fit.reason;
 
   // The same table without the outlier fits: the message above is the outlier's doing.
-  const auto clean = read_binary_groups(Table::parse(outlier_table("44.444444444444443", "0.44"), "T.csv"), "");
-  EXPECT_TRUE(fit_divergence("0.5", 0.4, 0.0, clean[0].points, {}).determined);
+  const auto clean = ReadBinaryGroups(Table::Parse(OutlierTable("44.444444444444443", "0.44"), "T.csv"), "");
+  EXPECT_TRUE(FitDivergence("0.5", 0.4, 0.0, clean[0].points, {}).determined);
 }

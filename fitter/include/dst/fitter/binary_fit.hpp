@@ -51,7 +51,7 @@ struct BinaryFit {
   CombinationSet two_stage;
   JointFit joint;
   std::string method;  // "joint", "two_stage" or "none"
-  const CombinationSet* chosen() const;
+  const CombinationSet* Chosen() const;
 };
 
 // The law of each quantity that predictions use, chosen per quantity:
@@ -64,7 +64,7 @@ struct PredictionLaws {
   std::optional<ChiLaw> phic, k, m;
   std::string reason;  // why a law is absent
   bool complete() const { return phic && k && m; }
-  // Covariance of the three laws' numbers together, law_parameters(phic) then
+  // Covariance of the three laws' numbers together, LawParameters(phic) then
   // k then m (chi_law.hpp), row-major; its diagonal blocks are the laws' own.
   // The joint fit gives it whole. Otherwise the laws are functions of the
   // groups' (phic, k, m), whose within-group covariances correlate them: by
@@ -74,21 +74,21 @@ struct PredictionLaws {
   // Empty when the laws are incomplete.
   std::vector<double> covariance;
 };
-PredictionLaws prediction_laws(const BinaryFit& fit);
-nlohmann::json to_json(const PredictionLaws& laws);
+PredictionLaws PredictionLawsOf(const BinaryFit& fit);
+nlohmann::json ToJson(const PredictionLaws& laws);
 
 // Reads and validates the binary table: required columns group, chi_f, phi,
 // eta; optional eta_err. Throws TableError naming file:line:col.
-std::vector<GroupData> read_binary_groups(const Table& table, const std::string& group_column,
+std::vector<GroupData> ReadBinaryGroups(const Table& table, const std::string& group_column,
                                           const RowPolicy& policy = {});
-std::string resolve_group_column(const Table& table, const std::string& requested);
+std::string ResolveGroupColumn(const Table& table, const std::string& requested);
 
-BinaryFit fit_binary(const std::vector<GroupData>& groups, const BinaryFitOptions& options);
-JointFit fit_joint(const std::vector<GroupData>& groups, const std::vector<GroupFit>& group_fits,
+BinaryFit FitBinary(const std::vector<GroupData>& groups, const BinaryFitOptions& options);
+JointFit FitJoint(const std::vector<GroupData>& groups, const std::vector<GroupFit>& group_fits,
                    const CombinationSet& seed, const BinaryFitOptions& options);
 
 // The JSON body of a binary fit (without the provenance keys added by the app).
-nlohmann::json to_json(const BinaryFit& fit);
-nlohmann::json to_json(const CombinationSet& laws);
+nlohmann::json ToJson(const BinaryFit& fit);
+nlohmann::json ToJson(const CombinationSet& laws);
 
 }  // namespace dst::fitter

@@ -19,7 +19,7 @@
 namespace dst::fitter {
 
 enum class ChiLawForm { combination, interpolated };
-std::string chi_law_form_name(ChiLawForm form);
+std::string ChiLawFormName(ChiLawForm form);
 
 struct ChiLawKnot {
   double chi = kNaN, y = kNaN, err = kNaN;
@@ -44,22 +44,22 @@ struct ChiLaw {
 };
 
 // Knots sorted by chi; throws std::invalid_argument if fewer than two distinct chi.
-ChiLaw interpolated_law(std::vector<ChiLawKnot> knots, std::string reason);
+ChiLaw InterpolatedLaw(std::vector<ChiLawKnot> knots, std::string reason);
 
 // Number of the law's parameters (3, or the number of knots) and their values
 // in covariance order; set_parameters is the inverse (a drawn law).
-std::vector<double> law_parameters(const ChiLaw& law);
-void set_law_parameters(ChiLaw& law, const std::vector<double>& values);
+std::vector<double> LawParameters(const ChiLaw& law);
+void SetLawParameters(ChiLaw& law, const std::vector<double>& values);
 
-nlohmann::json to_json(const ChiLaw& law);
-// Reads what to_json wrote. Throws std::invalid_argument naming the file and
+nlohmann::json ToJson(const ChiLaw& law);
+// Reads what ToJson wrote. Throws std::invalid_argument naming the file and
 // the key, e.g. "results/fits/clm.json: key 'laws.m.knots[2].chi': missing".
-ChiLaw chi_law_from_json(const nlohmann::json& j, const std::string& path, const std::string& key);
+ChiLaw ChiLawFromJson(const nlohmann::json& j, const std::string& path, const std::string& key);
 
 // j["covariance"] as an n x n row-major matrix (finite, symmetric, diagonal >= 0),
 // or empty when absent or null. `where` is "FILE: key 'PREFIX" (the message
 // closes the quote). Throws std::invalid_argument.
-std::vector<double> read_covariance(const nlohmann::json& j, std::size_t n, const std::string& where);
+std::vector<double> ReadCovariance(const nlohmann::json& j, std::size_t n, const std::string& where);
 
 // phic(chi), k(chi) and m(chi) of Eq. eta-chi from the `laws` section that
 // `dst fit binary` writes and `dst fit clm` copies. Throws std::invalid_argument
@@ -67,6 +67,6 @@ std::vector<double> read_covariance(const nlohmann::json& j, std::size_t n, cons
 struct EtaLaws {
   ChiLaw phic, k, m;
 };
-EtaLaws eta_laws_from_json(const nlohmann::json& laws, const std::string& path);
+EtaLaws EtaLawsFromJson(const nlohmann::json& laws, const std::string& path);
 
 }  // namespace dst::fitter

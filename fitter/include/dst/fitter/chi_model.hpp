@@ -28,7 +28,7 @@ struct ChiShape {
 };
 
 template <typename T>
-T chi_shape(const T& k1, const T& k2, const T& k3, double J) {
+T ChiShapeAt(const T& k1, const T& k2, const T& k3, double J) {
   using std::exp;
   const T h = exp(k2 * std::log(J));
   return k1 + (T(1.0) - k1) * h / (k3 + h);
@@ -37,20 +37,20 @@ T chi_shape(const T& k1, const T& k2, const T& k3, double J) {
 // The six numbers of the smooth laws above.
 struct ChiModel {
   double ln_x1 = kNaN, p1 = kNaN, a2 = kNaN, c2 = kNaN, a3 = kNaN, c3 = kNaN;
-  ChiShape shape(double x) const;
+  ChiShape Shape(double x) const;
   // chi_f at x = f_cl/Pd and J, with the exact limits chi_f(0, J) = 1 and
   // chi_f(inf, J) = 0 (D = 0 and D = inf curves of the paper's Fig. 3).
   double operator()(double x, double J) const;
 };
 
 template <typename T>
-T chi_model(const T* p, double x, double J) {
+T ChiModelAt(const T* p, double x, double J) {
   using std::exp;
   const double lx = std::log(x);
   const T k1 = T(1.0) / (T(1.0) + exp(p[1] * (T(lx) - p[0])));
   const T k2 = p[2] + p[3] * lx;
   const T k3 = exp(p[4] + p[5] * lx);
-  return chi_shape(k1, k2, k3, J);
+  return ChiShapeAt(k1, k2, k3, J);
 }
 
 }  // namespace dst::fitter

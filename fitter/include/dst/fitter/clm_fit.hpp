@@ -25,7 +25,7 @@ struct ClmRow {
 
 // Required columns fcl (name configurable), J, chi_f, phi, eta; optional
 // chi_f_err, phi_err. Throws TableError naming file:line:col.
-std::vector<ClmRow> read_clm_rows(const Table& table, const std::string& fcl_column, const RowPolicy& policy = {});
+std::vector<ClmRow> ReadClmRows(const Table& table, const std::string& fcl_column, const RowPolicy& policy = {});
 
 struct ChiGroupFit {
   std::string label;
@@ -59,8 +59,8 @@ struct ChiFit {
   std::vector<double> model_covariance;
 };
 
-ChiGroupFit fit_chi_group(const std::string& label, double fcl, const std::vector<ClmRow>& rows);
-ChiFit fit_chi(const std::vector<ClmRow>& rows);
+ChiGroupFit FitChiGroup(const std::string& label, double fcl, const std::vector<ClmRow>& rows);
+ChiFit FitChi(const std::vector<ClmRow>& rows);
 
 struct PhiFitOptions {
   double exponent = 0.45;       // e in phi = phic + k' J^e
@@ -87,11 +87,11 @@ struct PhiFit {
 
 inline constexpr double kKprimeKnots[] = {0.0, 0.25, 0.5, 0.75, 1.0};
 
-PhiFit fit_phi(const std::vector<ClmRow>& rows, const PhiFitOptions& options);
+PhiFit FitPhi(const std::vector<ClmRow>& rows, const PhiFitOptions& options);
 
-nlohmann::json to_json(const ChiGroupFit& g);
-nlohmann::json to_json(const NamedFit& f);
-nlohmann::json to_json(const ChiFit& f);
-nlohmann::json to_json(const PhiFit& f);
+nlohmann::json ToJson(const ChiGroupFit& g);
+nlohmann::json ToJson(const NamedFit& f);
+nlohmann::json ToJson(const ChiFit& f);
+nlohmann::json ToJson(const PhiFit& f);
 
 }  // namespace dst::fitter

@@ -22,7 +22,7 @@ struct CombinationLaw {
 
 // g(chi) = chi^b with g(0) = 0 exactly (b > 0), templated for autodiff.
 template <typename T>
-T combination_weight(double chi, const T& b) {
+T CombinationWeight(double chi, const T& b) {
   if (chi <= 0) return T(0.0);
   if (chi >= 1) return T(1.0);
   using std::exp;
@@ -63,20 +63,20 @@ struct CombinationFit {
 
 // The weighted chi^2 of the law at fixed b, minimised over (y_f, y_nf): linear
 // least squares. Weights 1/err^2 (or 1 / sigma^2 for unweighted points).
-double combination_profile_chi2(const std::vector<CombinationPoint>& points, const std::vector<double>& weights,
+double CombinationProfileChi2(const std::vector<CombinationPoint>& points, const std::vector<double>& weights,
                                 double b);
 
 // Weighted fit of y(chi); needs at least 4 points (parameters + 1).
 // b is fitted as b = exp(beta) so that it stays positive without a bound.
-CombinationFit fit_combination(const std::string& quantity,
+CombinationFit FitCombination(const std::string& quantity,
                                const std::vector<CombinationPoint>& points, Loss loss,
                                double loss_scale);
 
-// fit_combination plus CombinationFit's systematic variants (unweighted, leave
+// FitCombination plus CombinationFit's systematic variants (unweighted, leave
 // one group out): the two-stage fit the paper comparison uses.
-CombinationFit fit_combination_with_systematics(const std::string& quantity,
+CombinationFit FitCombinationWithSystematics(const std::string& quantity,
                                                 const std::vector<CombinationPoint>& points);
 
-nlohmann::json to_json(const CombinationFit& fit);
+nlohmann::json ToJson(const CombinationFit& fit);
 
 }  // namespace dst::fitter

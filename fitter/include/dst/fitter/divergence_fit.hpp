@@ -65,15 +65,15 @@ struct GroupFit {
 };
 
 // sigma of log eta of one point with its phi error propagated through Eq. eta-phi.
-double effective_sigma_log_eta(double sigma_log_eta, double phi_err, double m, double gap);
+double EffectiveSigmaLogEta(double sigma_log_eta, double phi_err, double m, double gap);
 
-GroupFit fit_divergence(const std::string& label, double chi, double chi_err,
+GroupFit FitDivergence(const std::string& label, double chi, double chi_err,
                         const std::vector<DivergencePoint>& points,
                         const DivergenceOptions& options);
 
 // log eta predicted by the fit, for tests and plots.
-double divergence_log_eta(double phi, double phic, double log_k, double m);
+double DivergenceLogEta(double phi, double phic, double log_k, double m);
 
-nlohmann::json to_json(const GroupFit& g);
+nlohmann::json ToJson(const GroupFit& g);
 
 }  // namespace dst::fitter

@@ -30,21 +30,21 @@ struct SolverReport {
   int parameters = 0;
   bool weighted = false;      // residuals divided by data errors
   double reduced_chi2 = kNaN; // 2 * final_cost / (points - parameters)
-  double error_scale = 1.0;   // the standard errors were multiplied by this (see covariance_scale)
+  double error_scale = 1.0;   // the standard errors were multiplied by this (see CovarianceScale)
 };
 
 enum class Loss { none, huber, cauchy };
-Loss parse_loss(const std::string& name);  // throws std::invalid_argument
-std::string loss_name(Loss loss);
+Loss ParseLoss(const std::string& name);  // throws std::invalid_argument
+std::string LossName(Loss loss);
 // A new ceres loss (owned by the problem) or nullptr for plain least squares.
 // `scale` is in units of the normalised residual (one data error).
-ceres::LossFunction* make_loss(Loss loss, double scale);
+ceres::LossFunction* MakeLoss(Loss loss, double scale);
 
 // Solver options shared by all the fits: small dense problems, quiet.
-ceres::Solver::Options small_problem_options();
-SolverReport make_report(const ceres::Solver::Summary& summary, int points, int parameters,
+ceres::Solver::Options SmallProblemOptions();
+SolverReport MakeReport(const ceres::Solver::Summary& summary, int points, int parameters,
                          bool weighted);
-bool converged(const SolverReport& report);
+bool Converged(const SolverReport& report);
 
 // The factor by which a fit multiplies Ceres' covariance (which assumes
 // unit-variance residuals), stored as report.error_scale = sqrt(factor):
@@ -54,13 +54,13 @@ bool converged(const SolverReport& report);
 //   than their errors allow, the errors are understated or the model misses,
 //   and either way the parameters are known no better than that scatter says.
 //   A chi^2 below 1 never shrinks the errors. Unscaled error = err / error_scale.
-double covariance_scale(SolverReport& report);
+double CovarianceScale(SolverReport& report);
 
 // Covariance of one parameter block of size n, or false if Ceres reports it
 // rank-deficient. Ceres assumes unit-variance residuals; the caller scales.
-bool block_covariance(ceres::Problem& problem, double* block, int n, std::vector<double>& cov);
+bool BlockCovariance(ceres::Problem& problem, double* block, int n, std::vector<double>& cov);
 
-nlohmann::json to_json(const Estimate& e);
-nlohmann::json to_json(const SolverReport& r);
+nlohmann::json ToJson(const Estimate& e);
+nlohmann::json ToJson(const SolverReport& r);
 
 }  // namespace dst::fitter

@@ -9,10 +9,10 @@
 
 namespace dst::fitter {
 
-std::uint64_t fnv1a64(std::string_view bytes);
+std::uint64_t Fnv1a64(std::string_view bytes);
 // 16 lowercase hex digits.
-std::string fnv1a64_hex(std::string_view bytes);
+std::string Fnv1a64Hex(std::string_view bytes);
 // Hash of a file's bytes; throws std::runtime_error if it cannot be read.
-std::string file_fnv1a64_hex(const std::string& path);
+std::string FileFnv1a64Hex(const std::string& path);
 
 }  // namespace dst::fitter

@@ -57,7 +57,7 @@ struct PredictionModel {
 // Reads a FIT.json produced by `dst fit clm --binary`: phic, k, m from its
 // `laws` section (or, without one, its top-level combination keys). Throws
 // std::invalid_argument "FIT.json: key 'phi_model.kprime_f': missing" etc.
-PredictionModel load_prediction_model(const nlohmann::json& fit, const std::string& path);
+PredictionModel LoadPredictionModel(const nlohmann::json& fit, const std::string& path);
 
 // Prediction bands by a parametric bootstrap over the fit covariances: each
 // draw takes every law (phic, k, m, k', and the six numbers of chi_f) from a
@@ -74,7 +74,7 @@ struct PredictionUncertainty {
   std::vector<std::string> fixed;  // "laws.m: no covariance in FIT.json", ...
 };
 // `samples` models drawn from `model` (deterministic for one seed); fills `report`.
-std::vector<PredictionModel> draw_models(const PredictionModel& model, int samples, std::uint64_t seed,
+std::vector<PredictionModel> DrawModels(const PredictionModel& model, int samples, std::uint64_t seed,
                                          PredictionUncertainty* report);
 
 // The curves a prediction can follow: the family protocols (dst::Protocol, whose
@@ -85,10 +85,10 @@ inline constexpr std::pair<PredictionProtocol, Protocol> kPredictionProtocols[] 
     {PredictionProtocol::const_fcl_gd, Protocol::kConstFclGd},
     {PredictionProtocol::d_family, Protocol::kDFamily},
 };
-Protocol family_protocol(PredictionProtocol p);
-PredictionProtocol parse_protocol(const std::string& name);  // throws std::invalid_argument
-std::string protocol_name(PredictionProtocol p);             // the family protocol's keyword
-std::string protocol_parameter_name(PredictionProtocol p);   // fcl_pd, fcl_gd, alpha
+Protocol FamilyProtocol(PredictionProtocol p);
+PredictionProtocol ParseProtocol(const std::string& name);  // throws std::invalid_argument
+std::string ProtocolName(PredictionProtocol p);             // the family protocol's keyword
+std::string ProtocolParameterName(PredictionProtocol p);   // fcl_pd, fcl_gd, alpha
 
 struct CurveSpec {
   PredictionProtocol protocol = PredictionProtocol::d_family;
@@ -97,7 +97,7 @@ struct CurveSpec {
 };
 
 // f_cl/(P d) at J for a curve; 0 and inf are allowed (the two limits).
-double fcl_pd(const CurveSpec& spec, double J);
+double FclPd(const CurveSpec& spec, double J);
 
 struct CurvePoint {
   double J = 0, fcl = 0, chi_f = 0, phi = 0, eta = 0;
@@ -107,7 +107,7 @@ struct CurvePoint {
   double dphi_dlogP = 0;  // d phi / d log P at fixed gamma-dot and f_cl (local)
   int negative_compressibility = 0;  // 1 where dphi_dlogP < 0
   int phi_falls_as_P_rises = 0;      // along the curve on the segment ending here: 1, 0, or -1 not applicable
-  // The band of the drawn models (add_bands): 15.87 and 84.13 percentiles (one
+  // The band of the drawn models (AddBands): 15.87 and 84.13 percentiles (one
   // sigma for a normal spread). A drawn model with phi >= phic has eta = inf
   // (jammed), so eta_hi is inf when more than 15.87 % of the draws jam there.
   // ln_eta_err = (ln eta_hi - ln eta_lo) / 2. NaN without draws.
@@ -137,17 +137,17 @@ struct Curve {
 struct StatePoint {
   double chi_f, phi;
 };
-StatePoint model_state(const PredictionModel& model, double x, double J);
+StatePoint ModelState(const PredictionModel& model, double x, double J);
 
-std::vector<double> log_spaced(double lo, double hi, int n);
-Curve predict_curve(const PredictionModel& model, const CurveSpec& spec, const std::vector<double>& J);
+std::vector<double> LogSpaced(double lo, double hi, int n);
+Curve PredictCurve(const PredictionModel& model, const CurveSpec& spec, const std::vector<double>& J);
 // Sets the band columns of every point of `curve` from the drawn models.
-void add_bands(Curve& curve, const std::vector<PredictionModel>& draws);
+void AddBands(Curve& curve, const std::vector<PredictionModel>& draws);
 
 // CSV with columns <param>,J,fcl,chi_f,phi,eta,pressure,branch,dphi_dlogP,
 // negative_compressibility,phi_falls_as_P_rises,valid, then the band columns
 // chi_f_lo,chi_f_hi,phi_lo,phi_hi,eta_lo,eta_hi,ln_eta_err.
-std::string curves_csv(const std::vector<Curve>& curves);
-nlohmann::json curves_json(const std::vector<Curve>& curves, const PredictionUncertainty& uncertainty = {});
+std::string CurvesCsv(const std::vector<Curve>& curves);
+nlohmann::json CurvesJson(const std::vector<Curve>& curves, const PredictionUncertainty& uncertainty = {});
 
 }  // namespace dst::fitter

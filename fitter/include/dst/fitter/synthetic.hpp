@@ -32,10 +32,10 @@ struct SyntheticBinaryOptions {
 
 // Each group's gaps phic - phi are log-spaced, as they are when J is
 // log-spaced and phi = phic + k' J^0.45 (paper Eq. phi).
-std::vector<GroupData> synthesize_binary(const BinaryTruth& truth, const SyntheticBinaryOptions& options,
+std::vector<GroupData> SynthesizeBinary(const BinaryTruth& truth, const SyntheticBinaryOptions& options,
                                          std::mt19937_64& rng);
 // CSV with columns group,chi_f,phi,eta[,eta_err].
-std::string binary_table_csv(const std::vector<GroupData>& groups, bool with_errors);
+std::string BinaryTableCsv(const std::vector<GroupData>& groups, bool with_errors);
 
 // A CLM series: chi_f from Eq. (chi_f) with the smooth laws, phi from Eq. (phi)
 // and eta from Eq. (eta-chi) with the binary truth.
@@ -56,8 +56,8 @@ struct SyntheticClmOptions {
   double eta_noise = 0.03;   // relative
 };
 
-std::vector<ClmRow> synthesize_clm(const ClmTruth& truth, const SyntheticClmOptions& options, std::mt19937_64& rng);
+std::vector<ClmRow> SynthesizeClm(const ClmTruth& truth, const SyntheticClmOptions& options, std::mt19937_64& rng);
 // CSV with columns fcl,J,chi_f,phi,eta.
-std::string clm_table_csv(const std::vector<ClmRow>& rows);
+std::string ClmTableCsv(const std::vector<ClmRow>& rows);
 
 }  // namespace dst::fitter

@@ -44,45 +44,45 @@ class Table {
  public:
   // Reads and parses the whole file. Cells that are not numbers are kept as
   // NaN with their text; only columns actually requested must be numeric.
-  static Table read(const std::string& path);
+  static Table Read(const std::string& path);
   // Parses text already in memory; `path` is only used in messages.
-  static Table parse(const std::string& text, const std::string& path);
+  static Table Parse(const std::string& text, const std::string& path);
 
   const std::string& path() const { return path_; }
   std::size_t rows() const { return cells_.size(); }
   const std::vector<std::string>& column_names() const { return names_; }
-  bool has_column(const std::string& name) const;
+  bool HasColumn(const std::string& name) const;
 
   // Index of a column or TableError "path:HEADER_LINE:1: column 'name': missing".
-  std::size_t require_column(const std::string& name) const;
+  std::size_t RequireColumn(const std::string& name) const;
 
   // The numeric values of a column; any cell that is not a finite number is a
   // TableError naming its line and column.
-  std::vector<double> numeric_column(const std::string& name) const;
+  std::vector<double> NumericColumn(const std::string& name) const;
   // Same, but empty cells / NaN are allowed (returned as NaN): for optional
   // error columns like eta_err.
-  std::vector<double> numeric_column_allow_missing(const std::string& name) const;
+  std::vector<double> NumericColumnAllowMissing(const std::string& name) const;
   // The raw text of a column (for grouping by label).
-  std::vector<std::string> text_column(const std::string& name) const;
+  std::vector<std::string> TextColumn(const std::string& name) const;
 
-  const std::string& cell_text(std::size_t row, const std::string& column) const;
+  const std::string& CellText(std::size_t row, const std::string& column) const;
   // A validation message for a cell that is not finite ("'nan' is not a finite
   // number") or fails its constraint ("-3 must be > 0"), or nullopt if fine.
-  std::optional<std::string> check_cell(std::size_t row, const std::string& column, double value, bool ok,
+  std::optional<std::string> CheckCell(std::size_t row, const std::string& column, double value, bool ok,
                                         const std::string& constraint) const;
 
   // Keeps the rows whose flag is true (a row filter chosen by the caller, e.g. a J
   // range); line numbers in later messages stay those of the file.
-  void retain_rows(const std::vector<bool>& keep);
+  void RetainRows(const std::vector<bool>& keep);
 
-  CellPlace place(std::size_t row, std::size_t column) const;
+  CellPlace Place(std::size_t row, std::size_t column) const;
   // "path:line:col: column 'name': message" for a cell.
-  std::string cell_message(std::size_t row, const std::string& column,
+  std::string CellMessage(std::size_t row, const std::string& column,
                            const std::string& message) const;
 
  private:
   // TableError when the cell has blanks around its text (CellPlace::padded).
-  void require_unpadded(std::size_t row, std::size_t column) const;
+  void RequireUnpadded(std::size_t row, std::size_t column) const;
 
   std::string path_;
   std::size_t header_line_ = 1;
