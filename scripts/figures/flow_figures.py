@@ -75,7 +75,9 @@ def fig_binary(w, tables, fit, fit_path):
         title = "binary (dotted: Eq. 2 per group; no combination fit)"
     else:
         title = "binary mixtures"
-    ax.set_title(title, fontsize=7)
+    # The markers are the table's rows (replica means); where no bar shows, it is smaller than the symbol.
+    ax.set_title(title + "\nhollow markers: runs (replica means); error bars smaller than a marker are hidden by it",
+                 fontsize=7)
     w.save(fig, "fig1_eta_phi_binary", [tables["_paths"]["binary"]] + ([fit_path] if fit else []))
 
 
