@@ -76,7 +76,7 @@ def fig_binary(w, tables, fit, fit_path):
     else:
         title = "binary mixtures"
     # The markers are the table's rows (replica means); where no bar shows, it is smaller than the symbol.
-    ax.set_title(title + "\nmarkers: table rows; 1σ bars hidden where smaller than a marker", fontsize=7)
+    ax.set_title(title + "\nbars: 1σ (hidden if smaller than markers)", fontsize=7)
     w.save(fig, "fig1_eta_phi_binary", [tables["_paths"]["binary"]] + ([fit_path] if fit else []))
 
 
