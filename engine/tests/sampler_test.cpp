@@ -81,18 +81,24 @@ TEST(Sampler, TargetStopNeedsConvergedErrorsMeasureTimeAndNoDrift) {
   EXPECT_FALSE(TargetErrorReached(run, WhiteNoiseSeries(20), 2.0, 1.0).has_value());
 }
 
-TEST(Sampler, RecordSampleAppendsEveryObservableAndTheProfile) {
-  const RunConfig c = testing::SmallPressureRun(1e-2, 60, 8.0);
-  RunArchive a;
-  a.state = CreateRandomPacking(c);
-  a.counters.step = 5;
-  a.counters.strain = 0.5;
-  NeighborList list(0.3);
-  list.Build(a.state);
+// A random packing of c with its list built and every pair's force stored, as
+// RecordSample needs them.
+void PrepareSampledScene(const RunConfig& c, RunArchive* a, NeighborList* list) {
+  a->state = CreateRandomPacking(c);
+  list->Build(a->state);
   ForceParams fp;
   fp.kn = c.contact.kn;
   fp.keep_pair_forces = true;
-  ComputeContactForces(a.state, list, fp);
+  ComputeContactForces(a->state, *list, fp);
+}
+
+TEST(Sampler, RecordSampleAppendsEveryObservableAndTheProfile) {
+  const RunConfig c = testing::SmallPressureRun(1e-2, 60, 8.0);
+  RunArchive a;
+  NeighborList list(0.3);
+  PrepareSampledScene(c, &a, &list);
+  a.counters.step = 5;
+  a.counters.strain = 0.5;
   RecordSample(&a, list, c, DeriveUnits(c));
   RecordSample(&a, list, c, DeriveUnits(c));
   ASSERT_EQ(a.series.size(), 2u);
@@ -109,13 +115,8 @@ TEST(Sampler, RecordSampleAppendsEveryObservableAndTheProfile) {
 TEST(Sampler, VelocityProfileBlocksAddUpToTheAllSampleProfile) {
   const RunConfig c = testing::SmallPressureRun(1e-2, 60, 8.0);
   RunArchive a;
-  a.state = CreateRandomPacking(c);
   NeighborList list(0.3);
-  list.Build(a.state);
-  ForceParams fp;
-  fp.kn = c.contact.kn;
-  fp.keep_pair_forces = true;
-  ComputeContactForces(a.state, list, fp);
+  PrepareSampledScene(c, &a, &list);
   std::mt19937_64 rng(5);
   std::normal_distribution<double> unit(0.0, 1.0);
   const std::size_t samples = 2 * kSamplesPerProfileBlock + 7;
