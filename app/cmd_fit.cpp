@@ -236,7 +236,7 @@ int run_fit_clm(const ClmArgs& a) {
     // Validate all three before fitting anything.
     const auto laws = fitter::EtaLawsFromJson(binary["laws"], a.binary);
     // Eq. phi takes phic(chi) from the binary series when it has the combination form.
-    if (laws.phic.form == fitter::ChiLawForm::combination)
+    if (laws.phic.form == fitter::ChiLawForm::kCombination)
       phi_options.fixed_phic = laws.phic.combination;
     else
       phic_note = "the binary phic law is interpolated, so Eq. phi fits its own phic(chi)";
@@ -315,18 +315,18 @@ constexpr int kMaxPredictSamples = 100'000;
 
 int run_predict(const PredictArgs& a) {
   const auto protocol = fitter::ParseProtocol(a.protocol);
-  const std::vector<double>& params = protocol == fitter::PredictionProtocol::const_fcl_pd   ? a.fcl
-                                      : protocol == fitter::PredictionProtocol::const_fcl_gd ? a.fcl_gd
+  const std::vector<double>& params = protocol == fitter::PredictionProtocol::kConstFclPd   ? a.fcl
+                                      : protocol == fitter::PredictionProtocol::kConstFclGd ? a.fcl_gd
                                                                                    : a.alpha;
-  const char* option = protocol == fitter::PredictionProtocol::const_fcl_pd   ? "--fcl"
-                       : protocol == fitter::PredictionProtocol::const_fcl_gd ? "--fcl-gd"
+  const char* option = protocol == fitter::PredictionProtocol::kConstFclPd   ? "--fcl"
+                       : protocol == fitter::PredictionProtocol::kConstFclGd ? "--fcl-gd"
                                                                     : "--alpha";
   if (params.empty()) throw std::invalid_argument(fmt::format("{}: required by --protocol {}", option, a.protocol));
   for (double p : params) {
     if (std::isnan(p)) throw std::invalid_argument(fmt::format("{}: {} is not a number", option, p));
-    if (protocol == fitter::PredictionProtocol::d_family && !std::isfinite(p))
+    if (protocol == fitter::PredictionProtocol::kDFamily && !std::isfinite(p))
       throw std::invalid_argument(fmt::format("{}: {} must be finite", option, p));
-    if (protocol != fitter::PredictionProtocol::d_family && !(p >= 0))
+    if (protocol != fitter::PredictionProtocol::kDFamily && !(p >= 0))
       throw std::invalid_argument(fmt::format("{}: {} must be >= 0", option, p));
   }
   if (!(a.J0 > 0) || !std::isfinite(a.J0)) throw std::invalid_argument(fmt::format("--J0: {} must be finite and > 0", a.J0));

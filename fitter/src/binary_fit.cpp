@@ -153,7 +153,7 @@ std::vector<double> LawCovariance(const BinaryFit& fit, const PredictionLaws& la
     const Estimate GroupFit::*value[3] = {&GroupFit::phic, &GroupFit::k, &GroupFit::m};
     Sensitivity sens[3];
     for (int q = 0; q < 3; ++q) {
-      if (law[q]->form == ChiLawForm::interpolated) {
+      if (law[q]->form == ChiLawForm::kInterpolated) {
         sens[q] = KnotSensitivity(chi);
       } else if (law[q]->source == "two_stage") {
         std::vector<double> err;

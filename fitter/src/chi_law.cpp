@@ -10,11 +10,11 @@
 namespace dst::fitter {
 
 std::string ChiLawFormName(ChiLawForm form) {
-  return form == ChiLawForm::combination ? "combination" : "interpolated";
+  return form == ChiLawForm::kCombination ? "combination" : "interpolated";
 }
 
 double ChiLaw::operator()(double chi) const {
-  if (form == ChiLawForm::combination) return combination(chi);
+  if (form == ChiLawForm::kCombination) return combination(chi);
   if (chi <= knots.front().chi) return knots.front().y;
   if (chi >= knots.back().chi) return knots.back().y;
   const auto upper = std::upper_bound(knots.begin(), knots.end(), chi,
@@ -33,7 +33,7 @@ ChiLaw InterpolatedLaw(std::vector<ChiLawKnot> knots, std::string reason) {
   if (knots.size() < 2 || !std::isfinite(knots.front().chi) || !std::isfinite(knots.back().chi))
     throw std::invalid_argument("interpolated law: needs at least two determined groups");
   ChiLaw law;
-  law.form = ChiLawForm::interpolated;
+  law.form = ChiLawForm::kInterpolated;
   law.knots = std::move(knots);
   law.source = "groups";
   law.reason = std::move(reason);
@@ -41,7 +41,7 @@ ChiLaw InterpolatedLaw(std::vector<ChiLawKnot> knots, std::string reason) {
 }
 
 std::vector<double> LawParameters(const ChiLaw& law) {
-  if (law.form == ChiLawForm::combination)
+  if (law.form == ChiLawForm::kCombination)
     return {law.combination.frictional, law.combination.frictionless, law.combination.b};
   std::vector<double> values;
   for (const auto& k : law.knots) values.push_back(k.y);
@@ -50,7 +50,7 @@ std::vector<double> LawParameters(const ChiLaw& law) {
 
 void SetLawParameters(ChiLaw& law, const std::vector<double>& values) {
   assert(values.size() == LawParameters(law).size());
-  if (law.form == ChiLawForm::combination) {
+  if (law.form == ChiLawForm::kCombination) {
     law.combination = {values[0], values[1], values[2]};
     return;
   }
@@ -59,7 +59,7 @@ void SetLawParameters(ChiLaw& law, const std::vector<double>& values) {
 
 nlohmann::json ToJson(const ChiLaw& law) {
   nlohmann::json j{{"form", ChiLawFormName(law.form)}, {"source", law.source}};
-  if (law.form == ChiLawForm::combination) {
+  if (law.form == ChiLawForm::kCombination) {
     j["frictional"] = law.combination.frictional;
     j["frictionless"] = law.combination.frictionless;
     j["b"] = law.combination.b;

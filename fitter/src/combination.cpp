@@ -171,7 +171,7 @@ CombinationFit FitCombination(const std::string& quantity,
   if (!(fit.b.err < 10 * b) || b < 1e-3 || b > 1e3)
     return undetermined(fmt::format("exponent b = {:.3g} +- {:.3g} not determined", b, fit.b.err));
   fit.determined = true;
-  if (loss == Loss::none) {
+  if (loss == Loss::kNone) {
     // The chi^2 Ceres minimised: weights 1/err^2, or 1/sigma_unweighted^2.
     std::vector<double> chi2_weights(points.size(), 1.0 / (sigma_unweighted * sigma_unweighted));
     if (weighted) chi2_weights = w;
@@ -182,7 +182,7 @@ CombinationFit FitCombination(const std::string& quantity,
 
 CombinationFit FitCombinationWithSystematics(const std::string& quantity,
                                                 const std::vector<CombinationPoint>& points) {
-  CombinationFit fit = FitCombination(quantity, points, Loss::none, 1.0);
+  CombinationFit fit = FitCombination(quantity, points, Loss::kNone, 1.0);
   if (!fit.determined) return fit;
   double spread = -1;
   auto consider = [&](const CombinationFit& variant) {
@@ -192,12 +192,12 @@ CombinationFit FitCombinationWithSystematics(const std::string& quantity,
   };
   std::vector<CombinationPoint> unweighted = points;
   for (auto& p : unweighted) p.err = kNaN;  // no errors: equal weights (FitCombination)
-  fit.b_unweighted = consider(FitCombination(quantity, unweighted, Loss::none, 1.0));
+  fit.b_unweighted = consider(FitCombination(quantity, unweighted, Loss::kNone, 1.0));
   for (std::size_t drop = 0; drop < points.size(); ++drop) {
     std::vector<CombinationPoint> rest;
     for (std::size_t j = 0; j < points.size(); ++j)
       if (j != drop) rest.push_back(points[j]);
-    fit.b_leave_one_out.push_back(consider(FitCombination(quantity, rest, Loss::none, 1.0)));
+    fit.b_leave_one_out.push_back(consider(FitCombination(quantity, rest, Loss::kNone, 1.0)));
   }
   fit.b_systematic = spread >= 0 ? spread : kNaN;
   return fit;

@@ -9,26 +9,26 @@
 namespace dst::fitter {
 
 Loss ParseLoss(const std::string& name) {
-  if (name == "none" || name.empty()) return Loss::none;
-  if (name == "huber") return Loss::huber;
-  if (name == "cauchy") return Loss::cauchy;
+  if (name == "none" || name.empty()) return Loss::kNone;
+  if (name == "huber") return Loss::kHuber;
+  if (name == "cauchy") return Loss::kCauchy;
   throw std::invalid_argument("loss: '" + name + "' is not one of none, huber, cauchy");
 }
 
 std::string LossName(Loss loss) {
   switch (loss) {
-    case Loss::none: return "none";
-    case Loss::huber: return "huber";
-    case Loss::cauchy: return "cauchy";
+    case Loss::kNone: return "none";
+    case Loss::kHuber: return "huber";
+    case Loss::kCauchy: return "cauchy";
   }
   return "none";
 }
 
 ceres::LossFunction* MakeLoss(Loss loss, double scale) {
   switch (loss) {
-    case Loss::none: return nullptr;
-    case Loss::huber: return new ceres::HuberLoss(scale);
-    case Loss::cauchy: return new ceres::CauchyLoss(scale);
+    case Loss::kNone: return nullptr;
+    case Loss::kHuber: return new ceres::HuberLoss(scale);
+    case Loss::kCauchy: return new ceres::CauchyLoss(scale);
   }
   return nullptr;
 }

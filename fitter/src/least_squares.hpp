@@ -53,7 +53,7 @@ template <int N, typename Model, typename Sample>
 SmallFit<N> LeastSquares(const Model& model, const std::vector<Sample>& samples,
                           const std::vector<double>& y, const std::vector<double>& err,
                           const std::array<double, N>& seed, const std::vector<int>& constant = {},
-                          Loss loss = Loss::none, double loss_scale = 1.0) {
+                          Loss loss = Loss::kNone, double loss_scale = 1.0) {
   SmallFit<N> fit;
   fit.p = seed;
   const int free_parameters = N - static_cast<int>(constant.size());

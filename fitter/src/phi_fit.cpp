@@ -190,7 +190,7 @@ nlohmann::json ToJson(const PhiFit& f) {
   j["determined"] = f.determined;
   j["phic_source"] = f.phic_source;
   j["exponent_fitted"] = f.exponent_fitted;
-  if (f.determined && f.kprime_law.form == ChiLawForm::interpolated) {
+  if (f.determined && f.kprime_law.form == ChiLawForm::kInterpolated) {
     j["kprime_law"] = ToJson(f.kprime_law);
     j["combination_reason"] = f.combination_reason;
     j["exponent"] = ToJson(f.exponent);

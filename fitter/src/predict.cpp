@@ -76,7 +76,7 @@ PredictionModel LoadPredictionModel(const nlohmann::json& fit, const std::string
   // `dst fit clm --binary` copies the binary phic law into phi_model: the same
   // numbers mean the same law, so a draw moves both.
   m.phi_phic_is_phic = fit["phi_model"].value("phic_source", "") == "binary" &&
-                       m.phic.form == ChiLawForm::combination && m.phic.combination.frictional == m.phi_phic.frictional &&
+                       m.phic.form == ChiLawForm::kCombination && m.phic.combination.frictional == m.phi_phic.frictional &&
                        m.phic.combination.frictionless == m.phi_phic.frictionless && m.phic.combination.b == m.phi_phic.b;
   return m;
 }
@@ -122,7 +122,7 @@ class LawsDraw {
       ChiLaw law = model_.*slot;
       std::vector<double> v(values.begin() + at, values.begin() + at + LawParameters(law).size());
       at += v.size();
-      if (law.form == ChiLawForm::combination) v[2] = std::exp(v[2]);
+      if (law.form == ChiLawForm::kCombination) v[2] = std::exp(v[2]);
       SetLawParameters(law, v);
       into.*slot = std::move(law);
     }
@@ -133,7 +133,7 @@ class LawsDraw {
     std::vector<double> out;
     for (const auto slot : slots_) {
       auto v = LawParameters(model_.*slot);
-      if ((model_.*slot).form == ChiLawForm::combination) v[2] = std::log(v[2]);
+      if ((model_.*slot).form == ChiLawForm::kCombination) v[2] = std::log(v[2]);
       out.insert(out.end(), v.begin(), v.end());
     }
     return out;
@@ -145,7 +145,7 @@ class LawsDraw {
       const ChiLaw& law = model_.*slot;
       const auto n = LawParameters(law).size();
       for (std::size_t i = 0; i < n; ++i)
-        jac.push_back(law.form == ChiLawForm::combination && i == 2 ? 1.0 / law.combination.b : 1.0);
+        jac.push_back(law.form == ChiLawForm::kCombination && i == 2 ? 1.0 / law.combination.b : 1.0);
     }
     const std::size_t n = jac.size();
     for (std::size_t a = 0; a < n; ++a)
@@ -249,18 +249,18 @@ PredictionProtocol ParseProtocol(const std::string& name) {
 std::string ProtocolName(PredictionProtocol p) { return KeywordOf(FamilyProtocol(p)); }
 std::string ProtocolParameterName(PredictionProtocol p) {
   switch (p) {
-    case PredictionProtocol::const_fcl_pd: return "fcl_pd";
-    case PredictionProtocol::const_fcl_gd: return "fcl_gd";
-    case PredictionProtocol::d_family: return "alpha";
+    case PredictionProtocol::kConstFclPd: return "fcl_pd";
+    case PredictionProtocol::kConstFclGd: return "fcl_gd";
+    case PredictionProtocol::kDFamily: return "alpha";
   }
   return "";
 }
 
 double FclPd(const CurveSpec& spec, double J) {
   switch (spec.protocol) {
-    case PredictionProtocol::const_fcl_pd: return spec.parameter;
-    case PredictionProtocol::const_fcl_gd: return spec.parameter * J;  // f_cl/(gamma-dot eta0 d) * J
-    case PredictionProtocol::d_family:
+    case PredictionProtocol::kConstFclPd: return spec.parameter;
+    case PredictionProtocol::kConstFclGd: return spec.parameter * J;  // f_cl/(gamma-dot eta0 d) * J
+    case PredictionProtocol::kDFamily:
       if (spec.D == 0 || std::isinf(spec.D)) return spec.D;  // the two limits, whatever alpha
       return spec.D * std::pow(J / spec.J0, -spec.parameter);  // Eq. D solved for x
   }
@@ -443,7 +443,7 @@ nlohmann::json CurvesJson(const std::vector<Curve>& curves, const PredictionUnce
     nlohmann::json j;
     j["protocol"] = ProtocolName(c.spec.protocol);
     j[ProtocolParameterName(c.spec.protocol)] = c.spec.parameter;
-    if (c.spec.protocol == PredictionProtocol::d_family) {
+    if (c.spec.protocol == PredictionProtocol::kDFamily) {
       j["D"] = FiniteOrString(c.spec.D);
       j["J0"] = c.spec.J0;
     }

@@ -96,7 +96,7 @@ TEST(BinaryFit, PredictionLawsFallBackPerQuantity) {
     const auto laws = PredictionLawsOf(fit);
     ASSERT_TRUE(laws.complete());
     for (const auto* law : {&laws.phic, &laws.k, &laws.m}) {
-      EXPECT_EQ((*law)->form, ChiLawForm::combination);
+      EXPECT_EQ((*law)->form, ChiLawForm::kCombination);
       EXPECT_EQ((*law)->source, "joint");
     }
     EXPECT_EQ(laws.m->combination.b, fit.joint.laws.m.b.value);
@@ -111,7 +111,7 @@ TEST(BinaryFit, PredictionLawsFallBackPerQuantity) {
   EXPECT_EQ(laws.phic->source, "two_stage");
   EXPECT_EQ(laws.phic->combination.b, fit.two_stage.phic.b.value);
   EXPECT_EQ(laws.k->source, "two_stage");
-  ASSERT_EQ(laws.m->form, ChiLawForm::interpolated);
+  ASSERT_EQ(laws.m->form, ChiLawForm::kInterpolated);
   EXPECT_NE(laws.m->reason.find("rank-deficient"), std::string::npos);
   ASSERT_EQ(laws.m->knots.size(), fit.groups.size());
   for (const auto& g : fit.groups) EXPECT_DOUBLE_EQ((*laws.m)(g.chi), g.m.value);

@@ -218,7 +218,7 @@ TEST(Calibration, UnderstatedErrorsAreScaledByTheBirgeRatio) {
       const double chi = i / 11.0, sigma = 0.002;
       points.push_back({chi, law(chi) + kUnderstatement * sigma * unit(rng), sigma});
     }
-    const auto fit = FitCombination("phic", points, Loss::none, 1.0);
+    const auto fit = FitCombination("phic", points, Loss::kNone, 1.0);
     if (fit.determined) combination_b.Add(fit.b.value, law.b, fit.b.err);
   }
   ExpectCalibrated(combination_b, "combination b (understated errors)");
@@ -244,14 +244,14 @@ TEST_P(PredictionBandCalibration, CoversTheTruth) {
   SyntheticClmOptions phi_options = chi_options;
   phi_options.chi_noise = 0.001;  // errors in variables, as in ClmChiAndPhiErrors
   const std::vector<double> J{1e-3, 1e-2};
-  const CurveSpec curves[] = {{PredictionProtocol::const_fcl_pd, 0.3}, {PredictionProtocol::const_fcl_pd, 3.0}};
+  const CurveSpec curves[] = {{PredictionProtocol::kConstFclPd, 0.3}, {PredictionProtocol::kConstFclPd, 3.0}};
   int inside = 0, checked = 0;
   double actual2 = 0, band2 = 0;
   for (int r = 0; r < 60; ++r) {
     const auto binary = FitBinary(SynthesizeBinary(truth.binary, {}, rng), binary_options);
     const auto laws = PredictionLawsOf(binary);
     const auto chi = FitChi(SynthesizeClm(truth, chi_options, rng));
-    if (!laws.complete() || laws.phic->form != ChiLawForm::combination || chi.method == "none") continue;
+    if (!laws.complete() || laws.phic->form != ChiLawForm::kCombination || chi.method == "none") continue;
     ASSERT_EQ(binary.method, GetParam() ? "joint" : "two_stage");
     ASSERT_EQ(laws.covariance.size(), 81u);
     PhiFitOptions po;

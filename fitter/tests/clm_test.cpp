@@ -105,7 +105,7 @@ TEST(PhiFit, NonMonotonicKprimeFallsBackToPiecewiseLinear) {
   o.fixed_phic = truth.binary.phic;
   const auto fit = FitPhi(rows, o);
   ASSERT_TRUE(fit.determined) << fit.reason;
-  ASSERT_EQ(fit.kprime_law.form, ChiLawForm::interpolated);
+  ASSERT_EQ(fit.kprime_law.form, ChiLawForm::kInterpolated);
   EXPECT_FALSE(fit.combination_reason.empty());
   ASSERT_EQ(fit.kprime_law.knots.size(), kprime.knots.size());
   for (std::size_t j = 0; j < kprime.knots.size(); ++j) {

@@ -85,7 +85,7 @@ TEST(DivergenceFit, RobustLossResistsOutlier) {
   auto pts = OneGroup(0.80, 1.0, 2.0, 0.02, 11);
   pts[10].eta *= 5;  // one wild point
   DivergenceOptions plain, cauchy;
-  cauchy.loss = Loss::cauchy;
+  cauchy.loss = Loss::kCauchy;
   const auto a = FitDivergence("g", 0.5, 0, pts, plain);
   const auto b = FitDivergence("g", 0.5, 0, pts, cauchy);
   ASSERT_TRUE(b.determined) << b.reason;

@@ -21,7 +21,7 @@ TEST(PredictionProtocol, NamesAreTheFamilyProtocolKeywords) {
     EXPECT_EQ(ParseProtocol(ProtocolName(prediction)), prediction);
     EXPECT_EQ(FamilyProtocol(prediction), family);
   }
-  EXPECT_EQ(ProtocolName(PredictionProtocol::const_fcl_gd), "const_fcl_gd");
+  EXPECT_EQ(ProtocolName(PredictionProtocol::kConstFclGd), "const_fcl_gd");
   try {
     ParseProtocol("const_phi");
     FAIL() << "const_phi has no prediction";
@@ -57,8 +57,8 @@ TEST(Predict, DFamilyAlphaZeroIsConstantFclPd) {
   const auto J = LogSpaced(1e-5, 1e-1, 50);
   for (double D : {0.1, 1.0, 7.0}) {
     // alpha = 0: f_cl/Pd = D (J/J0)^0 = D exactly.
-    ExpectSameCurve(PredictCurve(model, {PredictionProtocol::d_family, 0.0, D, 1e-3}, J),
-                      PredictCurve(model, {PredictionProtocol::const_fcl_pd, D}, J), 0.0);
+    ExpectSameCurve(PredictCurve(model, {PredictionProtocol::kDFamily, 0.0, D, 1e-3}, J),
+                      PredictCurve(model, {PredictionProtocol::kConstFclPd, D}, J), 0.0);
   }
 }
 
@@ -67,18 +67,18 @@ TEST(Predict, DFamilyAlphaMinusOneIsConstantFclGd) {
   const auto J = LogSpaced(1e-5, 1e-1, 50);
   // alpha = -1: f_cl/Pd = D J / J0 = fcl_gd J with fcl_gd = D / J0. With J0 a
   // power of two both products round identically: the same numbers, bit for bit.
-  ExpectSameCurve(PredictCurve(model, {PredictionProtocol::d_family, -1.0, 1.0, 0.0009765625}, J),
-                    PredictCurve(model, {PredictionProtocol::const_fcl_gd, 1024.0}, J), 0.0);
+  ExpectSameCurve(PredictCurve(model, {PredictionProtocol::kDFamily, -1.0, 1.0, 0.0009765625}, J),
+                    PredictCurve(model, {PredictionProtocol::kConstFclGd, 1024.0}, J), 0.0);
   // With the paper's J0 = 1e-3 they agree to rounding.
-  ExpectSameCurve(PredictCurve(model, {PredictionProtocol::d_family, -1.0, 1.0, 1e-3}, J),
-                    PredictCurve(model, {PredictionProtocol::const_fcl_gd, 1000.0}, J), 1e-12);
+  ExpectSameCurve(PredictCurve(model, {PredictionProtocol::kDFamily, -1.0, 1.0, 1e-3}, J),
+                    PredictCurve(model, {PredictionProtocol::kConstFclGd, 1000.0}, J), 1e-12);
 }
 
 TEST(Predict, DZeroAndInfinityAreFrictionalAndFrictionless) {
   const auto model = TruthModel();
   const auto J = LogSpaced(1e-5, 1e-1, 30);
-  const auto frictional = PredictCurve(model, {PredictionProtocol::d_family, 0.5, 0.0, 1e-3}, J);
-  const auto frictionless = PredictCurve(model, {PredictionProtocol::d_family, 0.5, INFINITY, 1e-3}, J);
+  const auto frictional = PredictCurve(model, {PredictionProtocol::kDFamily, 0.5, 0.0, 1e-3}, J);
+  const auto frictionless = PredictCurve(model, {PredictionProtocol::kDFamily, 0.5, INFINITY, 1e-3}, J);
   for (std::size_t i = 0; i < J.size(); ++i) {
     EXPECT_EQ(frictional.points[i].chi_f, 1.0);
     EXPECT_EQ(frictionless.points[i].chi_f, 0.0);
@@ -96,23 +96,23 @@ TEST(Predict, DZeroAndInfinityAreFrictionalAndFrictionless) {
 TEST(Predict, HighFclGdHasCuspAndNegativeCompressibility) {
   const auto model = TruthModel();
   const auto J = LogSpaced(1e-5, 1e-1, 200);
-  const auto high = PredictCurve(model, {PredictionProtocol::const_fcl_gd, 1000.0}, J);
+  const auto high = PredictCurve(model, {PredictionProtocol::kConstFclGd, 1000.0}, J);
   bool phi_turning = false;
   for (const auto& c : high.cusps) phi_turning = phi_turning || c.kind == "phi_turning";
   EXPECT_TRUE(phi_turning);
   EXPECT_FALSE(high.negative_compressibility.empty());
   EXPECT_FALSE(high.phi_falls_as_P_rises.empty());
-  const auto low = PredictCurve(model, {PredictionProtocol::const_fcl_gd, 10.0}, J);
+  const auto low = PredictCurve(model, {PredictionProtocol::kConstFclGd, 10.0}, J);
   EXPECT_TRUE(low.cusps.empty());
   EXPECT_TRUE(low.phi_falls_as_P_rises.empty());
   // Constant f_cl/Pd: P is constant along the curve.
-  EXPECT_FALSE(PredictCurve(model, {PredictionProtocol::const_fcl_pd, 1.0}, J).along_curve_applicable);
+  EXPECT_FALSE(PredictCurve(model, {PredictionProtocol::kConstFclPd, 1.0}, J).along_curve_applicable);
 }
 
 TEST(Predict, PhiAbovePhicIsFlaggedNotComputed) {
   auto model = TruthModel();
   model.phi_phic = {0.86, 0.90, 2.0};  // phi model's phic above the divergence law's
-  const auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 1.0}, LogSpaced(1e-5, 1e-1, 40));
+  const auto curve = PredictCurve(model, {PredictionProtocol::kConstFclPd, 1.0}, LogSpaced(1e-5, 1e-1, 40));
   EXPECT_GT(curve.invalid_points, 0);
   for (const auto& p : curve.points) {
     if (!p.valid) {
@@ -141,7 +141,7 @@ TEST(Predict, BadGridRejected) {
 
 TEST(ChiLaw, InterpolationHitsKnotsAndIsLinearBetween) {
   const auto law = InterpolatedLaw({{1.0, 1.8, 0.02}, {0.0, 1.9, 0.02}, {0.5, 1.6, 0.02}}, "test");
-  EXPECT_EQ(law.form, ChiLawForm::interpolated);
+  EXPECT_EQ(law.form, ChiLawForm::kInterpolated);
   EXPECT_EQ(law(0.0), 1.9);
   EXPECT_EQ(law(0.5), 1.6);
   EXPECT_EQ(law(1.0), 1.8);
@@ -189,11 +189,11 @@ TEST(Predict, LoadPrefersTheLawsSection) {
   fit["chi_f_model"]["model"] = {{"ln_x1", t.chi.ln_x1}, {"p1", t.chi.p1}, {"a2", t.chi.a2},
                                  {"c2", t.chi.c2},       {"a3", t.chi.a3}, {"c3", t.chi.c3}};
   const auto model = LoadPredictionModel(fit, "FIT.json");
-  EXPECT_EQ(model.m.form, ChiLawForm::interpolated);
+  EXPECT_EQ(model.m.form, ChiLawForm::kInterpolated);
   EXPECT_EQ(model.m(0.5), 1.6);
   EXPECT_EQ(model.phic(0.3), t.binary.phic(0.3));
   // The model predicts with the interpolated m: finite eta below phic.
-  const auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 0.1}, LogSpaced(1e-4, 1e-1, 20));
+  const auto curve = PredictCurve(model, {PredictionProtocol::kConstFclPd, 0.1}, LogSpaced(1e-4, 1e-1, 20));
   for (const auto& p : curve.points) {
     if (p.valid) {
       EXPECT_NEAR(std::log(p.eta), std::log(model.k(p.chi_f)) - model.m(p.chi_f) * std::log(model.phic(p.chi_f) - p.phi), 1e-12);
@@ -204,7 +204,7 @@ TEST(Predict, LoadPrefersTheLawsSection) {
 // ---- Prediction bands (DrawModels / AddBands) ----
 
 namespace {
-const CurveSpec kFrictionless{PredictionProtocol::d_family, 0.0, std::numeric_limits<double>::infinity(), 1e-3};
+const CurveSpec kFrictionless{PredictionProtocol::kDFamily, 0.0, std::numeric_limits<double>::infinity(), 1e-3};
 }  // namespace
 
 TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
@@ -215,7 +215,7 @@ TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
   EXPECT_EQ(report.samples, 0);
   EXPECT_TRUE(report.drawn.empty());
   EXPECT_EQ(report.fixed.size(), 6u);  // four laws, chi_f, phi_model.phic
-  auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 0.3}, LogSpaced(1e-4, 1e-1, 12));
+  auto curve = PredictCurve(model, {PredictionProtocol::kConstFclPd, 0.3}, LogSpaced(1e-4, 1e-1, 12));
   AddBands(curve, draws);
   for (const auto& p : curve.points) {
     EXPECT_TRUE(std::isnan(p.eta_lo));  // never a zero-width band
@@ -228,7 +228,7 @@ TEST(PredictBands, WithoutCovariancesNothingIsDrawnAndTheBandIsLeftUnknown) {
 TEST(PredictBands, ZeroCovarianceGivesTheCurveItself) {
   auto model = TruthModel();
   model.m.covariance.assign(9, 0.0);
-  auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 0.3}, LogSpaced(1e-4, 1e-1, 12));
+  auto curve = PredictCurve(model, {PredictionProtocol::kConstFclPd, 0.3}, LogSpaced(1e-4, 1e-1, 12));
   AddBands(curve, DrawModels(model, 20, 7, nullptr));
   for (const auto& p : curve.points) {
     EXPECT_NEAR(p.eta_lo, p.eta, 1e-13 * p.eta);  // exp(ln eta): equal to rounding
@@ -266,7 +266,7 @@ TEST(PredictBands, ChiCovariancePropagatesToChiF) {
   model.chi_covariance.assign(36, 0.0);
   model.chi_covariance[2 * 6 + 2] = sa * sa;  // a2
   const auto draws = DrawModels(model, 4000, 3, nullptr);
-  auto curve = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 0.3}, LogSpaced(1e-3, 1e-1, 5));
+  auto curve = PredictCurve(model, {PredictionProtocol::kConstFclPd, 0.3}, LogSpaced(1e-3, 1e-1, 5));
   AddBands(curve, draws);
   for (const auto& p : curve.points) {
     ChiModel up = model.chi, down = model.chi;
@@ -284,7 +284,7 @@ TEST(PredictBands, ScalingTheCovarianceScalesTheBand) {
   auto wide = model;
   for (double& c : wide.m.covariance) c *= 4;
   const auto J = LogSpaced(1e-4, 1e-2, 5);
-  auto a = PredictCurve(model, {PredictionProtocol::const_fcl_pd, 1.0}, J), b = a;
+  auto a = PredictCurve(model, {PredictionProtocol::kConstFclPd, 1.0}, J), b = a;
   AddBands(a, DrawModels(model, 3000, 5, nullptr));
   AddBands(b, DrawModels(wide, 3000, 5, nullptr));
   for (std::size_t i = 0; i < J.size(); ++i)

@@ -27,7 +27,7 @@ std::vector<CombinationPoint> NoisyLaw(const CombinationLaw& law, int groups, do
 TEST(ProfileInterval, EndsSitWhereTheProfileRisesBy384) {
   std::mt19937_64 rng(11);
   const auto points = NoisyLaw({0.78, 0.84, 2.0}, 10, 0.002, rng);
-  const auto fit = FitCombination("phic", points, Loss::none, 1.0);
+  const auto fit = FitCombination("phic", points, Loss::kNone, 1.0);
   ASSERT_TRUE(fit.determined) << fit.reason;
   ASSERT_TRUE(fit.b_profile_computed);
   ASSERT_TRUE(std::isfinite(fit.b_profile_low) && std::isfinite(fit.b_profile_high));
@@ -51,7 +51,7 @@ TEST(ProfileInterval, CoversTheTrueExponent) {
   const CombinationLaw law{0.78, 0.84, 2.0};
   int covered = 0, computed = 0;
   for (int r = 0; r < 200; ++r) {
-    const auto fit = FitCombination("phic", NoisyLaw(law, 10, 0.003, rng), Loss::none, 1.0);
+    const auto fit = FitCombination("phic", NoisyLaw(law, 10, 0.003, rng), Loss::kNone, 1.0);
     if (!fit.determined || !fit.b_profile_computed) continue;
     ++computed;
     const double low = std::isfinite(fit.b_profile_low) ? fit.b_profile_low : 0.0;
@@ -70,7 +70,7 @@ TEST(ProfileInterval, CoversTheTrueExponent) {
 TEST(ProfileInterval, WeaklyDeterminedExponentGetsALopsidedInterval) {
   std::mt19937_64 rng(5);
   const auto points = NoisyLaw({1.70, 1.78, 2.2}, 8, 0.03, rng);
-  const auto fit = FitCombination("m", points, Loss::none, 1.0);
+  const auto fit = FitCombination("m", points, Loss::kNone, 1.0);
   ASSERT_TRUE(fit.determined) << fit.reason;
   ASSERT_TRUE(fit.b_profile_computed);
   const double b = fit.b.value;
@@ -83,7 +83,7 @@ TEST(ProfileInterval, WeaklyDeterminedExponentGetsALopsidedInterval) {
 // A robust loss changes the likelihood: no profile interval is claimed.
 TEST(ProfileInterval, NotComputedUnderARobustLoss) {
   std::mt19937_64 rng(3);
-  const auto fit = FitCombination("phic", NoisyLaw({0.78, 0.84, 2.0}, 10, 0.002, rng), Loss::huber, 2.0);
+  const auto fit = FitCombination("phic", NoisyLaw({0.78, 0.84, 2.0}, 10, 0.002, rng), Loss::kHuber, 2.0);
   ASSERT_TRUE(fit.determined) << fit.reason;
   EXPECT_FALSE(fit.b_profile_computed);
   EXPECT_TRUE(std::isnan(fit.b_profile_low) && std::isnan(fit.b_profile_high));

@@ -17,7 +17,7 @@ namespace dst::fitter {
 struct BinaryFitOptions {
   // Empty: "group" if the table has it, else "frictional_fraction" (sweep tables).
   std::string group_column;
-  Loss loss = Loss::none;
+  Loss loss = Loss::kNone;
   double loss_scale = 1.0;
   bool joint = true;
   DivergenceOptions divergence;

@@ -18,7 +18,7 @@
 
 namespace dst::fitter {
 
-enum class ChiLawForm { combination, interpolated };
+enum class ChiLawForm { kCombination, kInterpolated };
 std::string ChiLawFormName(ChiLawForm form);
 
 struct ChiLawKnot {
@@ -26,7 +26,7 @@ struct ChiLawKnot {
 };
 
 struct ChiLaw {
-  ChiLawForm form = ChiLawForm::combination;
+  ChiLawForm form = ChiLawForm::kCombination;
   CombinationLaw combination;    // form == combination
   std::vector<ChiLawKnot> knots; // form == interpolated: increasing chi, at least 2
   std::string source;            // "joint", "two_stage" or "groups"

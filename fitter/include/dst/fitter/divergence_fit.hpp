@@ -25,7 +25,7 @@ struct DivergencePoint {
 };
 
 struct DivergenceOptions {
-  Loss loss = Loss::none;
+  Loss loss = Loss::kNone;
   double loss_scale = 1.0;  // in units of one residual error (see divergence_fit.cpp)
   // phic - max(phi) below this is "on the bound": the data do not locate phic.
   double min_gap = 1e-6;

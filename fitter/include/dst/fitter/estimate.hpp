@@ -33,7 +33,7 @@ struct SolverReport {
   double error_scale = 1.0;   // the standard errors were multiplied by this (see CovarianceScale)
 };
 
-enum class Loss { none, huber, cauchy };
+enum class Loss { kNone, kHuber, kCauchy };
 Loss ParseLoss(const std::string& name);  // throws std::invalid_argument
 std::string LossName(Loss loss);
 // A new ceres loss (owned by the problem) or nullptr for plain least squares.

@@ -79,11 +79,11 @@ std::vector<PredictionModel> DrawModels(const PredictionModel& model, int sample
 
 // The curves a prediction can follow: the family protocols (dst::Protocol, whose
 // table holds the keywords) along which f_cl/(P d) is a function of J alone.
-enum class PredictionProtocol { const_fcl_pd, const_fcl_gd, d_family };
+enum class PredictionProtocol { kConstFclPd, kConstFclGd, kDFamily };
 inline constexpr std::pair<PredictionProtocol, Protocol> kPredictionProtocols[] = {
-    {PredictionProtocol::const_fcl_pd, Protocol::kConstFclPd},
-    {PredictionProtocol::const_fcl_gd, Protocol::kConstFclGd},
-    {PredictionProtocol::d_family, Protocol::kDFamily},
+    {PredictionProtocol::kConstFclPd, Protocol::kConstFclPd},
+    {PredictionProtocol::kConstFclGd, Protocol::kConstFclGd},
+    {PredictionProtocol::kDFamily, Protocol::kDFamily},
 };
 Protocol FamilyProtocol(PredictionProtocol p);
 PredictionProtocol ParseProtocol(const std::string& name);  // throws std::invalid_argument
@@ -91,7 +91,7 @@ std::string ProtocolName(PredictionProtocol p);             // the family protoc
 std::string ProtocolParameterName(PredictionProtocol p);   // fcl_pd, fcl_gd, alpha
 
 struct CurveSpec {
-  PredictionProtocol protocol = PredictionProtocol::d_family;
+  PredictionProtocol protocol = PredictionProtocol::kDFamily;
   double parameter = 0;  // fcl (const_fcl_pd), fcl_gd (const_fcl_gd) or alpha (d_family)
   double D = 1, J0 = 1e-3;
 };
