@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #if defined(DST_HAVE_OPENMP)
 #include <omp.h>
@@ -60,28 +61,48 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
                 double* __restrict ofn, double* __restrict omu, double* __restrict obx,
                 double* __restrict oby, double* __restrict orel, double* __restrict sfx,
                 double* __restrict sfy, double* __restrict storque, double* __restrict onx,
-                double* __restrict ony) {
+                double* __restrict ony, int* __restrict touch_k, double* __restrict touch_dx,
+                double* __restrict touch_dy, double* __restrict touch_r2) {
   const double lx = c.lx, inv_lx = c.inv_lx, kn = c.kn, kt = c.kt, inv_kt = c.inv_kt, dt = c.dt;
   PairSums sums;
+  // Pass 1: which pairs touch. About a third of the list does not, in no pattern a
+  // branch predictor can follow, so instead of branching on each pair the touching
+  // ones are gathered (indices and geometry, without a branch: the slot is written
+  // always and kept only when the pair touches) and pass 2 runs over them alone.
+  // The pairs meet the particle sums in the same order as one pass would, so every
+  // bit is the same.
+  long n_touching = 0;
   for (long k = 0; k < n_pairs; ++k) {
     const int i = pi[k], j = pj[k];
     double dx = px[j] - px[i];
     dx -= lx * std::nearbyint(dx * inv_lx);
     const double dy = py[j] - py[i];
-    const double ri = prad[i], rj = prad[j];
-    const double reach = ri + rj;
+    const double reach = prad[i] + prad[j];
     const double r2 = dx * dx + dy * dy;
     const bool touching = r2 < reach * reach;
-    if (!touching) {  // about a third of the list: no force and no memory
-      hx[k] = hy[k] = 0.0;
-      if constexpr (kNormals) onx[k] = ony[k] = 0.0;
-      if constexpr (kStore) {
-        ofx[k] = ofy[k] = ocross[k] = ofn[k] = omu[k] = orel[k] = 0.0;
-        obx[k] = dx;
-        oby[k] = dy;
-      }
-      continue;
+    touch_k[n_touching] = static_cast<int>(k);
+    touch_dx[n_touching] = dx;
+    touch_dy[n_touching] = dy;
+    touch_r2[n_touching] = r2;
+    n_touching += touching ? 1 : 0;
+    // apart: no force and no memory (pass 2 overwrites the touching ones)
+    hx[k] = touching ? hx[k] : 0.0;
+    hy[k] = touching ? hy[k] : 0.0;
+    if constexpr (kNormals) onx[k] = ony[k] = 0.0;
+    if constexpr (kStore) {
+      ofx[k] = ofy[k] = ocross[k] = ofn[k] = omu[k] = orel[k] = 0.0;
+      obx[k] = dx;
+      oby[k] = dy;
     }
+  }
+  // Pass 2: the touching pairs, in list order.
+  for (long q = 0; q < n_touching; ++q) {
+    const long k = touch_k[q];
+    const int i = pi[k], j = pj[k];
+    const double dx = touch_dx[q], dy = touch_dy[q], r2 = touch_r2[q];
+    const double ri = prad[i], rj = prad[j];
+    const double reach = ri + rj;
+    constexpr bool touching = true;
     const double r = std::sqrt(r2);
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r;  // unit normal from i to j
@@ -183,6 +204,10 @@ PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, con
   const KernelConstants c{s.lx, 1.0 / s.lx, fp.kn, fp.kt, fp.kt > 0.0 ? 1.0 / fp.kt : 0.0, fp.dt,
                           fp.threads};
   const long n = static_cast<long>(list.size());
+  list.touch_k.resize(list.size());
+  list.touch_dx.resize(list.size());
+  list.touch_dy.resize(list.size());
+  list.touch_r2.resize(list.size());
   if (fp.store_normals) {
     list.normal_x.resize(list.size());
     list.normal_y.resize(list.size());
@@ -192,7 +217,8 @@ PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, con
       return kernel(n, c, rule, list.pi.data(), list.pj.data(), p.x.data(), p.y.data(), p.vx.data(),
                     p.vy.data(), p.omega.data(), p.radius.data(), p.mu.data(), list.xi_x.data(),
                     list.xi_y.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
-                    p.fx.data(), p.fy.data(), p.torque.data(), list.normal_x.data(), list.normal_y.data());
+                    p.fx.data(), p.fy.data(), p.torque.data(), list.normal_x.data(), list.normal_y.data(),
+                    list.touch_k.data(), list.touch_dx.data(), list.touch_dy.data(), list.touch_r2.data());
     };
     return fp.store_normals ? fused(PairKernel<Rule, false, true>) : fused(PairKernel<Rule, false, false>);
   }
@@ -206,7 +232,8 @@ PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, con
                            o.cross.data() + begin, o.fn.data() + begin, o.mu.data() + begin,
                            o.bx.data() + begin, o.by.data() + begin, o.rel_overlap.data() + begin,
                            nullptr, nullptr, nullptr, fp.store_normals ? list.normal_x.data() + begin : nullptr,
-                           fp.store_normals ? list.normal_y.data() + begin : nullptr);
+                           fp.store_normals ? list.normal_y.data() + begin : nullptr, list.touch_k.data() + begin,
+                           list.touch_dx.data() + begin, list.touch_dy.data() + begin, list.touch_r2.data() + begin);
   };
 #if defined(DST_HAVE_OPENMP)
   if (fp.threads > 1) {
@@ -305,27 +332,19 @@ void ComputeVelocities(SystemState& s, const MotionParams& mp) {
   }
 }
 
-double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
-  ComputeVelocities(s, mp);
-  // One fused pass over the free disks: move, wrap, track the non-affine
-  // displacement since the last list build and the largest non-affine speed.
-  Particles& p = s.p;
-  const double y_mid_before = s.y_mid();
-  const double lx = s.lx, inv_lx = 1.0 / lx, gd = mp.gammadot;
-  double* __restrict x = p.x.data();
-  double* __restrict y = p.y.data();
-  double* __restrict th = p.theta.data();
-  double* __restrict ddx = p.dx_build.data();
-  double* __restrict ddy = p.dy_build.data();
-  const double* __restrict vx = p.vx.data();
-  const double* __restrict vy = p.vy.data();
-  const double* __restrict om = p.omega.data();
-  const int n = s.total();
-  double max_nonaffine2 = 0.0, max_disp2 = s.max_build_displacement2;
+namespace {
+// The Euler move of every disk, element by element, so that it vectorises
+// (__restrict on parameters: GCC ignores it on locals). The two largest-value
+// reductions stay out of this loop: GCC vectorises a max only under
+// -ffinite-math-only, and scalar they made the whole pass scalar (perf: ~8 % of
+// a step). nonaffine2[k] is |V - V^a|^2 of disk k.
+void MoveDisks(int n, double lx, double inv_lx, double gd, double y_mid, double dt, double* __restrict x,
+               double* __restrict y, double* __restrict th, double* __restrict ddx, double* __restrict ddy,
+               const double* __restrict vx, const double* __restrict vy, const double* __restrict om,
+               double* __restrict nonaffine2) {
   for (int k = 0; k < n; ++k) {
-    const double ux = vx[k] - gd * (y[k] - y_mid_before);
-    const double nonaffine2 = k < s.n_free ? ux * ux + vy[k] * vy[k] : 0.0;
-    max_nonaffine2 = std::max(max_nonaffine2, nonaffine2);
+    const double ux = vx[k] - gd * (y[k] - y_mid);
+    nonaffine2[k] = ux * ux + vy[k] * vy[k];
     double xn = x[k] + vx[k] * dt;
     xn -= lx * std::floor(xn * inv_lx);
     x[k] = xn;
@@ -333,10 +352,54 @@ double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
     th[k] += om[k] * dt;
     ddx[k] += ux * dt;
     ddy[k] += vy[k] * dt;
-    max_disp2 = std::max(max_disp2, ddx[k] * ddx[k] + ddy[k] * ddy[k]);
   }
-  s.max_build_displacement2 = max_disp2;
-  s.build_strain += gd * dt;
+}
+
+// max(init, v[0], ..., v[n-1]) with std::max's rule (a NaN in v is passed over, a NaN
+// init stays), in four independent chains: the maximum of non-negative numbers is
+// exact in any order, so this equals the one-chain loop bit for bit.
+double MaxOf(const double* __restrict v, int n, double init) {
+  double m0 = init, m1 = 0.0, m2 = 0.0, m3 = 0.0;
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    m0 = std::max(m0, v[k]);
+    m1 = std::max(m1, v[k + 1]);
+    m2 = std::max(m2, v[k + 2]);
+    m3 = std::max(m3, v[k + 3]);
+  }
+  for (; k < n; ++k) m0 = std::max(m0, v[k]);
+  return std::max(std::max(m0, m1), std::max(m2, m3));
+}
+
+// The same for |(ddx, ddy)|^2.
+double MaxOfSquares(const double* __restrict ddx, const double* __restrict ddy, int n, double init) {
+  double m0 = init, m1 = 0.0, m2 = 0.0, m3 = 0.0;
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    m0 = std::max(m0, ddx[k] * ddx[k] + ddy[k] * ddy[k]);
+    m1 = std::max(m1, ddx[k + 1] * ddx[k + 1] + ddy[k + 1] * ddy[k + 1]);
+    m2 = std::max(m2, ddx[k + 2] * ddx[k + 2] + ddy[k + 2] * ddy[k + 2]);
+    m3 = std::max(m3, ddx[k + 3] * ddx[k + 3] + ddy[k + 3] * ddy[k + 3]);
+  }
+  for (; k < n; ++k) m0 = std::max(m0, ddx[k] * ddx[k] + ddy[k] * ddy[k]);
+  return std::max(std::max(m0, m1), std::max(m2, m3));
+}
+}  // namespace
+
+double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
+  ComputeVelocities(s, mp);
+  // Move, wrap, track the non-affine displacement since the last list build and
+  // the largest non-affine speed of a free disk.
+  Particles& p = s.p;
+  const int n = s.total();
+  // Scratch, not state: one buffer per thread, reused from step to step.
+  static thread_local std::vector<double> nonaffine2;
+  nonaffine2.resize(static_cast<std::size_t>(n));
+  MoveDisks(n, s.lx, 1.0 / s.lx, mp.gammadot, s.y_mid(), dt, p.x.data(), p.y.data(), p.theta.data(),
+            p.dx_build.data(), p.dy_build.data(), p.vx.data(), p.vy.data(), p.omega.data(), nonaffine2.data());
+  const double max_nonaffine2 = MaxOf(nonaffine2.data(), s.n_free, 0.0);
+  s.max_build_displacement2 = MaxOfSquares(p.dx_build.data(), p.dy_build.data(), n, s.max_build_displacement2);
+  s.build_strain += mp.gammadot * dt;
   s.y_top += s.v_top * dt;
   return std::sqrt(max_nonaffine2) * dt;
 }

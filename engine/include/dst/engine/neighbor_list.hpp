@@ -61,6 +61,10 @@ class NeighborList {
   // (0 when apart); scratch for rkc, not part of the state.
   std::vector<double> normal_x, normal_y;
   PairForces forces;
+  // Scratch of the force pass: the touching pairs' list indices and geometry
+  // (dynamics.cpp, PairKernel), not part of the state.
+  std::vector<int> touch_k;
+  std::vector<double> touch_dx, touch_dy, touch_r2;
 
  private:
   double skin_;
