@@ -42,6 +42,49 @@ struct PairSums {
   long touching = 0;
 };
 
+// Pass 1 of the pair kernel: which pairs touch. About a third of the list does not,
+// in no pattern a branch predictor can follow, so instead of branching on each pair
+// the touching ones are gathered (index and geometry, without a branch: the slot is
+// written always and kept only when the pair touches) and PairKernel runs over them
+// alone. Pairs apart get no force and no memory here. Returns how many touch.
+template <bool kStore, bool kNormals>
+DST_SCALAR_KERNEL long GatherTouchingPairs(long n_pairs, const KernelConstants c, const int* __restrict pi,
+                                           const int* __restrict pj, const double* __restrict px,
+                                           const double* __restrict py, const double* __restrict prad,
+                                           double* __restrict hx, double* __restrict hy, double* __restrict ofx,
+                                           double* __restrict ofy, double* __restrict ocross, double* __restrict ofn,
+                                           double* __restrict omu, double* __restrict obx, double* __restrict oby,
+                                           double* __restrict orel, double* __restrict onx, double* __restrict ony,
+                                           int* __restrict touch_k, double* __restrict touch_dx,
+                                           double* __restrict touch_dy, double* __restrict touch_r2) {
+  const double lx = c.lx, inv_lx = c.inv_lx;
+  long n_touching = 0;
+  for (long k = 0; k < n_pairs; ++k) {
+    const int i = pi[k], j = pj[k];
+    double dx = px[j] - px[i];
+    dx -= lx * std::nearbyint(dx * inv_lx);
+    const double dy = py[j] - py[i];
+    const double reach = prad[i] + prad[j];
+    const double r2 = dx * dx + dy * dy;
+    const bool touching = r2 < reach * reach;
+    touch_k[n_touching] = static_cast<int>(k);
+    touch_dx[n_touching] = dx;
+    touch_dy[n_touching] = dy;
+    touch_r2[n_touching] = r2;
+    n_touching += touching ? 1 : 0;
+    // the touching pairs' entries are overwritten by PairKernel
+    hx[k] = touching ? hx[k] : 0.0;
+    hy[k] = touching ? hy[k] : 0.0;
+    if constexpr (kNormals) onx[k] = ony[k] = 0.0;
+    if constexpr (kStore) {
+      ofx[k] = ofy[k] = ocross[k] = ofn[k] = omu[k] = orel[k] = 0.0;
+      obx[k] = dx;
+      oby[k] = dy;
+    }
+  }
+  return n_touching;
+}
+
 // kStore: write every pair's force, normal force, mu, branch and overlap to the
 // pair arrays (the measurement and the threaded path need them; the per-particle
 // sums follow in ScatterPairForces). Otherwise (one thread, no measurement this
@@ -63,46 +106,19 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
                 double* __restrict sfy, double* __restrict storque, double* __restrict onx,
                 double* __restrict ony, int* __restrict touch_k, double* __restrict touch_dx,
                 double* __restrict touch_dy, double* __restrict touch_r2) {
-  const double lx = c.lx, inv_lx = c.inv_lx, kn = c.kn, kt = c.kt, inv_kt = c.inv_kt, dt = c.dt;
+  const double kn = c.kn, kt = c.kt, inv_kt = c.inv_kt, dt = c.dt;
   PairSums sums;
-  // Pass 1: which pairs touch. About a third of the list does not, in no pattern a
-  // branch predictor can follow, so instead of branching on each pair the touching
-  // ones are gathered (indices and geometry, without a branch: the slot is written
-  // always and kept only when the pair touches) and pass 2 runs over them alone.
-  // The pairs meet the particle sums in the same order as one pass would, so every
-  // bit is the same.
-  long n_touching = 0;
-  for (long k = 0; k < n_pairs; ++k) {
-    const int i = pi[k], j = pj[k];
-    double dx = px[j] - px[i];
-    dx -= lx * std::nearbyint(dx * inv_lx);
-    const double dy = py[j] - py[i];
-    const double reach = prad[i] + prad[j];
-    const double r2 = dx * dx + dy * dy;
-    const bool touching = r2 < reach * reach;
-    touch_k[n_touching] = static_cast<int>(k);
-    touch_dx[n_touching] = dx;
-    touch_dy[n_touching] = dy;
-    touch_r2[n_touching] = r2;
-    n_touching += touching ? 1 : 0;
-    // apart: no force and no memory (pass 2 overwrites the touching ones)
-    hx[k] = touching ? hx[k] : 0.0;
-    hy[k] = touching ? hy[k] : 0.0;
-    if constexpr (kNormals) onx[k] = ony[k] = 0.0;
-    if constexpr (kStore) {
-      ofx[k] = ofy[k] = ocross[k] = ofn[k] = omu[k] = orel[k] = 0.0;
-      obx[k] = dx;
-      oby[k] = dy;
-    }
-  }
-  // Pass 2: the touching pairs, in list order.
+  const long n_touching =
+      GatherTouchingPairs<kStore, kNormals>(n_pairs, c, pi, pj, px, py, prad, hx, hy, ofx, ofy, ocross, ofn, omu,
+                                            obx, oby, orel, onx, ony, touch_k, touch_dx, touch_dy, touch_r2);
+  // Pass 2: the touching pairs, in list order, so each disk's force is summed in
+  // the same order as a single pass over the list would: every bit is the same.
   for (long q = 0; q < n_touching; ++q) {
     const long k = touch_k[q];
     const int i = pi[k], j = pj[k];
     const double dx = touch_dx[q], dy = touch_dy[q], r2 = touch_r2[q];
     const double ri = prad[i], rj = prad[j];
     const double reach = ri + rj;
-    constexpr bool touching = true;
     const double r = std::sqrt(r2);
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r;  // unit normal from i to j
@@ -110,9 +126,9 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
       onx[k] = nx;
       ony[k] = ny;
     }
-    const double overlap = touching ? reach - r : 0.0;
+    const double overlap = reach - r;
     const double fn = kn * overlap;  // contact::NormalForce
-    const double mu_ij = touching ? rule(fn, pmu[i], pmu[j]) : 0.0;
+    const double mu_ij = rule(fn, pmu[i], pmu[j]);
     // Velocity of i's contact point relative to j's (omega x r in 2D: omega (-r_y, r_x)).
     const double vrx = (pvx[i] - pom[i] * ri * ny) - (pvx[j] + pom[j] * rj * ny);
     const double vry = (pvy[i] + pom[i] * ri * nx) - (pvy[j] - pom[j] * rj * nx);
