@@ -9,7 +9,7 @@ add_custom_command(
   OUTPUT ${DST_SCHEMA_CPP}
   COMMAND ${CMAKE_COMMAND} -DSCHEMA_DIR=${CMAKE_SOURCE_DIR}/schemas -DOUT=${DST_SCHEMA_CPP}
           -P ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
-  DEPENDS ${DST_SCHEMA_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
+  DEPENDS ${DST_SCHEMA_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake ${CMAKE_SOURCE_DIR}/cmake/write_if_changed.cmake
   COMMENT "Embedding schemas/*.schema.json"
   VERBATIM)
 
@@ -33,7 +33,7 @@ add_custom_command(
   OUTPUT ${DST_FITTER_SOURCE_CPP}
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} "-DFILES=${DST_FITTER_VERSION_LIST}" -DOUT=${DST_FITTER_SOURCE_CPP}
           -P ${CMAKE_SOURCE_DIR}/cmake/fitter_source_hash.cmake
-  DEPENDS ${DST_FITTER_VERSION_PATHS} ${CMAKE_SOURCE_DIR}/cmake/fitter_source_hash.cmake
+  DEPENDS ${DST_FITTER_VERSION_PATHS} ${CMAKE_SOURCE_DIR}/cmake/fitter_source_hash.cmake ${CMAKE_SOURCE_DIR}/cmake/write_if_changed.cmake
   COMMENT "Hashing the fitter's sources"
   VERBATIM)
 

@@ -150,22 +150,23 @@ void WriteString(hid_t loc, const std::string& name, const std::string& value) {
   Check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str()), "write", name);
 }
 
-void WriteScalar(hid_t loc, const std::string& name, double value) {
+namespace {
+// A scalar dataset of file type file_type, written from *value of memory type mem_type.
+void WriteScalarOfType(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type, const void* value) {
   Handle space(Check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
-  Handle ds(Check(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT),
+  Handle ds(Check(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                   "create dataset " + name),
             H5Dclose);
-  Check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "write", name);
+  Check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value), "write", name);
+}
+}  // namespace
+
+void WriteScalar(hid_t loc, const std::string& name, double value) {
+  WriteScalarOfType(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
 }
 
 void WriteScalarInt(hid_t loc, const std::string& name, long long value) {
-  Handle space(Check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
-  Handle ds(Check(H5Dcreate2(loc, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT),
-                  "create dataset " + name),
-            H5Dclose);
-  Check(H5Dwrite(ds, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "write", name);
+  WriteScalarOfType(loc, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &value);
 }
 
 void AttrString(hid_t obj, const std::string& name, const std::string& value) {
