@@ -39,11 +39,13 @@ constexpr double kBytesPerDisk = 2 * kParticleArrays + kPackingScratch + kInt + 
 // Bytes per neighbour-list pair (neighbor_list.hpp, rkc.hpp): i and j grown by
 // push_back (up to twice their size), their previous copies kept for the history
 // merge, the history and rkc's four spring scratch arrays, the two stored normals,
-// the eight PairForces arrays; the archive's contact history (i, j, xi_x, xi_y),
+// the eight PairForces arrays, the force pass's touching-pair scratch (an index and
+// three doubles); the archive's contact history (i, j, xi_x, xi_y),
 // the copy RefreshPairForces keeps, and the checkpoint's history datasets (i and j
 // widened) in the file's copies and the writer's widened temporaries.
 constexpr double kBytesPerPair = 2 * 2 * kInt + 2 * 2 * kInt + 2 * kDouble + 2 * kDouble + 4 * kDouble +
-                                 2 * kDouble + 8 * kDouble + (2 * kInt + 2 * kDouble) + 2 * kDouble +
+                                 2 * kDouble + 8 * kDouble + (kInt + 3 * kDouble) + (2 * kInt + 2 * kDouble) +
+                                 2 * kDouble +
                                  (2 * kWide + 2 * kDouble) * kFileCopies + 2 * kWide;
 
 // Pairs are those closer than r_i + r_j + skin: disk i's partners have their
