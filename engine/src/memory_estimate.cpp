@@ -29,11 +29,12 @@ constexpr double kFileCopies = 2.0;
 // byte, once in the state and once more while SortFreeDisksByPosition builds its
 // sorted copy; the packing's scratch (a diameter, two orders, the grid entry with
 // vector slack); the cell list's chain; rkc's Y_0 and Y_{j-2} positions (5
-// doubles); the checkpoint's 8 per-particle doubles and the kind widened to 64
-// bits, in the file's copies and its writer's widened temporary.
+// doubles); the Euler move's non-affine speeds (1 double, AdvanceEuler); the
+// checkpoint's 8 per-particle doubles and the kind widened to 64 bits, in the
+// file's copies and its writer's widened temporary.
 constexpr double kParticleArrays = 15 * kDouble + 1;
 constexpr double kPackingScratch = kDouble + 2 * kInt + 2 * kInt;
-constexpr double kBytesPerDisk = 2 * kParticleArrays + kPackingScratch + kInt + 5 * kDouble +
+constexpr double kBytesPerDisk = 2 * kParticleArrays + kPackingScratch + kInt + 5 * kDouble + kDouble +
                                  (8 * kDouble + kWide) * kFileCopies + kWide;
 
 // Bytes per neighbour-list pair (neighbor_list.hpp, rkc.hpp): i and j grown by
