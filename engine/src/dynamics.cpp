@@ -387,7 +387,8 @@ double MaxOf(const double* __restrict v, int n, double init) {
   return std::max(std::max(m0, m1), std::max(m2, m3));
 }
 
-// The same for |(ddx, ddy)|^2.
+// The same for |(ddx, ddy)|^2, squared on the fly: writing them to scratch for
+// MaxOf instead cost 0.3-1.4 ns per particle-step at N = 948 (A/B, 2026-12-24).
 double MaxOfSquares(const double* __restrict ddx, const double* __restrict ddy, int n, double init) {
   double m0 = init, m1 = 0.0, m2 = 0.0, m3 = 0.0;
   int k = 0;
