@@ -10,6 +10,8 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "dst/engine/run_file.hpp"
 #include "dst/engine/step_benchmark.hpp"
 #include "dst/sweep/family.hpp"
 #include "dst/sweep/files.hpp"
@@ -36,7 +39,15 @@ struct BenchArgs {
   int tile_from = 4096;  // sizes above this (multiples of it) are tiled in x
   bool per_strain = false;  // also: CPU per unit strain, euler against rkc, near jamming
   long plan = 0;            // > 0: time planning a family of about this many runs instead
+  std::vector<std::string> disk_orders{"as_prepared"};  // BenchDiskOrder names
+  std::string scene_file;   // non-empty: start from this run file's or checkpoint's state
 };
+
+BenchDiskOrder DiskOrderNamed(const std::string& name) {
+  for (BenchDiskOrder o : {BenchDiskOrder::kAsPrepared, BenchDiskOrder::kShuffled, BenchDiskOrder::kSorted})
+    if (name == ToString(o)) return o;
+  throw std::logic_error("unchecked --disk-order " + name);  // CLI::IsMember checked it
+}
 
 double PeakResidentMegabytes() {
   rusage usage{};
@@ -135,6 +146,38 @@ double Median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+// The scene of n free disks: copies of the saved run state side by side in x
+// (nothing when n is not a multiple of its size), else the reference scene,
+// prepared, or for large N tiled from the tile_from scene.
+std::optional<RunArchive> SceneOfSize(const BenchArgs& a, const std::string& work,
+                                      const std::optional<RunArchive>& saved, int n, RunConfig* config,
+                                      std::string* prepared) {
+  *config = ReferenceScene(n);
+  *prepared = "compacted and sheared";
+  if (saved) {
+    // The reference scene's physics (k_n, J, CLM) drives the run's state, which
+    // over a bench's few seconds keeps its structure.
+    const int own = saved->state.n_free;
+    if (n % own != 0) return std::nullopt;
+    *config = ReferenceScene(own);
+    config->system.lx = saved->state.lx;
+    *prepared = n == own ? fmt::format("the state of {}", a.scene_file)
+                         : fmt::format("{} copies of the state of {} side by side in x", n / own, a.scene_file);
+    return n == own ? *saved : TileSceneInX(*saved, n / own, config);
+  }
+  if (a.tile_from > 0 && n > a.tile_from && n % a.tile_from == 0) {
+    // Large N: copies of the prepared tile_from scene side by side in x (see TileSceneInX).
+    const std::string dir = fmt::format("{}/n{}", work, a.tile_from);
+    std::filesystem::remove_all(dir);
+    const int copies = n / a.tile_from;
+    *prepared = fmt::format("{} copies of the {}-disk scene side by side in x", copies, a.tile_from);
+    return TileSceneInX(PrepareScene(ReferenceScene(a.tile_from), dir), copies, config);
+  }
+  const std::string dir = fmt::format("{}/n{}", work, n);
+  std::filesystem::remove_all(dir);
+  return PrepareScene(*config, dir);
+}
+
 int BenchCommand(const BenchArgs& a) {
   if (a.plan > 0) return PlanBench(a);
   const std::string work = a.work_dir.empty()
@@ -148,25 +191,20 @@ int BenchCommand(const BenchArgs& a) {
   out["dt_factor"] = reference.run.dt_factor;
   out["polydispersity"] = reference.system.polydispersity;
   out["sizes"] = nlohmann::json::array();
-  if (!a.json) fmt::print("{:>7} {:>7} {:>12} {:>12} {:>14} {:>10}\n", "N", "threads", "ns/(p step)",
-                          "steps/strain", "s/strain", "pairs/p");
+  if (!a.json) fmt::print("{:>7} {:>7} {:>12} {:>12} {:>14} {:>10} {:>12} {:>8}\n", "N", "threads", "ns/(p step)",
+                          "steps/strain", "s/strain", "pairs/p", "disk order", "|i-j|");
+  std::optional<RunArchive> saved;
+  if (!a.scene_file.empty()) saved = ReadRunArchive(a.scene_file);
   for (int n : a.sizes) {
-    RunConfig scene_config = ReferenceScene(n);
-    RunArchive scene;
-    std::string prepared = "compacted and sheared";
-    if (a.tile_from > 0 && n > a.tile_from && n % a.tile_from == 0) {
-      // Large N: copies of the prepared tile_from scene side by side in x (see TileSceneInX).
-      const std::string dir = fmt::format("{}/n{}", work, a.tile_from);
-      std::filesystem::remove_all(dir);
-      const int copies = n / a.tile_from;
-      scene = TileSceneInX(PrepareScene(ReferenceScene(a.tile_from), dir), copies, &scene_config);
-      prepared = fmt::format("{} copies of the {}-disk scene side by side in x", copies, a.tile_from);
-    } else {
-      const std::string dir = fmt::format("{}/n{}", work, n);
-      std::filesystem::remove_all(dir);
-      scene = PrepareScene(scene_config, dir);
-    }
+    RunConfig scene_config;
+    std::string prepared;
+    std::optional<RunArchive> scene = SceneOfSize(a, work, saved, n, &scene_config, &prepared);
+    if (!scene) continue;
+    const RunArchive prepared_scene = std::move(*scene);
+    for (const std::string& order_name : a.disk_orders)
     for (int threads : a.threads) {
+      const BenchDiskOrder order = DiskOrderNamed(order_name);
+      const RunArchive scene = WithDiskOrder(prepared_scene, order);
       // calibrate the step count to about a.seconds per measurement
       StepTiming probe = TimeSteps(scene_config, scene, 200, threads);
       const long steps = std::max<long>(500, static_cast<long>(a.seconds / (probe.seconds / 200.0)));
@@ -183,6 +221,8 @@ int BenchCommand(const BenchArgs& a) {
                             {"threads", threads},
                             {"steps", steps},
                             {"prepared", prepared},
+                            {"disk_order", order_name},
+                            {"median_contact_index_distance", MedianContactIndexDistance(scene)},
                             {"repeats", a.repeats},
                             {"ns_per_particle_step", med},
                             {"ns_per_particle_step_all", ns},
@@ -191,14 +231,15 @@ int BenchCommand(const BenchArgs& a) {
                             {"pairs_per_particle", t.pairs_per_particle},
                             {"contacts_per_particle", t.contacts_per_particle}};
       out["sizes"].push_back(row);
-      if (n == 948 && threads == 1) {
+      if (n == 948 && threads == 1 && order == BenchDiskOrder::kAsPrepared && !saved) {
         out["ns_per_particle_step"] = med;
         out["steps_per_strain"] = t.steps_per_strain;
         out["seconds_per_strain"] = sec_per_strain;
       }
       if (!a.json)
-        fmt::print("{:>7} {:>7} {:>12.2f} {:>12.4g} {:>14.3g} {:>10.2f}\n", n, threads, med,
-                   t.steps_per_strain, sec_per_strain, t.pairs_per_particle);
+        fmt::print("{:>7} {:>7} {:>12.2f} {:>12.4g} {:>14.3g} {:>10.2f} {:>12} {:>8.0f}\n", n, threads, med,
+                   t.steps_per_strain, sec_per_strain, t.pairs_per_particle, order_name,
+                   MedianContactIndexDistance(scene));
     }
   }
   if (a.per_strain) {
@@ -233,6 +274,16 @@ void register_bench_commands(CLI::App& app) {
   cmd->add_option("--tile-from", a->tile_from,
                   "prepare a size N > this that is a multiple of it as N/this copies of this size's scene "
                   "side by side in x (default 4096; 0: compact every size itself)");
+  cmd->add_option("--disk-order", a->disk_orders,
+                  "memory order of the free disks, one measurement each: as_prepared, shuffled (a long "
+                  "run's diffusion, taken to the end), sorted (shuffled, then re-sorted as runs of >= 2048 "
+                  "disks are every strain)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"as_prepared", "shuffled", "sorted"}));
+  cmd->add_option("--scene", a->scene_file,
+                  "start from the final state of this run.h5 (or checkpoint.h5) instead of a prepared scene; "
+                  "sizes that are multiples of its disk count are copies of it side by side in x")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", a->json, "one JSON object");
   cmd->add_option("--plan", a->plan,
                   "time planning instead: expand a two-axis grid family of about N runs (as dst check does), "

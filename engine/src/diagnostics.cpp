@@ -63,15 +63,17 @@ std::string ParticleFault(const SystemState& s, double liftoff_gap, const RunCon
                           const LoopCounters& counters) {
   if (!std::isfinite(s.y_top) || !std::isfinite(s.v_top))
     return fmt::format("the top wall position became {} {}: lower run.dt_factor", s.y_top, site.Where(counters));
+  // Disks are named by their creation label, the column of the run file's snapshots.
+  const auto label = [&](int k) { return s.p.id.empty() ? k : s.p.id[static_cast<std::size_t>(k)]; };
   for (int k = 0; k < s.n_free; ++k) {
     const double y = s.p.y[k];
     if (!std::isfinite(s.p.x[k]) || !std::isfinite(y))
-      return fmt::format("disk {} has a non-finite position {}: lower run.dt_factor", k, site.Where(counters));
+      return fmt::format("disk {} has a non-finite position {}: lower run.dt_factor", label(k), site.Where(counters));
     if (y < s.y_bottom - s.wall_radius_bottom || y > s.y_top + s.wall_radius_top) {
       return fmt::format(
           "disk {} escaped through the {} wall {}: the disks are too soft "
           "for the load (raise contact.kn, now {}) or the time step too large (run.dt_factor {})",
-          k, y < s.y_bottom ? "bottom" : "top", site.Where(counters), cfg.contact.kn, cfg.run.dt_factor);
+          label(k), y < s.y_bottom ? "bottom" : "top", site.Where(counters), cfg.contact.kn, cfg.run.dt_factor);
     }
   }
   if (s.gap() > liftoff_gap) {

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "disk_order.hpp"
+
 namespace dst {
 
 namespace {
@@ -72,29 +74,11 @@ void AssignFriction(SystemState& s, const RunConfig& config) {
 // row. The pair kernel reads both disks of every pair, so disks that touch should
 // sit close in memory; random sequential addition leaves them scattered, which
 // made 4096 disks cost ~1.7x per disk what 948 do (docs/performance.md). Shear
-// keeps this order useful: a row moves together with the affine flow and only
-// wraps in x, and disks leave their row only by slow non-affine motion.
+// keeps this order for a while (a row moves together with the affine flow and only
+// wraps in x), but the disks diffuse across rows; large runs re-sort
+// (disk_order.hpp).
 void SortFreeDisksByPosition(SystemState& s) {
-  const int n = s.n_free;
-  std::vector<int> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  const auto row = [&](int k) { return static_cast<long>(std::floor((s.p.y[k] - s.y_bottom) / 1.0)); };
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    const long ra = row(a), rb = row(b);
-    return ra != rb ? ra < rb : s.p.x[a] < s.p.x[b];
-  });
-  Particles sorted = s.p;
-  for (int to = 0; to < n; ++to) {
-    const auto from = static_cast<std::size_t>(order[static_cast<std::size_t>(to)]);
-    const auto t = static_cast<std::size_t>(to);
-    for (auto member : {&Particles::x, &Particles::y, &Particles::theta, &Particles::vx, &Particles::vy,
-                        &Particles::omega, &Particles::radius, &Particles::zeta, &Particles::zeta_rot,
-                        &Particles::mu, &Particles::fx, &Particles::fy, &Particles::torque,
-                        &Particles::dx_build, &Particles::dy_build})
-      (sorted.*member)[t] = (s.p.*member)[from];
-    sorted.kind[t] = s.p.kind[from];
-  }
-  s.p = std::move(sorted);
+  PermuteFreeDisks(s, FreeDiskPositionOrder(s), /*keep_labels=*/false);  // the creation order itself
 }
 
 namespace {

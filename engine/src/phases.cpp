@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "disk_order.hpp"
 #include "packing.hpp"
 #include "sampler.hpp"
 
@@ -224,7 +225,20 @@ ShearEnd Shear(RunContext& run) {
   // Kept in the counters (and so in checkpoints): a resumed run tests at the same strains.
   if (c.next_target_check < 0.0) c.next_target_check = std::max(cfg.run.transient, 0.0) + 2.0;
 
+  // Large runs re-sort their disks by position every kDiskSortStrain (the first at
+  // the shear's start, after the settling's diffusion). The strain of the next one
+  // is in the counters, so a resumed run sorts at the same steps.
+  const int sort_from_n = run.opt.sort_disks_from_n_for_tests > 0 ? run.opt.sort_disks_from_n_for_tests
+                                                                  : kSortDisksFromN;
+  const bool sorts_disks = s.n_free >= sort_from_n;
+  if (sorts_disks && c.next_disk_sort < 0.0) c.next_disk_sort = c.strain;
+
   while (c.strain < schedule.strain_cap) {
+    if (sorts_disks && c.strain >= c.next_disk_sort) {
+      c.next_disk_sort = c.strain + kDiskSortStrain;
+      ResortFreeDisks(s, run.list);
+      ++c.list_builds;
+    }
     if (cfg.run.checkpoint_every > 0 && c.strain >= c.next_checkpoint) {
       c.next_checkpoint += schedule.checkpoint_interval;
       run.WriteCheckpoint();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "disk_order.hpp"
 #include "measure.hpp"
 #include "packing.hpp"
 #include "dst/version.hpp"
@@ -134,10 +135,22 @@ void RunContext::TakeSnapshot() {
   sn.time = a.counters.time;
   sn.strain = a.counters.strain;
   sn.gap = a.state.gap();
-  sn.x = a.state.p.x;
-  sn.y = a.state.p.y;
-  sn.theta = a.state.p.theta;
-  sn.frictional_contacts = FrictionalContactCounts(a.state, list);
+  // By creation label, so each disk keeps its column across snapshots whatever
+  // re-sorts came between (disk_order.hpp).
+  const Particles& p = a.state.p;
+  const std::vector<int> slot = SlotOfLabel(p);
+  const std::vector<int> frictional = FrictionalContactCounts(a.state, list);
+  sn.x.resize(p.size());
+  sn.y.resize(p.size());
+  sn.theta.resize(p.size());
+  sn.frictional_contacts.resize(p.size());
+  for (std::size_t label = 0; label < p.size(); ++label) {
+    const auto k = static_cast<std::size_t>(slot[label]);
+    sn.x[label] = p.x[k];
+    sn.y[label] = p.y[k];
+    sn.theta[label] = p.theta[k];
+    sn.frictional_contacts[label] = frictional[k];
+  }
   a.snapshots.push_back(std::move(sn));
 }
 

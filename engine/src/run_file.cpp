@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "dst/version.hpp"
+#include "disk_order.hpp"
 #include "h5.hpp"
 #include "run_file_observables.hpp"
 #include "run_file_units.hpp"
@@ -120,10 +121,13 @@ void WriteParticles(hid_t file, const RunArchive& a, const UnitLabeller& unit) {
     time.push_back(sn.time);
     strain.push_back(sn.strain);
   }
+  // Snapshots hold the disks by creation label (RunContext::TakeSnapshot), and so
+  // do the per-disk constants here.
+  const std::vector<int> slot = SlotOfLabel(st.p);
   auto write_group = [&](const char* name, int first, int count) {
     Handle g = h5::CreateGroup(particles, name);
     std::vector<double> diameter(count);
-    for (int k = 0; k < count; ++k) diameter[k] = 2.0 * st.p.radius[first + k];
+    for (int k = 0; k < count; ++k) diameter[k] = 2.0 * st.p.radius[slot[first + k]];
     h5::WriteDoubles(g, "diameter", diameter);
     unit(g, "diameter", Dimension::kLength);
     std::vector<double> pos, angle, fric;
@@ -150,7 +154,8 @@ void WriteParticles(hid_t file, const RunArchive& a, const UnitLabeller& unit) {
   };
   {
     Handle all = write_group("all", 0, st.n_free);
-    std::vector<double> mu(st.p.mu.begin(), st.p.mu.begin() + st.n_free);
+    std::vector<double> mu(st.n_free);
+    for (int k = 0; k < st.n_free; ++k) mu[k] = st.p.mu[slot[k]];
     h5::WriteDoubles(all, "friction_coefficient", mu);
     unit(all, "friction_coefficient", Dimension::kNumber);
   }
@@ -174,8 +179,9 @@ void WriteParameters(hid_t file, const Provenance& p) {
 }
 
 // Where a /checkpoint field lives: an attribute of the group, a dataset with one
-// entry per particle (checked against the counts), or a dataset of any length.
-enum class CheckpointStorage { kAttribute, kPerParticle, kDataset };
+// entry per particle (checked against the counts), the same but written only when
+// not empty (and read as empty when absent), or a dataset of any length.
+enum class CheckpointStorage { kAttribute, kPerParticle, kOptionalPerParticle, kDataset };
 
 struct CheckpointField {
   const char* name;
@@ -206,6 +212,8 @@ void ForEachCheckpointField(Archive& a, Visitor&& visit) {
   visit(CheckpointField{"radius", S::kPerParticle, std::nullopt, Dimension::kLength}, p.radius);
   visit(CheckpointField{"mu", S::kPerParticle, std::nullopt, Dimension::kNumber}, p.mu);
   visit(CheckpointField{"kind", S::kPerParticle, std::nullopt, Dimension::kNumber}, p.kind);
+  // The creation labels, once a run has re-sorted its disks (disk_order.hpp).
+  visit(CheckpointField{"id", S::kOptionalPerParticle, std::nullopt, Dimension::kNumber}, p.id);
   visit(CheckpointField{"lx", S::kAttribute}, st.lx);
   visit(CheckpointField{"y_bottom", S::kAttribute}, st.y_bottom);
   visit(CheckpointField{"y_top", S::kAttribute}, st.y_top);
@@ -227,6 +235,7 @@ void ForEachCheckpointField(Archive& a, Visitor&& visit) {
   visit(CheckpointField{"next_snapshot", S::kAttribute}, c.next_snapshot);
   visit(CheckpointField{"next_checkpoint", S::kAttribute}, c.next_checkpoint);
   visit(CheckpointField{"next_target_check", S::kAttribute, -1.0}, c.next_target_check);  // < 0: unset
+  visit(CheckpointField{"next_disk_sort", S::kAttribute, -1.0}, c.next_disk_sort);        // < 0: unset
   visit(CheckpointField{"dt", S::kAttribute}, c.dt);
   visit(CheckpointField{"wall_seconds", S::kAttribute}, c.wall_seconds);
   visit(CheckpointField{"cpu_seconds", S::kAttribute, 0.0}, c.cpu_seconds);
@@ -242,6 +251,7 @@ struct CheckpointWriter {
       h5::WriteDoubles(group, f.name, value);
       unit(group, f.name, f.dimension);
     } else if constexpr (std::is_same_v<T, std::vector<int>> || std::is_same_v<T, std::vector<ParticleKind>>) {
+      if (f.storage == CheckpointStorage::kOptionalPerParticle && value.empty()) return;
       std::vector<long long> wide;
       wide.reserve(value.size());
       for (auto v : value) wide.push_back(static_cast<long long>(v));
@@ -263,13 +273,17 @@ struct CheckpointReader {
   void operator()(const CheckpointField& f, T& value) const {
     if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>> ||
                   std::is_same_v<T, std::vector<ParticleKind>>) {
+      if (f.storage == CheckpointStorage::kOptionalPerParticle && !h5::Exists(group, f.name)) {
+        value.clear();
+        return;
+      }
       T read;
       if constexpr (std::is_same_v<T, std::vector<double>>) {
         read = h5::ReadDoubles(group, f.name);
       } else {
         for (auto v : h5::ReadInts(group, f.name)) read.push_back(static_cast<typename T::value_type>(v));
       }
-      if (f.storage == CheckpointStorage::kPerParticle) {
+      if (f.storage == CheckpointStorage::kPerParticle || f.storage == CheckpointStorage::kOptionalPerParticle) {
         const auto expected = static_cast<std::size_t>(state->total());
         if (read.size() != expected)
           throw std::runtime_error(

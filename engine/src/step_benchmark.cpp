@@ -1,6 +1,9 @@
 #include "dst/engine/step_benchmark.hpp"
 
+#include <algorithm>
+#include <numeric>
 #include <optional>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "disk_order.hpp"
 #include "dst/engine/dynamics.hpp"
 #include "rkc.hpp"
 #include "dst/engine/neighbor_list.hpp"
@@ -173,6 +177,50 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   t.contacts_per_particle = 2.0 * contacts / samples / s.n_free;
   t.list_builds = list.builds() - builds_before;
   return t;
+}
+
+const char* ToString(BenchDiskOrder order) {
+  switch (order) {
+    case BenchDiskOrder::kAsPrepared: return "as_prepared";
+    case BenchDiskOrder::kShuffled: return "shuffled";
+    case BenchDiskOrder::kSorted: return "sorted";
+  }
+  return "?";
+}
+
+RunArchive WithDiskOrder(const RunArchive& scene, BenchDiskOrder order, std::uint64_t seed) {
+  if (order == BenchDiskOrder::kAsPrepared) return scene;
+  RunArchive out = scene;
+  SystemState& s = out.state;
+  AssignDrag(s);
+  NeighborList list(kRunNeighborSkin);
+  list.Build(s);
+  list.SetHistory(scene.history.i, scene.history.j, scene.history.xi_x, scene.history.xi_y);
+  std::vector<int> shuffled(static_cast<std::size_t>(s.n_free));
+  std::iota(shuffled.begin(), shuffled.end(), 0);
+  std::mt19937_64 rng(seed);
+  for (std::size_t k = shuffled.size(); k > 1; --k)
+    std::swap(shuffled[k - 1], shuffled[static_cast<std::size_t>(Uniform01(rng) * static_cast<double>(k))]);
+  ReorderFreeDisks(s, list, shuffled);
+  if (order == BenchDiskOrder::kSorted) ResortFreeDisks(s, list);
+  out.history = {};
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    if (list.xi_x[k] == 0.0 && list.xi_y[k] == 0.0) continue;
+    out.history.i.push_back(list.pi[k]);
+    out.history.j.push_back(list.pj[k]);
+    out.history.xi_x.push_back(list.xi_x[k]);
+    out.history.xi_y.push_back(list.xi_y[k]);
+  }
+  return out;
+}
+
+double MedianContactIndexDistance(const RunArchive& scene) {
+  std::vector<int> d;
+  for (std::size_t k = 0; k < scene.history.i.size(); ++k)
+    if (scene.history.j[k] < scene.state.n_free) d.push_back(scene.history.j[k] - scene.history.i[k]);
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
 }
 
 }  // namespace dst

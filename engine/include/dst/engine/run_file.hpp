@@ -64,6 +64,7 @@ struct LoopCounters {
   double next_snapshot = 0.0;
   double next_checkpoint = 0.0;
   double next_target_check = -1.0;  // strain of the next target_rel_error test (< 0: unset)
+  double next_disk_sort = -1.0;     // strain of the next re-sort of the disks (< 0: unset; disk_order.hpp)
   double dt = 0.0;
   double wall_seconds = 0.0;  // accumulated over all sessions of the run
   double cpu_seconds = 0.0;   // process CPU time, accumulated likewise

@@ -31,6 +31,10 @@ struct RunOptions {
   double progress_interval_seconds = 1.0;
   const std::atomic<bool>* stop_requested = nullptr;  // set by a signal handler
   bool resume = true;  // continue from output_dir/checkpoint.h5 when it matches
+  // Tests only, never reached from YAML or the command line: the size from which
+  // the disks are re-sorted (disk_order.hpp, kSortDisksFromN), so that a small
+  // test run can exercise the re-sort. It changes the bits of such a run.
+  int sort_disks_from_n_for_tests = 0;  // 0: kSortDisksFromN
 };
 
 // Internal units of a run (the engine's conventions, derived from the config).

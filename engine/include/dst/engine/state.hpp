@@ -28,6 +28,10 @@ struct Particles {
   std::vector<double> zeta_rot;  // rotational drag coefficient
   std::vector<double> mu;        // per-disk friction coefficient (binary rule); walls: mu
   std::vector<ParticleKind> kind;
+  // Each disk's label at creation, once a run has re-sorted its free disks for
+  // locality (disk_order.hpp); empty: the present order is the creation order.
+  // Output is written by label, so trajectories keep their disks.
+  std::vector<int> id;
   // accumulated by the force pass
   std::vector<double> fx, fy, torque;
   // displacement since the last neighbour-list build (tracked by the position update)
@@ -39,6 +43,7 @@ struct Particles {
                     &torque, &dx_build, &dy_build})
       v->assign(n, 0.0);
     kind.assign(n, ParticleKind::kFree);
+    id.clear();  // a new set of disks: the present order is their creation order
   }
 };
 

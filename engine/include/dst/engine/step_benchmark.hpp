@@ -3,6 +3,7 @@
 // Google Benchmark binary.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "dst/engine/config.hpp"
@@ -25,6 +26,20 @@ RunArchive PrepareScene(const RunConfig& config, const std::string& work_dir, do
 // costs ~70x the 948-disk compaction, while the per-particle step cost is set by
 // the local structure, which the copies keep. The config's n and lx follow.
 RunArchive TileSceneInX(const RunArchive& scene, int copies, RunConfig* config);
+
+// The memory order of a bench scene's free disks (disk_order.hpp): as prepared
+// (the packing's position order, or a run's saved order), shuffled (what diffusion
+// tends to over a long shear: a 2000-strain run's contacts had a median index
+// distance of 233 of 948, a random order 316), or shuffled and then re-sorted, as
+// a large run is every kDiskSortStrain.
+enum class BenchDiskOrder { kAsPrepared, kShuffled, kSorted };
+const char* ToString(BenchDiskOrder order);
+// The scene with its free disks (and their springs) in that order; the shuffle is
+// a Fisher-Yates draw from `seed`.
+RunArchive WithDiskOrder(const RunArchive& scene, BenchDiskOrder order, std::uint64_t seed = 1);
+// Median of j - i over the free-free pairs of the scene's contact history (the
+// contacts with a spring): how far apart in memory touching disks are.
+double MedianContactIndexDistance(const RunArchive& scene);
 
 struct StepTiming {
   long steps = 0;
