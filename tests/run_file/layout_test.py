@@ -46,6 +46,12 @@ def documented_datasets(text):
     return out
 
 
+def optional_datasets(text):
+    """Datasets documented as present "only in" some runs (e.g. /checkpoint/id, in
+    runs large enough to re-sort their disks): checked when present."""
+    return {cells[0].strip("`") for cells in section_rows(text, "Datasets") if cells[3].startswith("only in")}
+
+
 def documented_unit_strings(text):
     """control mode -> {unit column entry -> `unit` attribute (None: no attribute)}"""
     out = {"pressure": {}, "volume": {}}
@@ -82,7 +88,7 @@ def documented_attributes(text):
     return out
 
 
-def check_run(dst, work, mode, datasets, attributes, unit_strings, failures):
+def check_run(dst, work, mode, datasets, optional, attributes, unit_strings, failures):
     folder = os.path.join(work, mode)
     os.makedirs(folder)
     with open(os.path.join(folder, "run.yaml"), "w") as f:
@@ -103,7 +109,8 @@ def check_run(dst, work, mode, datasets, attributes, unit_strings, failures):
             failures.append(f"{mode}: {symbols['S']} samples, expected 30 or 31")
         for path, (shape, unit_column) in datasets.items():
             if path not in f:
-                failures.append(f"{mode}: {path}: documented, not in the file")
+                if path not in optional:
+                    failures.append(f"{mode}: {path}: documented, not in the file")
                 continue
             if not isinstance(f[path], h5py.Dataset):
                 failures.append(f"{mode}: {path}: documented as a dataset, is a group")
@@ -162,6 +169,7 @@ def main():
     with open(DOC) as f:
         text = f.read()
     datasets = documented_datasets(text)
+    optional = optional_datasets(text)
     attributes = documented_attributes(text)
     unit_strings = documented_unit_strings(text)
     assert len(datasets) > 90 and len(attributes) > 60, "the doc's tables did not parse"
@@ -170,7 +178,7 @@ def main():
     failures = []
     with tempfile.TemporaryDirectory() as work:
         for mode in CONTROLS:
-            check_run(DST, work, mode, datasets, attributes, unit_strings, failures)
+            check_run(DST, work, mode, datasets, optional, attributes, unit_strings, failures)
     for line in failures:
         print("FAIL:", line)
     if failures:
