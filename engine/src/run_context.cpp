@@ -89,8 +89,11 @@ bool RunContext::Forces(double dt, bool keep_pair_forces) {
   if (!keep_pair_forces) RefreshPairForces();
   LocateWorstOverlap(list, &last_stats.worst_i, &last_stats.worst_j);
   fault.overlap = last_stats.max_rel_overlap;
-  fault.worst_i = last_stats.worst_i;
-  fault.worst_j = last_stats.worst_j;
+  // Named by creation label, as the run file's snapshots are (disk_order.hpp).
+  const std::vector<int>& label = a.state.p.id;
+  const auto named = [&](int k) { return label.empty() || k < 0 ? k : label[static_cast<std::size_t>(k)]; };
+  fault.worst_i = named(last_stats.worst_i);
+  fault.worst_j = named(last_stats.worst_j);
   blow_up = OverlapFaultMessage(fault, cfg, units, site, a.counters);
   return false;
 }
