@@ -40,6 +40,7 @@ struct KernelConstants {
 struct PairSums {
   double max_rel = 0.0, sum_fn = 0.0;
   long touching = 0;
+  long gathered = 0;  // pairs pass 1 found touching (NeighborList::touch_count)
 };
 
 // Pass 1 of the pair kernel: which pairs touch. About a third of the list does not,
@@ -111,6 +112,7 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
   const long n_touching =
       GatherTouchingPairs<kStore, kNormals>(n_pairs, c, pi, pj, px, py, prad, hx, hy, ofx, ofy, ocross, ofn, omu,
                                             obx, oby, orel, onx, ony, touch_k, touch_dx, touch_dy, touch_r2);
+  sums.gathered = n_touching;
   // Pass 2: the touching pairs, in list order, so each disk's force is summed in
   // the same order as a single pass over the list would: every bit is the same.
   for (long q = 0; q < n_touching; ++q) {
@@ -236,8 +238,12 @@ PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, con
                     p.fx.data(), p.fy.data(), p.torque.data(), list.normal_x.data(), list.normal_y.data(),
                     list.touch_k.data(), list.touch_dx.data(), list.touch_dy.data(), list.touch_r2.data());
     };
-    return fp.store_normals ? fused(PairKernel<Rule, false, true>) : fused(PairKernel<Rule, false, false>);
+    const PairSums sums =
+        fp.store_normals ? fused(PairKernel<Rule, false, true>) : fused(PairKernel<Rule, false, false>);
+    list.touch_count = sums.gathered;
+    return sums;
   }
+  list.touch_count = -1;  // gathered per thread range below, not in one run
   // Each thread runs the same kernel on its own contiguous pair range (an omp-for
   // around the loop would outline it and lose the no-alias facts).
   auto run = [&](long begin, long end) {

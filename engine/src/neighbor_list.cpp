@@ -121,6 +121,7 @@ void NeighborList::Build(SystemState& s) {
   s.build_strain = 0.0;
   built_for_ = s.p.size();
   forces.resize(pi.size());
+  touch_count = -1;
   ++builds_;
 }
 

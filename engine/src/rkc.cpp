@@ -27,6 +27,21 @@ void Chebyshev(int s, double w, std::vector<double>* t, std::vector<double>* dt)
 }
 }  // namespace
 
+namespace {
+// One Chebyshev stage of one state array: Y_j = a Y_{j-1} + b Y_{j-2} + h F(Y_{j-1}),
+// with Y_{j-1} kept as the next stage's Y_{j-2}. A function of its own so that
+// __restrict lets it vectorise (inline, GCC found no vector type for the loads);
+// the same expression in the same order, so the same bits.
+void ChebyshevStage(std::size_t n, double a, double b, double h, double* __restrict y, double* __restrict previous,
+                    const double* __restrict rate) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double now = y[k];
+    y[k] = a * now + b * previous[k] + h * rate[k];
+    previous[k] = now;
+  }
+}
+}  // namespace
+
 RkcCoefficients MakeRkc1(int stages, double damping) {
   if (stages < 1 || !(damping >= 0.0)) throw std::invalid_argument("MakeRkc1: stages >= 1, damping >= 0");
   RkcCoefficients c;
@@ -78,12 +93,7 @@ void TangentialSpringRates(const SystemState& s, const NeighborList& list, std::
   const double* __restrict nys = list.normal_y.data();
   double* __restrict rx = rate_x->data();
   double* __restrict ry = rate_y->data();
-  for (std::size_t k = 0; k < m; ++k) {
-    const double nx = nxs[k], ny = nys[k];
-    if (nx == 0.0 && ny == 0.0) {  // apart (a unit normal is never zero)
-      rx[k] = ry[k] = 0.0;
-      continue;
-    }
+  const auto rate_of_pair = [&](std::size_t k, double nx, double ny) {
     const int i = list.pi[k], j = list.pj[k];
     const double ri = rad[i], rj = rad[j];
     const double vrx = (vx[i] - om[i] * ri * ny) - (vx[j] + om[j] * rj * ny);
@@ -91,6 +101,28 @@ void TangentialSpringRates(const SystemState& s, const NeighborList& list, std::
     const double vn = vrx * nx + vry * ny;
     rx[k] = vrx - vn * nx;
     ry[k] = vry - vn * ny;
+  };
+  if (list.touch_count >= 0) {
+    // The force pass gathered the touching pairs (the ones with a normal): visit
+    // those alone instead of branching on every pair, as the kernel does; about a
+    // third of the list is apart, in no order a predictor follows (perf: this pass
+    // was 11 % of an rkc run at J = 1e-5). The same arithmetic: the same bits.
+    std::fill(rx, rx + m, 0.0);
+    std::fill(ry, ry + m, 0.0);
+    const int* touching = list.touch_k.data();
+    for (long q = 0; q < list.touch_count; ++q) {
+      const auto k = static_cast<std::size_t>(touching[q]);
+      rate_of_pair(k, nxs[k], nys[k]);
+    }
+    return;
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    const double nx = nxs[k], ny = nys[k];
+    if (nx == 0.0 && ny == 0.0) {  // apart (a unit normal is never zero)
+      rx[k] = ry[k] = 0.0;
+      continue;
+    }
+    rate_of_pair(k, nx, ny);
   }
 }
 
@@ -168,22 +200,12 @@ bool RkcStepper::FinishStep(SystemState& s, NeighborList& list, ForceParams fp, 
     TangentialSpringRates(s, list, &rate_x_, &rate_y_);
     ++evaluations_;
     const double a = c_.mu[j], b = c_.nu[j], h = c_.mu_tilde[j] * dt;
-    for (int k = 0; k < n; ++k) {
-      const double x = p.x[k], y = p.y[k], th = p.theta[k];
-      p.x[k] = a * x + b * px_[k] + h * p.vx[k];
-      p.y[k] = a * y + b * py_[k] + h * p.vy[k];
-      p.theta[k] = a * th + b * pth_[k] + h * p.omega[k];
-      px_[k] = x;
-      py_[k] = y;
-      pth_[k] = th;
-    }
-    for (std::size_t k = 0; k < m; ++k) {
-      const double xx = list.xi_x[k], xy = list.xi_y[k];
-      list.xi_x[k] = a * xx + b * pxi_x_[k] + h * rate_x_[k];
-      list.xi_y[k] = a * xy + b * pxi_y_[k] + h * rate_y_[k];
-      pxi_x_[k] = xx;
-      pxi_y_[k] = xy;
-    }
+    const auto disks = static_cast<std::size_t>(n);
+    ChebyshevStage(disks, a, b, h, p.x.data(), px_.data(), p.vx.data());
+    ChebyshevStage(disks, a, b, h, p.y.data(), py_.data(), p.vy.data());
+    ChebyshevStage(disks, a, b, h, p.theta.data(), pth_.data(), p.omega.data());
+    ChebyshevStage(m, a, b, h, list.xi_x.data(), pxi_x_.data(), rate_x_.data());
+    ChebyshevStage(m, a, b, h, list.xi_y.data(), pxi_y_.data(), rate_y_.data());
     const double yt = s.y_top;
     s.y_top = a * yt + b * p_y_top_ + h * s.v_top;
     p_y_top_ = yt;

@@ -162,6 +162,17 @@ TEST(RkcStepper, SpringRatesFromStoredNormalsEqualTheGeometricReference) {
     nonzero += (fx[k] != 0.0 || fy[k] != 0.0) ? 1 : 0;
   }
   EXPECT_GT(nonzero, 50);
+  // That pass visited the touching pairs the one-thread kernel gathered. After a
+  // pass that stores pair forces (measurement steps, threads) nothing is gathered
+  // in one run, and the rates come from the branch on every pair: the same bits.
+  ASSERT_GE(list.touch_count, 50);
+  fp.keep_pair_forces = true;
+  ComputeContactForces(s, list, fp);
+  ASSERT_EQ(list.touch_count, -1);
+  std::vector<double> hx, hy;
+  TangentialSpringRates(s, list, &hx, &hy);
+  EXPECT_EQ(hx, fx);
+  EXPECT_EQ(hy, fy);
 }
 
 }  // namespace

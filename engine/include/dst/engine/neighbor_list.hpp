@@ -65,6 +65,11 @@ class NeighborList {
   // (dynamics.cpp, PairKernel), not part of the state.
   std::vector<int> touch_k;
   std::vector<double> touch_dx, touch_dy, touch_r2;
+  // How many touching pairs the last force pass gathered into touch_k[0..count),
+  // in list order: the one-thread pass without stored pair forces gathers them in
+  // one run; -1 otherwise (each thread's range has its own), and after a build.
+  // rkc's spring-rate pass visits only those pairs when it can.
+  long touch_count = -1;
 
  private:
   double skin_;
