@@ -229,7 +229,8 @@ int BenchCommand(const BenchArgs& a) {
                             {"steps_per_strain", t.steps_per_strain},
                             {"seconds_per_strain", sec_per_strain},
                             {"pairs_per_particle", t.pairs_per_particle},
-                            {"contacts_per_particle", t.contacts_per_particle}};
+                            {"contacts_per_particle", t.contacts_per_particle},
+                            {"list_builds_per_1000_steps", 1000.0 * static_cast<double>(t.list_builds) / static_cast<double>(steps)}};
       out["sizes"].push_back(row);
       if (n == 948 && threads == 1 && order == BenchDiskOrder::kAsPrepared && !saved) {
         out["ns_per_particle_step"] = med;
