@@ -90,6 +90,11 @@ void add_common_options(CLI::App* cmd, MakeArgs& a) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}));
   cmd->add_flag("--force", a.old_force, "refused: use --max-runs N, --forcerun TARGET... or --forceall")->group("");
   cmd->add_flag("--explain", a.options.explain, "say why each run or target is (not) stale");
+  cmd->add_option("--where", a.options.where,
+                  "'KEY OP VALUE' (repeatable, all must hold): only runs whose run.yaml key matches, e.g. "
+                  "'control.J>=1e-3' (OP ==, !=, <, <=, >, >=; text keys == and != only). make starts only "
+                  "these (the rest as --no-runs treats runs not done); status counts only these")
+      ->allow_extra_args(false);  // one condition per --where: a target after it stays a target
 }
 
 void register_make_command(CLI::App& app) {

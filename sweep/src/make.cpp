@@ -18,6 +18,7 @@
 #include "table.hpp"
 #include "target_step.hpp"
 #include "identity.hpp"
+#include "run_filter.hpp"
 
 namespace dst::sweep {
 
@@ -29,6 +30,13 @@ struct Plan {
   std::vector<RunTask> to_run;  // with the reason each must run
   std::size_t up_to_date = 0;
   std::size_t total_runs = 0;
+  // --where: the conditions as given ("" without), how many runs they select, and
+  // the runs that would run but are left out (with the reason), which a make
+  // treats as --no-runs treats runs that are not done.
+  std::string where;
+  std::size_t selected = 0;
+  std::vector<RunTask> left_out;
+  std::set<std::string> left_out_ids;
 };
 
 // Every distinct run of the selected families, labelled with every family of the
@@ -132,6 +140,46 @@ Plan MakePlan(const std::string& results_dir, std::vector<RunTask> runs) {
     }
   }
   return plan;
+}
+
+// The plan with the filter applied: the one place runs are selected, before
+// either backend (or -n, --explain, --dag) sees them.
+Plan MakeSelectedPlan(const std::string& results_dir, std::vector<RunTask> runs, const RunFilter& filter) {
+  const std::size_t selected = static_cast<std::size_t>(std::count_if(
+      runs.begin(), runs.end(), [&](const RunTask& task) { return filter.Matches(task.run.resolved.config); }));
+  Plan plan = MakePlan(results_dir, std::move(runs));
+  if (filter.empty()) return plan;
+  plan.where = filter.Describe();
+  plan.selected = selected;
+  FilteredRuns split = SplitBySelection(std::move(plan.to_run), filter);
+  plan.to_run = std::move(split.selected);
+  plan.left_out = std::move(split.left_out);
+  for (const RunTask& task : plan.left_out) plan.left_out_ids.insert(task.run.id);
+  return plan;
+}
+
+// Whether --where left out a run of this family that would have run.
+bool LeavesOutRunOf(const Plan& plan, const Family& family) {
+  if (plan.left_out_ids.empty()) return false;
+  return std::any_of(family.runs.begin(), family.runs.end(),
+                     [&](const PlannedRun& run) { return plan.left_out_ids.count(run.id) > 0; });
+}
+
+// --where: how many runs it selects, and how many that would run it leaves out.
+void PrintSelection(const Workflow& workflow, const Plan& plan) {
+  if (plan.where.empty()) return;
+  fmt::print("{}: {} selects {} of {} run(s); {} run(s) to do left out (not started)\n", workflow.name, plan.where,
+             plan.selected, plan.total_runs, plan.left_out.size());
+}
+
+// The conditions of --where, or nullopt after printing why they are bad.
+std::optional<RunFilter> ParseWhere(const MakeOptions& options) {
+  try {
+    return RunFilter::Parse(options.where);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return std::nullopt;
+  }
 }
 
 SlurmOptions EffectiveSlurm(const Workflow& w, const MakeOptions& o) {
@@ -281,6 +329,7 @@ void PrintPlan(const std::string& results, const Workflow& workflow, const std::
                const Plan& plan, const std::map<std::string, std::string>& forced, const MakeOptions& options) {
   fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,
              targets.size(), plan.up_to_date, plan.to_run.size());
+  PrintSelection(workflow, plan);
   // A run never run before may replace a stored record its configuration differs from.
   std::map<std::string, std::string> changes;
   if (options.explain) {
@@ -301,22 +350,25 @@ void PrintPlan(const std::string& results, const Workflow& workflow, const std::
     if (auto it = changes.find(task.run.id); it != changes.end()) why += "; " + it->second;
     fmt::print("{} {} ({} {}){}\n", verb, task.run.id, fmt::join(task.families, ","), task.run.label, why);
   }
-  if (options.explain && plan.to_run.empty()) fmt::print("every run has a valid record.json\n");
+  if (options.explain) {
+    for (const RunTask& task : plan.left_out)
+      fmt::print("left out {} ({} {}): {}\n", task.run.id, fmt::join(task.families, ","), task.run.label, task.reason);
+  }
+  if (options.explain && plan.to_run.empty() && plan.left_out.empty()) fmt::print("every run has a valid record.json\n");
   // A target downstream of a family with runs to do will change too.
   std::set<std::string> changing;
   std::set<std::string> ids_to_run;
   for (const RunTask& task : plan.to_run) ids_to_run.insert(task.run.id);
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) {
-      // Under --no-runs the runs left out change nothing: the family changes only
-      // if the table BuildTargets would write differs from the one on disk.
-      if (options.no_runs) {
-        if (NoRunsTableWouldChange(results, *t->family)) changing.insert(t->name);
-        continue;
-      }
-      for (const PlannedRun& run : t->family->runs) {
-        if (ids_to_run.count(run.id)) changing.insert(t->name);
-      }
+      const bool runs_change_it = !options.no_runs && std::any_of(t->family->runs.begin(), t->family->runs.end(),
+                                                                  [&](const PlannedRun& run) { return ids_to_run.count(run.id) > 0; });
+      // Under --no-runs (and for the runs --where leaves out) the runs left out change
+      // nothing: the family changes only if the table BuildTargets would write
+      // differs from the one on disk.
+      if (runs_change_it || ((options.no_runs || LeavesOutRunOf(plan, *t->family)) &&
+                             NoRunsTableWouldChange(results, *t->family)))
+        changing.insert(t->name);
       continue;
     }
     TargetStaleness s = Staleness(results, workflow, *t, forced);
@@ -354,47 +406,57 @@ std::optional<int> RunPlanned(const std::string& results, const Workflow& workfl
     // A forced run that failed leaves its family complete (the old record stands),
     // but the make still failed.
     *runs_failed = report.failed > 0;
+  } else if (!plan.left_out.empty()) {
+    fmt::print("{}: nothing selected to run; building from the {} run(s) that are done\n", workflow.name,
+               plan.up_to_date);
   } else if (!options.explain) {
     fmt::print("{}: all {} run(s) up to date\n", workflow.name, plan.total_runs);
   }
   return std::nullopt;
 }
 
+// Writes a family's table and says whether it was built: the whole table once every
+// run is done; else, if partial_allowed (--no-runs, or --where left some of its runs
+// out), a table of the runs that are done, marked partial; else nothing.
+bool BuildFamilyTarget(const std::string& results, const Target& target, bool partial_allowed) {
+  const Family& family = *target.family;
+  const std::string path = FamilyTablePath(results, family);
+  if (FamilyComplete(results, family)) {
+    if (WriteFamilyTable(path, BuildFamilyTable(results, family))) fmt::print("wrote {}\n", path);
+    return true;
+  }
+  if (!partial_allowed) {
+    fmt::print("target {}: incomplete, table not written\n", target.name);
+    return false;
+  }
+  if (const int older = OlderPhysicsVersionOfTable(results, path); older != 0) {
+    // Nothing already computed is lost: the table stays the older version's
+    // until its runs are re-run at this one (then a full make rebuilds it).
+    fmt::print("kept {}: it holds runs of physics version {}, this dst is version {}; a table of the "
+               "runs done at version {} would drop them (re-run the family to rebuild it)\n",
+               path, older, dst::kPhysicsVersion, dst::kPhysicsVersion);
+    // Kept, but readable as plain CSV: the layout moves, the rows do not.
+    if (const auto converted = KeptTableInCurrentLayout(path, family.name, older);
+        converted && WriteFamilyTable(path, *converted))
+      fmt::print("rewrote {} header-first with its table.json (the same rows)\n", path);
+    return true;
+  }
+  if (WriteFamilyTable(path, BuildFamilyTable(results, family, /*only_done=*/true)))
+    fmt::print("wrote {} (partial: only the runs that are done)\n", path);
+  return true;
+}
+
 // Writes the tables of the selected families and builds the stale targets in order.
 bool BuildTargets(const std::string& results, const Workflow& workflow, const std::vector<const Target*>& targets,
-                  const std::map<std::string, std::string>& forced, const MakeOptions& options) {
+                  const std::map<std::string, std::string>& forced, const MakeOptions& options, const Plan& plan) {
   bool all_ok = true;
   std::set<std::string> built;
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) {
-      if (!FamilyComplete(results, *t->family) && options.no_runs) {
-        const std::string path = FamilyTablePath(results, *t->family);
-        if (const int older = OlderPhysicsVersionOfTable(results, path); older != 0) {
-          // Nothing already computed is lost: the table stays the older version's
-          // until its runs are re-run at this one (then a full make rebuilds it).
-          fmt::print("kept {}: it holds runs of physics version {}, this dst is version {}; a table of the "
-                     "runs done at version {} would drop them (re-run the family to rebuild it)\n",
-                     path, older, dst::kPhysicsVersion, dst::kPhysicsVersion);
-          // Kept, but readable as plain CSV: the layout moves, the rows do not.
-          if (const auto converted = KeptTableInCurrentLayout(path, t->family->name, older);
-              converted && WriteFamilyTable(path, *converted))
-            fmt::print("rewrote {} header-first with its table.json (the same rows)\n", path);
-          built.insert(t->name);
-          continue;
-        }
-        if (WriteFamilyTable(path, BuildFamilyTable(results, *t->family, /*only_done=*/true)))
-          fmt::print("wrote {} (partial: only the runs that are done)\n", path);
+      if (BuildFamilyTarget(results, *t, options.no_runs || LeavesOutRunOf(plan, *t->family)))
         built.insert(t->name);
-        continue;
-      }
-      if (!FamilyComplete(results, *t->family)) {
-        fmt::print("target {}: incomplete, table not written\n", t->name);
+      else
         all_ok = false;
-        continue;
-      }
-      const std::string path = FamilyTablePath(results, *t->family);
-      if (WriteFamilyTable(path, BuildFamilyTable(results, *t->family))) fmt::print("wrote {}\n", path);
-      built.insert(t->name);
       continue;
     }
     bool inputs_ready = true;
@@ -433,6 +495,8 @@ ResultsFolder ChooseResultsFolder(const Workflow& workflow, const std::string& c
 
 int Make(const std::string& workflow_path, const MakeOptions& options) {
   // Load and expand everything first: bad input stops here, before results/ is touched.
+  const std::optional<RunFilter> filter = ParseWhere(options);
+  if (!filter) return 2;
   Workflow workflow;
   std::vector<const Target*> targets;
   if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
@@ -440,28 +504,34 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
   const std::string& results = folder.path;
   const std::map<std::string, std::string> forced = ForcedTargets(targets, options);
   // --no-runs starts no run, forced or not.
-  Plan plan = MakePlan(results, CollectRuns(workflow, targets, options.no_runs ? decltype(forced){} : forced));
+  Plan plan = MakeSelectedPlan(
+      results, CollectRuns(workflow, targets, options.no_runs ? decltype(forced){} : forced), *filter);
   if (options.dag) return PrintDag(results, workflow, targets, plan, options.dag_output);
   if (options.dry_run || options.explain) {
     PrintResultsFolder(folder);
     PrintPlan(results, workflow, targets, plan, forced, options);
     if (options.dry_run) return 0;
+  } else {
+    PrintSelection(workflow, plan);
   }
   bool runs_failed = false;
   if (auto code = RunPlanned(results, workflow, plan, options, &runs_failed)) return *code;
   // A forced run that failed leaves its family complete (the old record stands),
   // but the make still failed.
-  const bool targets_ok = BuildTargets(results, workflow, targets, forced, options);
+  const bool targets_ok = BuildTargets(results, workflow, targets, forced, options, plan);
   return targets_ok && !runs_failed ? 0 : 1;
 }
 
 int Status(const std::string& workflow_path, const MakeOptions& options) {
+  const std::optional<RunFilter> filter = ParseWhere(options);
+  if (!filter) return 2;
   Workflow workflow;
   std::vector<const Target*> targets;
   if (!LoadSelected(workflow_path, options, &workflow, &targets)) return 2;
   const ResultsFolder folder = ChooseResultsFolder(workflow, options.results_dir);
   const std::string& results = folder.path;
   PrintResultsFolder(folder);
+  if (!filter->empty()) fmt::print("{}: counting only the runs it selects\n", filter->Describe());
   PrintSlurmStatus(results, workflow);
   // The name columns are 24 and 17 wide or as wide as the longest name, so long names
   // keep the columns aligned.
@@ -477,23 +547,27 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
   bool complete = true;
   for (const Target* t : targets) {
     if (t->kind != TargetKind::kFamily) continue;
+    std::vector<const PlannedRun*> runs;  // the runs --where selects: all without it
+    for (const PlannedRun& run : t->family->runs) {
+      if (filter->Matches(run.resolved.config)) runs.push_back(&run);
+    }
     std::map<RunState, int> counts;
-    for (const PlannedRun& run : t->family->runs) ++counts[InspectRun(results, run.id).state];
+    for (const PlannedRun* run : runs) ++counts[InspectRun(results, run->id).state];
     int missing = counts[RunState::kMissing] + counts[RunState::kInvalid];
-    fmt::print("{:<{}} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", t->family->name, family_width,
-               t->family->runs.size(), counts[RunState::kDone], counts[RunState::kRunning],
-               counts[RunState::kFailed], counts[RunState::kPartial], missing);
-    complete = complete && counts[RunState::kDone] == static_cast<int>(t->family->runs.size());
+    fmt::print("{:<{}} {:>5} {:>5} {:>8} {:>7} {:>8} {:>8}\n", t->family->name, family_width, runs.size(),
+               counts[RunState::kDone], counts[RunState::kRunning], counts[RunState::kFailed],
+               counts[RunState::kPartial], missing);
+    complete = complete && counts[RunState::kDone] == static_cast<int>(runs.size());
     // Done runs that stopped at run.strain short of their error target.
     std::map<std::string, std::string> warnings;
-    for (const PlannedRun& run : t->family->runs) {
-      if (std::string w = RecordTargetErrorWarning(results, run.id); !w.empty()) warnings[run.id] = w;
+    for (const PlannedRun* run : runs) {
+      if (std::string w = RecordTargetErrorWarning(results, run->id); !w.empty()) warnings[run->id] = w;
     }
     if (options.explain) {
-      for (const PlannedRun& run : t->family->runs) {
-        RunStatus s = InspectRun(results, run.id);
-        auto w = warnings.find(run.id);
-        fmt::print("  {} {:<8} {} — {}{}\n", run.id, ToString(s.state), run.label, s.reason,
+      for (const PlannedRun* run : runs) {
+        RunStatus s = InspectRun(results, run->id);
+        auto w = warnings.find(run->id);
+        fmt::print("  {} {:<8} {} — {}{}\n", run->id, ToString(s.state), run->label, s.reason,
                    w == warnings.end() ? "" : "; warning: " + w->second);
       }
     }

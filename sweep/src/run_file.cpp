@@ -300,6 +300,35 @@ const std::vector<std::string>& RunKeyPaths() {
   return paths;
 }
 
+std::optional<RunKeyValue> RunKeyValueOf(const RunConfig& config, std::string_view key_path) {
+  std::optional<RunKeyValue> value;
+  ForEachField(config, [&](const char* key, const auto& field) {
+    using T = std::decay_t<decltype(field)>;
+    if (value || key_path != key) return;
+    if constexpr (std::is_same_v<T, int>) {
+      value = std::int64_t{field};
+    } else if constexpr (std::is_same_v<T, std::uint64_t> || std::is_same_v<T, double> ||
+                         std::is_same_v<T, std::string>) {
+      value = field;
+    } else if constexpr (std::is_same_v<T, bool>) {
+      value = std::string(field ? "true" : "false");
+    } else {
+      value = std::string(ToString(field));
+    }
+  });
+  return value;
+}
+
+void CheckRunKeyword(std::string_view key_path, const std::string& keyword, const SourceLocation& where) {
+  RunConfig config;
+  ForEachField(config, [&](const char* key, auto& field) {
+    using T = std::decay_t<decltype(field)>;
+    if constexpr (std::is_enum_v<T>) {
+      if (key_path == key) ParseEnumKeyword<T>(keyword, where, key);
+    }
+  });
+}
+
 SourceLocation LocateKey(const RunTreeSource& source, const std::string& key_path, const YAML::Mark& mark) {
   // The longest recorded prefix wins: "values.J" covers "values.J[3]".
   std::string probe = key_path;

@@ -4,8 +4,12 @@
 // where its key came from.
 #pragma once
 
+#include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -43,6 +47,16 @@ Integrator ParseEnumKeyword<Integrator>(const std::string&, const SourceLocation
 
 // Every "section.key" of the run schema, sorted.
 const std::vector<std::string>& RunKeyPaths();
+
+// One key of a resolved config as `dst make --where` compares it (run_filter.hpp):
+// integer keys exactly, real keys as the double itself, every other key (enum
+// keywords, booleans, strings) as its canonical YAML text, a string unquoted.
+using RunKeyValue = std::variant<std::int64_t, std::uint64_t, double, std::string>;
+// nullopt: the run config has no key key_path.
+std::optional<RunKeyValue> RunKeyValueOf(const dst::RunConfig& config, std::string_view key_path);
+// A ConfigError at where naming key_path and the engine's keywords if key_path is
+// an enum key and keyword is not one of them; nothing for other keys.
+void CheckRunKeyword(std::string_view key_path, const std::string& keyword, const SourceLocation& where);
 
 // Sets root[section][key] = value for a dotted "section.key" path.
 void SetRunKey(YAML::Node& root, const std::string& key_path, const YAML::Node& value);

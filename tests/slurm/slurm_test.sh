@@ -276,6 +276,33 @@ grep -q "all 44 run(s) up to date" <<<"$out" || fail "expected nothing to do: $o
 for t in quick_const_phi quick_binary quick_clm_pd quick_clm_gd quick_d_family quick_references; do
   [ -s "res/$t/table.csv" ] || fail "no table for $t"
 done
+
+# 4. --where: the array holds only the selected runs; the others are not started.
+cat > where.yaml <<'YAML'
+family: where
+protocol: const_fcl_pd
+base:
+  system: {n: 200, lx: 16}
+  run: {strain: 3}
+values:
+  fcl: 0.1
+  J: [0.001, 0.01, 0.03]
+YAML
+out=$("$DST" make where.yaml --backend slurm --results res_where --where 'control.J>=1e-2' 2>&1) || fail "--where submission failed: $out"
+echo "$out"
+grep -q "selects 2 of 3 run(s); 1 run(s) to do left out" <<<"$out" || fail "--where should select 2 of 3: $out"
+grep -q "2 run(s), up to" <<<"$out" || fail "expected the 2 selected runs submitted: $out"
+manifest=$(manifest_of "$out")
+python3 - "$manifest" <<'PY' || fail "the manifest holds a run --where leaves out: $(cat "$manifest")"
+import json, sys
+runs = [run for task in json.load(open(sys.argv[1]))["tasks"] for run in task]
+sys.exit(0 if len(runs) == 2 else 1)
+PY
+wait_gone "$(job_of "$out")" 120 || fail "the --where job did not end: $(squeue 2>&1)"
+[ "$(ls res_where/runs/*/record.json | wc -l)" -eq 2 ] || fail "expected 2 records: $(ls res_where/runs/*)"
+for record in res_where/runs/*/record.json; do
+  grep -qE '^  J: 0\.0[13]$' "$(dirname "$record")/run.yaml" || fail "a record of a run --where leaves out: $record"
+done
 echo "ok: slurm backend"
 ;;
 

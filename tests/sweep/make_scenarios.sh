@@ -440,6 +440,64 @@ force_runs)
   expect_in "raise max_runs or pass --max-runs N" "$out"
   "$DST" make fam.yaml --results res -n --max-runs 3 >/dev/null || fail "--max-runs 3"
   ;;
+where)
+  # --where 'KEY OP VALUE' starts only the runs it selects; the rest are treated as
+  # --no-runs treats runs not done (partial table), and a later make runs them.
+  write_family fam "[0.001, 0.003, 0.01, 0.03]"
+  # Bad input: exit 2 naming the text, the key and the constraint; nothing created.
+  out=$("$DST" make fam.yaml --results res --where 'control.j>=1e-3' 2>&1); code=$?
+  [ $code -eq 2 ] || fail "unknown --where key: exit $code, expected 2: $out"
+  expect_in "--where 'control.j>=1e-3': control.j: unknown key (did you mean 'control.J'?)" "$out"
+  expect_in "the keys of control: control.J, control.mode" "$out"
+  for bad in 'control.J=>1e-3|operator' 'friction.model<clm|orders numbers' 'control.J>=abc|not a finite number'; do
+    out=$("$DST" make fam.yaml --results res --where "${bad%%|*}" 2>&1); code=$?
+    [ $code -eq 2 ] || fail "--where '${bad%%|*}': exit $code, expected 2: $out"
+    expect_in "--where '${bad%%|*}': " "$out"
+    expect_in "${bad##*|}" "$out"
+  done
+  out=$("$DST" status fam.yaml --results res --where 'control.jj==1' 2>&1); code=$?
+  [ $code -eq 2 ] || fail "status with an unknown --where key: exit $code"
+  [ ! -e res ] || fail "a bad --where touched the results folder: $(find res)"
+  expect_calls 0
+  # The dry run lists only the selected runs that would run, and how many are left out;
+  # a target named after --where stays a target.
+  out=$("$DST" make fam.yaml --results res -n --where 'control.J >= 1e-2' fam) || fail "dry run: $out"
+  [ "$(grep -c 'would run' <<<"$out")" -eq 2 ] || fail "the dry run should list two runs: $out"
+  expect_in "J=0.01)" "$out"
+  expect_in "J=0.03)" "$out"
+  ! grep -q 'J=0.00[13])' <<<"$out" || fail "the dry run lists a run --where leaves out: $out"
+  expect_in "fam: --where 'control.J >= 1e-2' selects 2 of 4 run(s); 2 run(s) to do left out (not started)" "$out"
+  out=$("$DST" make fam.yaml --results res -n --explain --where 'control.J>=1e-2' --where 'system.seed==1') || fail "explain: $out"
+  [ "$(grep -c '^left out .*not selected by --where' <<<"$out")" -eq 2 ] || fail "--explain should name the two left out: $out"
+  expect_calls 0
+  ! ls res/runs/*/run.yaml >/dev/null 2>&1 || fail "the dry run prepared runs"
+  # A real make runs exactly those two and leaves a partial table.
+  out=$("$DST" make fam.yaml --results res --where 'control.J>=1e-2' 2>&1) || fail "make --where: $out"
+  expect_calls 2
+  [ "$(ls res/runs/*/record.json | wc -l)" -eq 2 ] || fail "expected two records: $(ls res/runs/*)"
+  for record in res/runs/*/record.json; do
+    grep -qE '^  J: 0\.0[13]$' "$(dirname "$record")/run.yaml" || fail "a record of a run not selected: $record"
+  done
+  [ "$(table_state res/fam)" = "2 of 4 runs done (dst make --no-runs)" ] || fail "partial table: $(cat res/fam/table.json)"
+  [ "$(wc -l < res/fam/table.csv)" -eq 3 ] || fail "the partial table should be the header and two runs"
+  out=$("$DST" status fam.yaml --results res --where 'control.J>=1e-2') || fail "status --where: the selected are done: $out"
+  grep -qE '^fam +2 +2 ' <<<"$out" || fail "status --where should count 2 of 2: $out"
+  out=$("$DST" status fam.yaml --results res) && fail "status without --where: the family is not done"
+  grep -qE '^fam +4 +2 ' <<<"$out" || fail "status should count 2 of 4: $out"
+  # The selected are cached; a make without --where runs the rest and completes the table.
+  out=$("$DST" make fam.yaml --results res --where 'control.J>=0.01' 2>&1) || fail "second make --where: $out"
+  expect_calls 0
+  expect_in "nothing selected to run" "$out"
+  out=$("$DST" make fam.yaml --results res 2>&1) || fail "make without --where: $out"
+  expect_calls 2
+  [ "$(table_state res/fam)" = complete ] || fail "the table is still partial: $(cat res/fam/table.json)"
+  [ "$(wc -l < res/fam/table.csv)" -eq 5 ] || fail "the complete table should have all four runs"
+  # A selected run warm-started from a run left out waits for it.
+  write_chain chain "[0.02, 0.002]"
+  out=$("$DST" make chain.yaml --results res2 -n --explain --where 'control.J<=2e-3') || fail "chain dry run: $out"
+  ! grep -q 'would run' <<<"$out" || fail "a run whose warm-start source is left out would run: $out"
+  expect_in "is left out by --where 'control.J<=2e-3'" "$out"
+  ;;
 find_runs)
   # dst find lists id, state and folder of the runs matching a partial state point.
   write_family fam "[0.01, 0.02]"

@@ -21,6 +21,9 @@ struct MakeOptions {
   std::vector<std::string> forcerun; // --forcerun: these targets (their runs, or their build) redone
   bool force_all = false;            // --forceall: every selected run and target redone
   bool no_runs = false;              // start no run: tables of what is done, then fits and figures
+  // --where 'KEY OP VALUE': start only the runs every condition selects (the others
+  // as --no-runs treats runs not done); dst status counts only the selected runs.
+  std::vector<std::string> where;
   std::size_t max_runs = 1000;
   std::size_t command_line_max_runs = 0;  // --max-runs N (0: the family's max_runs, else max_runs)
   bool dag = false;                  // --dag: print the graph as Graphviz DOT, run nothing
