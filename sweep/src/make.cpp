@@ -352,7 +352,8 @@ void PrintPlan(const std::string& results, const Workflow& workflow, const std::
   }
   if (options.explain) {
     for (const RunTask& task : plan.left_out)
-      fmt::print("left out {} ({} {}): {}\n", task.run.id, fmt::join(task.families, ","), task.run.label, task.reason);
+      fmt::print("left out {} ({} {}): {}\n", task.run.id, fmt::join(task.families, ","), task.run.label,
+                 task.reason);
   }
   if (options.explain && plan.to_run.empty() && plan.left_out.empty()) fmt::print("every run has a valid record.json\n");
   // A target downstream of a family with runs to do will change too.
@@ -361,8 +362,10 @@ void PrintPlan(const std::string& results, const Workflow& workflow, const std::
   for (const RunTask& task : plan.to_run) ids_to_run.insert(task.run.id);
   for (const Target* t : targets) {
     if (t->kind == TargetKind::kFamily) {
-      const bool runs_change_it = !options.no_runs && std::any_of(t->family->runs.begin(), t->family->runs.end(),
-                                                                  [&](const PlannedRun& run) { return ids_to_run.count(run.id) > 0; });
+      const std::vector<PlannedRun>& runs = t->family->runs;
+      const bool runs_change_it = !options.no_runs && std::any_of(runs.begin(), runs.end(), [&](const PlannedRun& run) {
+        return ids_to_run.count(run.id) > 0;
+      });
       // Under --no-runs (and for the runs --where leaves out) the runs left out change
       // nothing: the family changes only if the table BuildTargets would write
       // differs from the one on disk.
