@@ -9,11 +9,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 #include <limits>
 
 #include <fmt/format.h>
 
+#include "checkpoint.hpp"
 #include "disk_order.hpp"
 #include "dst/engine/dynamics.hpp"
 #include "rkc.hpp"
@@ -203,21 +205,26 @@ RunArchive WithDiskOrder(const RunArchive& scene, BenchDiskOrder order, std::uin
     std::swap(shuffled[k - 1], shuffled[static_cast<std::size_t>(Uniform01(rng) * static_cast<double>(k))]);
   ReorderFreeDisks(s, list, shuffled);
   if (order == BenchDiskOrder::kSorted) ResortFreeDisks(s, list);
-  out.history = {};
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    if (list.xi_x[k] == 0.0 && list.xi_y[k] == 0.0) continue;
-    out.history.i.push_back(list.pi[k]);
-    out.history.j.push_back(list.pj[k]);
-    out.history.xi_x.push_back(list.xi_x[k]);
-    out.history.xi_y.push_back(list.xi_y[k]);
-  }
+  // All the list's pairs, zero springs too, as a run's checkpoint keeps them.
+  CopyContactHistory(list, &out.history);
   return out;
 }
 
 double MedianContactIndexDistance(const RunArchive& scene) {
+  // Touching pairs by geometry, not by spring: a scene's history may hold every
+  // list pair (a checkpoint) or only the springs, and frictionless ones have none.
+  const SystemState& s = scene.state;
+  const Particles& p = s.p;
   std::vector<int> d;
-  for (std::size_t k = 0; k < scene.history.i.size(); ++k)
-    if (scene.history.j[k] < scene.state.n_free) d.push_back(scene.history.j[k] - scene.history.i[k]);
+  for (std::size_t k = 0; k < scene.history.i.size(); ++k) {
+    const int i = scene.history.i[k], j = scene.history.j[k];
+    if (i >= s.n_free || j >= s.n_free) continue;
+    double dx = p.x[static_cast<std::size_t>(j)] - p.x[static_cast<std::size_t>(i)];
+    dx -= s.lx * std::round(dx / s.lx);
+    const double dy = p.y[static_cast<std::size_t>(j)] - p.y[static_cast<std::size_t>(i)];
+    const double reach = p.radius[static_cast<std::size_t>(i)] + p.radius[static_cast<std::size_t>(j)];
+    if (dx * dx + dy * dy < reach * reach) d.push_back(std::abs(j - i));
+  }
   if (d.empty()) return 0.0;
   std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
   return d[d.size() / 2];

@@ -158,28 +158,11 @@ RunConfig SortingRun() {
   return c;
 }
 
-Provenance Prov(const std::string& hash) {
-  Provenance p;
-  p.config_hash = hash;
-  p.resolved_yaml = "test: " + hash + "\n";
-  p.command_line = "engine_tests";
-  return p;
-}
-
 // Runs c in dir with the re-sort on from one disk (the run's config hash: name).
 RunSummary SortingRunIn(const RunConfig& c, const std::string& dir, const std::string& name, RunOptions o = {}) {
   o.output_dir = dir;
   o.sort_disks_from_n_for_tests = 1;
-  return RunSimulation(c, Prov(name), o);
-}
-
-void ExpectSameSummary(const RunSummary& a, const RunSummary& b) {
-  EXPECT_EQ(a.phi.value, b.phi.value);
-  EXPECT_EQ(a.eta.value, b.eta.value);
-  EXPECT_EQ(a.mu.value, b.mu.value);
-  EXPECT_EQ(a.z.value, b.z.value);
-  EXPECT_EQ(a.chi_f.value, b.chi_f.value);
-  EXPECT_EQ(a.steps, b.steps);
+  return RunSimulation(c, testing::TestProvenance(name), o);
 }
 
 TEST(DiskOrder, ASortingRunResumesAndThreadsBitwiseAndKeepsEachDisksTrajectory) {
@@ -200,11 +183,11 @@ TEST(DiskOrder, ASortingRunResumesAndThreadsBitwiseAndKeepsEachDisksTrajectory) 
   ASSERT_EQ(SortingRunIn(c, broken_dir, "sorting", o).termination, Termination::kInterrupted);
   const RunSummary resumed = SortingRunIn(c, broken_dir, "sorting");
   ASSERT_EQ(resumed.termination, Termination::kCompleted) << resumed.message;
-  ExpectSameSummary(straight, resumed);
+  testing::ExpectSameSummary(straight, resumed);
 
   RunConfig two = c;
   two.run.threads = 2;
-  ExpectSameSummary(straight, SortingRunIn(two, testing::TempDir("sorting_threads"), "sorting"));
+  testing::ExpectSameSummary(straight, SortingRunIn(two, testing::TempDir("sorting_threads"), "sorting"));
 
   // The run re-sorted (its final state has labels that are not the identity), yet
   // every disk's snapshots follow one disk: y moves by far less than a row between

@@ -22,14 +22,6 @@
 namespace dst {
 namespace {
 
-Provenance Prov(const std::string& hash) {
-  Provenance p;
-  p.config_hash = hash;
-  p.resolved_yaml = "test: " + hash + "\n";
-  p.command_line = "engine_tests";
-  return p;
-}
-
 RunConfig Tiny() {
   RunConfig c = testing::SmallPressureRun(2e-2, 120, 12.0);
   c.run.strain = 1.0;
@@ -47,21 +39,7 @@ RunConfig Tiny() {
 RunSummary RunFresh(const RunConfig& c, const std::string& name) {
   RunOptions o;
   o.output_dir = testing::TempDir(name);
-  return RunSimulation(c, Prov(name), o);
-}
-
-void ExpectSameSummary(const RunSummary& a, const RunSummary& b) {
-  EXPECT_EQ(a.phi.value, b.phi.value);
-  EXPECT_EQ(a.phi.err, b.phi.err);
-  EXPECT_EQ(a.eta.value, b.eta.value);
-  EXPECT_EQ(a.eta.err, b.eta.err);
-  EXPECT_EQ(a.mu.value, b.mu.value);
-  EXPECT_EQ(a.chi_f.value, b.chi_f.value);
-  EXPECT_EQ(a.chi_f_force.value, b.chi_f_force.value);
-  EXPECT_EQ(a.z.value, b.z.value);
-  EXPECT_EQ(a.pressure.value, b.pressure.value);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_EQ(a.strain, b.strain);
+  return RunSimulation(c, testing::TestProvenance(name), o);
 }
 
 TEST(Simulation, SameSeedSameResultOtherSeedOther) {
@@ -70,11 +48,11 @@ TEST(Simulation, SameSeedSameResultOtherSeedOther) {
   o1.output_dir = testing::TempDir("seed1");
   o2.output_dir = testing::TempDir("seed2");
   o3.output_dir = testing::TempDir("seed3");
-  const RunSummary a = RunSimulation(c, Prov("a"), o1);
-  const RunSummary b = RunSimulation(c, Prov("a"), o2);
-  ExpectSameSummary(a, b);
+  const RunSummary a = RunSimulation(c, testing::TestProvenance("a"), o1);
+  const RunSummary b = RunSimulation(c, testing::TestProvenance("a"), o2);
+  testing::ExpectSameSummary(a, b);
   c.system.seed = 99;
-  const RunSummary d = RunSimulation(c, Prov("d"), o3);
+  const RunSummary d = RunSimulation(c, testing::TestProvenance("d"), o3);
   EXPECT_NE(a.eta.value, d.eta.value);
 }
 
@@ -94,7 +72,7 @@ TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
   c.run.checkpoint_every = 1.0;
   RunOptions o;
   o.output_dir = testing::TempDir("target_stop");
-  const RunSummary s = RunSimulation(c, Prov("target"), o);
+  const RunSummary s = RunSimulation(c, testing::TestProvenance("target"), o);
   ASSERT_EQ(s.termination, Termination::kTargetErrorReached)
       << s.message << " eta " << s.eta.value << " +- " << s.eta.err << (s.eta.converged ? " c" : " nc") << " phi "
       << s.phi.value << " +- " << s.phi.err << (s.phi.converged ? " c" : " nc") << " t " << s.measured_time;
@@ -116,7 +94,7 @@ TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
   capped.run.settle_time = 300.0;  // drained, so the undrained shear starts near its gap
   RunOptions o2;
   o2.output_dir = testing::TempDir("max_time");
-  const RunSummary t = RunSimulation(capped, Prov("max_time"), o2);
+  const RunSummary t = RunSimulation(capped, testing::TestProvenance("max_time"), o2);
   EXPECT_EQ(t.termination, Termination::kCompleted);
   EXPECT_EQ(t.message, "run.max_time reached");
   EXPECT_NEAR(t.strain, 4.0, 0.01);
@@ -183,10 +161,10 @@ TEST(Simulation, BitwiseSameResultForEveryThreadCount) {
   RunOptions o1, o2;
   o1.output_dir = testing::TempDir("threads1");
   o2.output_dir = testing::TempDir("threads2");
-  const RunSummary one = RunSimulation(c, Prov("threads"), o1);
+  const RunSummary one = RunSimulation(c, testing::TestProvenance("threads"), o1);
   c.run.threads = 2;
-  const RunSummary two = RunSimulation(c, Prov("threads"), o2);
-  ExpectSameSummary(one, two);
+  const RunSummary two = RunSimulation(c, testing::TestProvenance("threads"), o2);
+  testing::ExpectSameSummary(one, two);
 }
 
 // Runs c into o.output_dir and stops it, as SIGINT would, once the shear strain
@@ -198,7 +176,7 @@ RunSummary RunUntilStrain(const RunConfig& c, const std::string& hash, RunOption
   o.on_progress = [&](const Progress& p) {
     if (p.phase == Phase::kShear && p.strain > stop_at) stop = true;
   };
-  const RunSummary s = RunSimulation(c, Prov(hash), o);
+  const RunSummary s = RunSimulation(c, testing::TestProvenance(hash), o);
   o.stop_requested = nullptr;
   o.on_progress = nullptr;
   return s;
@@ -216,7 +194,7 @@ struct InterruptedRun {
   std::string hash;
   RunOptions options;
   std::string checkpoint;
-  RunSummary Resume(const RunConfig& c) { return RunSimulation(c, Prov(hash), options); }
+  RunSummary Resume(const RunConfig& c) { return RunSimulation(c, testing::TestProvenance(hash), options); }
 };
 InterruptedRun InterruptAt(const RunConfig& c, const std::string& name, double stop_at) {
   InterruptedRun r;
@@ -242,7 +220,7 @@ TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
   ASSERT_FALSE(std::filesystem::exists(broken.options.output_dir + "/run.h5"));
   const RunSummary resumed = broken.Resume(c);
   ASSERT_EQ(resumed.termination, Termination::kCompleted);
-  ExpectSameSummary(full, resumed);
+  testing::ExpectSameSummary(full, resumed);
   EXPECT_FALSE(std::filesystem::exists(broken.checkpoint));
 }
 
@@ -258,7 +236,7 @@ TEST(Simulation, RkcResumedFromCheckpointEqualsStraightRun) {
   EXPECT_NEAR(full.dt, IntegratorTimeStep(c, full.dt / IntegratorTimeStep(c, 1.0)), 1e-15);
   const RunSummary resumed = InterruptAt(c, "rkc_broken", 0.9).Resume(c);
   ASSERT_EQ(resumed.termination, Termination::kCompleted);
-  ExpectSameSummary(full, resumed);
+  testing::ExpectSameSummary(full, resumed);
   // The same physics as Euler on the same scene, within the noise of 1.8 strain.
   RunConfig e = c;
   e.run.integrator = Integrator::kEuler;
@@ -343,7 +321,7 @@ TEST(Simulation, ACorruptCheckpointIsSetAsideAndTheRunRestartsFromScratch) {
   const RunSummary resumed = broken.Resume(c);
   const std::string err = ::testing::internal::GetCapturedStderr();
   ASSERT_EQ(resumed.termination, Termination::kCompleted) << resumed.message;
-  ExpectSameSummary(full, resumed);
+  testing::ExpectSameSummary(full, resumed);
   EXPECT_NE(err.find("set aside"), std::string::npos) << err;
   EXPECT_NE(err.find("restarts from scratch"), std::string::npos) << err;
   int set_aside = 0;
@@ -357,7 +335,7 @@ TEST(Simulation, ACorruptCheckpointIsSetAsideAndTheRunRestartsFromScratch) {
   ::testing::internal::CaptureStderr();
   const RunSummary restarted = truncated.Resume(c);
   EXPECT_NE(::testing::internal::GetCapturedStderr().find("set aside"), std::string::npos);
-  ExpectSameSummary(full, restarted);
+  testing::ExpectSameSummary(full, restarted);
 }
 
 // A record that is not a regular file is rejected with its path, without
@@ -379,7 +357,7 @@ TEST(Simulation, RunFilesThatAreNotRegularFilesAreRejected) {
 TEST(Simulation, CheckpointOfAnotherConfigurationIsRefused) {
   const RunConfig c = Tiny();
   InterruptedRun one = InterruptAt(c, "foreign", 0.3);
-  EXPECT_THROW(RunSimulation(c, Prov("another configuration"), one.options), std::runtime_error);
+  EXPECT_THROW(RunSimulation(c, testing::TestProvenance("another configuration"), one.options), std::runtime_error);
   EXPECT_TRUE(std::filesystem::exists(one.checkpoint));  // nothing lost
 }
 
@@ -387,10 +365,10 @@ TEST(Simulation, FinishedRunIsNotRecomputed) {
   RunConfig c = Tiny();
   RunOptions o;
   o.output_dir = testing::TempDir("finished");
-  const RunSummary a = RunSimulation(c, Prov("fin"), o);
+  const RunSummary a = RunSimulation(c, testing::TestProvenance("fin"), o);
   const auto stamp = std::filesystem::last_write_time(o.output_dir + "/run.h5");
-  const RunSummary b = RunSimulation(c, Prov("fin"), o);
-  ExpectSameSummary(a, b);
+  const RunSummary b = RunSimulation(c, testing::TestProvenance("fin"), o);
+  testing::ExpectSameSummary(a, b);
   EXPECT_EQ(stamp, std::filesystem::last_write_time(o.output_dir + "/run.h5"));
 }
 
@@ -399,7 +377,7 @@ TEST(Simulation, RunFileIsSelfDescribingH5md) {
   c.output.snapshot_every = 0.5;
   RunOptions o;
   o.output_dir = testing::TempDir("h5md");
-  const RunSummary s = RunSimulation(c, Prov("h5md"), o);
+  const RunSummary s = RunSimulation(c, testing::TestProvenance("h5md"), o);
   const std::string path = o.output_dir + "/run.h5";
   std::string why;
   ASSERT_TRUE(IsRunFile(path, &why)) << why;
@@ -436,13 +414,13 @@ TEST(Simulation, WarmStartFromEarlierRun) {
   RunConfig c = Tiny();
   RunOptions o1;
   o1.output_dir = testing::TempDir("warm1");
-  const RunSummary first = RunSimulation(c, Prov("w1"), o1);
+  const RunSummary first = RunSimulation(c, testing::TestProvenance("w1"), o1);
   RunConfig next = c;
   next.control.J = 1e-2;
   next.initial.from = o1.output_dir + "/run.h5";
   RunOptions o2;
   o2.output_dir = testing::TempDir("warm2");
-  const RunSummary second = RunSimulation(next, Prov("w2"), o2);
+  const RunSummary second = RunSimulation(next, testing::TestProvenance("w2"), o2);
   EXPECT_EQ(second.termination, Termination::kCompleted);
   EXPECT_GT(second.phi.value, 0.5);
   RunConfig wrong = next;
@@ -450,7 +428,7 @@ TEST(Simulation, WarmStartFromEarlierRun) {
   RunOptions o3;
   o3.output_dir = testing::TempDir("warm3");
   try {
-    RunSimulation(wrong, Prov("w3"), o3);
+    RunSimulation(wrong, testing::TestProvenance("w3"), o3);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("system.n"), std::string::npos) << e.what();
@@ -466,7 +444,7 @@ TEST(Simulation, VolumeControlHoldsTheGap) {
   c.contact.kn = 2e4;
   RunOptions o;
   o.output_dir = testing::TempDir("volume");
-  const RunSummary s = RunSimulation(c, Prov("vol"), o);
+  const RunSummary s = RunSimulation(c, testing::TestProvenance("vol"), o);
   ASSERT_EQ(s.termination, Termination::kCompleted) << s.message;
   const RunArchive a = ReadRunArchive(o.output_dir + "/run.h5");
   EXPECT_NEAR(a.state.global_phi(), 0.7, 1e-9);
@@ -512,7 +490,7 @@ TEST(Stability, TooLargeTimeStepStopsWithClearMessage) {
   c.control.J = 0.05;
   RunOptions o;
   o.output_dir = testing::TempDir("dt");
-  const RunSummary s = RunSimulation(c, Prov("dt"), o);
+  const RunSummary s = RunSimulation(c, testing::TestProvenance("dt"), o);
   // dt_factor = 1 sits on the single-contact bound; many-contact disks exceed it.
   ASSERT_EQ(s.termination, Termination::kBlowUp);
   EXPECT_NE(s.message.find("run.dt_factor"), std::string::npos) << s.message;
@@ -677,7 +655,7 @@ TEST(Simulation, TooFewSamplesAfterTheTransientIsNoMeasurement) {
   const std::string dir = testing::TempDir("few_samples");
   RunOptions o;
   o.output_dir = dir;
-  const RunSummary s = RunSimulation(c, Prov("few_samples"), o);
+  const RunSummary s = RunSimulation(c, testing::TestProvenance("few_samples"), o);
   ASSERT_EQ(s.termination, Termination::kNoMeasurement) << s.message;
   EXPECT_STREQ(ToString(s.termination), "no_measurement");
   EXPECT_NE(s.message.find("run.strain = 1"), std::string::npos) << s.message;

@@ -7,7 +7,11 @@
 #include <filesystem>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "dst/engine/config.hpp"
+#include "dst/engine/run_file.hpp"
+#include "dst/engine/summary.hpp"
 
 namespace dst::testing {
 
@@ -42,6 +46,30 @@ inline std::string TempDir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p.string();
+}
+
+// A test run's provenance: its config hash is `hash`.
+inline Provenance TestProvenance(const std::string& hash) {
+  Provenance p;
+  p.config_hash = hash;
+  p.resolved_yaml = "test: " + hash + "\n";
+  p.command_line = "engine_tests";
+  return p;
+}
+
+// Two runs that must agree to the last bit (resume, threads, re-sorting).
+inline void ExpectSameSummary(const RunSummary& a, const RunSummary& b) {
+  EXPECT_EQ(a.phi.value, b.phi.value);
+  EXPECT_EQ(a.phi.err, b.phi.err);
+  EXPECT_EQ(a.eta.value, b.eta.value);
+  EXPECT_EQ(a.eta.err, b.eta.err);
+  EXPECT_EQ(a.mu.value, b.mu.value);
+  EXPECT_EQ(a.chi_f.value, b.chi_f.value);
+  EXPECT_EQ(a.chi_f_force.value, b.chi_f_force.value);
+  EXPECT_EQ(a.z.value, b.z.value);
+  EXPECT_EQ(a.pressure.value, b.pressure.value);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.strain, b.strain);
 }
 
 }  // namespace dst::testing

@@ -37,8 +37,8 @@ const char* ToString(BenchDiskOrder order);
 // The scene with its free disks (and their springs) in that order; the shuffle is
 // a Fisher-Yates draw from `seed`.
 RunArchive WithDiskOrder(const RunArchive& scene, BenchDiskOrder order, std::uint64_t seed = 1);
-// Median of j - i over the free-free pairs of the scene's contact history (the
-// contacts with a spring): how far apart in memory touching disks are.
+// Median of |j - i| over the touching free-free pairs among the scene's contact
+// history pairs (overlap by geometry): how far apart in memory touching disks are.
 double MedianContactIndexDistance(const RunArchive& scene);
 
 struct StepTiming {
