@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,7 @@ nlohmann::json SummaryJson(const RunSummary& s, const Provenance& p) {
   }
   for (const auto& f : kSummaryScalars) j[f.name] = s.*f.member;
   j["transient_detected"] = s.transient_detected;
+  if (s.continued_from_strain >= 0) j["continued_from_strain"] = s.continued_from_strain;
   j["samples"] = s.samples;
   j["steps"] = s.steps;
   j["termination"] = ToString(s.termination);
@@ -139,7 +141,33 @@ struct RunArgs {
   std::vector<std::string> sets;
   bool no_resume = false;
   bool quiet = false;
+  std::string continue_from;  // a finished run's folder (run.yaml + run.h5)
 };
+
+// --continue-from DIR: the finished run in DIR (its run.yaml and run.h5) that this
+// one may go on from (ContinuationProblem), or a message naming what is wrong.
+std::optional<Continuation> LoadContinuation(const std::string& dir, const RunConfig& config, std::string* why) {
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::is_directory(dir) ? fs::path(dir) : fs::path(dir).parent_path();
+  const std::string run_file = (folder / "run.h5").string(), run_yaml = (folder / "run.yaml").string();
+  std::string problem;
+  if (!IsRunFile(run_file, &problem)) {
+    *why = fmt::format("--continue-from {}: {}", dir, problem);
+    return std::nullopt;
+  }
+  sweep::ResolvedRun source;
+  try {
+    source = sweep::LoadRunFile(run_yaml);
+  } catch (const sweep::ConfigError& e) {
+    *why = fmt::format("--continue-from {}: {}", dir, e.what());
+    return std::nullopt;
+  }
+  if (std::string p = ContinuationProblem(source.config, config); !p.empty()) {
+    *why = fmt::format("--continue-from {}: {}", dir, p);
+    return std::nullopt;
+  }
+  return Continuation{run_file, source.config, source.config_hash()};
+}
 
 int RunCommand(const RunArgs& args) {
   sweep::ResolvedRun resolved;
@@ -172,6 +200,14 @@ int RunCommand(const RunArgs& args) {
   RunOptions opt;
   opt.output_dir = out_dir;
   opt.resume = !args.no_resume;
+  if (!args.continue_from.empty()) {
+    std::string why;
+    opt.continue_from = LoadContinuation(args.continue_from, resolved.config, &why);
+    if (!opt.continue_from) {
+      std::fprintf(stderr, "%s: %s\n", args.file.c_str(), why.c_str());
+      return kExitBadInput;
+    }
+  }
   opt.stop_requested = &g_stop;
   if (!args.quiet) opt.on_progress = MakeProgressPrinter(isatty(STDERR_FILENO));
   std::signal(SIGINT, HandleStopSignal);
@@ -192,6 +228,10 @@ int RunCommand(const RunArgs& args) {
   if (opt.on_progress && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   try {
     nlohmann::json summary_json = SummaryJson(summary, prov);
+    // The folder this run went on from (in a sweep: the source run's id).
+    if (summary.continued_from_strain >= 0)
+      summary_json["continued_from"] =
+          std::filesystem::path(opt.continue_from->run_file).parent_path().filename().string();
     // A run that ended at run.strain short of its error target is usable but
     // says so, here and in the record (dst status shows it).
     if (std::string warning = sweep::TargetErrorWarning(summary_json, resolved.config.run.target_rel_error);
@@ -246,6 +286,10 @@ void register_run_commands(CLI::App& app) {
   run->add_option("-o,--output", args->out_dir, "output folder (default: next to the run file, named after it)");
   run->add_option("--set", args->sets, "override a key, e.g. --set control.J=1e-3 (repeatable)");
   run->add_flag("--no-resume", args->no_resume, "ignore an existing checkpoint.h5 (it is overwritten)");
+  run->add_option("--continue-from", args->continue_from,
+                  "without a checkpoint.h5: go on from the finished run in this folder (run.yaml + run.h5), "
+                  "whose config differs only in run.strain / run.max_time, instead of starting fresh; the result "
+                  "has a straight run's bits (else it starts fresh and says why)");
   run->add_flag("-q,--quiet", args->quiet, "no progress output");
   run->callback([args] { exit_code() = RunCommand(*args); });
 

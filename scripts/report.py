@@ -22,6 +22,7 @@ from report_common import seeds_per_row, table_info  # noqa: E402
 from report_binary import binary_fit_section, binary_fit_variants_section  # noqa: E402
 from report_clm import (clm_prediction_section, clm_shifted_section, clm_vs_binary_section,  # noqa: E402
                         state_variable_section)
+from report_lowest_j import lowest_j_section  # noqa: E402
 from report_thickening import compressibility_section, constant_phi_section  # noqa: E402
 
 
@@ -200,6 +201,7 @@ def main():
     tables = families_section(w, R)
     fit = binary_fit_section(w, R, brief, claims)
     binary_fit_variants_section(w, R, fit)
+    lowest_j_section(w, R, records, fit, brief)
     clm_vs_binary_section(w, tables, fit, brief, claims)
     clm_prediction_section(w, R, tables, fit, brief, claims)
     clm_shifted_section(w, records, fit, brief)

@@ -187,15 +187,6 @@ bool Settle(RunContext& run) {
   return true;
 }
 
-namespace {
-
-// The strains at which the shear checkpoints and tests the target error.
-struct ShearSchedule {
-  double strain_cap;
-  double checkpoint_interval;
-  double target_check_every;
-};
-
 ShearSchedule MakeShearSchedule(const RunConfig& cfg, double gammadot) {
   ShearSchedule sc;
   sc.strain_cap = ShearStrainCap(cfg.run, gammadot);
@@ -205,8 +196,6 @@ ShearSchedule MakeShearSchedule(const RunConfig& cfg, double gammadot) {
   sc.target_check_every = cfg.run.checkpoint_every > 0 ? sc.checkpoint_interval : 1.0;
   return sc;
 }
-
-}  // namespace
 
 ShearEnd Shear(RunContext& run) {
   const RunConfig& cfg = run.cfg;

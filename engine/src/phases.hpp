@@ -35,6 +35,16 @@ struct ShearEnd {
   std::string message;
 };
 
+// The strains at which the measured shear checkpoints (and rebuilds its neighbour
+// list, phases.cpp) and tests the target error: part of a run's bits, so a
+// continuation must keep them (ContinuationProblem).
+struct ShearSchedule {
+  double strain_cap;
+  double checkpoint_interval;
+  double target_check_every;
+};
+ShearSchedule MakeShearSchedule(const RunConfig& cfg, double gammadot);
+
 // The measured shear up to ShearStrainCap, sampling, snapshotting and
 // checkpointing, with the target-error stop and the stop flag.
 ShearEnd Shear(RunContext& run);

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
 
 #include "disk_order.hpp"
 #include "measure.hpp"
@@ -172,6 +176,46 @@ bool RunContext::TryResume() {
   list.Build(a.state);
   list.SetHistory(a.history.i, a.history.j, a.history.xi_x, a.history.xi_y);
   need_compaction = false;
+  return true;
+}
+
+bool RunContext::TryContinue() {
+  if (!opt.continue_from) return false;
+  const Continuation& from = *opt.continue_from;
+  if (std::string why = ContinuationProblem(from.config, cfg); !why.empty())
+    throw std::invalid_argument(fmt::format("cannot continue {}: {}", from.run_file, why));
+  RunArchive saved = ReadRunArchive(from.run_file);
+  if (saved.provenance.config_hash != from.config_hash)
+    throw std::invalid_argument(fmt::format("cannot continue {}: it was made by configuration {}, not {}",
+                                            from.run_file, saved.provenance.config_hash, from.config_hash));
+  if (!saved.has_summary || saved.summary.termination != Termination::kCompleted)
+    throw std::invalid_argument(fmt::format(
+        "cannot continue {}: it ended {} ({}), not at its run.strain or run.max_time", from.run_file,
+        saved.has_summary ? ToString(saved.summary.termination) : "without a summary", saved.summary.message));
+  // A straight run rebuilds its neighbour list at each checkpoint step (Shear), and
+  // a continuation must rebuild where it starts: the two agree to the last bit only
+  // when the source ended on a checkpoint step.
+  const LoopCounters& c = saved.counters;
+  if (!(cfg.run.checkpoint_every > 0 && c.next_checkpoint <= c.strain)) {
+    fmt::print(stderr,
+               "note: {} ended at strain {:.6g}, between two checkpoints (the next at {:.6g}); going on from there "
+               "would change the last bits against a straight run, so this run starts from scratch\n",
+               from.run_file, c.strain, c.next_checkpoint);
+    return false;
+  }
+  // The final snapshot closes a finished run (Simulation::Run); a straight run takes
+  // none at that step, and takes the next scheduled one itself.
+  if (!saved.snapshots.empty() && saved.snapshots.back().step == c.step) saved.snapshots.pop_back();
+  saved.provenance = a.provenance;
+  saved.has_summary = false;
+  saved.summary = {};
+  a = std::move(saved);
+  a.control_mode = cfg.control.mode;
+  AssignDrag(a.state);  // derived from the radii, so not stored
+  list.Build(a.state);
+  list.SetHistory(a.history.i, a.history.j, a.history.xi_x, a.history.xi_y);
+  need_compaction = false;
+  fmt::print(stderr, "continuing {} from strain {:.6g}\n", from.run_file, c.strain);
   return true;
 }
 

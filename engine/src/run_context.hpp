@@ -50,6 +50,10 @@ struct RunContext {
   void WriteCheckpoint();
   // Continues from output_dir/checkpoint.h5 when resuming is on and it exists.
   bool TryResume();
+  // Otherwise goes on from opt.continue_from when its end is a checkpoint step
+  // (false, with a note, when not); throws std::invalid_argument when that run may
+  // not be continued by this one (ContinuationProblem, another config, not finished).
+  bool TryContinue();
 
   // Called once the state exists (fresh, warm or resumed): the smallest drag (the
   // time step's) and the lift-off gap.

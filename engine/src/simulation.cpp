@@ -227,7 +227,12 @@ RunSummary Simulation::Run() {
         return done;
     }
   }
-  const bool resumed = ctx_.TryResume();
+  bool resumed = ctx_.TryResume();
+  double continued_from_strain = -1.0;
+  if (!resumed && ctx_.TryContinue()) {
+    resumed = true;
+    continued_from_strain = a_.counters.strain;
+  }
   if (!resumed) {
     if (cfg_.initial.from.empty()) StartFresh(ctx_); else StartFromEarlierRun(ctx_);
   }
@@ -245,6 +250,7 @@ RunSummary Simulation::Run() {
   ctx_.site.shearing = true;
   const ShearEnd end = Shear(ctx_);
   RunSummary summary = Summarise(end.termination, end.message);
+  summary.continued_from_strain = continued_from_strain;
   if (summary.termination == Termination::kCompleted ||
       summary.termination == Termination::kTargetErrorReached) {
     // The final state, with its own contact counts, closes the trajectory.

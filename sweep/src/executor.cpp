@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "claim.hpp"
+#include "continuation.hpp"
 #include "dst/sweep/files.hpp"
 #include "process.hpp"
 #include "dst/sweep/record.hpp"
@@ -108,9 +109,20 @@ std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTas
   // A summary from an earlier attempt must never be read as this attempt's.
   std::error_code ec;
   fs::remove(paths.summary, ec);
-  std::ofstream(paths.log, std::ios::app) << fmt::format("# dst make {}: {} run {} -o {} ({})\n", NowUtc(), runner,
-                                                         paths.run_yaml, paths.dir, task.reason);
-  return {runner, "run", paths.run_yaml, "-o", paths.dir};
+  std::vector<std::string> argv = {runner, "run", paths.run_yaml, "-o", paths.dir};
+  // A run with nothing to resume goes on from a finished shorter run of the same
+  // state point when there is one (a raised run.max_time): the engine makes it only
+  // where it gives a straight run's bits (docs/workflows.md, "Longer runs").
+  std::string continued;
+  if (!task.forced && !fs::exists(paths.checkpoint)) {
+    if (const std::string from = FindRunToContinue(results_dir, task, config); !from.empty()) {
+      argv.insert(argv.end(), {"--continue-from", PathsFor(results_dir, from).dir});
+      continued = ", going on from " + from;
+    }
+  }
+  std::ofstream(paths.log, std::ios::app) << fmt::format("# dst make {}: {} run {} -o {} ({}{})\n", NowUtc(), runner,
+                                                         paths.run_yaml, paths.dir, task.reason, continued);
+  return argv;
 }
 
 namespace {

@@ -61,8 +61,13 @@ EMPTY_HDF5 = base64.b64decode(
 
 
 def main(argv):
+    # dst make adds --continue-from DIR when a shorter finished run of the same state
+    # point exists (sweep/src/continuation.hpp); the fake run only says so.
+    continue_from = ""
+    if len(argv) == 7 and argv[5] == "--continue-from":
+        continue_from, argv = argv[6], argv[:5]
     if len(argv) != 5 or argv[1] != "run" or argv[3] != "-o":
-        print("usage: fake_dst_run.py run RUN.yaml -o DIR", file=sys.stderr)
+        print("usage: fake_dst_run.py run RUN.yaml -o DIR [--continue-from DIR]", file=sys.stderr)
         return 2
     run_yaml, out_dir = argv[2], argv[4]
     text = open(run_yaml).read()
@@ -95,6 +100,9 @@ def main(argv):
         "termination": "blow_up" if blow_up else "completed",
         "message": "fake blow-up" if blow_up else "", "git_describe": "fake-runner",
     }
+    if continue_from:
+        summary["continued_from"] = os.path.basename(os.path.normpath(continue_from))
+        summary["continued_from_strain"] = 1.0
     if not blow_up:
         write_atomically(os.path.join(out_dir, "run.h5"), EMPTY_HDF5)
     write_atomically(os.path.join(out_dir, "summary.json"), json.dumps(summary, indent=1))

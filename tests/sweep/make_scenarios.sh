@@ -300,6 +300,47 @@ real_engine)
   out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi references clm_pd 2>&1) || fail "second make: $out"
   expect_in "all 12 run(s) up to date" "$out"
   ;;
+longer_runs)
+  # Raising a family's run.strain (or run.max_time) makes new runs that go on from
+  # the finished shorter ones (the real engine): the log says so, the record names
+  # its source, and the result equals a straight run's to the last bit.
+  unset DST_RUNNER
+  grow() {  # strain
+    cat > grow.yaml <<YAML
+family: grow
+protocol: const_fcl_pd
+base:
+  system: {n: 120, lx: 12, seed: 7}
+  run: {strain: $1, checkpoint_every: 0.25, settle_strain: 0.2, settle_time: 200, undrained_settle_time: 0,
+        transient: 0.2, sample_every: 0.02}
+values:
+  fcl: 0.1
+  J: [0.02]
+YAML
+  }
+  grow 1
+  "$DST" make grow.yaml --results res > a.log 2>&1 || fail "first make: $(cat a.log)"
+  short=$(ls res/runs)
+  grow 2
+  "$DST" make grow.yaml --results res > b.log 2>&1 || fail "second make: $(cat b.log)"
+  long=$(ls res/runs | grep -v "^$short\$")
+  [ -n "$long" ] || fail "raising run.strain made no new run"
+  grep -qF "going on from $short" res/runs/$long/log.txt || fail "the longer run did not go on: $(cat res/runs/$long/log.txt)"
+  grep -qF "continuing " res/runs/$long/log.txt || fail "the engine did not continue: $(cat res/runs/$long/log.txt)"
+  "$DST" make grow.yaml --results straight > c.log 2>&1 || fail "straight make: $(cat c.log)"
+  python3 - res/runs/$long/record.json straight/runs/$long/record.json "$short" <<'PY' || fail "continued and straight runs differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["summary"].get("continued_from") == sys.argv[3], a["summary"].get("continued_from")
+assert "continued_from" not in b["summary"]
+for key in ("phi", "phi_err", "eta", "eta_err", "mu", "chi_f", "z", "strain", "steps", "transient_strain"):
+    assert a["summary"][key] == b["summary"][key], (key, a["summary"][key], b["summary"][key])
+PY
+  # A longer run whose source is not a continuation candidate (other fcl) starts fresh.
+  sed -i 's/fcl: 0.1/fcl: 0.3/' grow.yaml
+  "$DST" make grow.yaml --results res > d.log 2>&1 || fail "third make: $(cat d.log)"
+  grep -L "going on from" res/runs/*/log.txt | grep -q . || fail "every run went on from another"
+  ;;
 interrupted)
   # Ctrl-C stops the runs (they keep their checkpoints) the same way.
   stop_make_midway INT "interrupted"

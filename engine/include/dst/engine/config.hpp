@@ -54,12 +54,16 @@ struct SystemConfig {
   double polydispersity = 0.5;  // diameters uniform in [1-p, 1+p]
   std::uint64_t seed = 1;
   double excluded_layers = 5.0;  // measurement band excludes this many d next to each wall
+
+  bool operator==(const SystemConfig&) const = default;
 };
 
 struct ContactConfig {
   // pressure mode: k_n / P; volume mode: k_n in units of f_cl / d
   double kn = 2000.0;
   double kt_over_kn = 0.5;
+
+  bool operator==(const ContactConfig&) const = default;
 };
 
 struct FrictionConfig {
@@ -69,6 +73,8 @@ struct FrictionConfig {
   // is not read; IsValid refuses any value but the default.
   double fcl = 0.1;
   double frictional_fraction = 0.5;  // binary: N_f
+
+  bool operator==(const FrictionConfig&) const = default;
 };
 
 struct ControlConfig {
@@ -80,6 +86,8 @@ struct ControlConfig {
   // V^a = gammadot y x, nothing else, so a moving wall squeezes the disks through
   // the fluid. (Until physics version 4 the fluid also dilated with the gap,
   // "drained"; that moved CLM chi_f by a third at J = 1e-3, docs/physics.md.)
+
+  bool operator==(const ControlConfig&) const = default;
 };
 
 struct RunSettings {
@@ -121,15 +129,21 @@ struct RunSettings {
   double max_overlap = 0.1;        // blow-up bound on overlap / mean pair diameter (shear phase;
                                    // TransientOverlapBound before it)
   int threads = 1;                 // OpenMP threads inside the run
+
+  bool operator==(const RunSettings&) const = default;
 };
 
 struct OutputConfig {
   double snapshot_every = 5.0;  // strain between particle snapshots (<= 0: last only)
   int velocity_bins = 20;       // bins across the gap for the v_x(y) profile
+
+  bool operator==(const OutputConfig&) const = default;
 };
 
 struct InitialConfig {
   std::string from;  // path of an earlier run.h5 to start from; empty: fresh packing
+
+  bool operator==(const InitialConfig&) const = default;
 };
 
 struct RunConfig {
@@ -144,6 +158,8 @@ struct RunConfig {
   // Ceres-style validation of the whole struct: returns false and fills *why with
   // "key: value: constraint" for the first violated constraint.
   bool IsValid(std::string* why) const;
+  // Field by field, doubles exactly (a run's identity is its exact values).
+  bool operator==(const RunConfig&) const = default;
 };
 
 const char* ToString(FrictionModel m);

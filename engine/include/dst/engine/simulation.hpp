@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "dst/engine/config.hpp"
@@ -25,12 +26,34 @@ struct Progress {
   long step = 0;
 };
 
+// A finished run to go on from (dst run --continue-from, and dst make when it finds
+// one): its run.h5 ended at its run.strain or run.max_time, and this run differs
+// from it only in those two keys and shears further. The continuation gives the
+// bits of a straight run of this configuration (test Continuation.*) or is not made.
+struct Continuation {
+  std::string run_file;     // the source's run.h5 (final state, counters, series)
+  RunConfig config;         // the source's configuration
+  std::string config_hash;  // and its hash, which run_file must carry
+};
+
+// "" when `target` may go on from a finished run of `source`: equal but for
+// run.strain and run.max_time, a longer shear, and the same checkpoint and
+// target-test schedule (the checkpoints rebuild the neighbour list, so they fix the
+// bits). Otherwise the first reason it may not, naming the key.
+std::string ContinuationProblem(const RunConfig& source, const RunConfig& target);
+// The most strain the measured shear runs: run.strain, or less by run.max_time.
+double ShearLength(const RunConfig& config);
+
 struct RunOptions {
   std::string output_dir;  // run.h5 and checkpoint.h5 go here
   std::function<void(const Progress&)> on_progress;
   double progress_interval_seconds = 1.0;
   const std::atomic<bool>* stop_requested = nullptr;  // set by a signal handler
   bool resume = true;  // continue from output_dir/checkpoint.h5 when it matches
+  // Without a checkpoint to resume: go on from this finished run instead of
+  // starting fresh, when its end is a step where this run would rebuild its
+  // neighbour list anyway (a checkpoint step); else start fresh, saying why.
+  std::optional<Continuation> continue_from;
   // Tests only, never reached from YAML or the command line: the size from which
   // the disks are re-sorted (disk_order.hpp, kSortDisksFromN), so that a small
   // test run can exercise the re-sort. It changes the bits of such a run.

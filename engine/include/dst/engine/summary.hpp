@@ -63,6 +63,9 @@ struct RunSummary {
   double dt = 0.0;
   Termination termination = Termination::kCompleted;
   std::string message;  // human-readable reason, e.g. the blow-up cause and fix
+  // This session went on from RunOptions::continue_from at this strain (< 0: it did
+  // not). Not in run.h5: the run's bits are a straight run's, only the way differs.
+  double continued_from_strain = -1.0;
 };
 
 // One table of the summary's fields, so that /summary in run.h5 (written and
