@@ -340,6 +340,12 @@ PY
   sed -i 's/fcl: 0.1/fcl: 0.3/' grow.yaml
   "$DST" make grow.yaml --results res > d.log 2>&1 || fail "third make: $(cat d.log)"
   grep -L "going on from" res/runs/*/log.txt | grep -q . || fail "every run went on from another"
+  # By hand, a folder that may not be continued is bad input naming the key (exit 2).
+  other=$(grep -l "fcl: 0.3" res/runs/*/run.yaml | head -1)
+  "$DST" run "$other" -o byhand --continue-from "res/runs/$short" > e.log 2>&1
+  [ $? -eq 2 ] || fail "an incompatible --continue-from must exit 2: $(cat e.log)"
+  grep -qF "a friction.* key differs" e.log || fail "no key named: $(cat e.log)"
+  [ -e byhand/run.h5 ] && fail "a refused continuation wrote a run"
   ;;
 interrupted)
   # Ctrl-C stops the runs (they keep their checkpoints) the same way.
