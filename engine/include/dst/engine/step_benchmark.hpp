@@ -29,8 +29,8 @@ RunArchive TileSceneInX(const RunArchive& scene, int copies, RunConfig* config);
 
 // The memory order of a bench scene's free disks (disk_order.hpp): as prepared
 // (the packing's position order, or a run's saved order), shuffled (what diffusion
-// tends to over a long shear: a 2000-strain run's contacts had a median index
-// distance of 233 of 948, a random order 316), or shuffled and then re-sorted, as
+// tends to over a long shear: a 2000-strain run's touching pairs had a median
+// index distance of 227 of 948, a random order 279), or shuffled and then re-sorted, as
 // a large run is every kDiskSortStrain.
 enum class BenchDiskOrder { kAsPrepared, kShuffled, kSorted };
 const char* ToString(BenchDiskOrder order);
