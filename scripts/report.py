@@ -204,7 +204,7 @@ def main():
     lowest_j_section(w, R, records, fit, brief)
     clm_vs_binary_section(w, tables, fit, brief, claims)
     clm_prediction_section(w, R, tables, fit, brief, claims)
-    clm_shifted_section(w, records, fit, brief)
+    clm_shifted_section(w, R, records, fit, brief)
     state_variable_section(w, tables, fit)
     compressibility_section(w, R, tables, brief, claims)
     constant_phi_section(w, records, tables, brief, claims)

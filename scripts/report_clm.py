@@ -102,7 +102,7 @@ def excess_lines(w, clm_rows, binary_rows, fit):
       + (summary(dmu, 3) if dmu else "(none)") + ".\n")
 
 
-def clm_shifted_section(w, records, fit, brief):
+def clm_shifted_section(w, R, records, fit, brief):
     """The LF_DEM reading of the CLM (friction.model clm_shifted, cap mu (f_n - f_cl))
     against the paper's (clm, cap mu f_n), run by run at the same state point and seed
     (both physics version 4), and both against the binary law at their measured chi_f:
@@ -140,16 +140,32 @@ def clm_shifted_section(w, records, fit, brief):
         if math.isfinite(res_a) and math.isfinite(res_b):
             residuals.append((res_a, res_b))
     w("")
-    w("Each clm_shifted run (physics version 4) beside the paper_clm_pd run of the same state point and "
-      "seed (version 4 too, where done). ln(η/η_Eq.4) is the excess over the binary law at the run's "
-      "measured φ and χ_f (the binary fit of `fits/binary.json`, still version 3: the two columns share "
-      "that law, so their difference is the cap's).")
+    def versions(rs):
+        v = sorted({r.get("physics_version") for r in rs})
+        return "physics version " + (" and ".join(str(x) for x in v) if v else "?")
+    partners = [clm[state_point(r)] for r in shifted if state_point(r) in clm]
+    # The runs the binary table (and so its fit) holds: one id per row, seeds alike.
+    binary_ids = {row["run_id"] for row in dstfig.read_csv(os.path.join(R, "paper_binary", "table.csv"))} \
+        if os.path.exists(os.path.join(R, "paper_binary", "table.csv")) else set()
+    binary = [r for r in records if r.get("id") in binary_ids]
+    w(f"Each clm_shifted run ({versions(shifted)}) beside the paper_clm_pd run of the same state point and "
+      f"seed ({versions(partners)}). ln(η/η_Eq.4) is the excess over the binary law at the run's "
+      f"measured φ and χ_f (the binary fit of `fits/binary.json`, from paper_binary runs of {versions(binary)}: "
+      "the two columns share that law, so their difference is the cap's).")
     if residuals:
         med_a = statistics.median(x for x, _ in residuals)
         med_b = statistics.median(y for _, y in residuals)
         removed = 1 - med_a / med_b if med_b else float("nan")
+        closes = ("closes the gap" if abs(med_a) < 0.05 else
+                  "narrows the gap but does not close it: the CLM with either cap stays more viscous than the "
+                  "binary law at its χ_f")
         w(f" Over the {len(residuals)} pairs the median excess is {med_a:+.3f} with the LF_DEM cap against "
-          f"{med_b:+.3f} with the paper's: the cap removes {100 * removed:.0f} % of it.\n")
+          f"{med_b:+.3f} with the paper's: the cap removes {100 * removed:.0f} % of it, so it {closes}.")
+        closer = "the LF_DEM cap" if abs(med_a) < abs(med_b) else "the paper's cap μ f_n"
+        w(f" **Which reading is closest to the paper's figures** (Fig. 2 puts the CLM runs on the binary law): of "
+          f"the two caps run here, {closer}, over the same {len(residuals)} state points; "
+          + ("neither puts the CLM runs on the binary law.\n" if min(abs(med_a), abs(med_b)) >= 0.05 else
+             "it puts them on the binary law within 0.05 in ln η.\n"))
         brief.append(f"**The LF_DEM cap** μ(f_n − f_cl): median excess over the binary law {med_a:+.2f} against "
                      f"{med_b:+.2f} for the paper's CLM ({len(residuals)} pairs; {100 * removed:.0f} % removed).")
     else:
