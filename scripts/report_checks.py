@@ -9,7 +9,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
 import dstfig  # noqa: E402
-from report_common import seeds_per_row, settings_in_use  # noqa: E402
+from report_common import seeds_per_row, settings_in_use, table_partial, table_run_ids  # noqa: E402
 
 # Keys that differ between physics versions 3 and 4 by construction, not by state point:
 # v3 had control.drained, v4 has run.undrained_settle_time and the rkc keys.
@@ -167,7 +167,17 @@ def replica_plan_section(w, R):
     for c in plan["candidates"][:10]:
         w(f"| {c['group']} | {c['J']:.2g} | {'yes' if c['new'] else 'no'} | {c['replicas']} | "
           f"{100 * c['gain_b_m']:.1f} % | {100 * c['gain_b_k']:.1f} % | {c['cost_hours']:.2f} |")
-    w("\nThe plan is made on the version-3 table; it is remade once the version-4 binary table is complete.\n")
+    # Which table the plan was made on: the physics versions of its rows' runs, and
+    # whether it was complete (read from the table and its records, never typed).
+    table = os.path.join(R, "paper_binary", "table.csv")
+    versions = set()
+    for run_id in table_run_ids(table):
+        rec = dstfig.read_json(os.path.join(R, "runs", run_id, "record.json"))
+        if rec:
+            versions.add(rec.get("physics_version"))
+    partial = table_partial(table) if os.path.exists(table) else "missing"
+    w(f"\nThe plan is made on the binary table of physics version "
+      f"{' and '.join(str(v) for v in sorted(versions)) or '?'} ({'partial: ' + partial if partial else 'complete'}).\n")
 
 
 def rkc_section(w, R, brief):

@@ -12,6 +12,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import dstfig  # noqa: E402
 import flow_figures  # noqa: E402  (the state-variable comparison, shared with figure s8)
 from dst_results import paper  # noqa: E402
+from report_common import table_run_ids  # noqa: E402
 
 
 def clm_vs_binary_section(w, tables, fit, brief, claims):
@@ -145,8 +146,7 @@ def clm_shifted_section(w, R, records, fit, brief):
         return "physics version " + (" and ".join(str(x) for x in v) if v else "?")
     partners = [clm[state_point(r)] for r in shifted if state_point(r) in clm]
     # The runs the binary table (and so its fit) holds: one id per row, seeds alike.
-    binary_ids = {row["run_id"] for row in dstfig.read_csv(os.path.join(R, "paper_binary", "table.csv"))} \
-        if os.path.exists(os.path.join(R, "paper_binary", "table.csv")) else set()
+    binary_ids = set(table_run_ids(os.path.join(R, "paper_binary", "table.csv")))
     binary = [r for r in records if r.get("id") in binary_ids]
     w(f"Each clm_shifted run ({versions(shifted)}) beside the paper_clm_pd run of the same state point and "
       f"seed ({versions(partners)}). ln(η/η_Eq.4) is the excess over the binary law at the run's "

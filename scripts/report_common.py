@@ -26,6 +26,16 @@ def table_info(path):
     return dstfig.read_table(path), ("partial: " + partial if partial else "complete")
 
 
+def table_run_ids(path):
+    """The run_id column of a family table as text (dstfig.read_csv would read an id
+    such as 1234e567… as a number): one id per row, a row's replicas alike."""
+    import csv
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [row["run_id"] for row in csv.DictReader(line for line in f if not line.startswith("#"))]
+
+
 def seeds_per_row(rows):
     """The `replicas` counts of a table's rows, e.g. "2" or "1–2" (a seed still missing)."""
     counts = sorted({int(r["replicas"]) for r in rows if r.get("replicas") == r.get("replicas")})
