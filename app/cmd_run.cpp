@@ -162,6 +162,16 @@ std::optional<Continuation> LoadContinuation(const std::string& dir, const RunCo
     *why = fmt::format("--continue-from {}: {}", dir, e.what());
     return std::nullopt;
   }
+  // A sweep's run folder says its physics version; a run of another version is
+  // other physics, whatever its configuration (run.h5 does not record the version).
+  if (const auto record = sweep::ReadFileText((folder / "record.json").string())) {
+    const nlohmann::json r = nlohmann::json::parse(*record, nullptr, false);
+    if (r.is_object() && r.value("physics_version", kPhysicsVersion) != kPhysicsVersion) {
+      *why = fmt::format("--continue-from {}: its record.json is of physics version {}, this dst is version {}", dir,
+                         r.value("physics_version", 0), kPhysicsVersion);
+      return std::nullopt;
+    }
+  }
   if (std::string p = ContinuationProblem(source.config, config); !p.empty()) {
     *why = fmt::format("--continue-from {}: {}", dir, p);
     return std::nullopt;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -209,6 +210,11 @@ bool RunContext::TryContinue() {
   saved.provenance = a.provenance;
   saved.has_summary = false;
   saved.summary = {};
+  // As a resume does (ReadCheckpointToResume): observables an older build did not
+  // sample are unknown before this point.
+  for (const char* name : kObservables)
+    if (!saved.series.values.count(name))
+      saved.series.values[name].assign(saved.series.size(), std::numeric_limits<double>::quiet_NaN());
   a = std::move(saved);
   a.control_mode = cfg.control.mode;
   AssignDrag(a.state);  // derived from the radii, so not stored

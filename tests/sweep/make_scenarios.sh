@@ -346,6 +346,12 @@ PY
   [ $? -eq 2 ] || fail "an incompatible --continue-from must exit 2: $(cat e.log)"
   grep -qF "a friction.* key differs" e.log || fail "no key named: $(cat e.log)"
   [ -e byhand/run.h5 ] && fail "a refused continuation wrote a run"
+  # A source of another physics version is other physics, whatever its config.
+  cp -r "res/runs/$short" older
+  sed -i 's/"physics_version": [0-9]*/"physics_version": 3/' older/record.json
+  "$DST" run "res/runs/$long/run.yaml" -o byhand --continue-from older > f.log 2>&1
+  [ $? -eq 2 ] || fail "a source of another physics version must exit 2: $(cat f.log)"
+  grep -qF "physics version 3" f.log || fail "no physics version named: $(cat f.log)"
   ;;
 interrupted)
   # Ctrl-C stops the runs (they keep their checkpoints) the same way.
