@@ -147,6 +147,14 @@ def compute_section(w, records, brief):
         t = transients[kind]
         if t:
             w(f"- {kind}-started runs: {len(t)}, mean transient discarded {sum(t) / len(t):.2f} strain")
+    # Runs made longer by continuation (summary.continued_from): the source's CPU time
+    # is inside theirs, and the source itself is no longer a run of any family.
+    continued = [r for r in records if r.get("summary", {}).get("continued_from")]
+    if continued:
+        strain = sum(r["summary"].get("continued_from_strain", 0.0) for r in continued)
+        w(f"- runs that went on from a shorter finished run of their state point (a raised `run.max_time`; "
+          f"docs/workflows.md, \"Longer runs\"): {len(continued)}, {strain:.0f} strain of them sheared by their "
+          "sources, whose CPU time their own includes")
     w("")
 
     versions = {}
