@@ -73,4 +73,15 @@ std::string FindRunToContinue(const std::string& results_dir, const RunTask& tas
   return best;
 }
 
+std::string PlannedContinuation(const std::string& results_dir, const RunTask& task) {
+  if (task.forced || fs::exists(AttemptPaths(results_dir, task).checkpoint)) return "";
+  dst::RunConfig config = task.run.resolved.config;
+  if (!task.run.warm_start_from_id.empty()) {
+    const RunPaths source = PathsFor(results_dir, task.run.warm_start_from_id);
+    if (!fs::exists(source.run_h5)) return "";
+    config.initial.from = fs::absolute(source.run_h5).string();
+  }
+  return FindRunToContinue(results_dir, task, config);
+}
+
 }  // namespace dst::sweep

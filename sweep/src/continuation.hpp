@@ -18,4 +18,9 @@ namespace dst::sweep {
 // The runs' files are read once per process and results folder.
 std::string FindRunToContinue(const std::string& results_dir, const RunTask& task, const dst::RunConfig& config);
 
+// What PrepareRun would go on from for this task (FindRunToContinue with the run
+// file it would write), or "": a forced task, one with a checkpoint to resume, or
+// one whose warm-start source has no run.h5 yet goes on from nothing.
+std::string PlannedContinuation(const std::string& results_dir, const RunTask& task);
+
 }  // namespace dst::sweep

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "continuation.hpp"
 #include "dag.hpp"
 #include "dst/sweep/executor.hpp"
 #include "explain.hpp"
@@ -348,6 +349,8 @@ void PrintPlan(const std::string& results, const Workflow& workflow, const std::
     const char* verb = options.no_runs ? "not done (--no-runs: left out)" : options.dry_run ? "would run" : "run";
     std::string why = options.explain ? ": " + task.reason : "";
     if (auto it = changes.find(task.run.id); it != changes.end()) why += "; " + it->second;
+    if (options.explain)
+      if (const std::string from = PlannedContinuation(results, task); !from.empty()) why += "; goes on from " + from;
     fmt::print("{} {} ({} {}){}\n", verb, task.run.id, fmt::join(task.families, ","), task.run.label, why);
   }
   if (options.explain) {

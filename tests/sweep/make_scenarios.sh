@@ -322,6 +322,8 @@ YAML
   "$DST" make grow.yaml --results res > a.log 2>&1 || fail "first make: $(cat a.log)"
   short=$(ls res/runs)
   grow 2
+  out=$("$DST" make grow.yaml --results res -n --explain 2>&1) || fail "dry run: $out"
+  expect_in "goes on from $short" "$out"
   "$DST" make grow.yaml --results res > b.log 2>&1 || fail "second make: $(cat b.log)"
   long=$(ls res/runs | grep -v "^$short\$")
   [ -n "$long" ] || fail "raising run.strain made no new run"
