@@ -66,7 +66,10 @@ std::string FindRunToContinue(const std::string& results_dir, const RunTask& tas
   auto [first, last] = it->second.equal_range(Fingerprint(config, task.run.warm_start_from_id));
   for (auto c = first; c != last; ++c) {
     if (c->second.id == task.run.id || !ContinuationProblem(c->second.config, config).empty()) continue;
-    if (InspectRun(results_dir, c->second.id).state != RunState::kDone) continue;
+    // Checked now, not when the index was built: a run cleaned since has no run.h5.
+    if (!fs::exists(PathsFor(results_dir, c->second.id).run_h5) ||
+        InspectRun(results_dir, c->second.id).state != RunState::kDone)
+      continue;
     const double cap = ShearLength(c->second.config);
     if (cap > best_cap) best = c->second.id, best_cap = cap;
   }

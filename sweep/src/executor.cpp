@@ -114,11 +114,9 @@ std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTas
   // state point when there is one (a raised run.max_time): the engine makes it only
   // where it gives a straight run's bits (docs/workflows.md, "Longer runs").
   std::string continued;
-  if (!task.forced && !fs::exists(paths.checkpoint)) {
-    if (const std::string from = FindRunToContinue(results_dir, task, config); !from.empty()) {
-      argv.insert(argv.end(), {"--continue-from", PathsFor(results_dir, from).dir});
-      continued = ", going on from " + from;
-    }
+  if (const std::string from = PlannedContinuation(results_dir, task); !from.empty()) {
+    argv.insert(argv.end(), {"--continue-from", PathsFor(results_dir, from).dir});
+    continued = ", going on from " + from;
   }
   std::ofstream(paths.log, std::ios::app) << fmt::format("# dst make {}: {} run {} -o {} ({}{})\n", NowUtc(), runner,
                                                          paths.run_yaml, paths.dir, task.reason, continued);
