@@ -14,17 +14,7 @@ namespace {
 
 // A short pressure run that checkpoints every 0.25 strain; its shear length is
 // `strain`.
-RunConfig Shearing(double strain) {
-  RunConfig c = testing::SmallPressureRun(2e-2, 120, 12.0);
-  c.run.strain = strain;
-  c.run.settle_strain = 0.2;
-  c.run.settle_time = 200.0;
-  c.run.transient = 0.2;
-  c.run.sample_every = 0.02;
-  c.run.checkpoint_every = 0.25;
-  c.output.snapshot_every = 0.3;
-  return c;
-}
+RunConfig Shearing(double strain) { return testing::CheckpointingRun(strain, 0.3); }
 
 RunSummary RunIn(const RunConfig& c, const std::string& hash, const std::string& dir,
                  std::optional<Continuation> from = std::nullopt) {
@@ -52,33 +42,42 @@ void ExpectSameArchive(const std::string& a_path, const std::string& b_path) {
   EXPECT_EQ(a.counters.list_builds, b.counters.list_builds);
 }
 
+struct ThreeRuns {
+  RunSummary straight, continued;
+  std::string straight_file, continued_file;
+};
+
+// A `shorter`-strain run, then a 2-strain run straight and one going on from it.
+ThreeRuns StraightAndContinued(double shorter_strain, const std::string& name) {
+  const RunConfig shorter = Shearing(shorter_strain), longer = Shearing(2.0);
+  const std::string short_dir = testing::TempDir(name + "_short"), straight_dir = testing::TempDir(name + "_straight"),
+                    continued_dir = testing::TempDir(name + "_continued");
+  EXPECT_EQ(RunIn(shorter, "short", short_dir).termination, Termination::kCompleted);
+  ThreeRuns r;
+  r.straight = RunIn(longer, "long", straight_dir);
+  r.continued = RunIn(longer, "long", continued_dir, Continuation{short_dir + "/run.h5", shorter, "short"});
+  r.straight_file = straight_dir + "/run.h5";
+  r.continued_file = continued_dir + "/run.h5";
+  return r;
+}
+
 TEST(Continuation, GoingOnFromAFinishedRunEqualsAStraightRun) {
-  const RunConfig shorter = Shearing(1.0), longer = Shearing(2.0);
-  const std::string short_dir = testing::TempDir("continue_short"), straight_dir = testing::TempDir("continue_straight"),
-                    continued_dir = testing::TempDir("continue_continued");
-  ASSERT_EQ(RunIn(shorter, "short", short_dir).termination, Termination::kCompleted);
-  const RunSummary straight = RunIn(longer, "long", straight_dir);
-  ASSERT_EQ(straight.termination, Termination::kCompleted) << straight.message;
-  const RunSummary continued =
-      RunIn(longer, "long", continued_dir, Continuation{short_dir + "/run.h5", shorter, "short"});
-  ASSERT_EQ(continued.termination, Termination::kCompleted) << continued.message;
-  testing::ExpectSameSummary(straight, continued);
-  ExpectSameArchive(straight_dir + "/run.h5", continued_dir + "/run.h5");
-  // It went on rather than starting again: its compaction is the short run's.
-  EXPECT_EQ(ReadRunArchive(continued_dir + "/run.h5").provenance.config_hash, "long");
+  const ThreeRuns r = StraightAndContinued(1.0, "continue");
+  ASSERT_EQ(r.straight.termination, Termination::kCompleted) << r.straight.message;
+  ASSERT_EQ(r.continued.termination, Termination::kCompleted) << r.continued.message;
+  // It went on (from the short run's end) rather than starting again.
+  EXPECT_GE(r.continued.continued_from_strain, 1.0);
+  testing::ExpectSameSummary(r.straight, r.continued);
+  ExpectSameArchive(r.straight_file, r.continued_file);
+  EXPECT_EQ(ReadRunArchive(r.continued_file).provenance.config_hash, "long");
 }
 
 TEST(Continuation, ASourceThatEndedBetweenCheckpointsStartsFromScratchWithTheSameBits) {
   // 1.1 strain ends past the checkpoint at 1.0 and before the one at 1.25.
-  const RunConfig shorter = Shearing(1.1), longer = Shearing(2.0);
-  const std::string short_dir = testing::TempDir("between_short"), straight_dir = testing::TempDir("between_straight"),
-                    continued_dir = testing::TempDir("between_continued");
-  ASSERT_EQ(RunIn(shorter, "short", short_dir).termination, Termination::kCompleted);
-  const RunSummary straight = RunIn(longer, "long", straight_dir);
-  const RunSummary continued =
-      RunIn(longer, "long", continued_dir, Continuation{short_dir + "/run.h5", shorter, "short"});
-  testing::ExpectSameSummary(straight, continued);
-  ExpectSameArchive(straight_dir + "/run.h5", continued_dir + "/run.h5");
+  const ThreeRuns r = StraightAndContinued(1.1, "between");
+  EXPECT_LT(r.continued.continued_from_strain, 0.0);  // started from scratch
+  testing::ExpectSameSummary(r.straight, r.continued);
+  ExpectSameArchive(r.straight_file, r.continued_file);
 }
 
 TEST(Continuation, OnlyTheStoppingKeysMayDifferAndTheShearMustGrow) {

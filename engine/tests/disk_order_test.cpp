@@ -146,17 +146,7 @@ TEST(DiskOrder, TilingALabeledSceneStartsNewLabels) {
 }
 
 // A short pressure run small enough to re-sort only when the tests lower the size.
-RunConfig SortingRun() {
-  RunConfig c = testing::SmallPressureRun(2e-2, 120, 12.0);
-  c.run.strain = 3.0;
-  c.run.settle_strain = 0.2;
-  c.run.settle_time = 200.0;
-  c.run.transient = 0.2;
-  c.run.sample_every = 0.02;
-  c.run.checkpoint_every = 0.25;
-  c.output.snapshot_every = 0.1;
-  return c;
-}
+RunConfig SortingRun() { return testing::CheckpointingRun(3.0, 0.1); }
 
 // Runs c in dir with the re-sort on from one disk (the run's config hash: name).
 RunSummary SortingRunIn(const RunConfig& c, const std::string& dir, const std::string& name, RunOptions o = {}) {

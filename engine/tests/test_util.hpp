@@ -41,6 +41,20 @@ inline RunConfig SmallPressureRun(double J = 1e-2, int n = 200, double lx = 16.0
   return c;
 }
 
+// A short pressure run that settles enough for the undrained shear and checkpoints
+// every 0.25 strain (the resume, re-sort and continuation tests).
+inline RunConfig CheckpointingRun(double strain, double snapshot_every) {
+  RunConfig c = SmallPressureRun(2e-2, 120, 12.0);
+  c.run.strain = strain;
+  c.run.settle_strain = 0.2;
+  c.run.settle_time = 200.0;
+  c.run.transient = 0.2;
+  c.run.sample_every = 0.02;
+  c.run.checkpoint_every = 0.25;
+  c.output.snapshot_every = snapshot_every;
+  return c;
+}
+
 inline std::string TempDir(const std::string& name) {
   auto p = std::filesystem::temp_directory_path() / ("dst_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
