@@ -90,21 +90,39 @@ LogPoints LogPointsOf(const std::vector<DivergencePoint>& points) {
 }
 
 // Solves for p = (log k, m, u) from the seed in p; with phi errors, repeats with
-// the effective variance of each point until m settles. One problem per solve:
-// its residuals hold the weights, and the last one (returned) gives the covariance.
+// the effective variance of each point until the weights are those of the
+// solution they produce (a fixed point). One problem per solve: its residuals hold
+// the weights, and the last one (returned) gives the covariance.
+//
+// Why relaxed: the plain iteration (weights from the previous solution) can
+// oscillate. Near phic a larger m weights the closest points less, which lowers m
+// again; on the binary table's N_f = 0 group at J = 1e-5 each step undid 93 % of
+// the last, and after the 8 solves then allowed the fit reported m = 1.913, not the
+// fixed point 1.872, with every solve "converged" (five other groups needed 10-49
+// plain solves). So the weights are evaluated at a point w that moves a fraction
+// alpha of the way to each new solution p. For a map whose residual g = p - w
+// shrinks by a ratio r per plain step, alpha = 1/(1 - r) is the exact step (a
+// secant step on g = 0); r is estimated from the last two residuals of m, and
+// alpha kept in [0.1, 1] (1: the plain iteration, where r is not oscillating).
+// Measured on that table: 6-10 solves per group, against 5-49 plain and 16-17 at
+// a fixed alpha = 1/2.
 std::unique_ptr<ceres::Problem> SolveDivergence(const LogPoints& d, const std::vector<DivergencePoint>& points,
                                                  double max_phi, bool with_phi_errors,
                                                  const DivergenceOptions& options, double* p,
-                                                 ceres::Solver::Summary* summary, int* solves) {
+                                                 ceres::Solver::Summary* summary, int* solves,
+                                                 bool* weights_settled) {
   std::unique_ptr<ceres::Problem> problem;
   std::vector<double> sigma_used = d.sigma;
-  for (int solve = 0; solve < (with_phi_errors ? kEffectiveVarianceIterations : 1); ++solve) {
+  // (m, u) at which sigma_used is evaluated: set by the first (phi-exact) solve.
+  double m_weights = kNaN, u_weights = kNaN;
+  double alpha = 0.5, previous_residual_m = kNaN;
+  *weights_settled = !with_phi_errors;
+  for (int solve = 0; solve < (with_phi_errors ? options.max_weight_solves : 1); ++solve) {
     if (solve > 0) {
-      const double gap_now = std::exp(p[2]);
+      const double gap_weights = std::exp(u_weights);
       for (std::size_t j = 0; j < d.phi.size(); ++j)
-        sigma_used[j] = EffectiveSigmaLogEta(d.sigma[j], points[j].phi_err, p[1], max_phi + gap_now - d.phi[j]);
+        sigma_used[j] = EffectiveSigmaLogEta(d.sigma[j], points[j].phi_err, m_weights, max_phi + gap_weights - d.phi[j]);
     }
-    const double m_before = p[1];
     problem = std::make_unique<ceres::Problem>();
     for (std::size_t j = 0; j < d.phi.size(); ++j) {
       auto* cost = new ceres::AutoDiffCostFunction<DivergenceResidual, 1, kParams>(
@@ -113,7 +131,27 @@ std::unique_ptr<ceres::Problem> SolveDivergence(const LogPoints& d, const std::v
     }
     ceres::Solve(SmallProblemOptions(), problem.get(), summary);
     *solves = solve + 1;
-    if (solve > 0 && std::abs(p[1] - m_before) <= 1e-6 * std::max(1.0, std::abs(p[1]))) break;
+    if (!with_phi_errors) break;
+    if (solve == 0) {
+      m_weights = p[1];
+      u_weights = p[2];
+      continue;
+    }
+    // Settled: the solution is the point its weights were evaluated at.
+    if (std::abs(p[1] - m_weights) <= kEffectiveVarianceTolerance * std::max(1.0, std::abs(p[1])) &&
+        std::abs(p[2] - u_weights) <= kEffectiveVarianceTolerance * std::max(1.0, std::abs(p[2]))) {
+      *weights_settled = true;
+      break;
+    }
+    const double residual_m = p[1] - m_weights;
+    if (std::isfinite(previous_residual_m) && previous_residual_m != 0.0) {
+      // g_now = g_before (1 + alpha (r - 1)) for a linear map: solve for r - 1.
+      const double r_minus_1 = (residual_m / previous_residual_m - 1.0) / alpha;
+      alpha = r_minus_1 < 0.0 ? std::clamp(-1.0 / r_minus_1, 0.1, 1.0) : 1.0;
+    }
+    previous_residual_m = residual_m;
+    m_weights += alpha * residual_m;
+    u_weights += alpha * (p[2] - u_weights);
   }
   return problem;
 }
@@ -231,7 +269,8 @@ GroupFit FitDivergence(const std::string& label, double chi, double chi_err,
   double p[kParams] = {seed.log_k, seed.m, seed.u};
   ceres::Solver::Summary summary;
   std::unique_ptr<ceres::Problem> problem =
-      SolveDivergence(d, points, fit.max_phi, with_phi_errors, options, p, &summary, &fit.solves);
+      SolveDivergence(d, points, fit.max_phi, with_phi_errors, options, p, &summary, &fit.solves,
+                      &fit.effective_variance_settled);
   fit.phi_errors_used = with_phi_errors;
   fit.solver = MakeReport(summary, fit.points, kParams, weighted);
 
@@ -257,6 +296,10 @@ GroupFit FitDivergence(const std::string& label, double chi, double chi_err,
   if (!Converged(fit.solver))
     return undetermined(fmt::format("solver did not converge: {} ({}){}", fit.solver.termination,
                                     fit.solver.message, WorstPoint(d, points, fit.max_phi, p)));
+  if (!fit.effective_variance_settled)
+    return undetermined(fmt::format(
+        "the phi-error weights did not settle in {} solves (m {:.6g}; --ignore-phi-err fits without them)",
+        fit.solves, p[1]));
   if (gap < options.min_gap)
     return undetermined(fmt::format("phic sits on its bound max(phi) = {:.6g} (gap {:.3g} < {:.3g})",
                                     fit.max_phi, gap, options.min_gap));
@@ -291,6 +334,7 @@ nlohmann::json ToJson(const GroupFit& g) {
   j["phi_errors"] = g.phi_errors_used ? "effective variance: sigma_eff^2 = sigma_log_eta^2 + (m/(phic-phi))^2 phi_err^2"
                                       : "not used";
   j["solves"] = g.solves;
+  j["effective_variance_settled"] = g.effective_variance_settled;
   return j;
 }
 

@@ -127,3 +127,54 @@ TEST_P(DivergenceRecovery, ErrorsCoverTheTruthOverManyDraws) {
     EXPECT_GE(c->within2, 181) << c->name << ": " << c->within2 << "/" << kDraws << " pulls inside 2 sigma";
   }
 }
+
+// The phi-error weights must be those of the reported solution. A refit with each
+// point's eta_err replaced by its effective sigma at the reported (m, phic), and
+// phi taken as exact, is then the same fit. The rows are the committed binary
+// table's N_f = 0 group (two seeds per row) after its J = 1e-5 row went to 6
+// strain: there the plain iteration oscillates (each step undoes 93 % of the last)
+// and its 8th solve gave m = 1.913 where the fixed point is 1.872.
+TEST(DivergenceFit, PhiErrorWeightsAreThoseOfTheReportedSolution) {
+  const std::vector<DivergencePoint> pts = {
+      {0.70403494621206297, 4.8210985076659219, 0.038242992241487583, 0.00070239249949621829, ""},
+      {0.75969183929167872, 13.450579048907262, 0.07974148314046843, 0.00017615126170233679, ""},
+      {0.79633151858796847, 34.963949345009169, 0.29825041674228142, 0.00052386507743529265, ""},
+      {0.8183231108111555, 86.88404568468934, 0.83490854942975767, 0.00035533235705503818, ""},
+      {0.83062306694392896, 212.1390609683562, 1.997162609988224, 0.00021854360273954043, ""},
+      {0.83738661347154508, 540.00516531512358, 4.9996632759649122, 0.00026071806922516874, ""},
+      {0.84234367962119205, 1394.4346993950369, 38.105473936681165, 0.00065614326886492824, ""},
+      {0.84423128545808024, 3756.3685516258138, 48.031042395811482, 0.00055247683903242306, ""},
+      {0.84572772268140728, 10796.505043271034, 214.118918101085, 0.00045528697315700832, ""},
+  };
+  const GroupFit fit = FitDivergence("0", 0.0, 0.0, pts, {});
+  ASSERT_TRUE(fit.determined) << fit.reason;
+  EXPECT_TRUE(fit.effective_variance_settled);
+  EXPECT_LE(fit.solves, DivergenceOptions{}.max_weight_solves);
+  std::vector<DivergencePoint> reweighted = pts;
+  for (DivergencePoint& p : reweighted) {
+    p.eta_err = p.eta * EffectiveSigmaLogEta(p.eta_err / p.eta, p.phi_err, fit.m.value, fit.phic.value - p.phi);
+    p.phi_err = kNaN;
+  }
+  const GroupFit refit = FitDivergence("0", 0.0, 0.0, reweighted, {});
+  ASSERT_TRUE(refit.determined) << refit.reason;
+  EXPECT_NEAR(refit.m.value, fit.m.value, 1e-5);
+  EXPECT_NEAR(refit.phic.value, fit.phic.value, 1e-6);
+  // And the errors are the refit's: the covariance belongs to the same weights.
+  EXPECT_NEAR(refit.m.err / fit.m.err, 1.0, 1e-3);
+}
+
+// A group whose weights have not settled within the allowed solves is not
+// determined, and says why (the same group settles with the default allowance).
+TEST(DivergenceFit, WeightsThatDoNotSettleLeaveTheGroupUndetermined) {
+  auto pts = OneGroup(0.8, 1, 2, 0.03, 3);
+  for (DivergencePoint& p : pts) p.phi_err = 0.002;
+  DivergenceOptions o;
+  const GroupFit settled = FitDivergence("g", 0.5, 0, pts, o);
+  ASSERT_TRUE(settled.determined) << settled.reason;
+  ASSERT_GT(settled.solves, 2);
+  o.max_weight_solves = 2;
+  const GroupFit fit = FitDivergence("g", 0.5, 0, pts, o);
+  EXPECT_FALSE(fit.effective_variance_settled);
+  EXPECT_FALSE(fit.determined);
+  EXPECT_NE(fit.reason.find("did not settle in 2 solves"), std::string::npos) << fit.reason;
+}

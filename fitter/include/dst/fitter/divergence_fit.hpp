@@ -41,11 +41,16 @@ struct DivergenceOptions {
   // Propagate phi_err into each point's weight (effective variance): near phic an
   // error in phi moves log eta by m/(phic - phi) times as much, so
   //   sigma_eff^2 = sigma_log_eta^2 + (m / (phic - phi))^2 sigma_phi^2,
-  // evaluated at the previous solution and refitted until m settles (at most
-  // kEffectiveVarianceIterations solves). Only with eta_err (weighted fits).
+  // refitted until the weights are those of the solution (a damped fixed point,
+  // see SolveDivergence; at most max_weight_solves solves, else the group is not
+  // determined). Only with eta_err (weighted fits).
   bool use_phi_errors = true;
+  // 60: the committed binary groups settle in 6-10.
+  int max_weight_solves = 60;
 };
-inline constexpr int kEffectiveVarianceIterations = 8;
+// m and u = log(phic - max phi) of a solution within this (relative, or absolute
+// below 1) of the point its weights were evaluated at: the weights have settled.
+inline constexpr double kEffectiveVarianceTolerance = 1e-6;
 
 struct GroupFit {
   std::string label;       // value of the group column
@@ -62,6 +67,9 @@ struct GroupFit {
   SolverReport solver;
   bool phi_errors_used = false;  // effective variance (DivergenceOptions::use_phi_errors)
   int solves = 0;                // nonlinear solves (more than 1 with phi errors)
+  // The phi-error weights are those of the reported solution (always true
+  // without phi errors); a group whose weights do not settle is not determined.
+  bool effective_variance_settled = false;
 };
 
 // sigma of log eta of one point with its phi error propagated through Eq. eta-phi.
