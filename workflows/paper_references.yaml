@@ -29,3 +29,7 @@ overrides:
     set: {run.rkc_stages: 24}
   - when: {control.J: {max: 4.0e-5}}
     set: {run.max_time: 200000, run.min_measure_time: 50000, run.settle_strain: 0.02}
+  # J = 1e-5: 6 strain, not 2, as paper_binary (its comment says why); dst make goes on
+  # from the 2-strain runs (docs/workflows.md, "Longer runs").
+  - when: {control.J: {max: 2.0e-5}}
+    set: {run.max_time: 600000}
