@@ -9,7 +9,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
 import dstfig  # noqa: E402
-from report_common import seeds_per_row, settings_in_use, table_partial, table_run_ids  # noqa: E402
+from report_common import paper, seeds_per_row, settings_in_use, table_partial, table_run_ids  # noqa: E402
 
 # Keys that differ between physics versions 3 and 4 by construction, not by state point:
 # v3 had control.drained, v4 has run.undrained_settle_time and the rkc keys.
@@ -149,20 +149,30 @@ def replica_plan_section(w, R):
     if not plan:
         w("No plan yet (`scripts/replica_plan.py`).\n")
         return
+    new_J = sorted({p["J"] for p in plan["candidates"] if p["new"]}, reverse=True)
+    new_text = (" and for new points at J = " + ", ".join(f"{J:g}" for J in new_J) +
+                " (φ from each group's law, the errors the paper issue asks for)") if new_J else ""
+    # Determined means the paper test's rule (python/dst_results/paper.py): a 95 %
+    # half-width of at most half the paper's value, here on the Gaussian reading.
+    verdicts = []
+    for q in ("b_m", "b_k"):
+        half = paper.INTERVAL_SIGMAS * plan[q]["err_after_plan"]
+        limit = paper.MAX_HALF_WIDTH * paper.B_EXPONENTS[q]
+        verdicts.append(f"{q} would {'be determined' if half <= limit else 'still be undetermined'} "
+                        f"(1.96 σ = {half:.2g} against half the paper's {paper.B_EXPONENTS[q]:g}, {limit:.2g})")
     w(f"The `replica_plan` target of workflows/paper.yaml (`dst make workflows/paper.yaml replica_plan`, "
       f"which runs `{plan['command']}`; made at {plan['git_describe']}, and remade whenever the binary table or "
       "its fit changes) rebuilds the two stages of the binary fit's "
-      "information matrix from the table and asks, for every state point and for new points at J = "
-      "3e-5 and 1e-5 (φ from each group's law, the errors the paper issue asks for), how much one more "
+      f"information matrix from the table and asks, for every state point{new_text}, how much one more "
       "run would shrink the variances of b_m and b_k, per CPU hour. Its errors before any new run "
       f"reproduce the fit's (b_m ± {plan['b_m']['err_now']:.3g} against ± {plan['b_m']['err_fit']:.3g}, "
       f"b_k ± {plan['b_k']['err_now']:.3g} against ± {plan['b_k']['err_fit']:.3g}; test `paper.replica_plan`). "
       f"A greedy plan within {plan['budget_hours']:g} CPU hours (at most {plan['max_per_point']} new runs "
-      f"per point) picks {len(plan['picks'])} runs ({plan['spent_hours']:.1f} h, "
-      f"{sum(1 for p in plan['picks'] if p['new'])} of them at the new J) and would bring b_m to "
-      f"± {plan['b_m']['err_after_plan']:.3g} and b_k to ± {plan['b_k']['err_after_plan']:.3g}, if the fit's "
-      "misfit scale (its reduced χ²) stayed as it is: replicas narrow the statistical part only, and "
-      "b_m stays undetermined by replicas alone. The most informative single runs per CPU hour:\n")
+      f"per point) picks {len(plan['picks'])} runs ({plan['spent_hours']:.1f} h"
+      + (f", {sum(1 for p in plan['picks'] if p['new'])} of them at the new J" if new_J else "") +
+      f") and would bring b_m to ± {plan['b_m']['err_after_plan']:.3g} and b_k to "
+      f"± {plan['b_k']['err_after_plan']:.3g}, if the fit's misfit scale (its reduced χ²) stayed as it is "
+      "(replicas narrow the statistical part only): " + "; ".join(verdicts) + ". The most informative single runs per CPU hour:\n")
     w("| N_f | J | new point | replicas now | gain in var(b_m) | gain in var(b_k) | CPU h per run |\n|---|---|---|---|---|---|---|")
     for c in plan["candidates"][:10]:
         w(f"| {c['group']} | {c['J']:.2g} | {'yes' if c['new'] else 'no'} | {c['replicas']} | "

@@ -45,12 +45,14 @@ targets:
   # Which state points would narrow the two-stage b_m and b_k intervals most per CPU
   # hour if they got one more seed replica (a Fisher estimate from the binary fit,
   # scripts/replica_plan.py): remade whenever the binary table or its fit changes.
-  # J = 3e-5 and 1e-5 count as new points until the table has them.
+  # The table has every J of the family now (down to 1e-5), so there is no --new-J:
+  # "3e-5" there was not the grid's 3.16227766017e-05, and the plan counted that row
+  # twice. 10 CPU hours: what is left of the paper issue's budget of new runs.
   replica_plan:
     figure: ../scripts/replica_plan.py
     inputs: [binary, binary_fit]
     output: replica_plan
-    args: [--new-J, "3e-5,1e-5", --budget-hours, "30"]
+    args: [--budget-hours, "10"]
   # The figures draw what exists (a missing fit or prediction skips its figure, listed
   # in manifest.json). They list the CLM fit and the predictions as inputs so that a
   # refit redraws them; where the binary combination laws are undetermined the fits
