@@ -26,6 +26,17 @@ J not yet in the table are candidates too: phi from the group's law at the mu of
 lowest-J row (eta = mu/J), with the errors the paper issue asks for.
 Writes PLAN.json: the current intervals, every candidate's gains, the picks, and the
 intervals the picks would give. A plan, not a result: the runs decide.
+
+The picks as runs: PLAN.json's `points` lists, for each pick, {J, frictional_fraction,
+system.seed} with the next unused seed of its (J, frictional_fraction) row in the
+family file (--family FILE; default workflows/<the table's family>.yaml of this
+checkout): the seeds of the family's values count as used at every row (so a row the
+product lacks today does not collide when values grow), those of its points at their
+own row, and several picks of one row get consecutive seeds. J and
+frictional_fraction take the family's own value where they match one (relative
+1e-9), so a point is the same run, and folds into the same table row, as the product
+would make it. --points-yaml FILE writes them as the family's `points:` block (its
+existing points first), ready to paste (docs/workflows.md, "Extra points").
 """
 import argparse
 import csv
@@ -142,6 +153,10 @@ def parse_args():
     ap.add_argument("--max-per-point", type=int, default=4,
                     help="at most this many new runs per state point (the estimate assumes the fit's "
                          "misfit scale stays put, which many more replicas of one point would test)")
+    ap.add_argument("--family", default=None,
+                    help="the table's family file, whose seeds the picks' points must not reuse (default: "
+                         "workflows/<the table's family>.yaml of this checkout; no points without one)")
+    ap.add_argument("--points-yaml", default=None, help="also write the picks as a family `points:` block to this file")
     ap.add_argument("-o", "--output", required=True)
     args = ap.parse_args()
     args.table = args.table or next((p for p in args.input if p.endswith(".csv")), None)
@@ -215,6 +230,109 @@ def greedy_plan(base, candidates, budget_hours, max_per_point):
     return picks, spent, design
 
 
+# The picks as extra runs of the family (its `points:`, docs/workflows.md "Extra points").
+POINT_KEYS = ("J", "frictional_fraction", "system.seed")
+
+
+def value_list(node):
+    """A family value list as dst expands it: a scalar, a list, or {from, to, points, spacing}."""
+    if isinstance(node, list):
+        return list(node)
+    if isinstance(node, dict):
+        lo, hi, n = float(node["from"]), float(node["to"]), int(node["points"])
+        log = node.get("spacing") == "log"
+        out = []
+        for i in range(n):
+            t = 0.0 if n == 1 else i / (n - 1)
+            v = math.exp(math.log(lo) + t * (math.log(hi) - math.log(lo))) if log else lo + t * (hi - lo)
+            out.append(hi if (i == n - 1 and n > 1) else float(f"{v:.12g}"))
+        return out
+    return [node]
+
+
+def read_family(path):
+    """The J, frictional_fraction and seed values of a family file, and its points."""
+    with open(path) as f:
+        family = dstfig.load_yaml(f.read())
+    values = family.get("values", {})
+    missing = [k for k in POINT_KEYS if k not in values]
+    if missing:
+        raise ValueError(f"{path}: values has no {', '.join(missing)} (a point names every key of values, "
+                         f"and the picks give {', '.join(POINT_KEYS)})")
+    others = [k for k in values if k not in POINT_KEYS]
+    if others:
+        raise ValueError(f"{path}: values has {', '.join(others)} besides {', '.join(POINT_KEYS)}: "
+                         "which value would a pick's point take there?")
+    return {"J": [float(v) for v in value_list(values["J"])],
+            "frictional_fraction": [float(v) for v in value_list(values["frictional_fraction"])],
+            "seeds": {int(v) for v in value_list(values["system.seed"])},
+            "points": list(family.get("points") or [])}
+
+
+def family_value(value, family_values):
+    """The family's own value equal to this one (relative 1e-9), else the value: a point at
+    a family J is the product's run, not a neighbour 1e-16 away."""
+    for v in family_values:
+        if math.isclose(v, value, rel_tol=1e-9, abs_tol=1e-300):
+            return v
+    return value
+
+
+def picks_as_points(picks, family):
+    """One point per pick, each with the next seed unused at its (J, frictional_fraction) row."""
+    used = {}
+    for p in family["points"]:
+        row = (family_value(float(p["J"]), family["J"]),
+               family_value(float(p["frictional_fraction"]), family["frictional_fraction"]))
+        used.setdefault(row, set()).add(int(p["system.seed"]))
+    points = []
+    for pick in picks:
+        J = family_value(float(pick["J"]), family["J"])
+        ff = family_value(float(pick["group"]), family["frictional_fraction"])
+        row_seeds = family["seeds"] | used.setdefault((J, ff), set())
+        seed = max(row_seeds, default=0) + 1
+        used[(J, ff)].add(seed)
+        points.append({"J": J, "frictional_fraction": ff, "system.seed": seed})
+    return points
+
+
+def yaml_number(v):
+    """A number as dst and PyYAML both read it: 1.0e-05, not 1e-05 (a string in YAML 1.1)."""
+    if float(v).is_integer() and abs(v) < 1e6:
+        return str(int(v))  # a seed, or a frictional fraction of 0 or 1, as the family writes it
+    text = repr(float(v))
+    if "e" in text and "." not in text.split("e")[0]:
+        mantissa, exponent = text.split("e")
+        text = f"{mantissa}.0e{exponent}"
+    return text
+
+
+def points_yaml(points, family, family_path, plan_path):
+    """The family's `points:` block: its existing points, then the picks'."""
+    def line(p):
+        return "  - {" + ", ".join(f"{k}: {yaml_number(p[k]) if not isinstance(p[k], str) else p[k]}"
+                                   for k in POINT_KEYS) + "}\n"
+    text = (f"# {len(points)} seed replicas the replica plan picks ({plan_path}), for {family_path}:\n"
+            "# replace the family's points: block (if any) with this one; the picks come in the plan's\n"
+            "# order, the best gain per CPU hour first.\n"
+            "points:   # extra runs beyond the product of values (docs/workflows.md, \"Extra points\")\n")
+    text += "".join(line(p) for p in family["points"])
+    if family["points"] and points:
+        text += "  # the replica plan's picks:\n"
+    return text + "".join(line(p) for p in points)
+
+
+def default_family_path(table):
+    """workflows/<the table's family>.yaml of this checkout, if the table names one that exists."""
+    with open(table) as f:
+        row = next(csv.DictReader(line for line in f if not line.startswith("#")), None)
+    if not row or not row.get("family"):
+        return None
+    path = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "workflows",
+                        row["family"] + ".yaml")
+    return path if os.path.isfile(path) else None
+
+
 def main():
     args = parse_args()
     output = plan_path(args.output)
@@ -241,6 +359,17 @@ def main():
                     "err_fit": fit["two_stage"]["k"]["b"]["err"], "err_after_plan": math.sqrt(var1["k"])},
             "candidates": sorted(candidates, key=lambda c: -c["score_per_cpu_hour"]),
             "picks": picks}
+    family_path = args.family or default_family_path(args.table)
+    if family_path:
+        family = read_family(family_path)
+        plan["points_family"] = dstfig.portable_path(family_path)
+        plan["points"] = picks_as_points(picks, family)
+        if args.points_yaml:
+            with open(args.points_yaml, "w") as f:
+                f.write(points_yaml(plan["points"], family, plan["points_family"], dstfig.portable_path(output)))
+    elif args.points_yaml:
+        print("replica_plan.py: no family file (--family) to take the used seeds from", file=sys.stderr)
+        return 2
     with open(output, "w") as f:
         json.dump(plan, f, indent=1)
     print(f"replica plan: {len(picks)} runs, {spent:.1f} CPU h; b_m err {math.sqrt(var0['m']):.3g} -> "

@@ -15,7 +15,7 @@ endforeach()
 
 # dst make / status end to end with the fake runner (tests/fake_runner).
 foreach(SCENARIO quick_workflow change_one_value killed_run blow_up concurrent stale_claim empty_claim live_claim_status hangup bad_input figure_target interrupted killed_make real_engine replicas shared_run_families status_long_name older_physics_table force_runs find_runs dag explain_changes warm_start_inputs target_error_warning clean_superseded broken_folder
-                 results_folder fit_stamp_portable clone_up_to_date where longer_runs)
+                 results_folder fit_stamp_portable clone_up_to_date where longer_runs points)
   add_test(NAME sweep_make.${SCENARIO}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/make_scenarios.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR} ${SCENARIO})
   set_tests_properties(sweep_make.${SCENARIO} PROPERTIES LABELS integration TIMEOUT 300)
@@ -39,8 +39,14 @@ set_tests_properties(reliability.kill_resume PROPERTIES LABELS integration TIMEO
 
 # The replica planner's Fisher estimate reproduces the fitter's two-stage b errors.
 add_test(NAME paper.replica_plan
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/replica_plan_check.py /usr/bin/python3 ${CMAKE_SOURCE_DIR})
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/replica_plan_check.py /usr/bin/python3 ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:dst>)
 set_tests_properties(paper.replica_plan PROPERTIES LABELS integration TIMEOUT 300)
+# Its picks as a family's extra points: the next unused seed of each row.
+add_test(NAME paper.replica_plan_points
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/replica_plan_points_test.py)
+set_tests_properties(paper.replica_plan_points PROPERTIES LABELS unit TIMEOUT 60
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures:${CMAKE_SOURCE_DIR}/scripts")
 # The band sigma_yy averages to P in every committed pressure-controlled v4 run.
 add_test(NAME reliability.pressure_balance
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reliability/pressure_balance.py ${CMAKE_SOURCE_DIR}/results)

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "family_points.hpp"
 #include "identity.hpp"
 #include "value_list.hpp"
 #include "run_tree.hpp"
@@ -40,11 +41,7 @@ ProtocolParameters ParametersOf(Protocol p) {
   return {};
 }
 
-SourceLocation At(const std::string& file, const YAML::Node& node) {
-  YAML::Mark m = node.Mark();
-  if (m.is_null()) return {file, 0, 0};
-  return {file, m.line + 1, m.column + 1};
-}
+SourceLocation At(const std::string& file, const YAML::Node& node) { return NodeLocation(file, node); }
 
 SourceLocation KeyLocation(const std::string& file, const YAML::Node& map, const std::string& key) {
   for (auto it = map.begin(); it != map.end(); ++it) {
@@ -54,6 +51,17 @@ SourceLocation KeyLocation(const std::string& file, const YAML::Node& map, const
 }
 
 double NumberOf(const YAML::Node& node) { return ReadScalar(node).number; }
+
+// One state point of the family, from the product of values or from points: a
+// value node for every axis, where each sits, and where the point as a whole does.
+struct StatePoint {
+  std::map<std::string, const YAML::Node*> values;
+  std::map<std::string, SourceLocation> where;
+  std::string key_prefix;  // "values." or "points[i].", before a value's name in errors
+  std::string chain_key;   // the values other than J (warm-start chains)
+  SourceLocation origin;   // the values key, or the points[i] entry
+  std::string origin_key;  // "values" or "points[i]"
+};
 
 // The node a protocol parameter sets: a family value stays the user's node (and
 // keeps its mark); a derived one is generated.
@@ -67,7 +75,10 @@ struct Assignment {
 class FamilyExpander {
  public:
   FamilyExpander(std::string file, const YAML::Node& root, const ExpansionLimits& limits)
-      : file_(std::move(file)), root_(root), limits_(limits) {}
+      : file_(std::move(file)),
+        base_dir_(std::filesystem::path(file_).parent_path().string()),
+        root_(root),
+        limits_(limits) {}
 
   Family Expand() {
     Family family;
@@ -87,8 +98,11 @@ class FamilyExpander {
     family.protocol = ReadProtocol(root_["protocol"].Scalar());
     family.warm_start = ReadWarmStart();
     ReadAxes(family.protocol);
+    if (root_["points"]) points_ = ReadExtraPoints(file_, root_["points"], axes_);
     ReadOverrides();
     ExpandProduct(family);
+    ExpandPoints(family);
+    if (!points_.empty()) RefuseRepeatedPoints(family.runs);
     AssignIdentities(family);
     return family;
   }
@@ -259,6 +273,12 @@ class FamilyExpander {
                                     overflow ? "more than 2^64" : std::to_string(count), limit.runs,
                                     limit.how_to_raise));
     }
+    const std::size_t points = root_["points"] ? root_["points"].size() : 0;
+    if (points > limit.runs - count) {
+      throw ConfigError(KeyLocation(file_, root_, "points"), "points",
+                        fmt::format("{} points beyond the {} runs of values make {} runs, more than the limit of {} ({})",
+                                    points, count, count + points, limit.runs, limit.how_to_raise));
+    }
   }
 
   // Protocol-fixed keys (friction.model, control.mode) must agree with base.
@@ -273,9 +293,9 @@ class FamilyExpander {
     out.push_back({run_key, YAML::Node(value), protocol_location_, true});
   }
 
-  std::vector<Assignment> ProtocolAssignments(Protocol protocol, const std::map<std::string, const YAML::Node*>& point,
-                                              const std::map<std::string, SourceLocation>& where,
-                                              ControlValues& controls) {
+  std::vector<Assignment> ProtocolAssignments(Protocol protocol, const StatePoint& state, ControlValues& controls) {
+    const std::map<std::string, const YAML::Node*>& point = state.values;
+    const std::map<std::string, SourceLocation>& where = state.where;
     std::vector<Assignment> out;
     auto take = [&](const std::string& parameter, const std::string& run_key) {
       out.push_back({run_key, *point.at(parameter), where.at(parameter), false});
@@ -318,7 +338,7 @@ class FamilyExpander {
         controls.J0 = NumberOf(*point.at("J0"));
         const double J = NumberOf(*point.at("J"));
         if (!(controls.J0 > 0)) {
-          throw ConfigError(where.at("J0"), "values.J0", "must be > 0");
+          throw ConfigError(where.at("J0"), state.key_prefix + "J0", "must be > 0");
         }
         derive("friction.fcl", controls.D * std::pow(J / controls.J0, -controls.alpha), "D");
         break;
@@ -371,47 +391,68 @@ class FamilyExpander {
   }
 
   void ExpandProduct(Family& family) {
-    const std::string base_dir = std::filesystem::path(file_).parent_path().string();
     std::vector<std::size_t> index(axes_.size(), 0);
     // Room for every run up front: growing the vector moved each run (a few hundred
     // bytes of strings and numbers) about once more per run, 3 % of planning.
     std::size_t count = axes_.empty() ? 0 : 1;
     for (const Axis& axis : axes_) count *= axis.values.size();  // CheckLimit bounded the product
-    family.runs.reserve(count);
+    family.runs.reserve(count + points_.size());
     // The schema guarantees at least one axis, each with at least one value.
     while (!axes_.empty()) {
-      std::map<std::string, const YAML::Node*> point;
-      std::map<std::string, SourceLocation> where;
-      std::vector<std::string> label;
-      std::string chain_key;
+      StatePoint state;
+      state.key_prefix = "values.";
+      state.origin = values_location_;
+      state.origin_key = "values";
       for (std::size_t a = 0; a < axes_.size(); ++a) {
         const YAML::Node& v = axes_[a].values[index[a]];
-        point[axes_[a].name] = &v;
-        where[axes_[a].name] = v.Mark().is_null() ? axes_[a].location : At(file_, v);
-        label.push_back(fmt::format("{}={}", axes_[a].name, v.Scalar()));
-        if (axes_[a].name != "J" && axes_[a].name != "control.J") chain_key += label.back() + "\n";
+        state.values[axes_[a].name] = &v;
+        state.where[axes_[a].name] = v.Mark().is_null() ? axes_[a].location : At(file_, v);
+        if (!IsJAxis(axes_[a].name)) state.chain_key += fmt::format("{}={}\n", axes_[a].name, v.Scalar());
       }
-      PlannedRun run;
-      run.family = family.name;
-      run.protocol = family.protocol;
-      run.label = fmt::format("{}", fmt::join(label, " "));
-      run.chain_key = chain_key;
-      run.origin = values_location_;
-      std::vector<Assignment> assignments = ProtocolAssignments(family.protocol, point, where, run.controls);
-      for (const Axis& axis : axes_) {
-        if (axis.name.find('.') != std::string::npos) {
-          assignments.push_back({axis.name, *point.at(axis.name), where.at(axis.name), false});
-        }
-      }
-      ApplyOverrides(point, assignments);
-      RunTreeSource source;
-      source.origin_file = file_;
-      source.base_dir = base_dir;
-      YAML::Node tree = MergedTree(assignments, source);
-      run.resolved = ResolveRunTree(tree, source);
-      FillControls(run.resolved.config, run.controls);
-      family.runs.push_back(std::move(run));
+      family.runs.push_back(PlanRun(family, state));
       if (!Advance(index)) break;
+    }
+  }
+
+  // The run of one state point: protocol keys, run-key values, overrides, over base.
+  PlannedRun PlanRun(const Family& family, const StatePoint& state) {
+    std::vector<std::string> label;
+    for (const Axis& axis : axes_) label.push_back(fmt::format("{}={}", axis.name, state.values.at(axis.name)->Scalar()));
+    PlannedRun run;
+    run.family = family.name;
+    run.protocol = family.protocol;
+    run.label = fmt::format("{}", fmt::join(label, " "));
+    run.chain_key = state.chain_key;
+    run.origin = state.origin;
+    run.origin_key = state.origin_key;
+    std::vector<Assignment> assignments = ProtocolAssignments(family.protocol, state, run.controls);
+    for (const Axis& axis : axes_) {
+      if (axis.name.find('.') != std::string::npos) {
+        assignments.push_back({axis.name, *state.values.at(axis.name), state.where.at(axis.name), false});
+      }
+    }
+    ApplyOverrides(state.values, assignments);
+    RunTreeSource source;
+    source.origin_file = file_;
+    source.base_dir = base_dir_;
+    YAML::Node tree = MergedTree(assignments, source);
+    run.resolved = ResolveRunTree(tree, source);
+    FillControls(run.resolved.config, run.controls);
+    return run;
+  }
+
+  void ExpandPoints(Family& family) {
+    for (const ExtraPoint& point : points_) {
+      StatePoint state;
+      state.key_prefix = point.key + ".";
+      state.origin = point.origin;
+      state.origin_key = point.key;
+      state.chain_key = ChainKeyOf(point, axes_);
+      for (const auto& [name, node] : point.values) {
+        state.values[name] = &node;
+        state.where[name] = At(file_, node);
+      }
+      family.runs.push_back(PlanRun(family, state));
     }
   }
 
@@ -461,10 +502,12 @@ class FamilyExpander {
   }
 
   std::string file_;
+  std::string base_dir_;  // anchors a relative initial.from
   YAML::Node root_;
   ExpansionLimits limits_;
   std::vector<Axis> axes_;
   std::vector<Override> overrides_;
+  std::vector<ExtraPoint> points_;
   SourceLocation protocol_location_;
   SourceLocation values_location_;
 };

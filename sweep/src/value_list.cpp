@@ -19,13 +19,15 @@ double Tidy(double v) {
   return out;
 }
 
-SourceLocation At(const std::string& file, const YAML::Node& node) {
+SourceLocation At(const std::string& file, const YAML::Node& node) { return NodeLocation(file, node); }
+
+}  // namespace
+
+SourceLocation NodeLocation(const std::string& file, const YAML::Node& node) {
   YAML::Mark m = node.Mark();
   if (m.is_null()) return {file, 0, 0};
   return {file, m.line + 1, m.column + 1};
 }
-
-}  // namespace
 
 YAML::Node NumberNode(double v) {
   char buffer[64];

@@ -31,6 +31,9 @@ struct RunLimit {
 Axis ReadAxis(const std::string& file, const std::string& name, const YAML::Node& node, SourceLocation where,
               const RunLimit& limit);
 
+// Where a node sits in file (line and column from 1; 0, 0 for a generated node).
+SourceLocation NodeLocation(const std::string& file, const YAML::Node& node);
+
 // A generated number as a scalar node, rounded to 12 significant digits so a
 // log range prints as 0.001, not 0.0010000000000000002.
 YAML::Node NumberNode(double v);

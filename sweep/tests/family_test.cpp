@@ -1,6 +1,8 @@
 #include "dst/sweep/family.hpp"
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -234,6 +236,144 @@ TEST(FamilyOverrides, BadOverridesNameThePlace) {
   // The value itself is checked as every run key is, with the run's own rules.
   EXPECT_THROW(LoadFamilyFile(dir.Write("d.yaml", head + "overrides:\n  - when: {J: {max: 1.0e-4}}\n    set: {run.integrator: rk4}\n")),
                ConfigError);
+}
+
+}  // namespace
+}  // namespace dst::sweep
+
+namespace dst::sweep {
+namespace {
+
+// points: runs beyond the product of values (docs/workflows.md, "Extra points").
+const std::string kPointsHead = std::string("family: bin\nprotocol: binary\n") + kBase +
+                                "values:\n  J: [1.0e-3, 1.0e-4]\n  frictional_fraction: [0.6, 0.7]\n"
+                                "  system.seed: [1, 2]\n";
+
+// The product first, in its order and with its ids, then the points in file order,
+// labelled as product runs are; a point's id is the one the product gives the same
+// values, however the point spells its numbers.
+TEST(FamilyPoints, ExpandAfterTheProductWithProductIds) {
+  testing::ScratchDir dir;
+  Family plain = LoadFamilyFile(dir.Write("plain.yaml", kPointsHead));
+  Family f = LoadFamilyFile(dir.Write(
+      "f.yaml", kPointsHead + "points:\n  - {J: 1.0e-4, frictional_fraction: 0.7, system.seed: 3}\n"
+                              "  - {J: 1.0e-04, frictional_fraction: 0.70, system.seed: 4}\n"));
+  ASSERT_EQ(plain.runs.size(), 8u);
+  ASSERT_EQ(f.runs.size(), 10u);
+  for (std::size_t k = 0; k < plain.runs.size(); ++k) {
+    EXPECT_EQ(f.runs[k].id, plain.runs[k].id) << f.runs[k].label;
+    EXPECT_EQ(f.runs[k].label, plain.runs[k].label);
+    EXPECT_EQ(f.runs[k].origin_key, "values");
+  }
+  EXPECT_EQ(f.runs[8].label, "J=1.0e-4 frictional_fraction=0.7 system.seed=3");
+  EXPECT_EQ(f.runs[9].label, "J=1.0e-04 frictional_fraction=0.70 system.seed=4");
+  EXPECT_EQ(f.runs[8].origin_key, "points[0]");
+  EXPECT_EQ(f.runs[9].origin_key, "points[1]");
+  EXPECT_EQ(f.runs[8].origin.line, 11);
+  EXPECT_EQ(f.runs[8].resolved.config.system.seed, 3u);
+  EXPECT_EQ(f.runs[9].resolved.config.friction.frictional_fraction, 0.7);
+  EXPECT_EQ(f.runs[9].controls.J, 1e-4);
+  Family seeds = LoadFamilyFile(dir.Write(
+      "seeds.yaml", std::string("family: other\nprotocol: binary\n") + kBase +
+                        "values:\n  frictional_fraction: 0.7\n  system.seed: [3, 4]\n  J: 1.0e-4\n"));
+  ASSERT_EQ(seeds.runs.size(), 2u);
+  EXPECT_EQ(f.runs[8].id, seeds.runs[0].id);
+  EXPECT_EQ(f.runs[9].id, seeds.runs[1].id);
+}
+
+TEST(FamilyPoints, KeysAreExactlyThoseOfValues) {
+  testing::ScratchDir dir;
+  // line 11 is the first point
+  ExpectFamilyError(dir.Write("a.yaml", kPointsHead + "points:\n  - {J: 1.0e-4, frictional_fraction: 0.7}\n"), 11, 5,
+                    "a.yaml:11:5: points[0].system.seed: missing: a point names exactly the keys of values (J, "
+                    "frictional_fraction, system.seed)");
+  ExpectFamilyError(dir.Write("b.yaml", kPointsHead + "points:\n  - {J: 1.0e-4, frictional_fraction: 0.7, system.seed: 3}\n"
+                                                      "  - {J: 1.0e-4, frictional_fraction: 0.7, system.seed: 4, run.strain: 2}\n"),
+                    12, 59, "b.yaml:12:59: points[1].run.strain: not one of this family's values: a point names exactly");
+  ExpectFamilyError(dir.Write("c.yaml", kPointsHead + "points:\n  - {J: 1.0e-4, frictional_fractoin: 0.7, system.seed: 3}\n"),
+                    11, 17, "points[0].frictional_fractoin: not one of this family's values: a point names exactly the "
+                            "keys of values (J, frictional_fraction, system.seed) (did you mean 'frictional_fraction'?)");
+  // A value is checked as the product's are, at the point's line.
+  ExpectFamilyError(dir.Write("d.yaml", kPointsHead + "points:\n  - {J: 1.0e-4, frictional_fraction: 1.5, system.seed: 3}\n"),
+                    11, 38, "d.yaml:11:38: friction.frictional_fraction: 1.5 must be <=");
+  ExpectFamilyError(dir.Write("e.yaml", kPointsHead + "points:\n  - {J: [1.0e-4], frictional_fraction: 0.7, system.seed: 3}\n"),
+                    11, 9, "points[0].J");
+}
+
+TEST(FamilyPoints, ARepeatedRunIsAnErrorNamingBoth) {
+  testing::ScratchDir dir;
+  ExpectFamilyError(dir.Write("a.yaml", kPointsHead + "points:\n  - {J: 1.0e-4, frictional_fraction: 0.7, system.seed: 3}\n"
+                                                      "  - {J: 0.0001, frictional_fraction: 0.6, system.seed: 2}\n"),
+                    12, 5, "a.yaml:12:5: points[1]: 'J=1.0e-4 frictional_fraction=0.6 system.seed=2' (values) and "
+                           "'J=0.0001 frictional_fraction=0.6 system.seed=2' (points[1]) expand to the same run; "
+                           "remove the point");
+  ExpectFamilyError(dir.Write("b.yaml", kPointsHead + "points:\n  - {J: 1.0e-4, frictional_fraction: 0.7, system.seed: 3}\n"
+                                                      "  - {J: 1.0e-4, frictional_fraction: 0.7, system.seed: 3}\n"),
+                    12, 5, "'J=1.0e-4 frictional_fraction=0.7 system.seed=3' (points[0]) and "
+                           "'J=1.0e-4 frictional_fraction=0.7 system.seed=3' (points[1]) expand to the same run; "
+                           "remove the duplicate point");
+  // In a warm-start chain the repeat would get another id (it would start from its
+  // twin): compared by configuration, it is refused all the same.
+  ExpectFamilyError(dir.Write("c.yaml", std::string("warm_start: along J\n") + kPointsHead +
+                                            "points:\n  - {J: 1.0e-4, frictional_fraction: 0.7, system.seed: 1}\n"),
+                    12, 5, "(values) and 'J=1.0e-4 frictional_fraction=0.7 system.seed=1' (points[0]) expand to the same run");
+}
+
+TEST(FamilyPoints, OverridesSelectPointsByValue) {
+  testing::ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write(
+      "f.yaml", kPointsHead + "points:\n  - {J: 1.0e-5, frictional_fraction: 0.7, system.seed: 3}\n"
+                              "  - {J: 1.0e-3, frictional_fraction: 0.7, system.seed: 3}\n"
+                              "overrides:\n  - when: {J: {max: 1.0e-4}, system.seed: {min: 3}}\n"
+                              "    set: {run.integrator: rkc}\n"));
+  ASSERT_EQ(f.runs.size(), 10u);
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(f.runs[k].resolved.config.run.integrator, Integrator::kEuler);
+  EXPECT_EQ(f.runs[8].resolved.config.run.integrator, Integrator::kRkc);  // J 1e-5, seed 3
+  EXPECT_EQ(f.runs[9].resolved.config.run.integrator, Integrator::kEuler);  // J 1e-3: outside
+}
+
+// A point joins the chain of the runs with its values but J (numbers by value);
+// alone in its chain it starts fresh.
+TEST(FamilyPoints, JoinTheWarmStartChainOfTheirOtherValues) {
+  testing::ScratchDir dir;
+  Family f = LoadFamilyFile(dir.Write(
+      "f.yaml", std::string("warm_start: along J descending\n") + kPointsHead +
+                    "points:\n  - {J: 1.0e-5, frictional_fraction: 0.70, system.seed: 1}\n"
+                    "  - {J: 1.0e-4, frictional_fraction: 0.7, system.seed: 3}\n"));
+  ASSERT_EQ(f.runs.size(), 10u);
+  std::map<std::string, const PlannedRun*> by_origin;
+  const PlannedRun* chain_end = nullptr;  // J 1e-4, 0.7, seed 1
+  for (const PlannedRun& r : f.runs) {
+    by_origin[r.origin_key + r.label] = &r;
+    if (r.label == "J=1.0e-4 frictional_fraction=0.7 system.seed=1") chain_end = &r;
+  }
+  ASSERT_NE(chain_end, nullptr);
+  const PlannedRun& lower = *by_origin.at("points[0]J=1.0e-5 frictional_fraction=0.70 system.seed=1");
+  const PlannedRun& alone = *by_origin.at("points[1]J=1.0e-4 frictional_fraction=0.7 system.seed=3");
+  EXPECT_EQ(lower.warm_start_from_id, chain_end->id);
+  EXPECT_EQ(alone.warm_start_from_id, "");
+  EXPECT_EQ(alone.id, RunId(alone.resolved));
+  // The chain's runs above the point keep their ids.
+  Family plain = LoadFamilyFile(dir.Write("plain.yaml", std::string("warm_start: along J descending\n") + kPointsHead));
+  std::set<std::string> plain_ids;
+  for (const PlannedRun& r : plain.runs) plain_ids.insert(r.id);
+  int kept = 0;
+  for (const PlannedRun& r : f.runs) kept += plain_ids.count(r.id);
+  EXPECT_EQ(kept, 8);
+}
+
+TEST(FamilyPoints, CountTowardTheExpansionLimit) {
+  testing::ScratchDir dir;
+  const std::string head = "family: x\nprotocol: const_fcl_pd\nmax_runs: 3\nvalues:\n  fcl: 1\n  J: [0.01, 0.02]\n";
+  EXPECT_EQ(LoadFamilyFile(dir.Write("a.yaml", head + "points:\n  - {fcl: 1, J: 0.03}\n")).runs.size(), 3u);
+  ExpectFamilyError(dir.Write("b.yaml", head + "points:\n  - {fcl: 1, J: 0.03}\n  - {fcl: 1, J: 0.04}\n"), 7, 1,
+                    "b.yaml:7:1: points: 2 points beyond the 2 runs of values make 4 runs, more than the limit of 3 "
+                    "(raise max_runs or pass --max-runs N)");
+  ExpansionLimits limits;
+  limits.command_line_max_runs = 4;
+  EXPECT_EQ(LoadFamilyFile(dir.Write("c.yaml", head + "points:\n  - {fcl: 1, J: 0.03}\n  - {fcl: 1, J: 0.04}\n"), limits)
+                .runs.size(),
+            4u);
 }
 
 }  // namespace

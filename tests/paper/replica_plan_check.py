@@ -3,8 +3,10 @@
 binary table and fit, scripts/replica_plan.py's b_m and b_k errors before any new
 run must equal the two-stage errors the fitter reports (within 2 %), and every pick
 must narrow the intervals. A change to the fitter's weighting or error scaling that
-the planner does not follow fails here.
-    replica_plan_check.py PYTHON SOURCE_DIR"""
+the planner does not follow fails here. The picks as points of the binary family
+(plan.json's points, --points-yaml) are one per pick, at seeds the family does not
+use, and with the block pasted into the family `dst check` accepts it (DST given).
+    replica_plan_check.py PYTHON SOURCE_DIR [DST]"""
 import json
 import os
 import subprocess
@@ -12,13 +14,34 @@ import sys
 import tempfile
 
 python, src = sys.argv[1], sys.argv[2]
+dst = sys.argv[3] if len(sys.argv) > 3 else None
+family_file = os.path.join(src, "workflows", "paper_binary.yaml")
+bad = []
 with tempfile.TemporaryDirectory() as work:
     out = os.path.join(work, "plan.json")
+    block = os.path.join(work, "points.yaml")
     subprocess.run([python, os.path.join(src, "scripts", "replica_plan.py"),
                     "--table", os.path.join(src, "results", "paper_binary", "table.csv"),
                     "--fit", os.path.join(src, "results", "fits", "binary.json"),
-                    "--results", os.path.join(src, "results"), "--budget-hours", "5", "-o", out], check=True)
+                    "--results", os.path.join(src, "results"), "--budget-hours", "5", "-o", out,
+                    "--family", family_file, "--points-yaml", block], check=True)
     plan = json.load(open(out))
+    points = plan.get("points", [])
+    if len(points) != len(plan["picks"]):
+        bad.append(f"{len(points)} points for {len(plan['picks'])} picks")
+    for p, k in zip(points, plan["picks"]):
+        if abs(p["J"] / k["J"] - 1) > 1e-9 or float(k["group"]) != p["frictional_fraction"] or p["system.seed"] < 3:
+            bad.append(f"point {p} for pick at J = {k['J']}, group {k['group']} (seeds 1 and 2 are the family's)")
+    if len({(p["J"], p["frictional_fraction"], p["system.seed"]) for p in points}) != len(points):
+        bad.append("two points are the same run")
+    if dst:
+        # The block pasted into the family: dst accepts it (no point repeats a run).
+        pasted = os.path.join(work, "paper_binary.yaml")
+        with open(pasted, "w") as f:
+            f.write(open(family_file).read() + "\n" + open(block).read())
+        check = subprocess.run([dst, "check", pasted], capture_output=True, text=True)
+        if check.returncode != 0:
+            bad.append(f"dst check of the family with the points block: {check.stderr.strip()}")
     # As the workflow's replica_plan target calls it: inputs, an output folder, and a
     # new J the table already has (1e-3: not a new candidate) beside one it lacks.
     folder = os.path.join(work, "replica_plan")
@@ -27,7 +50,8 @@ with tempfile.TemporaryDirectory() as work:
                     "--input", os.path.join(src, "results", "fits", "binary.json"),
                     "--new-J", "1e-3,1e-7", "--budget-hours", "5"], check=True)
     target_plan = json.load(open(os.path.join(folder, "plan.json")))
-bad = []
+if not str(target_plan.get("points_family", "")).endswith(os.path.join("workflows", "paper_binary.yaml")):
+    bad.append(f"target form: points from {target_plan.get('points_family')}, expected workflows/paper_binary.yaml")
 for q in ("b_m", "b_k"):
     now, fit = plan[q]["err_now"], plan[q]["err_fit"]
     if abs(now / fit - 1) > 0.02:

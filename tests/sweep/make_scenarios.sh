@@ -378,6 +378,31 @@ for r, J in zip(rows, (0.01, 0.04)):
     assert abs(float(r["eta_err"]) - 0.01 / J / math.sqrt(3)) < 1e-9, r
 PY
   ;;
+points)
+  # Extra points (docs/workflows.md, "Extra points"): a seed-3 point at one row of a
+  # two-seed family runs that one run (the product's ids do not move), folds into
+  # that row as a third replica, and is the run a three-seed product makes.
+  write_family rep "[0.01, 0.04]" "[1, 2]"
+  "$DST" make rep.yaml --results res >/dev/null 2>&1 || fail "make failed"
+  expect_calls 4
+  printf 'points:\n  - {fcl: 0.1, J: 0.01, system.seed: 3}\n' >> rep.yaml
+  out=$("$DST" make rep.yaml --results res -n --explain 2>&1) || fail "dry run with a point: $out"
+  expect_in "(rep fcl=0.1 J=0.01 system.seed=3)" "$out"
+  [ "$(grep -c '^would run ' <<<"$out")" -eq 1 ] || fail "a point must add one run, not redo the product:
+$out"
+  "$DST" make rep.yaml --results res >/dev/null 2>&1 || fail "make with a point failed"
+  expect_calls 1
+  python3 - res/rep/table.csv <<'PY' || fail "the point is not a third replica of its row: $(cat res/rep/table.csv)"
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [(r["J"], r["replicas"]) for r in rows] == [("0.01", "3"), ("0.04", "2")], rows
+# fake phi: +0.002 per seed above 1, so seeds 1, 2, 3 average +0.002
+assert abs(float(rows[0]["phi"]) - (0.8 - 0.2 * math.sqrt(0.01) + 0.002)) < 1e-12, rows[0]
+PY
+  write_family rep3 "[0.01]" "[1, 2, 3]"
+  "$DST" make rep3.yaml --results res >/dev/null 2>&1 || fail "make of the three-seed product failed"
+  expect_calls 0
+  ;;
 status_long_name)
   # dst status keeps its columns aligned when a family's name is longer than 24.
   name=a_family_name_of_thirty_chars  # 29 characters

@@ -52,6 +52,7 @@ struct PlannedRun {
   ControlValues controls;
   std::string warm_start_from_id;  // empty: fresh start
   SourceLocation origin;     // where the values that made this run sit
+  std::string origin_key;    // "values" (the product) or "points[i]" (an extra point)
   std::string label;         // "J=0.01 fcl=0.3" for progress lines
   std::string chain_key;     // the values other than J: runs sharing it form a warm-start chain
 };
