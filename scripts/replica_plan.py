@@ -33,8 +33,8 @@ family file (--family FILE; default workflows/<the table's family>.yaml of this
 checkout): the seeds of the family's values count as used at every row (so a row the
 product lacks today does not collide when values grow), those of its points at their
 own row, and several picks of one row get consecutive seeds. J and
-frictional_fraction take the family's own value where they match one (relative
-1e-9), so a point is the same run, and folds into the same table row, as the product
+frictional_fraction take the family's own value where they match one (J within
+relative 1e-9, the fraction at the 6 digits a pick's group has), so a point is the same run, and folds into the same table row, as the product
 would make it. --points-yaml FILE writes them as the family's `points:` block (its
 existing points first), ready to paste (docs/workflows.md, "Extra points").
 """
@@ -288,7 +288,8 @@ def picks_as_points(picks, family):
     points = []
     for pick in picks:
         J = family_value(float(pick["J"]), family["J"])
-        ff = family_value(float(pick["group"]), family["frictional_fraction"])
+        # a pick's group is its fraction at 6 digits (group_key): the family's value of that key
+        ff = next((v for v in family["frictional_fraction"] if group_key(v) == pick["group"]), float(pick["group"]))
         row_seeds = family["seeds"] | used.setdefault((J, ff), set())
         seed = max(row_seeds, default=0) + 1
         used[(J, ff)].add(seed)
@@ -360,8 +361,16 @@ def main():
             "candidates": sorted(candidates, key=lambda c: -c["score_per_cpu_hour"]),
             "picks": picks}
     family_path = args.family or default_family_path(args.table)
+    family = None
     if family_path:
-        family = read_family(family_path)
+        try:
+            family = read_family(family_path)
+        except ValueError as e:
+            if args.family or args.points_yaml:
+                print(f"replica_plan.py: {e}", file=sys.stderr)
+                return 2
+            print(f"replica_plan.py: no points: {e}", file=sys.stderr)  # the default family does not fit
+    if family:
         plan["points_family"] = dstfig.portable_path(family_path)
         plan["points"] = picks_as_points(picks, family)
         if args.points_yaml:

@@ -51,6 +51,13 @@ class SeedAssignment(unittest.TestCase):
         self.assertEqual(p["frictional_fraction"], 0.7)
         self.assertEqual(p["system.seed"], 3)
 
+    def test_a_group_key_of_six_digits_takes_the_familys_fraction(self):
+        with open(self.path, "w") as f:
+            f.write(FAMILY.replace("[0, 0.7, 1]", "[0, 0.333333333333, 1]"))
+        [p] = replica_plan.picks_as_points([pick(0.1, replica_plan.group_key(0.333333333333))],
+                                           replica_plan.read_family(self.path))
+        self.assertEqual(p["frictional_fraction"], 0.333333333333)
+
     def test_a_point_spelt_otherwise_counts_at_its_row(self):
         with open(self.path, "a") as f:
             f.write("  - {J: 1.0e-5, frictional_fraction: 0.70, system.seed: 7}\n")
