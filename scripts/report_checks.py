@@ -10,11 +10,7 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
 import dstfig  # noqa: E402
 from report_common import paper, seeds_per_row, settings_in_use, table_partial, table_run_ids  # noqa: E402
-
-# Keys that differ between physics versions 3 and 4 by construction, not by state point:
-# v3 had control.drained, v4 has run.undrained_settle_time and the rkc keys.
-VERSION_KEYS = (("control", "drained"), ("run", "undrained_settle_time"), ("run", "rkc_stages"),
-                ("run", "rkc_damping"))
+from version_change import state_point_key  # noqa: E402
 
 
 def seed_replica_pulls(w, R):
@@ -80,20 +76,21 @@ def version_change_section(w, R, brief):
     (new - old)/sqrt(err_new^2 + err_old^2); mu's also contains the change of
     estimator (a ratio of means replaced the mean of ratios)."""
     by_version = {}
-    for path in glob.glob(os.path.join(R, "runs", "*", "record.json")):
+    # In id order, as the archive lists them: where a version has two runs of one state point
+    # (made from two warm starts), the last id is the one compared, whichever way it is read.
+    for path in sorted(glob.glob(os.path.join(R, "runs", "*", "record.json"))):
         rec = dstfig.read_json(path)
-        if not rec or rec.get("summary", {}).get("termination") not in ("completed", "target_error_reached"):
-            continue
-        fams = [f for f in rec.get("families", []) if f.startswith("paper_")]
-        if not fams:
-            continue
-        cfg = dstfig.load_yaml(rec["resolved_yaml"])
-        if cfg["control"]["mode"] != "pressure":
-            continue
-        for section, key in VERSION_KEYS:
-            cfg.get(section, {}).pop(key, None)
-        cfg.pop("initial", None)
-        by_version.setdefault(rec.get("physics_version"), {})[json.dumps(cfg, sort_keys=True)] = (fams[0], cfg, rec)
+        point = state_point_key(rec)
+        if point:
+            fam, cfg, key = point
+            by_version.setdefault(rec.get("physics_version"), {})[key] = (fam, cfg, rec)
+    # Once the old records are removed (docs/workflows.md, "Changing the physics version"),
+    # their summaries come from the file scripts/version_change.py wrote before.
+    archive = dstfig.read_json(os.path.join(R, "version_change", "v3_to_v4.json"))
+    if archive and not by_version.get(3):
+        for row in archive["old_summaries"]:
+            by_version.setdefault(3, {})[row["key"]] = (row["family"], json.loads(row["key"]),
+                                                        {"id": row["id"], "summary": row["summary"]})
     new, old = by_version.get(4, {}), by_version.get(3, {})
     w("## Physics version 4: the undrained measured shear, against version 3\n")
     if not new:
@@ -137,8 +134,37 @@ def version_change_section(w, R, brief):
         if v:
             parts.append(f"{q} median pull {statistics.median(v):+.1f} (RMS {math.sqrt(sum(x * x for x in v) / len(v)):.1f}, {len(v)} points)")
     w("Over these points: " + "; ".join(parts) + ".\n")
+    if archive and archive.get("binary_fit"):
+        version_change_binary_fit(w, archive)
     brief.append(f"**Physics version 4:** {len(new)} undrained runs committed, {len(pairs)} compared with version 3 "
                  "(see Physics version 4).")
+
+
+def version_change_binary_fit(w, archive):
+    """The b exponents of the old and the new paper_binary table, fitted alike by today's
+    fitter on the old table's J range (scripts/version_change.py)."""
+    bf = archive["binary_fit"]
+
+    def cell(fit, key):
+        b = fit["two_stage"][key]
+        if b.get("determined") is False:
+            return "not determined"
+        prof = b.get("profile_95") or {}
+        low, high = prof.get("low"), prof.get("high")
+        ends = (", 95 % [" + ("–∞" if low is None else f"{low:.2f}") + ", "
+                + ("∞" if high is None else f"{high:.2f}") + "]") if prof else ""
+        return f"{b['value']:.2f} ± {b['err']:.2g}{ends}"
+    w(f"What the change did to the b exponents: the version-3 paper_binary table (`{bf['old_table']}`, "
+      f"{bf['old']['rows']} rows) and today's ({bf['new']['rows']} rows), both fitted by today's fitter "
+      f"({bf['new']['fitter_git_describe']}) on J ≥ {bf['min_J']:g}, the range the version-3 table had "
+      f"(`{archive['command']}`):\n")
+    w("| b (two-stage, the paper's estimator) | version 3 | version 4 | paper |\n|---|---|---|---|")
+    for key, paper_b in paper.B_EXPONENTS.items():
+        w(f"| {key} | {cell(bf['old'], key)} | {cell(bf['new'], key)} | {paper_b:g} |")
+    w(f"| joint fit (b_phic, b_k, b_m; reduced χ²) | "
+      + " | ".join(", ".join(f"{(fit['joint'][k] or {}).get('value', float('nan')):.2f}" for k in paper.B_EXPONENTS)
+                   + f"; {fit['joint_reduced_chi2']:.3g}" for fit in (bf["old"], bf["new"])) + " | |")
+    w("")
 
 
 def replica_plan_section(w, R):

@@ -47,6 +47,12 @@ add_test(NAME paper.replica_plan_points
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/replica_plan_points_test.py)
 set_tests_properties(paper.replica_plan_points PROPERTIES LABELS unit TIMEOUT 60
                      ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures:${CMAKE_SOURCE_DIR}/scripts")
+# The physics-version comparison of the report survives the removal of the old records
+# (scripts/version_change.py archives their summaries first).
+add_test(NAME paper.version_change_archive
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/version_change_test.py)
+set_tests_properties(paper.version_change_archive PROPERTIES LABELS unit TIMEOUT 120
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures:${CMAKE_SOURCE_DIR}/scripts")
 # The band sigma_yy averages to P in every committed pressure-controlled v4 run.
 add_test(NAME reliability.pressure_balance
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reliability/pressure_balance.py ${CMAKE_SOURCE_DIR}/results)
