@@ -76,30 +76,38 @@ def version_change_section(w, R, brief):
     (new - old)/sqrt(err_new^2 + err_old^2); mu's also contains the change of
     estimator (a ratio of means replaced the mean of ratios)."""
     by_version = {}
-    # In id order, as the archive lists them: where a version has two runs of one state point
-    # (made from two warm starts), the last id is the one compared, whichever way it is read.
-    for path in sorted(glob.glob(os.path.join(R, "runs", "*", "record.json"))):
+    # Paired within a family: a state point two families share (clm_pd and clm_gd, say) is
+    # run once per family, warm-started along each family's own chain; a run that belongs to
+    # two families (binary and state_variable_binary) is paired once, under the first.
+    for path in glob.glob(os.path.join(R, "runs", "*", "record.json")):
         rec = dstfig.read_json(path)
         point = state_point_key(rec)
         if point:
-            fam, cfg, key = point
-            by_version.setdefault(rec.get("physics_version"), {})[key] = (fam, cfg, rec)
+            fams, cfg, key = point
+            for fam in fams:  # shown under the run's first paper family
+                by_version.setdefault(rec.get("physics_version"), {})[(fam, key)] = (fams[0], cfg, rec)
     # Once the old records are removed (docs/workflows.md, "Changing the physics version"),
     # their summaries come from the file scripts/version_change.py wrote before.
     archive = dstfig.read_json(os.path.join(R, "version_change", "v3_to_v4.json"))
     if archive and not by_version.get(3):
         for row in archive["old_summaries"]:
-            by_version.setdefault(3, {})[row["key"]] = (row["family"], json.loads(row["key"]),
-                                                        {"id": row["id"], "summary": row["summary"]})
+            for fam in row["families"]:
+                by_version.setdefault(3, {})[(fam, row["key"])] = (
+                    row["families"][0], json.loads(row["key"]), {"id": row["id"], "summary": row["summary"]})
     new, old = by_version.get(4, {}), by_version.get(3, {})
     w("## Physics version 4: the undrained measured shear, against version 3\n")
     if not new:
         w("No run of physics version 4 is committed yet.\n")
         return
-    pairs = [(new[k], old[k]) for k in sorted(new) if k in old]
+    pairs, paired = [], set()
+    for k in sorted(new):
+        if k in old and (new[k][2]["id"], old[k][2]["id"]) not in paired:
+            paired.add((new[k][2]["id"], old[k][2]["id"]))
+            pairs.append((new[k], old[k]))
+    new_runs = {rec["id"] for _, _, rec in new.values()}
     undrained = sorted({dstfig.load_yaml(rec["resolved_yaml"])["run"].get("undrained_settle_time")
                         for _, _, rec in new.values()} - {None})
-    w(f"{len(new)} pressure-controlled paper runs of version 4 are committed so far, {len(pairs)} of them "
+    w(f"{len(new_runs)} pressure-controlled paper runs of version 4 are committed so far, {len(pairs)} of them "
       "at a state point with a version-3 run. Version 4 shears the measured run undrained (the paper's "
       "model: the fluid does not follow the moving wall), settles undrained "
       f"{' or '.join(f'{t:g}' for t in undrained)} η0/P first (`run.undrained_settle_time`), and reports "
@@ -111,7 +119,9 @@ def version_change_section(w, R, brief):
       "μ old → new (pull) | χ_f old → new (pull) |\n|---|---|---|---|---|---|---|---|---|")
     pulls = {q: [] for q in ("phi", "eta", "mu", "chi_f")}
     for (fam, cfg, a), (_, _, b) in sorted(pairs, key=lambda p: (p[0][0], p[0][1]["friction"]["model"],
-                                                                -p[0][1]["control"]["J"], p[0][1]["system"]["seed"])):
+                                                                -p[0][1]["control"]["J"], p[0][1]["system"]["seed"],
+                                                                p[0][1]["friction"]["frictional_fraction"],
+                                                                p[0][1]["friction"]["fcl"])):
         sa, sb = a["summary"], b["summary"]
         model = cfg["friction"]["model"]
         param = (cfg["friction"]["frictional_fraction"] if model == "binary"
@@ -136,7 +146,7 @@ def version_change_section(w, R, brief):
     w("Over these points: " + "; ".join(parts) + ".\n")
     if archive and archive.get("binary_fit"):
         version_change_binary_fit(w, archive)
-    brief.append(f"**Physics version 4:** {len(new)} undrained runs committed, {len(pairs)} compared with version 3 "
+    brief.append(f"**Physics version 4:** {len(new_runs)} undrained runs committed, {len(pairs)} compared with version 3 "
                  "(see Physics version 4).")
 
 

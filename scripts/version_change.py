@@ -7,7 +7,7 @@ new run with the old run of the same state point and seed, so it needs the old
 summaries. This script reads them, from the results folder or from a commit that
 still has them, and writes results/version_change/v<old>_to_v<new>.json:
 
-- `old_summaries`: per old pressure-controlled paper run, its family, its resolved
+- `old_summaries`: per old pressure-controlled paper run, its paper families, its resolved
   config without the keys that differ between the versions by construction, and the
   summary values the section compares (phi, eta, mu, chi_f with their errors);
 - `binary_fit`: the binary fit (`dst fit binary`, today's fitter) of the old
@@ -41,9 +41,11 @@ DONE = ("completed", "target_error_reached")
 
 
 def state_point_key(rec):
-    """(family, config, key) of a finished pressure-controlled paper run, else None. The key is
-    the resolved config without the version's own keys and without the warm start, as JSON: two
-    records with one key are the same run made at two physics versions."""
+    """(paper families, config, key) of a finished pressure-controlled paper run, else None. The
+    key is the resolved config without the version's own keys and without the warm start, as
+    JSON: two records of one family with one key are the same run made at two physics versions
+    (a state point two families share, e.g. clm_pd and clm_gd, is run once per family,
+    warm-started along each family's chain)."""
     if not rec or rec.get("summary", {}).get("termination") not in DONE:
         return None
     fams = [f for f in rec.get("families", []) if f.startswith("paper_")]
@@ -55,7 +57,7 @@ def state_point_key(rec):
     for section, key in VERSION_KEYS:
         cfg.get(section, {}).pop(key, None)
     cfg.pop("initial", None)
-    return fams[0], cfg, json.dumps(cfg, sort_keys=True)
+    return fams, cfg, json.dumps(cfg, sort_keys=True)
 
 
 def compared_summary(summary):
@@ -94,8 +96,8 @@ def old_summaries(records, old_version):
             continue
         point = state_point_key(rec)
         if point:
-            fam, _, key = point
-            rows.append({"id": rec["id"], "family": fam, "key": key, "summary": compared_summary(rec["summary"])})
+            fams, _, key = point
+            rows.append({"id": rec["id"], "families": fams, "key": key, "summary": compared_summary(rec["summary"])})
     return sorted(rows, key=lambda r: r["id"])
 
 

@@ -4,7 +4,7 @@
 archived from the results folder or from a git commit that still holds them, give the
 report's section line for line what the records gave; runs that are not
 pressure-controlled paper runs, or not finished, are not archived; two old runs of one
-state point resolve to the same one either way."""
+state point, one per family sharing it, are each paired within their family."""
 import json
 import os
 import shutil
@@ -56,12 +56,13 @@ class VersionChangeArchive(unittest.TestCase):
         self.repo = self.dir.name
         self.results = os.path.join(self.repo, "results")
         old = [record("a1", 0.01, 1, 3, 0.70), record("a2", 0.001, 1, 3, 0.75),
-               # a second old run of a1's state point, from another warm start: the later id counts
-               record("a3", 0.01, 1, 3, 0.71, warm_from="elsewhere"),
+               # a1's state point in a second family, warm-started along that family's chain
+               record("a3", 0.01, 1, 3, 0.71, warm_from="elsewhere", family="paper_clm_gd"),
                record("a4", 0.01, 2, 3, 0.72, termination="failed"),
                record("a5", 0.01, 3, 3, 0.72, mode="volume"),
                record("a6", 0.01, 4, 3, 0.72, family="accuracy_rkc")]
-        new = [record("b1", 0.01, 1, 4, 0.705), record("b2", 0.001, 1, 4, 0.748), record("b3", 0.0001, 1, 4, 0.8)]
+        new = [record("b1", 0.01, 1, 4, 0.705), record("b2", 0.001, 1, 4, 0.748), record("b3", 0.0001, 1, 4, 0.8),
+               record("b4", 0.01, 1, 4, 0.715, warm_from="b9", family="paper_clm_gd")]
         for rec in old + new:
             write(self.results, rec)
 
@@ -92,9 +93,10 @@ class VersionChangeArchive(unittest.TestCase):
         self.remove_old_records()
         after = section(self.results)
         self.assertEqual(before, after)
-        table = [line for line in after[0] if line.startswith("| paper_clm_pd")]
-        self.assertEqual(len(table), 2)  # b3 has no old run
-        self.assertTrue(any("0.7100 → 0.7050" in line for line in table), table)  # a3, not a1
+        table = [line for line in after[0] if line.startswith("| paper_clm")]
+        self.assertEqual(len(table), 3, table)  # b3 has no old run
+        self.assertTrue(any(line.startswith("| paper_clm_pd") and "0.7000 → 0.7050" in line for line in table), table)
+        self.assertTrue(any(line.startswith("| paper_clm_gd") and "0.7100 → 0.7150" in line for line in table), table)
 
     def test_archive_from_a_commit_equals_the_one_from_the_folder(self):
         from_folder = self.archive()
