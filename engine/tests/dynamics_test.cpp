@@ -62,8 +62,8 @@ TEST(TwoDisks, OverlapRelaxesAtRateSetByStiffnessAndDrags) {
               0.0, 1e-9);  // positions near x = 500 carry ~1e-13 rounding
 }
 
-SystemState RandomSheared(FrictionModel model, std::uint64_t seed) {
-  RunConfig c = testing::SmallPressureRun(1e-2, 120, 12.0);
+SystemState RandomSheared(FrictionModel model, std::uint64_t seed, int n = 120, double lx = 12.0) {
+  RunConfig c = testing::SmallPressureRun(1e-2, n, lx);
   c.friction.model = model;
   c.friction.frictional_fraction = 0.5;
   c.system.seed = seed;
@@ -161,6 +161,52 @@ TEST_P(FusedVsStored, BitwiseSameForcesHistoryAndStats) {
     AdvanceEuler(fused, mp, fp.dt);
     AdvanceEuler(stored, mp, fp.dt);
   }
+  EXPECT_GT(touching, fused.n_free / 2);
+}
+
+// The same over a pair list of many of the force pass's blocks (dynamics.cpp), with
+// rkc's normals stored: the fused one-thread kernel, the storing one, and the
+// storing one on two threads (each range blocked on its own) give the same bits.
+TEST_P(FusedVsStored, SameBitsOverManyBlocksForEveryThreadCount) {
+  SystemState fused = RandomSheared(GetParam(), 9, 2048, 12.0 * 2048.0 / 120.0);
+  SystemState stored = fused, threaded = fused;
+  auto [fp, mp] = ShearedStepping(GetParam(), fused);
+  fp.store_normals = true;
+  ForceParams light = fp, two = fp;
+  light.keep_pair_forces = false;
+  two.threads = 2;
+  NeighborList list_f(0.3), list_s(0.3), list_t(0.3);
+  long touching = 0;
+  for (int step = 0; step < 20; ++step) {
+    if (list_f.NeedsRebuild(fused)) list_f.Build(fused);
+    if (list_s.NeedsRebuild(stored)) list_s.Build(stored);
+    if (list_t.NeedsRebuild(threaded)) list_t.Build(threaded);
+    const ForceStats a = ComputeContactForces(fused, list_f, light);
+    const ForceStats b = ComputeContactForces(stored, list_s, fp);
+    const ForceStats t = ComputeContactForces(threaded, list_t, two);
+    for (const ForceStats* other : {&b, &t}) {
+      ASSERT_EQ(a.max_rel_overlap, other->max_rel_overlap) << "step " << step;
+      ASSERT_EQ(a.sum_overlap, other->sum_overlap) << "step " << step;
+      ASSERT_EQ(a.touching, other->touching) << "step " << step;
+    }
+    touching = a.touching;
+    for (const NeighborList* other : {&list_s, &list_t}) {
+      ASSERT_EQ(list_f.xi_x, other->xi_x) << "step " << step;
+      ASSERT_EQ(list_f.xi_y, other->xi_y) << "step " << step;
+      ASSERT_EQ(list_f.normal_x, other->normal_x) << "step " << step;
+      ASSERT_EQ(list_f.normal_y, other->normal_y) << "step " << step;
+    }
+    for (const SystemState* other : {&stored, &threaded})
+      for (int k = 0; k < fused.total(); ++k) {
+        ASSERT_EQ(fused.p.fx[k], other->p.fx[k]) << "step " << step << " particle " << k;
+        ASSERT_EQ(fused.p.fy[k], other->p.fy[k]) << "step " << step << " particle " << k;
+        ASSERT_EQ(fused.p.torque[k], other->p.torque[k]) << "step " << step << " particle " << k;
+      }
+    AdvanceEuler(fused, mp, fp.dt);
+    AdvanceEuler(stored, mp, fp.dt);
+    AdvanceEuler(threaded, mp, fp.dt);
+  }
+  EXPECT_GT(list_f.size(), 4u * 512u);  // several of the kernel's blocks of pairs
   EXPECT_GT(touching, fused.n_free / 2);
 }
 

@@ -154,6 +154,42 @@ TEST(Simulation, SummaryEqualsTheOneCapturedBeforeTheSplit) {
                          0x1.396eb8ce32f80p-7, 0x1.f6a34f2634357p-4, 408, 40});
 }
 
+// Enough disks that the pair list spans many of the force pass's pair blocks and
+// the Euler move many disk blocks (dynamics.cpp), and a re-sort (>= kSortDisksFromN):
+// Tiny()'s height in a cell 17x wider, for a short run.
+RunConfig SeveralBlocks() {
+  RunConfig c = Tiny();
+  c.system.n = 2048;
+  c.system.lx = 12.0 * 2048.0 / 120.0;
+  c.run.strain = 0.1;
+  c.run.settle_strain = 0.02;
+  c.run.settle_time = 20.0;
+  c.run.transient = 0.02;
+  c.run.sample_every = 0.01;
+  return c;
+}
+
+// Captured at 5fed925, before the force pass ran over blocks of pairs and the
+// Euler move over blocks of disks (from this test, with the kernel as it was): the
+// blocks keep every disk's force summed in list order, so not one bit may change.
+// One thread: the fused kernel on most steps, the storing one on the sample steps
+// (FusedVsStored.SameBitsOverManyBlocksForEveryThreadCount covers two threads).
+TEST(Simulation, SummaryOfSeveralBlocksEqualsTheOneCapturedBeforeTheBlocks) {
+  RunConfig c = SeveralBlocks();
+  const CapturedSummary euler{0x1.73e029d0ed8b9p-1, 0x1.624758345d83ep-11, 0x1.131e71c17f44ap+7, 0x1.a0db784eb1081p-1,
+                              0x1.3d19f08d97df7p-1, 0x1.fb41772eeff3fp-1,  0x1.fff790b9c739cp-1, 0x1.4303c0d67d3ap+1,
+                              0x1.1c4c0ada4df7fp+2, 0x1.6026f801ea954p+1,  0x1.999b140fd142p-4,  0x1.48b7444448d8ap-6,
+                              0x1.e385570967f3fp-6, 0x1.01d0fe53ac964p-8,  1271, 8};
+  const CapturedSummary rkc{0x1.73d8493393188p-1, 0x1.5a5304e7856b2p-11, 0x1.13a1d06e24f2cp+7, 0x1.5cd17ae6a772p-1,
+                            0x1.3c587011bf7e2p-1, 0x1.fb22cc4bd0f45p-1,  0x1.fff78768b9edcp-1, 0x1.42e0cfa77872bp+1,
+                            0x1.1d820487595cdp+2, 0x1.60cf1f454e038p+1,  0x1.9a9fea1d95214p-4, 0x1.688c69a995acfp-6,
+                            0x1.e65ac3094aec1p-6, 0x1.f4c30487fa8cap-4,  41, 8};
+  ExpectCapturedSummary("euler", RunFresh(c, "blocks_euler"), euler);
+  c.run.integrator = Integrator::kRkc;
+  c.run.rkc_stages = 8;
+  ExpectCapturedSummary("rkc", RunFresh(c, "blocks_rkc"), rkc);
+}
+
 TEST(Simulation, BitwiseSameResultForEveryThreadCount) {
   // The pair pass splits across threads without races and the scatter runs in list
   // order, so the thread count cannot change a single bit.
