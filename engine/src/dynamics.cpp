@@ -43,13 +43,22 @@ struct PairSums {
   long gathered = 0;  // pairs pass 1 found touching (NeighborList::touch_count)
 };
 
-// Pass 1 of the pair kernel: which pairs touch. About a third of the list does not,
-// in no pattern a branch predictor can follow, so instead of branching on each pair
-// the touching ones are gathered (index and geometry, without a branch: the slot is
+// Pairs per block of the force pass. Pass 1 gathers one block's touching pairs into
+// scratch and pass 2 applies the force law to them before the next block starts, so
+// the scratch (three doubles a pair: 12 KB) and the block's list entries and springs,
+// which both passes read, are still in L1 (48 KB a core here) when pass 2 reads
+// them. Over the whole list at once, the scratch alone was ~1 MB at 16 384 disks,
+// a core's whole L2. Each disk's force is still summed in list order.
+constexpr long kPairBlock = 512;
+
+// Pass 1 of the pair kernel over the pairs [begin, end): which pairs touch. About a
+// third of the list does not, in no pattern a branch predictor can follow, so
+// instead of branching on each pair the touching ones are gathered (the list index
+// into touch_k, the geometry into the block's scratch, without a branch: the slot is
 // written always and kept only when the pair touches) and PairKernel runs over them
 // alone. Pairs apart get no force and no memory here. Returns how many touch.
 template <bool kStore, bool kNormals>
-DST_SCALAR_KERNEL long GatherTouchingPairs(long n_pairs, const KernelConstants c, const int* __restrict pi,
+DST_SCALAR_KERNEL long GatherTouchingPairs(long begin, long end, const KernelConstants c, const int* __restrict pi,
                                            const int* __restrict pj, const double* __restrict px,
                                            const double* __restrict py, const double* __restrict prad,
                                            double* __restrict hx, double* __restrict hy, double* __restrict ofx,
@@ -60,7 +69,7 @@ DST_SCALAR_KERNEL long GatherTouchingPairs(long n_pairs, const KernelConstants c
                                            double* __restrict touch_dy, double* __restrict touch_r2) {
   const double lx = c.lx, inv_lx = c.inv_lx;
   long n_touching = 0;
-  for (long k = 0; k < n_pairs; ++k) {
+  for (long k = begin; k < end; ++k) {
     const int i = pi[k], j = pj[k];
     double dx = px[j] - px[i];
     dx -= lx * std::nearbyint(dx * inv_lx);
@@ -105,88 +114,94 @@ DST_SCALAR_KERNEL PairSums PairKernel(long n_pairs, const KernelConstants c, con
                 double* __restrict ofn, double* __restrict omu, double* __restrict obx,
                 double* __restrict oby, double* __restrict orel, double* __restrict sfx,
                 double* __restrict sfy, double* __restrict storque, double* __restrict onx,
-                double* __restrict ony, int* __restrict touch_k, double* __restrict touch_dx,
-                double* __restrict touch_dy, double* __restrict touch_r2) {
+                double* __restrict ony, int* __restrict touch_k) {
   const double kn = c.kn, kt = c.kt, inv_kt = c.inv_kt, dt = c.dt;
   PairSums sums;
-  const long n_touching =
-      GatherTouchingPairs<kStore, kNormals>(n_pairs, c, pi, pj, px, py, prad, hx, hy, ofx, ofy, ocross, ofn, omu,
-                                            obx, oby, orel, onx, ony, touch_k, touch_dx, touch_dy, touch_r2);
-  sums.gathered = n_touching;
-  // Pass 2: the touching pairs, in list order, so each disk's force is summed in
-  // the same order as a single pass over the list would: every bit is the same.
-  for (long q = 0; q < n_touching; ++q) {
-    const long k = touch_k[q];
-    const int i = pi[k], j = pj[k];
-    const double dx = touch_dx[q], dy = touch_dy[q], r2 = touch_r2[q];
-    const double ri = prad[i], rj = prad[j];
-    const double reach = ri + rj;
-    const double r = std::sqrt(r2);
-    const double inv_r = 1.0 / r;
-    const double nx = dx * inv_r, ny = dy * inv_r;  // unit normal from i to j
-    if constexpr (kNormals) {
-      onx[k] = nx;
-      ony[k] = ny;
-    }
-    const double overlap = reach - r;
-    const double fn = kn * overlap;  // contact::NormalForce
-    const double mu_ij = rule(fn, pmu[i], pmu[j]);
-    // Velocity of i's contact point relative to j's (omega x r in 2D: omega (-r_y, r_x)).
-    const double vrx = (pvx[i] - pom[i] * ri * ny) - (pvx[j] + pom[j] * rj * ny);
-    const double vry = (pvy[i] + pom[i] * ri * nx) - (pvy[j] - pom[j] * rj * nx);
-    const double vn = vrx * nx + vry * ny;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny;
-    // contact::TangentialSpring: (a) rotate the spring into the tangent keeping |xi|.
-    // In 2D the tangent is t = (-ny, nx), so the projection of xi onto it, rescaled
-    // to |xi|, is sign(xi . t) |xi| t: one square root and no division, where the
-    // readable form (project, then scale by sqrt(|xi|^2 / |xi_t|^2)) needs both on
-    // the critical path (the divider was ~25 % of this loop, perf annotate). Equal
-    // up to rounding; FastVsReference holds the two together.
-    const double ox = hx[k], oy = hy[k];
-    const double along_t = oy * nx - ox * ny;
-    const double len = std::sqrt(ox * ox + oy * oy);
-    const double signed_len = along_t > 0.0 ? len : along_t < 0.0 ? -len : 0.0;
-    // (b) integrate the tangential velocity,
-    double xi_x = -signed_len * ny + vtx * dt;
-    double xi_y = signed_len * nx + vty * dt;
-    // (c) cap at mu f_n (slip rescales the spring); frictional only while mu_ij > 0.
-    const bool frictional = (mu_ij > 0.0) & (kt > 0.0);  // no short-circuit: no branch
-    double ftx = -kt * xi_x, fty = -kt * xi_y;
-    const double ft2 = ftx * ftx + fty * fty;
-    const double cap = mu_ij * fn;
-    const bool slides = ft2 > cap * cap;
-    const double slip = slides ? cap / std::sqrt(ft2) : 1.0;
-    ftx *= slip;
-    fty *= slip;
-    xi_x = slides ? -ftx * inv_kt : xi_x;
-    xi_y = slides ? -fty * inv_kt : xi_y;
-    ftx = frictional ? ftx : 0.0;
-    fty = frictional ? fty : 0.0;
-    hx[k] = frictional ? xi_x : 0.0;  // frictionless or apart: no memory
-    hy[k] = frictional ? xi_y : 0.0;
-    const double fx = -fn * nx + ftx;
-    const double fy = -fn * ny + fty;
-    const double cross = nx * fty - ny * ftx;
-    const double rel = overlap / reach;
-    if constexpr (kStore) {
-      ofx[k] = fx;
-      ofy[k] = fy;
-      ocross[k] = cross;
-      ofn[k] = fn;
-      omu[k] = mu_ij;
-      obx[k] = dx;
-      oby[k] = dy;
-      orel[k] = rel;
-    } else {
-      sfx[i] += fx;
-      sfy[i] += fy;
-      sfx[j] -= fx;
-      sfy[j] -= fy;
-      storque[i] += ri * cross;
-      storque[j] += rj * cross;
-      sums.max_rel = std::max(sums.max_rel, rel);
-      sums.sum_fn += fn;
-      sums.touching += fn > 0.0 ? 1 : 0;
+  // The geometry of one block's touching pairs; their list indices go to touch_k,
+  // which keeps all of them in list order for rkc's spring-rate pass.
+  double block_dx[kPairBlock], block_dy[kPairBlock], block_r2[kPairBlock];
+  for (long begin = 0; begin < n_pairs; begin += kPairBlock) {
+    int* const block_k = touch_k + sums.gathered;
+    const long n_touching = GatherTouchingPairs<kStore, kNormals>(
+        begin, std::min(n_pairs, begin + kPairBlock), c, pi, pj, px, py, prad, hx, hy, ofx, ofy, ocross, ofn, omu,
+        obx, oby, orel, onx, ony, block_k, block_dx, block_dy, block_r2);
+    sums.gathered += n_touching;
+    // Pass 2: the block's touching pairs, in list order, block after block, so each
+    // disk's force is summed in the same order as a single pass over the list would:
+    // every bit is the same.
+    for (long q = 0; q < n_touching; ++q) {
+      const long k = block_k[q];
+      const int i = pi[k], j = pj[k];
+      const double dx = block_dx[q], dy = block_dy[q], r2 = block_r2[q];
+      const double ri = prad[i], rj = prad[j];
+      const double reach = ri + rj;
+      const double r = std::sqrt(r2);
+      const double inv_r = 1.0 / r;
+      const double nx = dx * inv_r, ny = dy * inv_r;  // unit normal from i to j
+      if constexpr (kNormals) {
+        onx[k] = nx;
+        ony[k] = ny;
+      }
+      const double overlap = reach - r;
+      const double fn = kn * overlap;  // contact::NormalForce
+      const double mu_ij = rule(fn, pmu[i], pmu[j]);
+      // Velocity of i's contact point relative to j's (omega x r in 2D: omega (-r_y, r_x)).
+      const double vrx = (pvx[i] - pom[i] * ri * ny) - (pvx[j] + pom[j] * rj * ny);
+      const double vry = (pvy[i] + pom[i] * ri * nx) - (pvy[j] - pom[j] * rj * nx);
+      const double vn = vrx * nx + vry * ny;
+      const double vtx = vrx - vn * nx, vty = vry - vn * ny;
+      // contact::TangentialSpring: (a) rotate the spring into the tangent keeping |xi|.
+      // In 2D the tangent is t = (-ny, nx), so the projection of xi onto it, rescaled
+      // to |xi|, is sign(xi . t) |xi| t: one square root and no division, where the
+      // readable form (project, then scale by sqrt(|xi|^2 / |xi_t|^2)) needs both on
+      // the critical path (the divider was ~25 % of this loop, perf annotate). Equal
+      // up to rounding; FastVsReference holds the two together.
+      const double ox = hx[k], oy = hy[k];
+      const double along_t = oy * nx - ox * ny;
+      const double len = std::sqrt(ox * ox + oy * oy);
+      const double signed_len = along_t > 0.0 ? len : along_t < 0.0 ? -len : 0.0;
+      // (b) integrate the tangential velocity,
+      double xi_x = -signed_len * ny + vtx * dt;
+      double xi_y = signed_len * nx + vty * dt;
+      // (c) cap at mu f_n (slip rescales the spring); frictional only while mu_ij > 0.
+      const bool frictional = (mu_ij > 0.0) & (kt > 0.0);  // no short-circuit: no branch
+      double ftx = -kt * xi_x, fty = -kt * xi_y;
+      const double ft2 = ftx * ftx + fty * fty;
+      const double cap = mu_ij * fn;
+      const bool slides = ft2 > cap * cap;
+      const double slip = slides ? cap / std::sqrt(ft2) : 1.0;
+      ftx *= slip;
+      fty *= slip;
+      xi_x = slides ? -ftx * inv_kt : xi_x;
+      xi_y = slides ? -fty * inv_kt : xi_y;
+      ftx = frictional ? ftx : 0.0;
+      fty = frictional ? fty : 0.0;
+      hx[k] = frictional ? xi_x : 0.0;  // frictionless or apart: no memory
+      hy[k] = frictional ? xi_y : 0.0;
+      const double fx = -fn * nx + ftx;
+      const double fy = -fn * ny + fty;
+      const double cross = nx * fty - ny * ftx;
+      const double rel = overlap / reach;
+      if constexpr (kStore) {
+        ofx[k] = fx;
+        ofy[k] = fy;
+        ocross[k] = cross;
+        ofn[k] = fn;
+        omu[k] = mu_ij;
+        obx[k] = dx;
+        oby[k] = dy;
+        orel[k] = rel;
+      } else {
+        sfx[i] += fx;
+        sfy[i] += fy;
+        sfx[j] -= fx;
+        sfy[j] -= fy;
+        storque[i] += ri * cross;
+        storque[j] += rj * cross;
+        sums.max_rel = std::max(sums.max_rel, rel);
+        sums.sum_fn += fn;
+        sums.touching += fn > 0.0 ? 1 : 0;
+      }
     }
   }
   return sums;
@@ -223,9 +238,6 @@ PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, con
                           fp.threads};
   const long n = static_cast<long>(list.size());
   list.touch_k.resize(list.size());
-  list.touch_dx.resize(list.size());
-  list.touch_dy.resize(list.size());
-  list.touch_r2.resize(list.size());
   if (fp.store_normals) {
     list.normal_x.resize(list.size());
     list.normal_y.resize(list.size());
@@ -236,7 +248,7 @@ PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, con
                     p.vy.data(), p.omega.data(), p.radius.data(), p.mu.data(), list.xi_x.data(),
                     list.xi_y.data(), nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
                     p.fx.data(), p.fy.data(), p.torque.data(), list.normal_x.data(), list.normal_y.data(),
-                    list.touch_k.data(), list.touch_dx.data(), list.touch_dy.data(), list.touch_r2.data());
+                    list.touch_k.data());
     };
     const PairSums sums =
         fp.store_normals ? fused(PairKernel<Rule, false, true>) : fused(PairKernel<Rule, false, false>);
@@ -254,8 +266,7 @@ PairSums PairPass(SystemState& s, NeighborList& list, const ForceParams& fp, con
                            o.cross.data() + begin, o.fn.data() + begin, o.mu.data() + begin,
                            o.bx.data() + begin, o.by.data() + begin, o.rel_overlap.data() + begin,
                            nullptr, nullptr, nullptr, fp.store_normals ? list.normal_x.data() + begin : nullptr,
-                           fp.store_normals ? list.normal_y.data() + begin : nullptr, list.touch_k.data() + begin,
-                           list.touch_dx.data() + begin, list.touch_dy.data() + begin, list.touch_r2.data() + begin);
+                           fp.store_normals ? list.normal_y.data() + begin : nullptr, list.touch_k.data() + begin);
   };
 #if defined(DST_HAVE_OPENMP)
   if (fp.threads > 1) {
@@ -322,7 +333,11 @@ void FreeDiskVelocities(int n, double gammadot, double y_mid, double drain, doub
 }
 }  // namespace
 
-void ComputeVelocities(SystemState& s, const MotionParams& mp) {
+namespace {
+// The walls' share of ComputeVelocities: the top wall's speed and the velocities of
+// the wall disks. Returns the free disks' drain rate (the top wall's speed over the
+// gap in a drained shear, else 0).
+double SetWallVelocities(SystemState& s, const MotionParams& mp) {
   Particles& p = s.p;
   const double y_mid = s.y_mid();
   const double gap = s.gap();
@@ -335,10 +350,6 @@ void ComputeVelocities(SystemState& s, const MotionParams& mp) {
     case WallMotion::kPressureLoad: s.v_top = (top_force_y - mp.load) / mp.zeta_wall; break;
     case WallMotion::kConstantSpeed: s.v_top = mp.wall_speed; break;
   }
-  const double drain = mp.drained ? s.v_top / gap : 0.0;
-  FreeDiskVelocities(s.n_free, mp.gammadot, y_mid, drain, s.y_bottom, p.y.data(), p.fx.data(),
-                     p.fy.data(), p.torque.data(), p.zeta.data(), p.zeta_rot.data(), p.vx.data(),
-                     p.vy.data(), p.omega.data());
   // Wall disks are glued to their wall, which moves with the affine flow at its height.
   const double v_bottom_x = mp.gammadot * (s.y_bottom - y_mid);
   const double v_top_x = mp.gammadot * (s.y_top - y_mid);
@@ -352,10 +363,27 @@ void ComputeVelocities(SystemState& s, const MotionParams& mp) {
     p.vy[k] = s.v_top;
     p.omega[k] = 0.0;
   }
+  return mp.drained ? s.v_top / gap : 0.0;
+}
+}  // namespace
+
+void ComputeVelocities(SystemState& s, const MotionParams& mp) {
+  Particles& p = s.p;
+  const double drain = SetWallVelocities(s, mp);
+  FreeDiskVelocities(s.n_free, mp.gammadot, s.y_mid(), drain, s.y_bottom, p.y.data(), p.fx.data(),
+                     p.fy.data(), p.torque.data(), p.zeta.data(), p.zeta_rot.data(), p.vx.data(),
+                     p.vy.data(), p.omega.data());
 }
 
 namespace {
-// The Euler move of every disk, element by element, so that it vectorises
+// Disks per block of the Euler move (AdvanceEuler): what one of its passes writes
+// and the next reads (the velocities, the displacements since the build, the
+// non-affine speeds) is still in L1 then (a block's ~15 per-disk arrays: 30 KB),
+// where three passes over whole arrays of 16 384 disks (128 KB each) stream them
+// through L2 and beyond again and again.
+constexpr int kDiskBlock = 256;
+
+// The Euler move of disks, element by element, so that it vectorises
 // (__restrict on parameters: GCC ignores it on locals). The two largest-value
 // reductions stay out of this loop: GCC vectorises a max only under
 // -ffinite-math-only, and scalar they made the whole pass scalar (perf: ~8 % of
@@ -410,18 +438,35 @@ double MaxOfSquares(const double* __restrict ddx, const double* __restrict ddy, 
 }  // namespace
 
 double AdvanceEuler(SystemState& s, const MotionParams& mp, double dt) {
-  ComputeVelocities(s, mp);
-  // Move, wrap, track the non-affine displacement since the last list build and
-  // the largest non-affine speed of a free disk.
+  // ComputeVelocities, then move, wrap, track the non-affine displacement since the
+  // last list build and the largest non-affine speed of a free disk: in blocks of
+  // kDiskBlock disks, each block's velocities, move and maxima before the next.
+  // A disk's velocity reads only its own state, so the arithmetic is that of
+  // ComputeVelocities followed by one move over all disks, and the maxima are exact
+  // in any order: the same bits.
   Particles& p = s.p;
-  const int n = s.total();
-  // Scratch, not state: one buffer per thread, reused from step to step.
-  static thread_local std::vector<double> nonaffine2;
-  nonaffine2.resize(static_cast<std::size_t>(n));
-  MoveDisks(n, s.lx, 1.0 / s.lx, mp.gammadot, s.y_mid(), dt, p.x.data(), p.y.data(), p.theta.data(),
-            p.dx_build.data(), p.dy_build.data(), p.vx.data(), p.vy.data(), p.omega.data(), nonaffine2.data());
-  const double max_nonaffine2 = MaxOf(nonaffine2.data(), s.n_free, 0.0);
-  s.max_build_displacement2 = MaxOfSquares(p.dx_build.data(), p.dy_build.data(), n, s.max_build_displacement2);
+  const double drain = SetWallVelocities(s, mp);
+  const double lx = s.lx, inv_lx = 1.0 / s.lx, y_mid = s.y_mid();
+  double nonaffine2[kDiskBlock];  // of the block's disks
+  double max_nonaffine2 = 0.0, max_displacement2 = s.max_build_displacement2;
+  const auto move = [&](int begin, int end) {
+    MoveDisks(end - begin, lx, inv_lx, mp.gammadot, y_mid, dt, p.x.data() + begin, p.y.data() + begin,
+              p.theta.data() + begin, p.dx_build.data() + begin, p.dy_build.data() + begin, p.vx.data() + begin,
+              p.vy.data() + begin, p.omega.data() + begin, nonaffine2);
+    max_displacement2 =
+        MaxOfSquares(p.dx_build.data() + begin, p.dy_build.data() + begin, end - begin, max_displacement2);
+  };
+  for (int begin = 0; begin < s.n_free; begin += kDiskBlock) {
+    const int end = std::min(s.n_free, begin + kDiskBlock);
+    FreeDiskVelocities(end - begin, mp.gammadot, y_mid, drain, s.y_bottom, p.y.data() + begin, p.fx.data() + begin,
+                       p.fy.data() + begin, p.torque.data() + begin, p.zeta.data() + begin,
+                       p.zeta_rot.data() + begin, p.vx.data() + begin, p.vy.data() + begin, p.omega.data() + begin);
+    move(begin, end);
+    max_nonaffine2 = MaxOf(nonaffine2, end - begin, max_nonaffine2);
+  }
+  // The wall disks move with their walls (their speeds set above).
+  for (int begin = s.n_free; begin < s.total(); begin += kDiskBlock) move(begin, std::min(s.total(), begin + kDiskBlock));
+  s.max_build_displacement2 = max_displacement2;
   s.build_strain += mp.gammadot * dt;
   s.y_top += s.v_top * dt;
   return std::sqrt(max_nonaffine2) * dt;

@@ -30,24 +30,24 @@ constexpr double kFileCopies = 2.0;
 // PermuteFreeDisks builds its sorted copy, with the re-sort's new index of each
 // disk (disk_order.hpp) and the checkpoint's widened labels; the packing's scratch (a diameter, two orders, the grid entry with
 // vector slack); the cell list's chain; rkc's Y_0 and Y_{j-2} positions (5
-// doubles); the Euler move's non-affine speeds (1 double, AdvanceEuler); the
-// checkpoint's 8 per-particle doubles and the kind widened to 64 bits, in the
+// doubles; the Euler move's scratch is one block's, on the stack); the checkpoint's
+// 8 per-particle doubles and the kind widened to 64 bits, in the
 // file's copies and its writer's widened temporary.
 constexpr double kParticleArrays = 15 * kDouble + 1 + kInt;
 constexpr double kPackingScratch = kDouble + 2 * kInt + 2 * kInt;
-constexpr double kBytesPerDisk = 2 * kParticleArrays + kPackingScratch + kInt + 5 * kDouble + kDouble +
+constexpr double kBytesPerDisk = 2 * kParticleArrays + kPackingScratch + kInt + 5 * kDouble +
                                  (8 * kDouble + kWide) * kFileCopies + kWide + kInt + (kWide * kFileCopies + kWide);
 
 // Bytes per neighbour-list pair (neighbor_list.hpp, rkc.hpp): i and j grown by
 // push_back (up to twice their size), their previous copies kept for the history
 // merge, the history and rkc's four spring scratch arrays, the two stored normals,
-// the eight PairForces arrays, the force pass's touching-pair scratch (an index and
-// three doubles); the archive's contact history (i, j, xi_x, xi_y),
+// the eight PairForces arrays, the force pass's touching-pair indices (its
+// geometry scratch is one block's, on the stack); the archive's contact history (i, j, xi_x, xi_y),
 // the copy RefreshPairForces keeps, the springs a re-sort carries to the new
 // list (ResortFreeDisks: i, j, xi_x, xi_y), and the checkpoint's history datasets (i and j
 // widened) in the file's copies and the writer's widened temporaries.
 constexpr double kBytesPerPair = 2 * 2 * kInt + 2 * 2 * kInt + 2 * kDouble + 2 * kDouble + 4 * kDouble +
-                                 2 * kDouble + 8 * kDouble + (kInt + 3 * kDouble) + (2 * kInt + 2 * kDouble) +
+                                 2 * kDouble + 8 * kDouble + kInt + (2 * kInt + 2 * kDouble) +
                                  2 * kDouble + (2 * kInt + 2 * kDouble) +
                                  (2 * kWide + 2 * kDouble) * kFileCopies + 2 * kWide;
 

@@ -61,10 +61,10 @@ class NeighborList {
   // (0 when apart); scratch for rkc, not part of the state.
   std::vector<double> normal_x, normal_y;
   PairForces forces;
-  // Scratch of the force pass: the touching pairs' list indices and geometry
-  // (dynamics.cpp, PairKernel), not part of the state.
+  // Scratch of the force pass: the touching pairs' list indices (dynamics.cpp,
+  // PairKernel; their geometry is scratch of one block of pairs there), not part of
+  // the state.
   std::vector<int> touch_k;
-  std::vector<double> touch_dx, touch_dy, touch_r2;
   // How many touching pairs the last force pass gathered into touch_k[0..count),
   // in list order: the one-thread pass without stored pair forces gathers them in
   // one run; -1 otherwise (each thread's range has its own), and after a build.
