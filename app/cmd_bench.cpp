@@ -1,6 +1,8 @@
 // dst bench [--json] [--sizes 256,948,...] [--repeats R] [--threads T]
 // Times the hot loop on the reference scene (docs/performance.md): ns per particle
-// per step, steps and seconds per unit strain, for several system sizes.
+// per step, steps and seconds per unit strain, for several system sizes, in R
+// rounds that each time every configuration once, with each size's cost relative
+// to the smallest size's within each round (the flatness in N).
 // dst bench --plan N: times planning instead (expanding a two-axis grid family of
 // about N runs, as `dst check` and `dst make -n` do), with the peak memory.
 #include <sys/resource.h>
@@ -8,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -178,6 +181,180 @@ std::optional<RunArchive> SceneOfSize(const BenchArgs& a, const std::string& wor
   return PrepareScene(*config, dir);
 }
 
+// A scene of the size sweep in one disk order.
+struct BenchScene {
+  int n = 0;
+  std::string order_name, prepared;
+  RunConfig config;
+  RunArchive archive;
+  double index_distance = 0.0;  // MedianContactIndexDistance
+};
+
+// One configuration of the size sweep (a scene and a thread count), its step count
+// and, once measured, one timing per round.
+struct BenchCase {
+  const BenchScene* scene = nullptr;
+  int threads = 1;
+  long steps = 0;
+  std::vector<StepTiming> rounds;
+  std::vector<double> NsPerParticleStep() const {
+    std::vector<double> ns;
+    for (const StepTiming& t : rounds) ns.push_back(t.ns_per_particle_step);
+    return ns;
+  }
+};
+
+// What one configuration's rounds give against another's: the ratio of the medians,
+// and the ratio taken within each round (a slow minute of the machine slows both
+// terms of it, so it cancels) with its median, smallest and largest value.
+struct RoundRatios {
+  double of_medians = 0.0;
+  std::vector<double> rounds;
+  double median = 0.0, min = 0.0, max = 0.0;
+};
+
+RoundRatios RatiosOf(const BenchCase& c, const BenchCase& reference) {
+  const std::vector<double> ns = c.NsPerParticleStep(), reference_ns = reference.NsPerParticleStep();
+  RoundRatios r;
+  r.of_medians = Median(ns) / Median(reference_ns);
+  for (std::size_t k = 0; k < ns.size(); ++k) r.rounds.push_back(ns[k] / reference_ns[k]);
+  r.median = Median(r.rounds);
+  r.min = *std::min_element(r.rounds.begin(), r.rounds.end());
+  r.max = *std::max_element(r.rounds.begin(), r.rounds.end());
+  return r;
+}
+
+// The scenes of every size in every disk order, in the order of the command line.
+std::deque<BenchScene> SizeSweepScenes(const BenchArgs& a, const std::string& work,
+                                       const std::optional<RunArchive>& saved) {
+  std::deque<BenchScene> scenes;  // a deque: the cases point into it
+  for (int n : a.sizes) {
+    RunConfig scene_config;
+    std::string prepared;
+    std::optional<RunArchive> scene = SceneOfSize(a, work, saved, n, &scene_config, &prepared);
+    if (!scene) continue;
+    for (const std::string& order_name : a.disk_orders) {
+      BenchScene& b = scenes.emplace_back();
+      b.n = n;
+      b.order_name = order_name;
+      b.prepared = prepared;
+      b.config = scene_config;
+      b.archive = WithDiskOrder(*scene, DiskOrderNamed(order_name));
+      b.index_distance = MedianContactIndexDistance(b.archive);
+    }
+  }
+  return scenes;
+}
+
+// Every scene at every thread count, its step count calibrated to about a.seconds a
+// measurement, then timed round-robin: each round times every configuration once.
+std::vector<BenchCase> TimedCases(const BenchArgs& a, const std::deque<BenchScene>& scenes) {
+  std::vector<BenchCase> cases;
+  std::vector<TimedCase> timed;
+  for (const BenchScene& scene : scenes)
+    for (int threads : a.threads) {
+      const StepTiming probe = TimeSteps(scene.config, scene.archive, 200, threads);
+      const long steps = std::max<long>(500, static_cast<long>(a.seconds / (probe.seconds / 200.0)));
+      cases.push_back({&scene, threads, steps, {}});
+      timed.push_back({&scene.config, &scene.archive, threads, steps});
+    }
+  std::vector<std::vector<StepTiming>> timings = TimeInRounds(timed, a.repeats);
+  for (std::size_t c = 0; c < cases.size(); ++c) cases[c].rounds = std::move(timings[c]);
+  return cases;
+}
+
+// The --json row of one configuration, against `smallest` (the smallest size's
+// configuration of the same thread count and disk order).
+nlohmann::json SizeRow(const BenchArgs& a, const BenchCase& c, const RoundRatios& ratio, int smallest_n) {
+  const BenchScene& scene = *c.scene;
+  const StepTiming& t = c.rounds.back();  // all but the time are the same each round
+  std::vector<double> per_pair;
+  for (const StepTiming& round : c.rounds) per_pair.push_back(round.ns_per_pair_step);
+  const double med = Median(c.NsPerParticleStep());
+  return {{"n", scene.n},
+          {"particles", t.particles},
+          {"threads", c.threads},
+          {"steps", c.steps},
+          {"prepared", scene.prepared},
+          {"disk_order", scene.order_name},
+          {"median_contact_index_distance", scene.index_distance},
+          {"repeats", a.repeats},
+          {"ns_per_particle_step", med},
+          {"ns_per_particle_step_all", c.NsPerParticleStep()},
+          {"ns_per_pair_step", Median(per_pair)},
+          {"smallest_n", smallest_n},
+          {"ratio_to_smallest_n", ratio.of_medians},
+          {"ratio_to_smallest_n_rounds", ratio.rounds},
+          {"ratio_to_smallest_n_round_median", ratio.median},
+          {"ratio_to_smallest_n_round_min", ratio.min},
+          {"ratio_to_smallest_n_round_max", ratio.max},
+          {"steps_per_strain", t.steps_per_strain},
+          {"seconds_per_strain", med * 1e-9 * t.particles * t.steps_per_strain},
+          {"pairs_per_particle", t.pairs_per_particle},
+          {"contacts_per_particle", t.contacts_per_particle},
+          {"list_builds_per_1000_steps",
+           1000.0 * static_cast<double>(t.list_builds) / static_cast<double>(c.steps)}};
+}
+
+// Times the size sweep into out["sizes"] and out["flatness"] (and, for N = 948 on
+// one thread as prepared, the top-level numbers); prints the table unless --json.
+void SizeSweep(const BenchArgs& a, const std::string& work, const std::optional<RunArchive>& saved,
+               nlohmann::json& out) {
+  const std::deque<BenchScene> scenes = SizeSweepScenes(a, work, saved);
+  const std::vector<BenchCase> cases = TimedCases(a, scenes);
+  int smallest = 0, largest = 0;
+  for (const BenchScene& scene : scenes) {
+    smallest = smallest == 0 ? scene.n : std::min(smallest, scene.n);
+    largest = std::max(largest, scene.n);
+  }
+  const auto smallest_like = [&](const BenchCase& like) -> const BenchCase& {
+    for (const BenchCase& c : cases)
+      if (c.scene->n == smallest && c.threads == like.threads && c.scene->order_name == like.scene->order_name)
+        return c;
+    throw std::logic_error("dst bench: every size is timed in every thread count and disk order");
+  };
+  if (!a.json)
+    fmt::print("{:>7} {:>7} {:>12} {:>12} {:>14} {:>10} {:>12} {:>8} {:>10} {:>21}\n", "N", "threads",
+               "ns/(p step)", "steps/strain", "s/strain", "pairs/p", "disk order", "|i-j|", "ns/(pair)",
+               fmt::format("/ N={}: rounds", smallest));
+  out["sizes"] = nlohmann::json::array();
+  nlohmann::json flatness = nlohmann::json::array();
+  for (const BenchCase& c : cases) {
+    const RoundRatios ratio = RatiosOf(c, smallest_like(c));
+    const nlohmann::json row = SizeRow(a, c, ratio, smallest);
+    out["sizes"].push_back(row);
+    if (c.scene->n == 948 && c.threads == 1 && c.scene->order_name == ToString(BenchDiskOrder::kAsPrepared) &&
+        !saved) {
+      out["ns_per_particle_step"] = row["ns_per_particle_step"];
+      out["steps_per_strain"] = row["steps_per_strain"];
+      out["seconds_per_strain"] = row["seconds_per_strain"];
+    }
+    if (c.scene->n == largest)
+      flatness.push_back({{"threads", c.threads},
+                          {"disk_order", c.scene->order_name},
+                          {"ratio", ratio.median},
+                          {"ratio_min", ratio.min},
+                          {"ratio_max", ratio.max},
+                          {"ratio_of_medians", ratio.of_medians},
+                          {"ratio_rounds", ratio.rounds}});
+    if (!a.json)
+      fmt::print("{:>7} {:>7} {:>12.2f} {:>12.4g} {:>14.3g} {:>10.2f} {:>12} {:>8.0f} {:>10.3f} {:>21}\n",
+                 c.scene->n, c.threads, row["ns_per_particle_step"].get<double>(),
+                 row["steps_per_strain"].get<double>(), row["seconds_per_strain"].get<double>(),
+                 row["pairs_per_particle"].get<double>(), c.scene->order_name, c.scene->index_distance,
+                 row["ns_per_pair_step"].get<double>(),
+                 fmt::format("{:.3f} ({:.3f}-{:.3f})", ratio.median, ratio.min, ratio.max));
+  }
+  out["flatness"] = {{"smallest_n", smallest}, {"largest_n", largest}, {"rounds", a.repeats},
+                     {"configurations", flatness}};
+  if (!a.json && largest > smallest)
+    for (const auto& f : flatness)
+      fmt::print("flatness, {} thread(s), {}: N = {} over N = {} per particle-step, the median of {} rounds' "
+                 "ratios: {:.3f} ({:.3f}-{:.3f})\n",
+                 f["threads"].get<int>(), f["disk_order"].get<std::string>(), largest, smallest, a.repeats,
+                 f["ratio"].get<double>(), f["ratio_min"].get<double>(), f["ratio_max"].get<double>());
+}
+
 int BenchCommand(const BenchArgs& a) {
   if (a.plan > 0) return PlanBench(a);
   const std::string work = a.work_dir.empty()
@@ -190,59 +367,10 @@ int BenchCommand(const BenchArgs& a) {
                              reference.run.dt_factor);
   out["dt_factor"] = reference.run.dt_factor;
   out["polydispersity"] = reference.system.polydispersity;
-  out["sizes"] = nlohmann::json::array();
-  if (!a.json) fmt::print("{:>7} {:>7} {:>12} {:>12} {:>14} {:>10} {:>12} {:>8}\n", "N", "threads", "ns/(p step)",
-                          "steps/strain", "s/strain", "pairs/p", "disk order", "|i-j|");
+  out["rounds"] = a.repeats;
   std::optional<RunArchive> saved;
   if (!a.scene_file.empty()) saved = ReadRunArchive(a.scene_file);
-  for (int n : a.sizes) {
-    RunConfig scene_config;
-    std::string prepared;
-    std::optional<RunArchive> scene = SceneOfSize(a, work, saved, n, &scene_config, &prepared);
-    if (!scene) continue;
-    const RunArchive prepared_scene = std::move(*scene);
-    for (const std::string& order_name : a.disk_orders)
-    for (int threads : a.threads) {
-      const BenchDiskOrder order = DiskOrderNamed(order_name);
-      const RunArchive scene = WithDiskOrder(prepared_scene, order);
-      // calibrate the step count to about a.seconds per measurement
-      StepTiming probe = TimeSteps(scene_config, scene, 200, threads);
-      const long steps = std::max<long>(500, static_cast<long>(a.seconds / (probe.seconds / 200.0)));
-      std::vector<double> ns;
-      StepTiming t;
-      for (int r = 0; r < a.repeats; ++r) {
-        t = TimeSteps(scene_config, scene, steps, threads);
-        ns.push_back(t.ns_per_particle_step);
-      }
-      const double med = Median(ns);
-      const double sec_per_strain = med * 1e-9 * t.particles * t.steps_per_strain;
-      nlohmann::json row = {{"n", n},
-                            {"particles", t.particles},
-                            {"threads", threads},
-                            {"steps", steps},
-                            {"prepared", prepared},
-                            {"disk_order", order_name},
-                            {"median_contact_index_distance", MedianContactIndexDistance(scene)},
-                            {"repeats", a.repeats},
-                            {"ns_per_particle_step", med},
-                            {"ns_per_particle_step_all", ns},
-                            {"steps_per_strain", t.steps_per_strain},
-                            {"seconds_per_strain", sec_per_strain},
-                            {"pairs_per_particle", t.pairs_per_particle},
-                            {"contacts_per_particle", t.contacts_per_particle},
-                            {"list_builds_per_1000_steps", 1000.0 * static_cast<double>(t.list_builds) / static_cast<double>(steps)}};
-      out["sizes"].push_back(row);
-      if (n == 948 && threads == 1 && order == BenchDiskOrder::kAsPrepared && !saved) {
-        out["ns_per_particle_step"] = med;
-        out["steps_per_strain"] = t.steps_per_strain;
-        out["seconds_per_strain"] = sec_per_strain;
-      }
-      if (!a.json)
-        fmt::print("{:>7} {:>7} {:>12.2f} {:>12.4g} {:>14.3g} {:>10.2f} {:>12} {:>8.0f}\n", n, threads, med,
-                   t.steps_per_strain, sec_per_strain, t.pairs_per_particle, order_name,
-                   MedianContactIndexDistance(scene));
-    }
-  }
+  SizeSweep(a, work, saved, out);
   if (a.per_strain) {
     out["per_strain"] = PerStrain(work, a.seconds, a.json);
     // euler's seconds per strain over rkc's, measured in this run: at the charted
@@ -268,7 +396,9 @@ void register_bench_commands(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench", "Time the engine's hot loop on the reference scene");
   cmd->add_option("--sizes", a->sizes, "numbers of free disks")->delimiter(',');
   cmd->add_option("--threads", a->threads, "OpenMP thread counts to time")->delimiter(',');
-  cmd->add_option("--repeats", a->repeats, "measurements per size (the median is reported)")
+  cmd->add_option("--repeats", a->repeats,
+                  "rounds: each round times every size, thread count and disk order once (the median over "
+                  "rounds is reported, and each row's ratio to the smallest size within each round)")
       ->check(CLI::Range(1, 100));
   cmd->add_option("--seconds", a->seconds, "target duration of one measurement");
   cmd->add_option("--work-dir", a->work_dir, "where the prepared scenes go");

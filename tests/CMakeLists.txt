@@ -112,6 +112,10 @@ set_tests_properties(run_file.layout PROPERTIES LABELS integration TIMEOUT 120)
 # dst export: extended XYZ and LAMMPS dump read back frame by frame; bad input exits 2.
 add_test(NAME export.read_back COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/export/export_test.py $<TARGET_FILE:dst>)
 set_tests_properties(export.read_back PROPERTIES LABELS integration TIMEOUT 120)
+# dst bench --json: every field other code reads, one time per round, the ratios to the
+# smallest size taken within each round (the smallest's is 1) and the flatness (no speed judged).
+add_test(NAME bench.json COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_json_test.py $<TARGET_FILE:dst>)
+set_tests_properties(bench.json PROPERTIES LABELS integration TIMEOUT 300)
 # dst plot: a PNG of a tiny run whose text fits; a missing or foreign file exits non-zero
 # naming it. No PYTHONPATH: dst plot finds its script and the reader by itself.
 add_test(NAME plot.run COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_test.py $<TARGET_FILE:dst>)

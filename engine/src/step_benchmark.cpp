@@ -176,9 +176,18 @@ StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long step
   t.seconds_per_strain = seconds / steps * t.steps_per_strain;
   const double samples = std::ceil(steps / 64.0);
   t.pairs_per_particle = pairs / samples / t.particles;
+  t.ns_per_pair_step = 1e9 * seconds / (static_cast<double>(steps) * pairs / samples);
   t.contacts_per_particle = 2.0 * contacts / samples / s.n_free;
   t.list_builds = list.builds() - builds_before;
   return t;
+}
+
+std::vector<std::vector<StepTiming>> TimeInRounds(const std::vector<TimedCase>& cases, int rounds) {
+  std::vector<std::vector<StepTiming>> timings(cases.size());
+  for (int round = 0; round < rounds; ++round)
+    for (std::size_t c = 0; c < cases.size(); ++c)
+      timings[c].push_back(TimeSteps(*cases[c].config, *cases[c].scene, cases[c].steps, cases[c].threads));
+  return timings;
 }
 
 const char* ToString(BenchDiskOrder order) {

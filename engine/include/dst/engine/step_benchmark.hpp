@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "dst/engine/config.hpp"
 #include "dst/engine/run_file.hpp"
@@ -49,7 +50,8 @@ struct StepTiming {
   double steps_per_strain = 0.0;
   double evaluations_per_strain = 0.0;  // force evaluations (rkc: stages per step)
   double seconds_per_strain = 0.0;
-  double pairs_per_particle = 0.0;
+  double pairs_per_particle = 0.0;     // pairs in the neighbour list, touching or not
+  double ns_per_pair_step = 0.0;       // per pair in the neighbour list (touching or not)
   double contacts_per_particle = 0.0;
   long list_builds = 0;
 };
@@ -57,5 +59,19 @@ struct StepTiming {
 // Times `steps` steps of the shear loop from the prepared state, with the
 // config's integrator (euler, or rkc with its stages; one rkc step is s evaluations).
 StepTiming TimeSteps(const RunConfig& config, const RunArchive& scene, long steps, int threads = 1);
+
+// One configuration of a round-robin measurement (TimeInRounds).
+struct TimedCase {
+  const RunConfig* config = nullptr;
+  const RunArchive* scene = nullptr;
+  int threads = 1;
+  long steps = 0;
+};
+
+// Times every case once per round, the cases in the given order, for `rounds`
+// rounds: timings[case][round]. A slow minute of a shared machine then slows one
+// round of every case instead of every repeat of one, and a ratio of two cases
+// taken within each round cancels it.
+std::vector<std::vector<StepTiming>> TimeInRounds(const std::vector<TimedCase>& cases, int rounds);
 
 }  // namespace dst
