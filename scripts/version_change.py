@@ -110,11 +110,12 @@ def read_rows(path):
 
 def fit_binary(dst, fieldnames, rows, min_J, work, name):
     """`dst fit binary` of the rows with J >= min_J; the fit's b exponents, as the report quotes them."""
+    kept = [r for r in rows if float(r["J"]) >= min_J * (1 - 1e-9)]
     path = os.path.join(work, name + ".csv")
     with open(path, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=fieldnames)
         writer.writeheader()
-        writer.writerows(r for r in rows if float(r["J"]) >= min_J * (1 - 1e-9))
+        writer.writerows(kept)
     out = os.path.join(work, name + ".json")
     cmd = [dst, "fit", "binary", path, "-o", out, "--allow-undetermined"]
     subprocess.run(cmd, check=True, capture_output=True)
@@ -126,7 +127,7 @@ def fit_binary(dst, fieldnames, rows, min_J, work, name):
                                 "profile_95": law.get("b_profile_95")} if law.get("determined")
                                else {"determined": False, "reason": law.get("reason", "")})
     joint = {k: fit.get(k) for k in ("b_phic", "b_k", "b_m")}
-    return {"rows": sum(1 for r in rows if float(r["J"]) >= min_J * (1 - 1e-9)),
+    return {"rows": len(kept),
             "two_stage": two_stage, "joint": joint, "joint_reduced_chi2": fit.get("reduced_chi2"),
             "fitter_git_describe": fit.get("git_describe")}
 
