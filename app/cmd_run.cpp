@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "dst/engine/end_state.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
 #include "dst/sweep/files.hpp"
@@ -151,6 +152,17 @@ std::optional<Continuation> LoadContinuation(const std::string& dir, const RunCo
   const fs::path folder = fs::is_directory(dir) ? fs::path(dir) : fs::path(dir).parent_path();
   const std::string run_file = (folder / "run.h5").string(), run_yaml = (folder / "run.yaml").string();
   std::string problem;
+  // A folder that kept only its end state (a fresh clone, a purged scratch) can
+  // warm-start a run but not be continued: that needs the samples, blocking sums
+  // and snapshots of run.h5.
+  if (const std::string end_state = (folder / kEndStateFileName).string();
+      !fs::exists(run_file) && fs::exists(end_state)) {
+    *why = fmt::format("--continue-from {}: {} has no run.h5, only {}: going on from a run needs its full run.h5 "
+                       "(samples, blocking sums, counters); an end state can only warm-start a new run "
+                       "(initial.from: {})",
+                       dir, folder.string(), kEndStateFileName, end_state);
+    return std::nullopt;
+  }
   if (!IsRunFile(run_file, &problem)) {
     *why = fmt::format("--continue-from {}: {}", dir, problem);
     return std::nullopt;
@@ -189,7 +201,7 @@ int RunCommand(const RunArgs& args) {
   }
   if (!resolved.config.initial.from.empty()) {
     std::string why;
-    if (!IsRunFile(resolved.config.initial.from, &why)) {
+    if (!HoldsEndState(resolved.config.initial.from, &why)) {
       std::fprintf(stderr, "%s: initial.from: %s\n", args.file.c_str(), why.c_str());
       return kExitBadInput;
     }
@@ -297,7 +309,8 @@ void register_run_commands(CLI::App& app) {
   run->add_option("--set", args->sets, "override a key, e.g. --set control.J=1e-3 (repeatable)");
   run->add_flag("--no-resume", args->no_resume, "ignore an existing checkpoint.h5 (it is overwritten)");
   run->add_option("--continue-from", args->continue_from,
-                  "without a checkpoint.h5: go on from the finished run in this folder (run.yaml + run.h5), "
+                  "without a checkpoint.h5: go on from the finished run in this folder (run.yaml + run.h5; "
+                  "an end_state.h5 alone is not enough), "
                   "whose config differs only in run.strain / run.max_time, instead of starting fresh; the result "
                   "has a straight run's bits (else it starts fresh and says why)");
   run->add_flag("-q,--quiet", args->quiet, "no progress output");

@@ -103,7 +103,8 @@ void register_make_command(CLI::App& app) {
   add_common_options(cmd, *args);
   cmd->add_option("-j,--jobs", args->options.jobs, "parallel runs, 1 to 4096 (default: the number of cores)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_flag("-n,--dry-run", args->options.dry_run, "say what would run, run nothing");
+  cmd->add_flag("-n,--dry-run", args->options.dry_run,
+                "say what would run and its CPU time (estimated from finished runs), run nothing");
   cmd->add_flag("-k,--keep-going", args->options.keep_going, "keep starting runs after one failed");
   cmd->add_option("--forcerun", args->options.forcerun,
                   "redo these targets even if up to date (a family: all its runs), and what depends on them")

@@ -49,6 +49,13 @@ def header_section(w, R):
     w("| path | what | made by |\n|---|---|---|")
     w("| `runs/<id>/record.json` | one run: resolved config (verbatim YAML), summary with errors, "
       "provenance (git describe, host, time) | `dst make workflows/paper.yaml` |")
+    # Counted, not typed: only runs of warm-start families keep one (docs/workflows.md).
+    end_states = glob.glob(os.path.join(R, "runs", "*", "end_state.h5"))
+    if end_states:
+        kb = sum(os.path.getsize(f) for f in end_states) / len(end_states) / 1000
+        w(f"| `runs/<id>/end_state.h5` ({len(end_states)} runs) | the final state of a run of a warm-start chain "
+          f"({kb:.0f} KB on average): a fresh clone extends the chain from it without running the chain again "
+          "(docs/workflows.md, \"Warm starts\") | `dst run`, or `dst make` from a run's `run.h5` |")
     # Tables written since issue 22 are plain CSV with a table.json beside them; older ones
     # carry units and the partial mark in '#' lines (docs/workflows.md, "Tables").
     if os.path.exists(os.path.join(R, "paper_binary", "table.json")):

@@ -15,7 +15,7 @@ endforeach()
 
 # dst make / status end to end with the fake runner (tests/fake_runner).
 foreach(SCENARIO quick_workflow change_one_value killed_run blow_up concurrent stale_claim empty_claim live_claim_status hangup bad_input figure_target interrupted killed_make real_engine replicas shared_run_families status_long_name older_physics_table force_runs find_runs dag explain_changes warm_start_inputs target_error_warning clean_superseded broken_folder
-                 results_folder fit_stamp_portable clone_up_to_date where longer_runs points)
+                 results_folder fit_stamp_portable clone_up_to_date where longer_runs points cost_estimate end_states end_states_real)
   add_test(NAME sweep_make.${SCENARIO}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/make_scenarios.sh $<TARGET_FILE:dst> ${CMAKE_SOURCE_DIR} ${SCENARIO})
   set_tests_properties(sweep_make.${SCENARIO} PROPERTIES LABELS integration TIMEOUT 300)

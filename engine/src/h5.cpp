@@ -28,20 +28,23 @@ Handle Space(const std::vector<hsize_t>& dims) {
 
 template <class T>
 void WriteArray(hid_t loc, const std::string& name, const std::vector<T>& v,
-                std::vector<hsize_t> dims, hid_t file_type, hid_t mem_type) {
+                std::vector<hsize_t> dims, hid_t file_type, hid_t mem_type, Storage storage) {
   if (dims.empty()) dims = {static_cast<hsize_t>(v.size())};
   Handle space = Space(dims);
   Handle plist(Check(H5Pcreate(H5P_DATASET_CREATE), "plist"), H5Pclose);
   hsize_t total = 1;
   for (hsize_t d : dims) total *= d;
-  if (total >= 4096) {
+  const bool compress = storage == Storage::kShuffleDeflate ? total > 0 : total >= 4096;
+  if (compress) {
     // Large arrays are chunked and compressed; trajectories compress well.
     std::vector<hsize_t> chunk = dims;
     hsize_t rest = 1;
     for (std::size_t k = 1; k < chunk.size(); ++k) rest *= chunk[k];
     chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<hsize_t>(1, rest)));
-    H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
-    H5Pset_deflate(plist, 4);
+    Check(H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data()), "chunk", name);
+    // The shuffle filter must come first: it regroups the bytes deflate then sees.
+    if (storage == Storage::kShuffleDeflate) Check(H5Pset_shuffle(plist), "shuffle filter", name);
+    H5Pset_deflate(plist, storage == Storage::kShuffleDeflate ? 9 : 4);
   }
   Handle ds(Check(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
                   "create dataset " + name),
@@ -68,11 +71,13 @@ Handle CreateFile(const std::string& path) {
                 H5Fclose);
 }
 
-Handle CreateInMemoryFile(const std::string& name) {
+Handle CreateInMemoryFile(const std::string& name, ChunkIndex chunk_index) {
   SilenceErrors();
   Handle fapl(Check(H5Pcreate(H5P_FILE_ACCESS), "file access plist"), H5Pclose);
   if (H5Pset_fapl_core(fapl, 1 << 20, /*backing_store=*/0) < 0) Fail("core driver");
-  return Handle(Check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl),
+  Handle fcpl(Check(H5Pcreate(H5P_FILE_CREATE), "file creation plist"), H5Pclose);
+  if (chunk_index == ChunkIndex::kSmallest && H5Pset_istore_k(fcpl, 1) < 0) Fail("chunk index size");
+  return Handle(Check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl, fapl),
                       "cannot create in-memory file " + name),
                 H5Fclose);
 }
@@ -132,13 +137,13 @@ bool Exists(hid_t loc, const std::string& path) {
 }
 
 void WriteDoubles(hid_t loc, const std::string& name, const std::vector<double>& v,
-                  const std::vector<hsize_t>& dims) {
-  WriteArray(loc, name, v, dims, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+                  const std::vector<hsize_t>& dims, Storage storage) {
+  WriteArray(loc, name, v, dims, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, storage);
 }
 
 void WriteInts(hid_t loc, const std::string& name, const std::vector<long long>& v,
-               const std::vector<hsize_t>& dims) {
-  WriteArray(loc, name, v, dims, H5T_STD_I64LE, H5T_NATIVE_LLONG);
+               const std::vector<hsize_t>& dims, Storage storage) {
+  WriteArray(loc, name, v, dims, H5T_STD_I64LE, H5T_NATIVE_LLONG, storage);
 }
 
 void WriteString(hid_t loc, const std::string& name, const std::string& value) {

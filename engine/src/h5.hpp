@@ -38,10 +38,18 @@ class Handle {
 
 void SilenceErrors();
 Handle CreateFile(const std::string& path);
+// How a new file indexes its chunks. kDefault: HDF5's default B-tree nodes, sized
+// for datasets of many chunks (the run file). kSmallest: the smallest nodes
+// (istore_k 1) for datasets of one chunk each: the end state's metadata falls from
+// 40 to 14 of its 94 KB at 948 disks. Both are the format every HDF5 reads: the
+// 1.8 and 1.10 formats, which index one chunk more compactly still, gave images
+// (FileImage) that HDF5 then refused to open (a metadata checksum error).
+enum class ChunkIndex { kDefault, kSmallest };
+
 // An HDF5 file held in memory (core driver, no backing store): nothing touches the
 // disk until FileImage() is written out by the caller, so a full disk can never
 // leave HDF5 half-way through a write.
-Handle CreateInMemoryFile(const std::string& name);
+Handle CreateInMemoryFile(const std::string& name, ChunkIndex chunk_index = ChunkIndex::kDefault);
 std::vector<unsigned char> FileImage(hid_t file);
 Handle OpenFileReadOnly(const std::string& path);
 Handle CreateGroup(hid_t loc, const std::string& name);
@@ -56,10 +64,17 @@ void HardLink(hid_t target_loc, const std::string& target, hid_t loc, const std:
 // every string of the run file, so the content checksum sees its bytes).
 void DatasetUnit(hid_t loc, const std::string& dataset, const std::string& unit);
 
+// How an array dataset is stored. kCompressLarge: arrays of 4096 numbers or more
+// chunked and deflated, smaller ones contiguous (the run file: its trajectories are
+// what is large). kShuffleDeflate: every non-empty array chunked, byte-shuffled and
+// deflated (the end state, committed to git: arrays of ~1000 doubles, whose
+// shuffled exponent bytes compress where the plain bytes barely do).
+enum class Storage { kCompressLarge, kShuffleDeflate };
+
 void WriteDoubles(hid_t loc, const std::string& name, const std::vector<double>& v,
-                  const std::vector<hsize_t>& dims = {});
+                  const std::vector<hsize_t>& dims = {}, Storage storage = Storage::kCompressLarge);
 void WriteInts(hid_t loc, const std::string& name, const std::vector<long long>& v,
-               const std::vector<hsize_t>& dims = {});
+               const std::vector<hsize_t>& dims = {}, Storage storage = Storage::kCompressLarge);
 void WriteString(hid_t loc, const std::string& name, const std::string& value);
 void WriteScalar(hid_t loc, const std::string& name, double value);
 void WriteScalarInt(hid_t loc, const std::string& name, long long value);

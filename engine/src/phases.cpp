@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "dst/engine/end_state.hpp"
 #include "disk_order.hpp"
 #include "packing.hpp"
 #include "sampler.hpp"
@@ -21,7 +22,8 @@ void StartFresh(RunContext& run) {
 
 void StartFromEarlierRun(RunContext& run) {
   const RunConfig& cfg = run.cfg;
-  RunArchive earlier = ReadRunArchive(cfg.initial.from);
+  // A run.h5 or an end_state.h5: both hold the final state and history read here.
+  EndState earlier = ReadEndState(cfg.initial.from);
   const SystemState& e = earlier.state;
   if (e.n_free != cfg.system.n || std::abs(e.lx - cfg.system.lx) > 1e-12)
     throw std::runtime_error(fmt::format(

@@ -14,8 +14,9 @@ namespace dst {
 
 // A random packing of the configuration; it needs compaction.
 void StartFresh(RunContext& run);
-// The geometry and contact history of initial.from (throws when its n or lx
-// differ); needs compaction only under volume control at another phi.
+// The geometry and contact history of initial.from, a run.h5 or an end_state.h5
+// (ReadEndState; throws when its n or lx differ); needs compaction only under
+// volume control at another phi.
 void StartFromEarlierRun(RunContext& run);
 
 // Compaction, unsheared and drained: under pressure control a frictionless stage

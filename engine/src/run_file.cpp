@@ -1,26 +1,17 @@
 #include "dst/engine/run_file.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <functional>
 #include <limits>
-#include <optional>
-#include <type_traits>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "dst/version.hpp"
+#include "dst/engine/end_state.hpp"
 #include "disk_order.hpp"
 #include "h5.hpp"
 #include "run_file_observables.hpp"
+#include "run_file_parts.hpp"
 #include "run_file_units.hpp"
 
 namespace dst {
@@ -28,17 +19,6 @@ namespace dst {
 namespace {
 
 using h5::Handle;
-
-constexpr const char* kContentChecksumAttribute = "content_checksum";
-// /h5md/author name of a file whose writer was not told who ran it.
-constexpr const char* kUnknownAuthor = "unknown";
-
-// A directory, a FIFO or a device (through a link) is no run file, and HDF5 must
-// never be handed one: a FIFO blocks its open, a device reads without end.
-bool IsRegularFile(const std::string& path) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec);
-}
 
 template <class T>
 std::vector<long long> ToLL(const std::vector<T>& v) {
@@ -169,152 +149,6 @@ void WriteParticles(hid_t file, const RunArchive& a, const UnitLabeller& unit) {
   }
 }
 
-void WriteParameters(hid_t file, const Provenance& p) {
-  Handle g = h5::CreateGroup(file, "parameters");
-  h5::WriteString(g, "resolved_yaml", p.resolved_yaml);
-  h5::AttrString(g, "config_hash", p.config_hash);
-  h5::AttrString(g, "git_describe", p.git_describe.empty() ? kGitDescribe : p.git_describe);
-  h5::AttrString(g, "command_line", p.command_line);
-  h5::AttrInt(g, "seed", static_cast<long long>(p.seed));
-}
-
-// Where a /checkpoint field lives: an attribute of the group, a dataset with one
-// entry per particle (checked against the counts), the same but written only when
-// not empty (and read as empty when absent), or a dataset of any length.
-enum class CheckpointStorage { kAttribute, kPerParticle, kOptionalPerParticle, kDataset };
-
-struct CheckpointField {
-  const char* name;
-  CheckpointStorage storage;
-  // An attribute added after older checkpoints were written reads as this when
-  // absent; without one a missing field is an error.
-  std::optional<double> if_absent = std::nullopt;
-  Dimension dimension = Dimension::kNumber;  // the `unit` of a dataset field
-};
-
-// The one list of /checkpoint fields, in file order: WriteCheckpoint and
-// ReadCheckpoint both walk it, so the two can never disagree. The counts come
-// first: the per-particle arrays are sized by them.
-template <class Archive, class Visitor>
-void ForEachCheckpointField(Archive& a, Visitor&& visit) {
-  using S = CheckpointStorage;
-  auto& st = a.state;
-  auto& p = st.p;
-  visit(CheckpointField{"n_free", S::kAttribute}, st.n_free);
-  visit(CheckpointField{"n_bottom", S::kAttribute}, st.n_bottom);
-  visit(CheckpointField{"n_top", S::kAttribute}, st.n_top);
-  visit(CheckpointField{"x", S::kPerParticle, std::nullopt, Dimension::kLength}, p.x);
-  visit(CheckpointField{"y", S::kPerParticle, std::nullopt, Dimension::kLength}, p.y);
-  visit(CheckpointField{"theta", S::kPerParticle, std::nullopt, Dimension::kAngle}, p.theta);
-  visit(CheckpointField{"vx", S::kPerParticle, std::nullopt, Dimension::kVelocity}, p.vx);
-  visit(CheckpointField{"vy", S::kPerParticle, std::nullopt, Dimension::kVelocity}, p.vy);
-  visit(CheckpointField{"omega", S::kPerParticle, std::nullopt, Dimension::kRate}, p.omega);
-  visit(CheckpointField{"radius", S::kPerParticle, std::nullopt, Dimension::kLength}, p.radius);
-  visit(CheckpointField{"mu", S::kPerParticle, std::nullopt, Dimension::kNumber}, p.mu);
-  visit(CheckpointField{"kind", S::kPerParticle, std::nullopt, Dimension::kNumber}, p.kind);
-  // The creation labels, once a run has re-sorted its disks (disk_order.hpp).
-  visit(CheckpointField{"id", S::kOptionalPerParticle, std::nullopt, Dimension::kNumber}, p.id);
-  visit(CheckpointField{"lx", S::kAttribute}, st.lx);
-  visit(CheckpointField{"y_bottom", S::kAttribute}, st.y_bottom);
-  visit(CheckpointField{"y_top", S::kAttribute}, st.y_top);
-  visit(CheckpointField{"v_top", S::kAttribute}, st.v_top);
-  visit(CheckpointField{"wall_radius_bottom", S::kAttribute}, st.wall_radius_bottom);
-  visit(CheckpointField{"wall_radius_top", S::kAttribute}, st.wall_radius_top);
-  visit(CheckpointField{"free_area", S::kAttribute}, st.free_area);
-  auto& h = a.history;
-  visit(CheckpointField{"history_i", S::kDataset, std::nullopt, Dimension::kNumber}, h.i);
-  visit(CheckpointField{"history_j", S::kDataset, std::nullopt, Dimension::kNumber}, h.j);
-  visit(CheckpointField{"history_xi_x", S::kDataset, std::nullopt, Dimension::kLength}, h.xi_x);
-  visit(CheckpointField{"history_xi_y", S::kDataset, std::nullopt, Dimension::kLength}, h.xi_y);
-  auto& c = a.counters;
-  visit(CheckpointField{"step", S::kAttribute}, c.step);
-  visit(CheckpointField{"compaction_steps", S::kAttribute}, c.compaction_steps);
-  visit(CheckpointField{"time", S::kAttribute}, c.time);
-  visit(CheckpointField{"strain", S::kAttribute}, c.strain);
-  visit(CheckpointField{"next_sample", S::kAttribute}, c.next_sample);
-  visit(CheckpointField{"next_snapshot", S::kAttribute}, c.next_snapshot);
-  visit(CheckpointField{"next_checkpoint", S::kAttribute}, c.next_checkpoint);
-  visit(CheckpointField{"next_target_check", S::kAttribute, -1.0}, c.next_target_check);  // < 0: unset
-  visit(CheckpointField{"next_disk_sort", S::kAttribute, -1.0}, c.next_disk_sort);        // < 0: unset
-  visit(CheckpointField{"dt", S::kAttribute}, c.dt);
-  visit(CheckpointField{"wall_seconds", S::kAttribute}, c.wall_seconds);
-  visit(CheckpointField{"cpu_seconds", S::kAttribute, 0.0}, c.cpu_seconds);
-  visit(CheckpointField{"list_builds", S::kAttribute}, c.list_builds);
-}
-
-struct CheckpointWriter {
-  hid_t group;
-  UnitLabeller unit;
-  template <class T>
-  void operator()(const CheckpointField& f, const T& value) const {
-    if constexpr (std::is_same_v<T, std::vector<double>>) {
-      h5::WriteDoubles(group, f.name, value);
-      unit(group, f.name, f.dimension);
-    } else if constexpr (std::is_same_v<T, std::vector<int>> || std::is_same_v<T, std::vector<ParticleKind>>) {
-      if (f.storage == CheckpointStorage::kOptionalPerParticle && value.empty()) return;
-      std::vector<long long> wide;
-      wide.reserve(value.size());
-      for (auto v : value) wide.push_back(static_cast<long long>(v));
-      h5::WriteInts(group, f.name, wide);
-      unit(group, f.name, f.dimension);
-    } else if constexpr (std::is_integral_v<T>) {
-      h5::AttrInt(group, f.name, value);
-    } else {
-      static_assert(std::is_same_v<T, double>);
-      h5::AttrDouble(group, f.name, value);
-    }
-  }
-};
-
-struct CheckpointReader {
-  hid_t group;
-  SystemState* state;  // the per-particle arrays are sized by its counts
-  template <class T>
-  void operator()(const CheckpointField& f, T& value) const {
-    if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>> ||
-                  std::is_same_v<T, std::vector<ParticleKind>>) {
-      if (f.storage == CheckpointStorage::kOptionalPerParticle && !h5::Exists(group, f.name)) {
-        value.clear();
-        return;
-      }
-      T read;
-      if constexpr (std::is_same_v<T, std::vector<double>>) {
-        read = h5::ReadDoubles(group, f.name);
-      } else {
-        for (auto v : h5::ReadInts(group, f.name)) read.push_back(static_cast<typename T::value_type>(v));
-      }
-      if (f.storage == CheckpointStorage::kPerParticle || f.storage == CheckpointStorage::kOptionalPerParticle) {
-        const auto expected = static_cast<std::size_t>(state->total());
-        if (read.size() != expected)
-          throw std::runtime_error(
-              fmt::format("/checkpoint/{} has {} entries, expected {}", f.name, read.size(), expected));
-        // The first per-particle field sizes every array (forces, drags too).
-        if (state->p.size() != expected) state->p.resize(expected);
-      }
-      value = std::move(read);
-    } else {
-      if (f.if_absent && !h5::HasAttr(group, f.name)) {
-        value = static_cast<T>(*f.if_absent);
-      } else if constexpr (std::is_integral_v<T>) {
-        value = static_cast<T>(h5::ReadAttrInt(group, f.name));
-      } else {
-        value = h5::ReadAttrDouble(group, f.name);
-      }
-    }
-  }
-};
-
-void WriteCheckpoint(hid_t file, const RunArchive& a, const UnitLabeller& unit) {
-  Handle g = h5::CreateGroup(file, "checkpoint");
-  ForEachCheckpointField(a, CheckpointWriter{g, unit});
-}
-
-void ReadCheckpoint(hid_t file, RunArchive& a) {
-  if (!h5::Exists(file, "checkpoint")) throw std::runtime_error("has no /checkpoint group (written by an older dst?)");
-  Handle g = h5::OpenGroup(file, "checkpoint");
-  ForEachCheckpointField(a, CheckpointReader{g, &a.state});
-}
-
 // The gap of each snapshot: the box time series of files since it was one; in
 // older files (box/edges a dataset: the final box only) the wall rows' mean
 // heights, since every disk of a wall moves with it.
@@ -339,83 +173,16 @@ void ReadSnapshotGaps(hid_t all, const SystemState& st, std::vector<Snapshot>* s
 
 }  // namespace
 
-namespace {
-
-// Files of builds before the checksum have none: accepted, since runs in progress
-// resume from such checkpoints (ReadCheckpointToResume warns). A checksum that is
-// present and wrong is always corruption.
-ContentChecksum VerifyContentChecksum(hid_t file, const std::string& path) {
-  if (!h5::HasAttr(file, kContentChecksumAttribute)) return ContentChecksum::kAbsent;
-  const std::string stored = h5::ReadAttrString(file, kContentChecksumAttribute);
-  std::string actual;
-  try {
-    actual = h5::ContentDigest(file, kContentChecksumAttribute);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format("{}: corrupt: {}", path, e.what()));
-  }
-  if (stored != actual)
-    throw std::runtime_error(fmt::format("{}: corrupt: its contents give checksum {}, the file says {}", path,
-                                         actual, stored));
-  return ContentChecksum::kVerified;
-}
-
-// Writes bytes to path with every error checked (EFBIG, ENOSPC, EACCES...), then
-// fsyncs, so a rename afterwards publishes only complete files.
-void WriteBytes(const std::string& path, const std::vector<unsigned char>& bytes) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(fmt::format("cannot create {}: {}", path, std::strerror(errno)));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      throw std::runtime_error(fmt::format("cannot write {}: {} (disk full or read-only?)", path,
-                                           std::strerror(err)));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
-}
-
-}  // namespace
-
 void WriteRunArchive(const std::string& path, const RunArchive& a, bool with_checkpoint) {
-  const std::string part = path + ".part";
-  try {
-    std::vector<unsigned char> image;
-    {
-      Handle file = h5::CreateInMemoryFile(part);
-      h5::AttrString(file, "schema", kRunSchemaName);
-      h5::AttrInt(file, "schema_version", kRunSchemaVersion);
-      {
-        Handle h5md = h5::CreateGroup(file, "h5md");
-        h5::AttrInts(h5md, "version", {1, 1});
-        Handle author = h5::CreateGroup(h5md, "author");
-        h5::AttrString(author, "name", a.provenance.author.empty() ? kUnknownAuthor : a.provenance.author);
-        Handle creator = h5::CreateGroup(h5md, "creator");
-        h5::AttrString(creator, "name", "dst");
-        h5::AttrString(creator, "version", kGitDescribe);
-      }
-      const UnitLabeller unit{a.control_mode};
-      WriteParticles(file, a, unit);
-      WriteObservables(file, a, unit);
-      WriteParameters(file, a.provenance);
-      if (a.has_summary) WriteSummaryGroup(file, a.summary);
-      if (with_checkpoint) WriteCheckpoint(file, a, unit);
-      // Last, over everything above: a reader recomputes it (VerifyContentChecksum).
-      h5::AttrString(file, kContentChecksumAttribute, h5::ContentDigest(file, kContentChecksumAttribute));
-      image = h5::FileImage(file);
-    }
-    WriteBytes(part, image);
-    std::filesystem::rename(part, path);
-  } catch (const std::exception& e) {
-    std::error_code ignored;
-    std::filesystem::remove(part, ignored);
-    throw std::runtime_error(fmt::format("writing {}: {}", path, e.what()));
-  }
+  PublishFile(path, [&](hid_t file) {
+    WriteFileHeader(file, kRunSchemaName, kRunSchemaVersion, a.provenance.author);
+    const UnitLabeller unit{a.control_mode};
+    WriteParticles(file, a, unit);
+    WriteObservables(file, a, unit);
+    WriteParameters(file, a.provenance);
+    if (a.has_summary) WriteSummaryGroup(file, a.summary);
+    if (with_checkpoint) WriteCheckpointGroup(file, a, unit);
+  });
 }
 
 bool IsRunFile(const std::string& path, std::string* why, ContentChecksum* checksum) {
@@ -425,7 +192,16 @@ bool IsRunFile(const std::string& path, std::string* why, ContentChecksum* check
       return false;
     }
     Handle file = h5::OpenFileReadOnly(path);
-    if (!h5::HasAttr(file, "schema") || h5::ReadAttrString(file, "schema") != kRunSchemaName) {
+    const std::string schema = h5::HasAttr(file, "schema") ? h5::ReadAttrString(file, "schema") : "";
+    if (schema == kEndStateSchemaName) {
+      // The one file of a run a results folder may keep without its run.h5.
+      if (why)
+        *why = fmt::format("{}: an end state ({}: a finished run's final state, which warm-starts a new run "
+                           "through initial.from), not a run file: this needs the run's full run.h5",
+                           path, kEndStateSchemaName);
+      return false;
+    }
+    if (schema != kRunSchemaName) {
       if (why) *why = path + ": not a dst run file (schema attribute is not 'dst.run')";
       return false;
     }
@@ -461,14 +237,7 @@ RunSummary ReadRunSummary(const std::string& path, Provenance* provenance) {
   if (!h5::Exists(file, "summary"))
     throw std::runtime_error(path + ": has no /summary (an unfinished checkpoint?)");
   RunSummary s = ReadSummaryGroup(file);
-  if (provenance) {
-    Handle g = h5::OpenGroup(file, "parameters");
-    provenance->resolved_yaml = h5::ReadString(g, "resolved_yaml");
-    provenance->config_hash = h5::ReadAttrString(g, "config_hash");
-    provenance->git_describe = h5::ReadAttrString(g, "git_describe");
-    provenance->command_line = h5::ReadAttrString(g, "command_line");
-    provenance->seed = static_cast<std::uint64_t>(h5::ReadAttrInt(g, "seed"));
-  }
+  if (provenance) ReadParameters(file, provenance);
   return s;
 }
 
@@ -478,15 +247,8 @@ RunArchive ReadRunArchive(const std::string& path) {
   try {
     Handle file = h5::OpenFileReadOnly(path);
     RunArchive a;
-    {
-      Handle g = h5::OpenGroup(file, "parameters");
-      a.provenance.resolved_yaml = h5::ReadString(g, "resolved_yaml");
-      a.provenance.config_hash = h5::ReadAttrString(g, "config_hash");
-      a.provenance.git_describe = h5::ReadAttrString(g, "git_describe");
-      a.provenance.command_line = h5::ReadAttrString(g, "command_line");
-      a.provenance.seed = static_cast<std::uint64_t>(h5::ReadAttrInt(g, "seed"));
-    }
-    ReadCheckpoint(file, a);
+    ReadParameters(file, &a.provenance);
+    ReadCheckpointGroup(file, a);
     const SystemState& st = a.state;
 
     ReadObservables(file, &a);
@@ -532,10 +294,6 @@ RunArchive ReadRunArchive(const std::string& path) {
       for (std::size_t k = 0; k < ss.size() && k < a.snapshots.size(); ++k) a.snapshots[k].strain = ss[k];
     }
     ReadSnapshotGaps(all, st, &a.snapshots);
-    if (h5::Exists(file, "h5md/author")) {
-      Handle author = h5::OpenGroup(file, "h5md/author");
-      if (h5::HasAttr(author, "name")) a.provenance.author = h5::ReadAttrString(author, "name");
-    }
     if (h5::Exists(file, "summary")) {
       a.summary = ReadSummaryGroup(file);
       a.has_summary = true;

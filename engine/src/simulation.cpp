@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "dst/engine/end_state.hpp"
 #include "dst/engine/memory_estimate.hpp"
 #include "phases.hpp"
 #include "run_context.hpp"
@@ -262,6 +263,10 @@ RunSummary Simulation::Run() {
     a_.summary = summary;
     a_.has_summary = true;
     WriteRunArchive(final_path, a_, /*with_checkpoint=*/true);
+    // Beside it, the final state alone (~70 KB): a results folder commits it, so a
+    // warm start from this run needs no run.h5. Written after run.h5, so an end
+    // state never stands for a run that did not finish.
+    WriteEndState(ctx_.Path(kEndStateFileName), EndStateOf(a_));
     std::error_code ignored;
     std::filesystem::remove(ctx_.Path("checkpoint.h5"), ignored);
   }

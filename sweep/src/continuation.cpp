@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dst/engine/simulation.hpp"
+#include "warm_start_inputs.hpp"
 #include "dst/sweep/files.hpp"
 #include "dst/sweep/record.hpp"
 #include "dst/sweep/run_file.hpp"
@@ -80,9 +81,11 @@ std::string PlannedContinuation(const std::string& results_dir, const RunTask& t
   if (task.forced || fs::exists(AttemptPaths(results_dir, task).checkpoint)) return "";
   dst::RunConfig config = task.run.resolved.config;
   if (!task.run.warm_start_from_id.empty()) {
-    const RunPaths source = PathsFor(results_dir, task.run.warm_start_from_id);
-    if (!fs::exists(source.run_h5)) return "";
-    config.initial.from = fs::absolute(source.run_h5).string();
+    // The file PrepareRun names: a candidate that started from the other one has
+    // another initial.from, and ContinuationProblem refuses it.
+    const WarmStartInput source = FindWarmStartInput(results_dir, task.run.warm_start_from_id);
+    if (source.path.empty()) return "";
+    config.initial.from = source.path;
   }
   return FindRunToContinue(results_dir, task, config);
 }

@@ -20,7 +20,8 @@ std::string FindRunToContinue(const std::string& results_dir, const RunTask& tas
 
 // What PrepareRun would go on from for this task (FindRunToContinue with the run
 // file it would write), or "": a forced task, one with a checkpoint to resume, or
-// one whose warm-start source has no run.h5 yet goes on from nothing.
+// one whose warm-start source has neither run.h5 nor end_state.h5 yet goes on
+// from nothing.
 std::string PlannedContinuation(const std::string& results_dir, const RunTask& task);
 
 }  // namespace dst::sweep

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "dst/sweep/files.hpp"
+#include "dst/sweep/record.hpp"
 #include "process.hpp"
 
 namespace dst::sweep {
@@ -106,6 +107,28 @@ std::string RenderDot(const std::string& dot_text, const std::string& output) {
   fs::remove(source, ec);
   if (code != 0) return fmt::format("`{} -T{} ... -o {}` exited with {}", dot, extension.substr(1), output, code);
   return "";
+}
+
+int PrintDag(const std::string& results_dir, const Workflow& workflow, const std::vector<const Target*>& targets,
+             const std::set<std::string>& ids_to_run, const std::string& output) {
+  std::set<std::string> done;
+  for (const Target* t : targets) {
+    if (t->kind != TargetKind::kFamily) continue;
+    for (const PlannedRun& run : t->family->runs) {
+      if (InspectRun(results_dir, run.id).state == RunState::kDone) done.insert(run.id);
+    }
+  }
+  const std::string dot = WorkflowDot(workflow, targets, ids_to_run, done);
+  if (output.empty()) {
+    fmt::print("{}", dot);
+    return 0;
+  }
+  if (std::string problem = RenderDot(dot, output); !problem.empty()) {
+    fmt::print(stderr, "{}\n", problem);
+    return 1;
+  }
+  fmt::print("wrote {}\n", output);
+  return 0;
 }
 
 }  // namespace dst::sweep

@@ -22,4 +22,9 @@ std::string WorkflowDot(const Workflow& workflow, const std::vector<const Target
 // extension, dot's failure).
 std::string RenderDot(const std::string& dot_text, const std::string& output);
 
+// --dag: the graph on stdout, or rendered to output when it is not empty (then
+// "wrote OUTPUT"); nothing runs. Returns the exit code: 1 when rendering failed.
+int PrintDag(const std::string& results_dir, const Workflow& workflow, const std::vector<const Target*>& targets,
+             const std::set<std::string>& ids_to_run, const std::string& output);
+
 }  // namespace dst::sweep

@@ -17,6 +17,8 @@
 
 #include "claim.hpp"
 #include "continuation.hpp"
+#include "warm_start_inputs.hpp"
+#include "dst/engine/end_state.hpp"
 #include "dst/sweep/files.hpp"
 #include "process.hpp"
 #include "dst/sweep/record.hpp"
@@ -89,6 +91,7 @@ RunPaths AttemptPaths(const std::string& results_dir, const RunTask& task) {
   paths.run_yaml = (dir / "run.yaml").string();
   paths.summary = (dir / "summary.json").string();
   paths.run_h5 = (dir / "run.h5").string();
+  paths.end_state = (dir / dst::kEndStateFileName).string();
   paths.checkpoint = (dir / "checkpoint.h5").string();
   paths.failed = (dir / "failed.json").string();
   return paths;
@@ -99,11 +102,12 @@ std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTas
   fs::create_directories(paths.dir);
   RunConfig config = task.run.resolved.config;
   if (!task.run.warm_start_from_id.empty()) {
-    const RunPaths source = PathsFor(results_dir, task.run.warm_start_from_id);
-    if (!fs::exists(source.run_h5)) {
-      throw std::runtime_error(fmt::format("warm-start source {} has no run.h5", task.run.warm_start_from_id));
-    }
-    config.initial.from = fs::absolute(source.run_h5).string();
+    // Either file: the id names the source by id, and the record keeps the
+    // configuration without initial.from, so neither depends on which it is.
+    const WarmStartInput source = FindWarmStartInput(results_dir, task.run.warm_start_from_id);
+    if (source.path.empty())
+      throw std::runtime_error(fmt::format("warm-start source {}: {}", task.run.warm_start_from_id, source.problem));
+    config.initial.from = source.path;
   }
   WriteFileAtomically(paths.run_yaml, CanonicalYaml(config));
   // A summary from an earlier attempt must never be read as this attempt's.
@@ -166,9 +170,18 @@ FinishedRun FinishRunOrThrow(const std::string& results_dir, const RunTask& task
         // The forced attempt succeeded: its files replace the finished run's,
         // the record last (until then the old record stands).
         if (fs::exists(paths.run_h5)) fs::rename(paths.run_h5, home.run_h5);
+        // The end state goes with its run.h5: the old one, left beside the new
+        // run.h5, would start warm starts from the old state once run.h5 is gone.
+        if (fs::exists(paths.end_state))
+          fs::rename(paths.end_state, home.end_state);
+        else
+          fs::remove(home.end_state, ec);
         fs::rename(paths.summary, home.summary);
         fs::remove(home.checkpoint, ec);
       }
+      // Only a run another run may start from keeps its end state: the file is
+      // committed (~70 KB), and outside warm-start families run.h5 holds the same.
+      if (!task.in_warm_start_family) fs::remove(home.end_state, ec);
       WriteRecord(results_dir, record);
       fs::remove(home.failed, ec);
       if (task.forced) fs::remove_all(paths.dir, ec);

@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "continuation.hpp"
+#include "cost_estimate.hpp"
 #include "dag.hpp"
+#include "warm_start_inputs.hpp"
 #include "dst/sweep/executor.hpp"
 #include "explain.hpp"
 #include "dst/sweep/files.hpp"
@@ -38,6 +40,9 @@ struct Plan {
   std::size_t selected = 0;
   std::vector<RunTask> left_out;
   std::set<std::string> left_out_ids;
+  // Done runs of warm-starting families that have their run.h5 but no intact
+  // end_state.h5: a make (not -n) writes it from run.h5 (WriteMissingEndStates).
+  std::vector<PlannedRun> without_end_state;
 };
 
 // Every distinct run of the selected families, labelled with every family of the
@@ -47,11 +52,13 @@ struct Plan {
 std::vector<RunTask> CollectRuns(const Workflow& workflow, const std::vector<const Target*>& targets,
                                  const std::map<std::string, std::string>& forced) {
   std::map<std::string, std::vector<std::string>> families_of;
+  std::set<std::string> in_warm_start_family;  // of any family of the workflow, asked for or not
   for (const Target& t : workflow.targets) {
     if (t.kind != TargetKind::kFamily) continue;
     for (const PlannedRun& run : t.family->runs) {
       std::vector<std::string>& names = families_of[run.id];
       if (names.empty() || names.back() != t.family->name) names.push_back(t.family->name);
+      if (t.family->warm_start != WarmStart::kNone) in_warm_start_family.insert(run.id);
     }
   }
   std::vector<RunTask> runs;
@@ -60,7 +67,8 @@ std::vector<RunTask> CollectRuns(const Workflow& workflow, const std::vector<con
     if (t->kind != TargetKind::kFamily) continue;
     auto why = forced.find(t->name);
     for (const PlannedRun& run : t->family->runs) {
-      if (seen.insert(run.id).second) runs.push_back({run, families_of.at(run.id), ""});
+      if (seen.insert(run.id).second)
+        runs.push_back({run, families_of.at(run.id), "", /*forced=*/false, in_warm_start_family.count(run.id) > 0});
       if (why == forced.end()) continue;
       // A run two families share is forced when either is.
       auto it = std::find_if(runs.begin(), runs.end(), [&](const RunTask& r) { return r.run.id == run.id; });
@@ -69,22 +77,6 @@ std::vector<RunTask> CollectRuns(const Workflow& workflow, const std::vector<con
     }
   }
   return runs;
-}
-
-// Why a run that has a valid record must run again because of its warm-start
-// source, or "": the source is not done, was redone since (its record's hash
-// differs from the one this run's record holds), or lost its run.h5 while this
-// run still has its own (a fresh clone has neither, and recomputes nothing).
-std::string WarmStartSourceProblem(const std::string& results_dir, const std::string& run_id,
-                                   const std::string& source_id, const RunStatus& source_status) {
-  if (source_status.state != RunState::kDone)
-    return fmt::format("its warm-start source {} is not done ({})", source_id, source_status.reason);
-  const std::string stored = StoredSourceRecordHash(results_dir, run_id);
-  if (!stored.empty() && stored != RecordHash(results_dir, source_id))
-    return fmt::format("its warm-start source {} was redone since it ran", source_id);
-  if (fs::exists(PathsFor(results_dir, run_id).run_h5) && !fs::exists(PathsFor(results_dir, source_id).run_h5))
-    return fmt::format("its warm-start source {} lost its run.h5", source_id);
-  return "";
 }
 
 Plan MakePlan(const std::string& results_dir, std::vector<RunTask> runs) {
@@ -109,19 +101,22 @@ Plan MakePlan(const std::string& results_dir, std::vector<RunTask> runs) {
       }
     }
   }
-  // A run that must execute needs its warm-start source's run.h5; a source whose
-  // record is valid but whose run.h5 is gone (a fresh clone) runs again. And a
-  // run whose source runs again is stale too: it started from the old state.
+  // A run that must execute needs its warm-start source's run.h5 or end_state.h5;
+  // a source whose record is valid but that has neither (a fresh clone of a folder
+  // that did not commit end states) runs again. And a run whose source runs again
+  // is stale too: it started from the old state.
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const std::string& source = runs[i].run.warm_start_from_id;
       if (source.empty() || !by_id.count(source)) continue;
       std::size_t s = by_id[source];
-      if (needed[i] && !needed[s] && !fs::exists(PathsFor(results_dir, source).run_h5)) {
-        needed[s] = true;
-        runs[s].reason = fmt::format("its run.h5 is needed to warm-start {}", runs[i].run.id);
-        changed = true;
+      if (needed[i] && !needed[s]) {
+        if (const WarmStartInput input = FindWarmStartInput(results_dir, source); input.path.empty()) {
+          needed[s] = true;
+          runs[s].reason = fmt::format("{}; one is needed to warm-start {}", input.problem, runs[i].run.id);
+          changed = true;
+        }
       }
       if (needed[s] && !needed[i]) {
         needed[i] = true;
@@ -138,6 +133,8 @@ Plan MakePlan(const std::string& results_dir, std::vector<RunTask> runs) {
       plan.to_run.push_back(runs[i]);
     } else {
       ++plan.up_to_date;
+      if (runs[i].in_warm_start_family && LacksEndState(results_dir, runs[i].run.id))
+        plan.without_end_state.push_back(runs[i].run);
     }
   }
   return plan;
@@ -281,30 +278,6 @@ TargetStaleness Staleness(const std::string& results, const Workflow& workflow, 
   return TargetIsStale(results, workflow, t);
 }
 
-// --dag: the graph on stdout, or rendered to a file; nothing runs.
-int PrintDag(const std::string& results, const Workflow& workflow, const std::vector<const Target*>& targets,
-             const Plan& plan, const std::string& output) {
-  std::set<std::string> to_run, done;
-  for (const RunTask& task : plan.to_run) to_run.insert(task.run.id);
-  for (const Target* t : targets) {
-    if (t->kind != TargetKind::kFamily) continue;
-    for (const PlannedRun& run : t->family->runs) {
-      if (InspectRun(results, run.id).state == RunState::kDone) done.insert(run.id);
-    }
-  }
-  const std::string dot = WorkflowDot(workflow, targets, to_run, done);
-  if (output.empty()) {
-    fmt::print("{}", dot);
-    return 0;
-  }
-  if (std::string problem = RenderDot(dot, output); !problem.empty()) {
-    fmt::print(stderr, "{}\n", problem);
-    return 1;
-  }
-  fmt::print("wrote {}\n", output);
-  return 0;
-}
-
 }  // namespace
 
 namespace {
@@ -325,11 +298,22 @@ bool NoRunsTableWouldChange(const std::string& results, const Family& family) {
   }
 }
 
+// What the runs to do will cost, estimated from the finished runs (one line, and
+// the estimates for --explain); nothing when no run is to start (--no-runs).
+std::vector<RunCostEstimate> PrintCostOfRunsToDo(const std::string& results, const Workflow& workflow,
+                                                 const Plan& plan, const MakeOptions& options) {
+  if (options.no_runs || plan.to_run.empty()) return {};
+  std::vector<RunCostEstimate> costs = EstimateRunCosts(results, plan.to_run);
+  fmt::print("{}: {}\n", workflow.name, DescribeTotalCost(costs));
+  return costs;
+}
+
 // --dry-run / --explain: what would run and why, and which targets would be built.
 void PrintPlan(const std::string& results, const Workflow& workflow, const std::vector<const Target*>& targets,
                const Plan& plan, const std::map<std::string, std::string>& forced, const MakeOptions& options) {
   fmt::print("{}: {} run(s) in {} target(s); {} up to date, {} to run\n", workflow.name, plan.total_runs,
              targets.size(), plan.up_to_date, plan.to_run.size());
+  const std::vector<RunCostEstimate> costs = PrintCostOfRunsToDo(results, workflow, plan, options);
   PrintSelection(workflow, plan);
   // A run never run before may replace a stored record its configuration differs from.
   std::map<std::string, std::string> changes;
@@ -345,12 +329,15 @@ void PrintPlan(const std::string& results, const Workflow& workflow, const std::
     }
     changes = ExplainNewRuns(results, current_ids, new_runs);
   }
-  for (const RunTask& task : plan.to_run) {
+  for (std::size_t i = 0; i < plan.to_run.size(); ++i) {
+    const RunTask& task = plan.to_run[i];
     const char* verb = options.no_runs ? "not done (--no-runs: left out)" : options.dry_run ? "would run" : "run";
     std::string why = options.explain ? ": " + task.reason : "";
     if (auto it = changes.find(task.run.id); it != changes.end()) why += "; " + it->second;
     if (options.explain)
       if (const std::string from = PlannedContinuation(results, task); !from.empty()) why += "; goes on from " + from;
+    if (options.explain) why += EndStateStartNote(results, task, plan.to_run);
+    if (options.explain && !costs.empty()) why += "; " + DescribeRunCost(costs[i]);
     fmt::print("{} {} ({} {}){}\n", verb, task.run.id, fmt::join(task.families, ","), task.run.label, why);
   }
   if (options.explain) {
@@ -512,14 +499,22 @@ int Make(const std::string& workflow_path, const MakeOptions& options) {
   // --no-runs starts no run, forced or not.
   Plan plan = MakeSelectedPlan(
       results, CollectRuns(workflow, targets, options.no_runs ? decltype(forced){} : forced), *filter);
-  if (options.dag) return PrintDag(results, workflow, targets, plan, options.dag_output);
+  if (options.dag) {
+    std::set<std::string> ids_to_run;
+    for (const RunTask& task : plan.to_run) ids_to_run.insert(task.run.id);
+    return PrintDag(results, workflow, targets, ids_to_run, options.dag_output);
+  }
   if (options.dry_run || options.explain) {
     PrintResultsFolder(folder);
     PrintPlan(results, workflow, targets, plan, forced, options);
+    if (!plan.without_end_state.empty())
+      fmt::print("{}\n", DescribeEndStatesToWrite(plan.without_end_state, options.dry_run, options.explain));
     if (options.dry_run) return 0;
   } else {
+    PrintCostOfRunsToDo(results, workflow, plan, options);
     PrintSelection(workflow, plan);
   }
+  WriteMissingEndStates(results, plan.without_end_state);
   bool runs_failed = false;
   if (auto code = RunPlanned(results, workflow, plan, options, &runs_failed)) return *code;
   // A forced run that failed leaves its family complete (the old record stands),

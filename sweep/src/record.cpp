@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "dst/engine/config.hpp"
+#include "dst/engine/end_state.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/summary.hpp"
 #include "claim.hpp"
@@ -29,6 +30,7 @@ RunPaths PathsFor(const std::string& results_dir, const std::string& run_id) {
   p.run_yaml = in("run.yaml");
   p.summary = in("summary.json");
   p.run_h5 = in("run.h5");
+  p.end_state = in(dst::kEndStateFileName);
   p.checkpoint = in("checkpoint.h5");
   p.log = in("log.txt");
   p.failed = in("failed.json");

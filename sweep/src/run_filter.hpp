@@ -46,8 +46,8 @@ class RunFilter {
 };
 
 // The runs a make would start, split by the filter: a selected run whose
-// warm-start source is left out is left out too (it needs the source's run.h5).
-// Each left-out task's reason says why.
+// warm-start source is left out is left out too (it needs the source's run.h5 or
+// end_state.h5). Each left-out task's reason says why.
 struct FilteredRuns {
   std::vector<RunTask> selected;
   std::vector<RunTask> left_out;

@@ -88,6 +88,7 @@ json TaskEntry(const RunTask& t) {
                 {"label", t.run.label},   {"reason", t.reason},         {"warm_start_from", t.run.warm_start_from_id},
                 {"resolved_yaml", t.run.resolved.resolved_yaml}};
   if (t.forced) entry["forced"] = true;  // only when set: manifests of unforced runs keep their shape
+  if (t.in_warm_start_family) entry["in_warm_start_family"] = true;  // keeps its end state (FinishRun)
   return entry;
 }
 
@@ -325,6 +326,7 @@ int RunSlurmTask(const std::string& manifest_path, int task_id) {
     task.families = entry["families"].get<std::vector<std::string>>();
     task.reason = entry["reason"];
     task.forced = entry.value("forced", false);
+    task.in_warm_start_family = entry.value("in_warm_start_family", false);
     task.run.resolved = ResolveRunNode(YAML::Load(entry["resolved_yaml"].get<std::string>()), manifest_path);
     if (RunId(task.run.resolved.config, task.run.warm_start_from_id) != task.run.id) {
       fmt::print("run {}: its resolved config no longer gives this id (another physics version?); skipped\n",

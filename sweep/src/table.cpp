@@ -159,16 +159,12 @@ std::string TableMetadataPath(const std::string& table_path) {
   return (std::filesystem::path(table_path).parent_path() / "table.json").string();
 }
 
-namespace {
-
-// Runs that differ only in system.seed are replicas of one state point: their row is
-// one row. Key: the canonical YAML with the seed zeroed (warm-start sources differ
-// between replica chains and do not count).
-std::string ReplicaKey(const PlannedRun& run) {
-  dst::RunConfig c = run.resolved.config;
-  c.system.seed = 0;
-  return CanonicalYaml(c);
+std::string ReplicaKey(dst::RunConfig config) {
+  config.system.seed = 0;
+  return CanonicalYaml(config);
 }
+
+namespace {
 
 // The control values of a row come from the family (PlannedRun::controls: the exact
 // values of the family file, fcl_gd, D, alpha and J0 included, which no run config
@@ -314,7 +310,7 @@ FamilyTable BuildFamilyTable(const std::string& results_dir, const Family& famil
     // --no-runs tables; this holds for any caller).
     if (std::string why = MeasurementProblem(record["summary"]); !why.empty())
       throw std::runtime_error(fmt::format("run {} is in no table: {}", run.id, why));
-    const std::string key = ReplicaKey(run);
+    const std::string key = ReplicaKey(run.resolved.config);
     auto [it, inserted] = groups.try_emplace(key);
     if (inserted) order.push_back(key);
     it->second.first.push_back(&run);

@@ -41,6 +41,13 @@ struct FamilyTable {
   std::string metadata;  // table.json
 };
 
+// Runs that differ only in system.seed are replicas of one state point: one row of
+// a table, and the first place dst make -n looks for what a run to do will cost.
+// The key: the canonical YAML with the seed zeroed. A warm-started run's config has
+// initial.from empty (its source is filled in at execution), so replica chains,
+// whose sources differ, share it too.
+std::string ReplicaKey(dst::RunConfig config);
+
 // Builds the table from the runs' records (all must be done). Throws
 // std::runtime_error naming a run whose record cannot be read.
 // only_done: leave out runs without a valid done record and say so in table.json

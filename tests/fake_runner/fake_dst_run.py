@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Stands in for `dst run RUN.yaml -o DIR` in sweep tests: writes summary.json and
-a dummy run.h5 in well under a second, following the engine's output contract.
+a dummy run.h5 and end_state.h5 in well under a second, following the engine's
+output contract.
 
 Environment knobs (all optional):
   FAKE_RUNNER_LOG       append "<dir name> <initial.from>" to this file for every invocation
@@ -40,8 +41,8 @@ def write_atomically(path, text):
 
 
 # An empty HDF5 file (800 bytes, made by h5py): dst make checks a finished run's
-# run.h5 for damage, so the dummy must be readable HDF5. It has no checksum, as
-# a run file of an older build, which is accepted.
+# run.h5 (and a warm-start source's end_state.h5) for damage, so the dummy must be
+# readable HDF5. It has no checksum, as a run file of an older build, which is accepted.
 EMPTY_HDF5 = base64.b64decode(
     "iUhERg0KGgoAAAAAAAgIAAQAEAAAAAAAAAAAAAAAAAD//////////yADAAAAAAAA//////////8A"
     "AAAAAAAAAGAAAAAAAAAAAQAAAAAAAACIAAAAAAAAAKgCAAAAAAAAAQABAAEAAAAYAAAAAAAAABEA"
@@ -105,6 +106,8 @@ def main(argv):
         summary["continued_from_strain"] = 1.0
     if not blow_up:
         write_atomically(os.path.join(out_dir, "run.h5"), EMPTY_HDF5)
+        # As the engine, the end state after run.h5 (dst make falls back on it).
+        write_atomically(os.path.join(out_dir, "end_state.h5"), EMPTY_HDF5)
     write_atomically(os.path.join(out_dir, "summary.json"), json.dumps(summary, indent=1))
     return 1 if blow_up else 0
 

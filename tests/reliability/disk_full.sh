@@ -26,6 +26,7 @@ set -e
 [ $rc -ne 0 ] || { echo "FAIL: a full disk was not reported (exit 0)"; exit 1; }
 grep -qiE "writing|cannot write|HDF5" "$work/full.err" || { echo "FAIL: unclear message:"; cat "$work/full.err"; exit 1; }
 [ ! -f "$work/results/second/run.h5" ] || { echo "FAIL: a partial run.h5 looks complete"; exit 1; }
+[ ! -f "$work/results/second/end_state.h5" ] || { echo "FAIL: an end state of a run that wrote no run.h5"; exit 1; }
 echo "disk full: exit $rc, $(head -c 200 "$work/full.err" | tr '\n' ' ')"
 
 # 2. a read-only output folder (chmod 555) holding earlier results. Root ignores

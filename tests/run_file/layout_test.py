@@ -2,7 +2,10 @@
 "Datasets" table with the documented shape and H5MD `unit` attribute (the unit
 column read through "The unit attribute" table of the run's control mode), every
 attribute of its "Attributes" table, and nothing the tables leave out; no numeric
-dataset without a unit. Checked on a run made here under each control mode.
+dataset without a unit. The end_state.h5 beside it holds exactly what its table
+("The end state") says: those root attributes, and under each group listed the
+objects, attributes and values of run.h5. Checked on a run made here under each
+control mode.
     layout_test.py DST SOURCE_DIR
 """
 import os
@@ -88,7 +91,68 @@ def documented_attributes(text):
     return out
 
 
-def check_run(dst, work, mode, datasets, optional, attributes, unit_strings, failures):
+END_STATE_SECTION = "The end state (end_state.h5)"
+
+
+def documented_end_state(text):
+    """(root attribute -> documented meaning, groups copied from run.h5)"""
+    root, groups = {}, []
+    for cells in section_rows(text, END_STATE_SECTION):
+        obj, attribute = cells[0].strip("`"), cells[1].strip("`")
+        if attribute:
+            root[attribute] = cells[2]
+        else:
+            groups.append(obj)
+    return root, groups
+
+
+def decoded(value):
+    return value.decode() if isinstance(value, bytes) else value
+
+
+def same_value(a, b):
+    import numpy
+
+    return numpy.array_equal(numpy.asarray(a), numpy.asarray(b))
+
+
+def check_end_state(folder, mode, end_state_doc, failures):
+    """end_state.h5 against its table and against the run.h5 beside it."""
+    root_doc, groups = end_state_doc
+    with h5py.File(os.path.join(folder, "run.h5"), "r") as run, \
+            h5py.File(os.path.join(folder, "end_state.h5"), "r") as end:
+        if set(end.attrs) != set(root_doc):
+            failures.append(f"{mode}: end_state.h5 root attributes {sorted(end.attrs)}, documented {sorted(root_doc)}")
+        if decoded(end.attrs.get("schema")) != "dst.end_state" or end.attrs.get("schema_version") != 1:
+            failures.append(f"{mode}: end_state.h5 schema {end.attrs.get('schema')!r} "
+                            f"version {end.attrs.get('schema_version')!r}")
+        if set(end) != {g.strip("/") for g in groups}:
+            failures.append(f"{mode}: end_state.h5 holds {sorted(end)}, documented {groups}")
+        for group in groups:
+            names_end, names_run = [], []
+            end[group].visit(names_end.append)
+            run[group].visit(names_run.append)
+            if sorted(names_end) != sorted(names_run):
+                failures.append(f"{mode}: end_state.h5 {group} holds {sorted(set(names_end) ^ set(names_run))} "
+                                "where run.h5 does not, or the other way")
+                continue
+            for name in [""] + names_end:
+                path = group + ("/" + name if name else "")
+                e, r = end[path], run[path]
+                if set(e.attrs) != set(r.attrs):
+                    failures.append(f"{mode}: end_state.h5 {path}: attributes {sorted(e.attrs)}, run.h5 {sorted(r.attrs)}")
+                    continue
+                for key in r.attrs:
+                    if not same_value(decoded(e.attrs[key]), decoded(r.attrs[key])):
+                        failures.append(f"{mode}: end_state.h5 {path} @{key} differs from run.h5's")
+                if isinstance(r, h5py.Dataset):
+                    if e.shape != r.shape or e.dtype != r.dtype or not same_value(e[()], r[()]):
+                        failures.append(f"{mode}: end_state.h5 {path}: not run.h5's values")
+                    if path.startswith("/checkpoint") and e.size > 0 and not (e.compression == "gzip" and e.shuffle):
+                        failures.append(f"{mode}: end_state.h5 {path}: not shuffled and deflated")
+
+
+def check_run(dst, work, mode, datasets, optional, attributes, unit_strings, end_state_doc, failures):
     folder = os.path.join(work, mode)
     os.makedirs(folder)
     with open(os.path.join(folder, "run.yaml"), "w") as f:
@@ -163,6 +227,7 @@ def check_run(dst, work, mode, datasets, optional, attributes, unit_strings, fai
         author = author.decode() if isinstance(author, bytes) else author
         if author != "Layout Test Author":
             failures.append(f"{mode}: /h5md/author name {author!r}, not DST_AUTHOR")
+    check_end_state(os.path.join(folder, "out"), mode, end_state_doc, failures)
 
 
 def main():
@@ -172,19 +237,21 @@ def main():
     optional = optional_datasets(text)
     attributes = documented_attributes(text)
     unit_strings = documented_unit_strings(text)
+    end_state_doc = documented_end_state(text)
+    assert len(end_state_doc[0]) == 3 and len(end_state_doc[1]) == 3, "the end state's table did not parse"
     assert len(datasets) > 90 and len(attributes) > 60, "the doc's tables did not parse"
     assert len(unit_strings["pressure"]) >= 8, "the doc's unit table did not parse"
     os.environ["DST_AUTHOR"] = "Layout Test Author"
     failures = []
     with tempfile.TemporaryDirectory() as work:
         for mode in CONTROLS:
-            check_run(DST, work, mode, datasets, optional, attributes, unit_strings, failures)
+            check_run(DST, work, mode, datasets, optional, attributes, unit_strings, end_state_doc, failures)
     for line in failures:
         print("FAIL:", line)
     if failures:
         sys.exit(1)
     print(f"run.h5 layout, both control modes: {len(datasets)} datasets with their units and "
-          f"{len(attributes)} attributes as documented")
+          f"{len(attributes)} attributes as documented; end_state.h5 holds {', '.join(end_state_doc[1])} of it")
 
 
 if __name__ == "__main__":

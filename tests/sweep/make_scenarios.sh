@@ -658,9 +658,13 @@ warm_start_inputs)
   expect_in "its warm-start source $mid runs again" "$out"
   "$DST" make fam.yaml --results res >/dev/null || fail "make after a lost record"
   expect_calls 3
+  # A source that lost its run.h5 but kept its end state is the same state.
   rm res/runs/$root/run.h5
   out=$("$DST" make fam.yaml --results res -n --explain)
-  expect_in "its warm-start source $root lost its run.h5" "$out"
+  expect_in "every run has a valid record.json" "$out"
+  rm res/runs/$root/end_state.h5
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "its warm-start source $root lost its run.h5 and has no intact end_state.h5" "$out"
   "$DST" make fam.yaml --results res >/dev/null || fail "make after a lost run.h5"
   expect_calls 3
   # The source redone behind its back (another record): downstream is stale.
@@ -674,7 +678,7 @@ PY
   "$DST" make fam.yaml --results res >/dev/null || fail "make after a redone source"
   expect_calls 2
   # A fresh clone (records, no run.h5 anywhere) is up to date.
-  rm res/runs/*/run.h5
+  rm res/runs/*/run.h5 res/runs/*/end_state.h5
   out=$("$DST" make fam.yaml --results res) || fail "clone-like make: $out"
   expect_in "all 3 run(s) up to date" "$out"
   expect_calls 0
@@ -908,6 +912,207 @@ clone_up_to_date)
     for t in binary_fit clm_fit flow_curves_pd figures; do expect_in "target $t is up to date" "$out"; done
   fi
   expect_calls 0
+  ;;
+cost_estimate)
+  # dst make -n (and a real make, at its start) says what the runs to do cost, from
+  # the finished runs' records: a run's replica group, else its family at the same
+  # J, else no estimate; a run that goes on from a shorter one, its extra shear.
+  cost_family() {  # strain seed-list
+    cat > fam.yaml <<YAML
+family: fam
+protocol: const_fcl_pd
+base:
+  system: {n: 200, lx: 16}
+  run: {strain: $1}
+values:
+  fcl: [0.1, 0.2]
+  J: [0.01, 0.02, 0.05]
+  system.seed: $2
+YAML
+  }
+  set_cpu() {  # the fake runner records no CPU time: 120 s per 0.01 of J, times the seed
+    python3 - res <<'PY'
+import glob, json, re, sys
+for path in glob.glob(sys.argv[1] + "/runs/*/record.json"):
+    record = json.load(open(path))
+    J = float(re.search(r"\n  J: (\S+)", record["resolved_yaml"]).group(1))
+    seed = int(re.search(r"\n  seed: (\d+)", record["resolved_yaml"]).group(1))
+    record["summary"]["cpu_seconds"] = round(J * 1.2e4) * seed
+    json.dump(record, open(path, "w"), indent=2)
+PY
+  }
+  cost_family 3 "[1, 2]"
+  sed -i 's/J: \[0.01, 0.02, 0.05\]/J: [0.01, 0.02]/; s/fcl: \[0.1, 0.2\]/fcl: 0.1/' fam.yaml
+  "$DST" make fam.yaml --results res >/dev/null || fail "first make"
+  expect_calls 4
+  set_cpu
+  # 14 runs to do: seed 3 of the two finished state points (their replicas' medians,
+  # 180 and 360 s), fcl 0.2 at J 0.01 and 0.02 (the family's medians there, 180 and
+  # 360 s, 3 seeds each), and J 0.05 (nothing finished there): 36 min.
+  cost_family 3 "[1, 2, 3]"
+  out=$("$DST" make fam.yaml --results res -n) || fail "dry run: $out"
+  expect_in "fam: 18 run(s) in 1 target(s); 4 up to date, 14 to run" "$out"
+  expect_in "fam: the 14 runs to do cost about 36 CPU min (estimated for 8 from finished runs: 2 from their replica group, 6 from their family at the same J; 6 have no estimate)" "$out"
+  out=$("$DST" make fam.yaml --results res -n --explain) || fail "dry run --explain: $out"
+  expect_in "fcl=0.1 J=0.02 system.seed=3): never run (no results/runs/<id>/); costs about 6 CPU min (the median of 2 finished runs of its replica group)" "$out"
+  expect_in "fcl=0.2 J=0.01 system.seed=2): never run (no results/runs/<id>/); costs about 3 CPU min (the median of 2 finished runs of its family at J=0.01)" "$out"
+  expect_in "fcl=0.2 J=0.05 system.seed=1): never run (no results/runs/<id>/); no cost estimate (no finished run of its family at J=0.05)" "$out"
+  expect_calls 0
+  out=$("$DST" make fam.yaml --results res 2>&1) || fail "second make: $out"
+  [ "$(head -1 <<<"$out")" = "fam: the 14 runs to do cost about 36 CPU min (estimated for 8 from finished runs: 2 from their replica group, 6 from their family at the same J; 6 have no estimate)" ] ||
+    fail "a make should say what its runs cost before they start: $out"
+  expect_calls 14
+  # A longer run.strain: every run goes on from its shorter run, and costs 2/3 of
+  # that run's CPU time (2 more strain after 3): 2/3 of (120 + 240 + 600) x (1 + 2 + 3) x 2 s.
+  set_cpu
+  cost_family 5 "[1, 2, 3]"
+  out=$("$DST" make fam.yaml --results res -n --explain) || fail "dry run of longer runs: $out"
+  expect_in "fam: the 18 runs to do cost about 2.13 CPU h (estimated for 18 from finished runs: 18 from the shorter run they go on from (its extra shear only))" "$out"
+  short=$(python3 - res <<'PY'
+import glob, json, sys
+for path in glob.glob(sys.argv[1] + "/runs/*/record.json"):
+    r = json.load(open(path))
+    if "\n  J: 0.05\n" in r["resolved_yaml"] and "\n  seed: 3\n" in r["resolved_yaml"] and "fcl: 0.2\n" in r["resolved_yaml"]:
+        print(r["id"])
+PY
+)
+  [ -n "$short" ] || fail "no record of fcl 0.2, J 0.05, seed 3"
+  expect_in "fcl=0.2 J=0.05 system.seed=3): never run (no results/runs/<id>/); differs from the stored record $short: run.strain: 3 → 5; goes on from $short; costs about 20 CPU min (the extra strain 2 beyond $short, at that run's CPU time per strain)" "$out"
+  expect_calls 0
+  ;;
+end_states)
+  # A chain whose runs kept only record.json and end_state.h5 (a fresh clone, a
+  # purged scratch) extends by the new run alone, warm-started from its
+  # neighbour's end state; a source with neither file (or a damaged end state)
+  # runs again, as before end states. No id changes either way.
+  write_chain fam "[0.02, 0.03]"
+  "$DST" make fam.yaml --results res >/dev/null || fail "first make"
+  expect_calls 2
+  for d in res/runs/*; do [ -e "$d/end_state.h5" ] || fail "no end_state.h5 in $d"; done
+  ids_before=$(ls res/runs | sort)
+  rm res/runs/*/run.h5
+  mid=$(id_of res 0.02)
+  write_chain fam "[0.01, 0.02, 0.03]"
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "2 up to date, 1 to run" "$out"
+  expect_in "J=0.01): never run (no results/runs/<id>/); warm-starts from the end_state.h5 of $mid" "$out"
+  "$DST" make fam.yaml --results res >/dev/null || fail "extending make"
+  grep -q " $WORK/res/runs/$mid/end_state.h5\$" calls.log || fail "not started from $mid's end state: $(cat calls.log)"
+  expect_calls 1
+  low=$(id_of res 0.01)
+  [ "$(ls res/runs | grep -v "^$low\$" | sort)" = "$ids_before" ] || fail "ids changed: $(ls res/runs)"
+  grep -q "end_state.h5" res/runs/$low/record.json && fail "the record names the file it started from"
+  # With run.h5 back, run.h5 is used (the same state).
+  cp res/runs/$low/end_state.h5 res/runs/$low/run.h5
+  write_chain fam "[0.005, 0.01, 0.02, 0.03]"
+  "$DST" make fam.yaml --results res >/dev/null || fail "make from run.h5"
+  grep -q " $WORK/res/runs/$low/run.h5\$" calls.log || fail "not started from $low's run.h5: $(cat calls.log)"
+  expect_calls 1
+  # Neither file: the source runs again (a forced attempt beside its record), then the new run.
+  lowest=$(id_of res 0.005)
+  rm res/runs/$lowest/run.h5 res/runs/$lowest/end_state.h5
+  write_chain fam "[0.002, 0.005, 0.01, 0.02, 0.03]"
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "3 up to date, 2 to run" "$out"
+  expect_in "would run $lowest (fam fcl=0.1 J=0.005): it has neither run.h5 nor end_state.h5; one is needed to warm-start" "$out"
+  "$DST" make fam.yaml --results res >/dev/null || fail "make after both files were lost"
+  expect_calls 2
+  # A damaged end state never starts a run: its source runs again too.
+  newest=$(id_of res 0.002)
+  rm res/runs/$newest/run.h5
+  head -c 100 res/runs/$newest/end_state.h5 > cut.h5 && mv cut.h5 res/runs/$newest/end_state.h5
+  write_chain fam "[0.001, 0.002, 0.005, 0.01, 0.02, 0.03]"
+  out=$("$DST" make fam.yaml --results res -n --explain)
+  expect_in "would run $newest (fam fcl=0.1 J=0.002): it has no run.h5 and its end_state.h5 is damaged" "$out"
+  expect_in "4 up to date, 2 to run" "$out"
+  expect_calls 0
+  # Outside warm-start families no run starts from another: a finished run keeps
+  # no end state (it would be committed for nothing; run.h5 holds the same).
+  write_family plain "[0.02, 0.03]"
+  "$DST" make plain.yaml --results res2 >/dev/null || fail "make of a family without warm_start"
+  expect_calls 2
+  for d in res2/runs/*; do
+    [ -e "$d/record.json" ] || fail "no record in $d"
+    [ -e "$d/end_state.h5" ] && fail "a run of a family without warm_start kept $d/end_state.h5"
+  done
+  ;;
+end_states_real)
+  # The real engine: every finished run leaves end_state.h5 beside run.h5; dst make
+  # writes the missing one of a done run from its run.h5 (and -n writes nothing); a
+  # chain then extends from end states alone, to the bits of a straight chain with
+  # every run.h5; --continue-from a folder with only an end state is refused.
+  unset DST_RUNNER
+  chain() {  # J-list
+    cat > chain.yaml <<YAML
+family: chain
+protocol: const_fcl_pd
+warm_start: along J
+base:
+  system: {n: 120, lx: 12, seed: 7}
+  run: {strain: 1, settle_strain: 0.2, settle_time: 200, undrained_settle_time: 0, transient: 0.2,
+        sample_every: 0.02, checkpoint_every: 0.25}
+values:
+  fcl: 0.1
+  J: $1
+YAML
+  }
+  chain "[0.02, 0.04]"
+  "$DST" make chain.yaml --results res > a.log 2>&1 || fail "first make: $(cat a.log)"
+  high=$(id_of res 0.04) mid=$(id_of res 0.02)
+  for id in $high $mid; do [ -s res/runs/$id/end_state.h5 ] || fail "the engine wrote no end_state.h5 for $id"; done
+  mv res/runs/$high/end_state.h5 engine_end_state.h5
+  out=$("$DST" make chain.yaml --results res -n --explain 2>&1) || fail "dry run: $out"
+  expect_in "would write end_state.h5 of 1 done run(s) from their run.h5: $high" "$out"
+  [ -e res/runs/$high/end_state.h5 ] && fail "a dry run wrote an end state"
+  out=$("$DST" make chain.yaml --results res 2>&1) || fail "make: $out"
+  expect_in "wrote end_state.h5 of 1 done run(s) from their run.h5" "$out"
+  expect_in "all 2 run(s) up to date" "$out"
+  /usr/bin/python3 - engine_end_state.h5 res/runs/$high/end_state.h5 <<'PY' || fail "the end state dst make wrote is not the engine's"
+import sys
+import h5py, numpy
+a, b = (h5py.File(p, "r") for p in sys.argv[1:3])
+names = []
+a.visit(names.append)
+for name in names + ["/"]:
+    for key, value in a[name].attrs.items():
+        if (name, key) in (("/", "content_checksum"), ("h5md/creator", "version")):
+            continue  # the writer's
+        assert numpy.array_equal(numpy.asarray(value), numpy.asarray(b[name].attrs[key])), (name, key)
+    if isinstance(a[name], h5py.Dataset):
+        assert numpy.array_equal(a[name][()], b[name][()]), name
+PY
+  # A fresh clone: records and end states only. The new run starts from its
+  # neighbour's end state, and equals the run of a chain that had every run.h5.
+  rm res/runs/*/run.h5
+  chain "[0.01, 0.02, 0.04]"
+  out=$("$DST" make chain.yaml --results res -n --explain 2>&1)
+  expect_in "2 up to date, 1 to run" "$out"
+  expect_in "warm-starts from the end_state.h5 of $mid" "$out"
+  "$DST" make chain.yaml --results res > b.log 2>&1 || fail "extending make: $(cat b.log)"
+  expect_in "runs: 1 done, 0 failed" "$(cat b.log)"
+  low=$(id_of res 0.01)
+  grep -qF "from: \"$WORK/res/runs/$mid/end_state.h5\"" res/runs/$low/run.yaml || fail "not warm-started from the end state: $(cat res/runs/$low/run.yaml)"
+  "$DST" make chain.yaml --results straight > c.log 2>&1 || fail "straight make: $(cat c.log)"
+  [ -e straight/runs/$low/record.json ] || fail "the straight chain has no run $low: the id depends on the file"
+  grep -qF "from: \"$WORK/straight/runs/$mid/run.h5\"" straight/runs/$low/run.yaml || fail "the straight chain did not use run.h5"
+  python3 - res/runs/$low/record.json straight/runs/$low/record.json <<'PY' || fail "warm starts from end_state.h5 and from run.h5 differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["resolved_yaml"] == b["resolved_yaml"] and a["warm_start_from"] == b["warm_start_from"]
+for key in ("phi", "phi_err", "eta", "eta_err", "mu", "mu_err", "chi_f", "z", "pressure", "strain", "steps",
+            "samples", "transient_strain"):
+    assert a["summary"][key] == b["summary"][key], (key, a["summary"][key], b["summary"][key])
+PY
+  # Going on from a folder that kept only its end state needs its run.h5.
+  sed -e 's/strain: 1$/strain: 1.5/' -e 's#/run.h5"$#/end_state.h5"#' res/runs/$mid/run.yaml > longer.yaml
+  grep -q 'end_state.h5"$' longer.yaml || fail "longer.yaml does not start from an end state: $(cat longer.yaml)"
+  "$DST" run longer.yaml -o byhand --continue-from res/runs/$mid > d.log 2>&1
+  [ $? -eq 2 ] || fail "--continue-from an end state must exit 2: $(cat d.log)"
+  grep -qF "has no run.h5, only end_state.h5: going on from a run needs its full run.h5" d.log || fail "unclear message: $(cat d.log)"
+  [ -e byhand/run.h5 ] && fail "a refused continuation wrote a run"
+  # dst show names what it needs.
+  "$DST" show res/runs/$mid/end_state.h5 > e.log 2>&1 && fail "dst show read an end state"
+  grep -qF "an end state" e.log || fail "dst show: $(cat e.log)"
   ;;
 *) fail "unknown scenario" ;;
 esac

@@ -12,6 +12,7 @@
 //   /summary                   steady-state means and errors (attributes), termination
 //   /checkpoint                (checkpoint and final state) positions, velocities,
 //                              walls, contact history, counters
+// A run's end state (end_state.hpp) is the file's /checkpoint and /parameters alone.
 #pragma once
 
 #include <map>
@@ -119,7 +120,8 @@ enum class ContentChecksum { kVerified, kAbsent };
 // Checks that path is a regular file, the root schema attributes, and the
 // checksum of every group, dataset and attribute (the "content_checksum" root
 // attribute, written last); returns false with *why set otherwise (a wrong
-// checksum says "corrupt"). *checksum, when given, says whether there was one.
+// checksum says "corrupt"; an end state says that it is one and that the full
+// run.h5 is needed). *checksum, when given, says whether there was one.
 bool IsRunFile(const std::string& path, std::string* why, ContentChecksum* checksum = nullptr);
 
 // Why the file at path is damaged (not a regular file, not readable HDF5, a

@@ -19,6 +19,9 @@ struct RunTask {
   // runs/<id>/forced/ and replaces run.h5 and the record only once it succeeded,
   // so a forced run that fails leaves the finished one in place.
   bool forced = false;
+  // A run of a family with warm_start (dst make keeps its end_state.h5: another run
+  // may start from it).
+  bool in_warm_start_family = false;
 };
 
 // Where an attempt of this task writes: the run's folder, or its forced/
@@ -41,9 +44,10 @@ struct FinishedRun {
 // The runner executable: DST_RUNNER if set, else this very binary.
 std::string DefaultRunner();
 
-// Writes run.yaml (with the warm-start source's run.h5 as initial.from), drops a
-// stale summary.json, and returns the argv `RUNNER run run.yaml -o DIR`.
-// Throws std::runtime_error if the warm-start source's run.h5 is missing.
+// Writes run.yaml (with the warm-start source's run.h5, else its end_state.h5, as
+// initial.from), drops a stale summary.json, and returns the argv
+// `RUNNER run run.yaml -o DIR`. Throws std::runtime_error if the warm-start source
+// has neither file.
 std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTask& task, const std::string& runner);
 
 // Reads the result of a finished attempt: exit code + summary.json -> record.json

@@ -21,6 +21,7 @@ struct RunPaths {
   std::string run_yaml;    // the resolved run file handed to the engine
   std::string summary;     // summary.json written by `dst run`
   std::string run_h5;      // bulky, not committed
+  std::string end_state;   // end_state.h5: committed; a warm start reads it when run.h5 is gone
   std::string checkpoint;  // checkpoint.h5 while running
   std::string log;         // log.txt: the engine's stdout and stderr
   std::string failed;      // failed.json: the last attempt failed (exit code, reason)
