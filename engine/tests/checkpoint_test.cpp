@@ -119,43 +119,7 @@ TEST(Checkpoint, EveryFieldRoundTrips) {
   c.list_builds = 13;
   WriteRunArchive(path, a, /*with_checkpoint=*/true);
   const RunArchive b = ReadRunArchive(path);
-  const SystemState& t = b.state;
-  EXPECT_EQ(t.n_free, s.n_free);
-  EXPECT_EQ(t.n_bottom, s.n_bottom);
-  EXPECT_EQ(t.n_top, s.n_top);
-  EXPECT_EQ(t.p.x, s.p.x);
-  EXPECT_EQ(t.p.y, s.p.y);
-  EXPECT_EQ(t.p.theta, s.p.theta);
-  EXPECT_EQ(t.p.vx, s.p.vx);
-  EXPECT_EQ(t.p.vy, s.p.vy);
-  EXPECT_EQ(t.p.omega, s.p.omega);
-  EXPECT_EQ(t.p.radius, s.p.radius);
-  EXPECT_EQ(t.p.mu, s.p.mu);
-  EXPECT_EQ(t.p.kind, s.p.kind);
-  EXPECT_EQ(t.lx, s.lx);
-  EXPECT_EQ(t.y_bottom, s.y_bottom);
-  EXPECT_EQ(t.y_top, s.y_top);
-  EXPECT_EQ(t.v_top, s.v_top);
-  EXPECT_EQ(t.wall_radius_bottom, s.wall_radius_bottom);
-  EXPECT_EQ(t.wall_radius_top, s.wall_radius_top);
-  EXPECT_EQ(t.free_area, s.free_area);
-  EXPECT_EQ(b.history.i, a.history.i);
-  EXPECT_EQ(b.history.j, a.history.j);
-  EXPECT_EQ(b.history.xi_x, a.history.xi_x);
-  EXPECT_EQ(b.history.xi_y, a.history.xi_y);
-  const LoopCounters& d = b.counters;
-  EXPECT_EQ(d.step, c.step);
-  EXPECT_EQ(d.compaction_steps, c.compaction_steps);
-  EXPECT_EQ(d.time, c.time);
-  EXPECT_EQ(d.strain, c.strain);
-  EXPECT_EQ(d.next_sample, c.next_sample);
-  EXPECT_EQ(d.next_snapshot, c.next_snapshot);
-  EXPECT_EQ(d.next_checkpoint, c.next_checkpoint);
-  EXPECT_EQ(d.next_target_check, c.next_target_check);
-  EXPECT_EQ(d.dt, c.dt);
-  EXPECT_EQ(d.wall_seconds, c.wall_seconds);
-  EXPECT_EQ(d.cpu_seconds, c.cpu_seconds);
-  EXPECT_EQ(d.list_builds, c.list_builds);
+  testing::ExpectSameCheckpointFields(a, b);
 }
 
 // Two frames of the box: the gap each snapshot had (it moves under pressure control).

@@ -52,38 +52,7 @@ RunArchive ArchiveOfAFinishedRun() {
 }
 
 void ExpectSameEndState(const EndState& a, const EndState& b) {
-  const SystemState &s = a.state, &t = b.state;
-  EXPECT_EQ(t.n_free, s.n_free);
-  EXPECT_EQ(t.n_bottom, s.n_bottom);
-  EXPECT_EQ(t.n_top, s.n_top);
-  EXPECT_EQ(t.p.x, s.p.x);
-  EXPECT_EQ(t.p.y, s.p.y);
-  EXPECT_EQ(t.p.theta, s.p.theta);
-  EXPECT_EQ(t.p.vx, s.p.vx);
-  EXPECT_EQ(t.p.vy, s.p.vy);
-  EXPECT_EQ(t.p.omega, s.p.omega);
-  EXPECT_EQ(t.p.radius, s.p.radius);
-  EXPECT_EQ(t.p.mu, s.p.mu);
-  EXPECT_EQ(t.p.kind, s.p.kind);
-  EXPECT_EQ(t.p.id, s.p.id);
-  EXPECT_EQ(t.lx, s.lx);
-  EXPECT_EQ(t.y_bottom, s.y_bottom);
-  EXPECT_EQ(t.y_top, s.y_top);
-  EXPECT_EQ(t.v_top, s.v_top);
-  EXPECT_EQ(t.wall_radius_bottom, s.wall_radius_bottom);
-  EXPECT_EQ(t.wall_radius_top, s.wall_radius_top);
-  EXPECT_EQ(t.free_area, s.free_area);
-  EXPECT_EQ(b.history.i, a.history.i);
-  EXPECT_EQ(b.history.j, a.history.j);
-  EXPECT_EQ(b.history.xi_x, a.history.xi_x);
-  EXPECT_EQ(b.history.xi_y, a.history.xi_y);
-  EXPECT_EQ(b.counters.step, a.counters.step);
-  EXPECT_EQ(b.counters.time, a.counters.time);
-  EXPECT_EQ(b.counters.strain, a.counters.strain);
-  EXPECT_EQ(b.counters.next_checkpoint, a.counters.next_checkpoint);
-  EXPECT_EQ(b.counters.next_disk_sort, a.counters.next_disk_sort);
-  EXPECT_EQ(b.counters.dt, a.counters.dt);
-  EXPECT_EQ(b.counters.list_builds, a.counters.list_builds);
+  testing::ExpectSameCheckpointFields(a, b);
   EXPECT_EQ(b.provenance.resolved_yaml, a.provenance.resolved_yaml);
   EXPECT_EQ(b.provenance.config_hash, a.provenance.config_hash);
   EXPECT_EQ(b.provenance.git_describe, a.provenance.git_describe);
