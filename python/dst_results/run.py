@@ -1,4 +1,5 @@
-"""Run files (run.h5, checkpoint.h5): the layout is docs/run-file.md.
+"""Run files (run.h5, checkpoint.h5) and end states (end_state.h5): the layout is
+docs/run-file.md.
 
 Internal units: mean disk diameter d = 1, fluid viscosity eta0 = 1, and P = 1
 (pressure control) or f_cl = 1 (volume control). The unit strings below say which.
@@ -12,6 +13,7 @@ from .table import Table
 
 SCHEMA = "dst.run"
 SCHEMA_VERSION = 1
+END_STATE_SCHEMA = "dst.end_state"
 
 
 def _units_for(mode):
@@ -166,6 +168,9 @@ def load_run(path, pandas=None):
     run.path = str(path)
     with h5py.File(path, "r") as f:
         schema = _text(f.attrs.get("schema"))
+        if schema == END_STATE_SCHEMA:
+            raise ValueError(f"{path}: an end state, not a run file: it holds the final state only "
+                             "(read it with load_end_state)")
         if schema != SCHEMA:
             raise ValueError(f"{path}: not a dst run file (schema attribute is {schema!r}, not {SCHEMA!r})")
         run.schema_version = int(f.attrs["schema_version"])
@@ -227,3 +232,46 @@ def load_run(path, pandas=None):
         "box.edges_value": "d", "box.time": u["time"], "box.step": "",
     })
     return run
+
+
+class EndState:
+    """The final state of a run, as a warm start reads it (docs/run-file.md, "The end
+    state"): from an end_state.h5, or from the /checkpoint of a run.h5, the same fields.
+
+    path, schema      the file and its schema ("dst.end_state" or "dst.run")
+    parameters        /parameters: resolved_yaml, config_hash, git_describe, seed...
+    h5md              the H5MD header: version, author, creator
+    control_mode      "pressure" or "volume"
+    state             every /checkpoint dataset (x, y, radius, kind, history_i...) and
+                      attribute (n_free, lx, y_bottom, strain, dt...)
+    units             name -> unit string of each /checkpoint dataset
+    """
+
+    def __repr__(self):
+        n = len(self.state.get("x", ()))
+        return f"EndState({self.path!r}, schema={self.schema}, disks={n}, strain={self.state.get('strain')})"
+
+
+def load_end_state(path):
+    """An end_state.h5, or the final state in a run.h5's /checkpoint, as an EndState;
+    raises ValueError for a file that holds neither."""
+    import h5py
+
+    end = EndState()
+    end.path = str(path)
+    with h5py.File(path, "r") as f:
+        end.schema = _text(f.attrs.get("schema"))
+        if end.schema not in (END_STATE_SCHEMA, SCHEMA):
+            raise ValueError(f"{path}: not a dst end state or run file (schema attribute is {end.schema!r})")
+        if "checkpoint" not in f:
+            raise ValueError(f"{path}: holds no final state (no /checkpoint group: the run did not finish)")
+        end.h5md = {"version": list(f["h5md"].attrs["version"]), "author": _attrs(f["h5md/author"]),
+                    "creator": _attrs(f["h5md/creator"])}
+        end.parameters = _attrs(f["parameters"])
+        end.parameters["resolved_yaml"] = _text(f["parameters/resolved_yaml"][()])
+        end.control_mode = _control_mode(end.parameters["resolved_yaml"])
+        cp = f["checkpoint"]
+        end.state = {k: cp[k][()] for k in cp}
+        end.units = {k: _text(cp[k].attrs["unit"]) for k in cp if "unit" in cp[k].attrs}
+        end.state.update(_attrs(cp))
+    return end

@@ -391,6 +391,56 @@ class TinyRun(unittest.TestCase):
                 dst_results.load_run(f.name)
 
 
+class EndStates(unittest.TestCase):
+    """load_end_state: a committed end_state.h5, and the tiny run's own end state
+    against its run.h5's /checkpoint (the same fields, the same values)."""
+
+    def test_the_committed_end_states_end_their_records(self):
+        runs = os.path.join(SOURCE, "results", "runs")
+        ids = sorted(i for i in os.listdir(runs) if os.path.exists(os.path.join(runs, i, "end_state.h5")))
+        self.assertTrue(ids, "no committed end_state.h5")
+        for run_id in ids:
+            with self.subTest(run=run_id):
+                folder = os.path.join(runs, run_id)
+                end = dst_results.load_end_state(os.path.join(folder, "end_state.h5"))
+                with open(os.path.join(folder, "record.json")) as f:
+                    summary = json.load(f)["summary"]
+                self.assertEqual(end.schema, "dst.end_state")
+                # The state a warm start takes is where the record's run ended: the same
+                # seed, step count and strain, to the bit. (The record names its source by
+                # id, the file by the path on the machine that ran it, so resolved_yaml and
+                # the config hash differ; some files were written by a bitwise re-run of
+                # the same run under a later code version, docs/run-file.md.)
+                self.assertEqual(end.parameters["seed"], summary["seed"])
+                self.assertEqual(end.state["step"], summary["steps"])
+                self.assertEqual(end.state["strain"], summary["strain"])
+                disks = end.state["n_free"] + end.state["n_bottom"] + end.state["n_top"]
+                for name in ("x", "y", "radius", "kind"):
+                    self.assertEqual(len(end.state[name]), disks, name)
+                self.assertEqual(end.units["x"], "d")
+                self.assertEqual(len(end.state["history_i"]), len(end.state["history_xi_x"]))
+        with self.assertRaisesRegex(ValueError, "an end state, not a run file"):
+            dst_results.load_run(os.path.join(runs, ids[0], "end_state.h5"))
+
+    def test_the_end_state_is_the_run_files_final_state(self):
+        with tempfile.TemporaryDirectory() as work:
+            config = os.path.join(work, "run.yaml")
+            with open(config, "w") as f:
+                f.write(TINY_RUN)
+            subprocess.run([DST, "run", config, "-o", os.path.join(work, "out"), "-q"], check=True,
+                           stdout=subprocess.DEVNULL)
+            from_end = dst_results.load_end_state(os.path.join(work, "out", "end_state.h5"))
+            from_run = dst_results.load_end_state(os.path.join(work, "out", "run.h5"))
+            final = dst_results.load_run(os.path.join(work, "out", "run.h5"), pandas=False).final_state
+        self.assertEqual(from_run.schema, "dst.run")
+        self.assertEqual(sorted(from_end.state), sorted(from_run.state))
+        for name, value in from_run.state.items():
+            np.testing.assert_array_equal(from_end.state[name], value, err_msg=name)
+            np.testing.assert_array_equal(final[name], value, err_msg=name)
+        self.assertEqual(from_end.units, from_run.units)
+        self.assertEqual(from_end.parameters["resolved_yaml"], from_run.parameters["resolved_yaml"])
+
+
 class FigureScriptsReadThroughIt(unittest.TestCase):
     def test_dstfig_read_csv_is_read_rows(self):
         import dstfig  # scripts/figures is on PYTHONPATH too
