@@ -87,6 +87,7 @@ std::optional<FinishedRunCost> ReadFinishedRun(const std::string& results_dir, c
     if (const std::optional<dst::RunConfig> config = LoadedConfig(tree, path)) {
       run.replica_key = ReplicaKey(*config);
       run.rate = RateAxisOf(*config);
+      run.allowed_strain = ShearLength(*config);
     } else if (const std::optional<RateAxis> rate = RateAxisOfTree(tree)) {
       run.rate = *rate;  // a configuration of an older dst: in no replica group, but at a known J
     } else {
@@ -100,6 +101,7 @@ std::optional<FinishedRunCost> ReadFinishedRun(const std::string& results_dir, c
     if (family.is_string()) run.families.push_back(family.get<std::string>());
   run.cpu_seconds = RecordedCost(record);
   run.strain = FiniteNumberOr(record["summary"], "strain", kNaN);
+  run.stopped_at_target = record["summary"].value("termination", "") == ToString(dst::Termination::kTargetErrorReached);
   run.current_physics = record.value("physics_version", -1) == dst::kPhysicsVersion;
   return run;
 }
@@ -121,16 +123,31 @@ double Median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+// What a finished run's cost says of a run allowed `allowed` shear: its own cost
+// when the allowances agree (or either is unknown), else its CPU time per strain
+// times the shear the new run is expected to reach (EstimateRunCost in the header).
+// The compaction and settling do not scale, so a longer allowance errs high.
+double CostAtAllowance(const FinishedRunCost& run, double allowed, bool* scaled) {
+  if (!std::isfinite(allowed) || !std::isfinite(run.allowed_strain) || !(run.strain > 0) ||
+      std::abs(allowed - run.allowed_strain) <= 1e-9 * std::max(allowed, run.allowed_strain))
+    return run.cpu_seconds;
+  const double expected = run.stopped_at_target ? std::min(run.strain, allowed) : allowed;
+  *scaled = true;
+  return run.cpu_seconds / run.strain * expected;
+}
+
 // The median cost of the finished runs `matches` selects, of this physics version
-// when it has any, else of older ones (the same scene costs the same); nullopt
-// when no such run says what it cost.
+// when it has any, else of older ones (the same scene costs the same), each taken
+// at the allowance `allowed` (NaN: as it is); nullopt when no such run says what
+// it cost.
 template <typename Matches>
 std::optional<RunCostEstimate> MedianOf(const std::vector<FinishedRunCost>& finished, CostSource source,
-                                        Matches matches) {
+                                        double allowed, Matches matches) {
   std::vector<double> current, older;
+  bool scaled = false;
   for (const FinishedRunCost& run : finished) {
     if (!std::isfinite(run.cpu_seconds) || !matches(run)) continue;
-    (run.current_physics ? current : older).push_back(run.cpu_seconds);
+    (run.current_physics ? current : older).push_back(CostAtAllowance(run, allowed, &scaled));
   }
   const std::vector<double>& used = current.empty() ? older : current;
   if (used.empty()) return std::nullopt;
@@ -139,6 +156,7 @@ std::optional<RunCostEstimate> MedianOf(const std::vector<FinishedRunCost>& fini
   estimate.cpu_seconds = Median(used);
   estimate.runs = used.size();
   estimate.older_physics = current.empty();
+  estimate.scaled_to_allowed_shear = scaled;
   return estimate;
 }
 
@@ -178,12 +196,14 @@ RunCostEstimate EstimateRunCost(const std::vector<FinishedRunCost>& finished, co
   if (!continued_from.empty()) estimate = ExtraShearCost(finished, task, continued_from);
   if (!estimate) {
     const std::string key = ReplicaKey(task.run.resolved.config);
-    estimate = MedianOf(finished, CostSource::kReplicaGroup, [&](const FinishedRunCost& run) {
+    estimate = MedianOf(finished, CostSource::kReplicaGroup, ShearLength(task.run.resolved.config),
+                        [&](const FinishedRunCost& run) {
       return run.replica_key == key && SharesAFamily(run, task);
     });
   }
   if (!estimate) {
-    estimate = MedianOf(finished, CostSource::kSameRate, [&](const FinishedRunCost& run) {
+    estimate = MedianOf(finished, CostSource::kSameRate, ShearLength(task.run.resolved.config),
+                        [&](const FinishedRunCost& run) {
       return SameRate(run.rate, rate) && SharesAFamily(run, task);
     });
   }
@@ -258,8 +278,10 @@ std::string DescribeRunCost(const RunCostEstimate& e) {
     case CostSource::kReplicaGroup:
       return fmt::format("costs about {} ({} of its replica group)", FormatCpuTime(e.cpu_seconds), runs);
     case CostSource::kSameRate:
-      return fmt::format("costs about {} ({} of its family at {})", FormatCpuTime(e.cpu_seconds), runs,
-                         RateWords(e.rate));
+      return fmt::format("costs about {} ({} of its family at {}{})", FormatCpuTime(e.cpu_seconds), runs,
+                         RateWords(e.rate),
+                         e.scaled_to_allowed_shear ? ", at their CPU time per strain, scaled to this run's allowed shear"
+                                                   : "");
     case CostSource::kShorterRun:
       return fmt::format("costs about {} (the extra strain {:g} beyond {}, at that run's CPU time per strain)",
                          FormatCpuTime(e.cpu_seconds), e.extra_strain, e.continued_from);

@@ -35,6 +35,10 @@ struct FinishedRunCost {
   // seconds, which bound the CPU time of a one-thread run from above; NaN: neither.
   double cpu_seconds = std::numeric_limits<double>::quiet_NaN();
   double strain = std::numeric_limits<double>::quiet_NaN();  // the shear it reached
+  // The most shear its configuration allowed (ShearLength: run.strain, or less by
+  // run.max_time); NaN when the configuration no longer loads.
+  double allowed_strain = std::numeric_limits<double>::quiet_NaN();
+  bool stopped_at_target = false;  // it met run.target_rel_error before its allowance
   bool current_physics = true;  // physics_version is this dst's
 };
 
@@ -56,13 +60,20 @@ struct RunCostEstimate {
   double cpu_seconds = std::numeric_limits<double>::quiet_NaN();  // NaN with kNone
   std::size_t runs = 0;           // the finished runs the median is of (1 for kShorterRun)
   bool older_physics = false;     // they are of an older physics version (none of this one)
+  // kSameRate: some of those runs were allowed another shear (run.strain, run.max_time)
+  // than this one, and their costs were scaled to its allowance (EstimateRunCost).
+  bool scaled_to_allowed_shear = false;
   RateAxis rate;                  // the run's own, for messages
   std::string continued_from;     // kShorterRun: the run it goes on from
   double extra_strain = 0;        // kShorterRun: the shear beyond that run's
 };
 
 // The estimate for one run to do. continued_from: the id of the finished run it
-// will go on from (PlannedContinuation), or "".
+// will go on from (PlannedContinuation), or "". A run of the family at the same J
+// that was allowed another shear counts at its CPU time per strain times the shear
+// this run is expected to reach: this run's allowance, or, if that run stopped at
+// its target error, the shear it stopped at (when this run allows that much). So
+// raising run.max_time near jamming, where runs end at it, costs in proportion.
 RunCostEstimate EstimateRunCost(const std::vector<FinishedRunCost>& finished, const RunTask& task,
                                 const std::string& continued_from);
 

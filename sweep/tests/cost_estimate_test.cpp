@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "dst/engine/simulation.hpp"
 #include "dst/sweep/run_file.hpp"
 #include "test_support.hpp"
 
@@ -195,6 +196,52 @@ TEST(CostEstimate, ALongerRunCostsItsExtraShearAtItsSourcesRate) {
   EXPECT_EQ(e.continued_from, "shorter");
   // A source that says nothing of its cost: the ordinary estimate, a full run's.
   EXPECT_EQ(EstimateFromFolder(dir, Task(longer), "unknown").source, CostSource::kSameRate);
+}
+
+// Near jamming runs end at run.max_time: raising it costs in proportion. A run of
+// the family allowed another shear counts at its CPU time per strain times the shear
+// the new run is expected to reach; one that stopped at its target error is expected
+// to stop there again.
+TEST(CostEstimate, AnotherAllowedShearScalesTheFamilysCosts) {
+  ScratchDir dir;
+  RunConfig ended_at_its_limit = StatePoint(1e-5, 0.1);
+  ended_at_its_limit.run.strain = 5;
+  WriteRecord(dir, {"limit", ended_at_its_limit, {{"cpu_seconds", 500}, {"strain", 5}}});  // 100 CPU s per strain
+  RunConfig met_its_target = StatePoint(1e-5, 0.3);
+  met_its_target.run.strain = 5;
+  WriteRecord(dir, {"target", met_its_target, {{"cpu_seconds", 240}, {"strain", 3}}, {"fam"}, dst::kPhysicsVersion,
+                    "target_error_reached"});  // 80 CPU s per strain, stopped at 3
+
+  RunConfig longer = StatePoint(1e-5, 0.2);
+  longer.run.strain = 20;
+  RunCostEstimate e = EstimateFromFolder(dir, Task(longer));
+  EXPECT_EQ(e.source, CostSource::kSameRate);
+  EXPECT_TRUE(e.scaled_to_allowed_shear);
+  EXPECT_DOUBLE_EQ(e.cpu_seconds, 0.5 * (100 * 20 + 240));  // 2000 (20 strain) and 240 (stops at 3 again)
+  EXPECT_NE(DescribeRunCost(e).find("scaled to this run's allowed shear"), std::string::npos) << DescribeRunCost(e);
+
+  // The allowance set by run.max_time instead: the same rule, at ShearLength.
+  RunConfig by_time = longer;
+  by_time.run.strain = 5000;
+  by_time.run.max_time = 1.5e6;
+  ASSERT_GT(ShearLength(by_time), 5);
+  ASSERT_LT(ShearLength(by_time), 5000);
+  e = EstimateFromFolder(dir, Task(by_time));
+  EXPECT_DOUBLE_EQ(e.cpu_seconds, 0.5 * (100 * ShearLength(by_time) + 240));
+
+  // A shorter allowance: the limited run costs its share; the other would stop before its target.
+  RunConfig shorter = StatePoint(1e-5, 0.2);
+  shorter.run.strain = 2;
+  e = EstimateFromFolder(dir, Task(shorter));
+  EXPECT_DOUBLE_EQ(e.cpu_seconds, 0.5 * (100 * 2 + 80 * 2));
+
+  // The same allowance: the recorded costs as they are.
+  RunConfig same = StatePoint(1e-5, 0.2);
+  same.run.strain = 5;
+  e = EstimateFromFolder(dir, Task(same));
+  EXPECT_FALSE(e.scaled_to_allowed_shear);
+  EXPECT_DOUBLE_EQ(e.cpu_seconds, 0.5 * (500 + 240));
+  EXPECT_EQ(DescribeRunCost(e).find("scaled"), std::string::npos);
 }
 
 RunCostEstimate Made(CostSource source, double seconds, const char* axis = "J") {
