@@ -13,7 +13,9 @@ export FAKE_RUNNER_LOG=$WORK/calls.log
 fail() { echo "FAIL [$SCENARIO]: $*"; exit 1; }
 calls() { wc -l < calls.log | tr -d ' '; }
 expect_calls() { [ "$(calls)" -eq "$1" ] || fail "expected $1 runner calls, got $(calls): $(cat calls.log)"; : > calls.log; }
-expect_in() { grep -qF -- "$1" <<<"$2" || fail "expected '$1' in output:
+# A substring test, not grep -F: grep would take each line of a multi-line
+# expectation as a pattern of its own and pass when any one of them matched.
+expect_in() { [[ "$2" == *"$1"* ]] || fail "expected '$1' in output:
 $2"; }
 
 # A family table's state as its table.json says it: the partial reason, or "complete".
@@ -910,6 +912,13 @@ clone_up_to_date)
     # The committed fits, predictions and figures are current (issue 22): runs
     # --no-runs leaves out change no table, so nothing downstream "will change".
     for t in binary_fit clm_fit flow_curves_pd figures; do expect_in "target $t is up to date" "$out"; done
+    # No committed run is stale through its warm-start source: a record made from a
+    # source that was redone since (a re-made record whose hash its dependents do not
+    # name) would make a clone redo the whole chain below it.
+    out=$(cd second && "$DST" make workflows/paper.yaml -n --explain 2>&1) || fail "paper dry run with runs in a clone: $out"
+    if grep -q "was redone since it ran" <<<"$out"; then
+      fail "committed runs stale through their warm-start source: $(grep "was redone since it ran" <<<"$out" | head -5)"
+    fi
   fi
   expect_calls 0
   ;;
