@@ -190,24 +190,6 @@ RunSummary RunInto(const RunConfig& c, const std::string& dir, const std::string
   return RunSimulation(c, testing::TestProvenance(hash), o);
 }
 
-void ExpectBitwiseSameSummary(const RunSummary& a, const RunSummary& b) {
-  for (const auto& f : kSummaryEstimates) {
-    EXPECT_EQ((a.*f.member).value, (b.*f.member).value) << f.name;
-    EXPECT_EQ((a.*f.member).err, (b.*f.member).err) << f.name;
-    EXPECT_EQ((a.*f.member).converged, (b.*f.member).converged) << f.name;
-  }
-  EXPECT_EQ(a.velocity_slope, b.velocity_slope);
-  EXPECT_EQ(a.mean_overlap, b.mean_overlap);
-  EXPECT_EQ(a.max_overlap, b.max_overlap);
-  EXPECT_EQ(a.phi_drift_z, b.phi_drift_z);
-  EXPECT_EQ(a.eta_drift_z, b.eta_drift_z);
-  EXPECT_EQ(a.transient_strain, b.transient_strain);
-  EXPECT_EQ(a.strain, b.strain);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.termination, b.termination);
-}
-
 // A finished run leaves end_state.h5 beside run.h5, holding run.h5's final state;
 // a warm start from it is the warm start from run.h5 to the last bit.
 TEST(EndState, AWarmStartFromTheEndStateEqualsTheOneFromRunH5) {
@@ -230,14 +212,14 @@ TEST(EndState, AWarmStartFromTheEndStateEqualsTheOneFromRunH5) {
   const std::string from_end_state = testing::TempDir("end_state_from_end_state");
   const RunSummary b = RunInto(next, from_end_state, "next");
   ASSERT_EQ(b.termination, Termination::kCompleted) << b.message;
-  ExpectBitwiseSameSummary(a, b);
+  testing::ExpectSameSummary(a, b);
   ExpectSameEndState(ReadEndState(from_run_file + "/end_state.h5"), ReadEndState(from_end_state + "/end_state.h5"));
 
   // Its source moved away, the end state alone still warm-starts the run.
   fs::remove(source + "/run.h5");
   const std::string without_run_file = testing::TempDir("end_state_alone");
   const RunSummary c = RunInto(next, without_run_file, "next");
-  ExpectBitwiseSameSummary(a, c);
+  testing::ExpectSameSummary(a, c);
 }
 
 // A run that measured nothing writes neither run.h5 nor an end state: no warm

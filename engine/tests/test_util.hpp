@@ -92,19 +92,26 @@ void ExpectSameCheckpointFields(const ArchiveA& a, const ArchiveB& b) {
   EXPECT_EQ(k, fields_of_a.size());
 }
 
-// Two runs that must agree to the last bit (resume, threads, re-sorting).
+// Two runs that must agree to the last bit (resume, threads, re-sorting, warm starts
+// from either file): every estimate of the summary's one table (kSummaryEstimates,
+// which the run file's writer walks too) with its error and convergence flag, and
+// the rest of the summary, each failure naming the field.
 inline void ExpectSameSummary(const RunSummary& a, const RunSummary& b) {
-  EXPECT_EQ(a.phi.value, b.phi.value);
-  EXPECT_EQ(a.phi.err, b.phi.err);
-  EXPECT_EQ(a.eta.value, b.eta.value);
-  EXPECT_EQ(a.eta.err, b.eta.err);
-  EXPECT_EQ(a.mu.value, b.mu.value);
-  EXPECT_EQ(a.chi_f.value, b.chi_f.value);
-  EXPECT_EQ(a.chi_f_force.value, b.chi_f_force.value);
-  EXPECT_EQ(a.z.value, b.z.value);
-  EXPECT_EQ(a.pressure.value, b.pressure.value);
-  EXPECT_EQ(a.steps, b.steps);
+  for (const auto& f : kSummaryEstimates) {
+    EXPECT_EQ((a.*f.member).value, (b.*f.member).value) << f.name;
+    EXPECT_EQ((a.*f.member).err, (b.*f.member).err) << f.name;
+    EXPECT_EQ((a.*f.member).converged, (b.*f.member).converged) << f.name;
+  }
+  EXPECT_EQ(a.velocity_slope, b.velocity_slope);
+  EXPECT_EQ(a.mean_overlap, b.mean_overlap);
+  EXPECT_EQ(a.max_overlap, b.max_overlap);
+  EXPECT_EQ(a.phi_drift_z, b.phi_drift_z);
+  EXPECT_EQ(a.eta_drift_z, b.eta_drift_z);
+  EXPECT_EQ(a.transient_strain, b.transient_strain);
   EXPECT_EQ(a.strain, b.strain);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.termination, b.termination);
 }
 
 }  // namespace dst::testing
