@@ -8,6 +8,7 @@
 #include "h5.hpp"
 #include "packing.hpp"
 #include "sampler.hpp"
+#include "checkpoint_fields.hpp"
 #include "test_util.hpp"
 
 namespace dst {

@@ -12,6 +12,7 @@
 #include "dst/engine/simulation.hpp"
 #include "h5.hpp"
 #include "packing.hpp"
+#include "checkpoint_fields.hpp"
 #include "test_util.hpp"
 
 namespace dst {

@@ -3,19 +3,15 @@
 
 #include <unistd.h>
 
-#include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <type_traits>
-#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "dst/engine/config.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/summary.hpp"
-#include "run_file_parts.hpp"
 
 namespace dst::testing {
 
@@ -73,23 +69,6 @@ inline Provenance TestProvenance(const std::string& hash) {
   p.resolved_yaml = "test: " + hash + "\n";
   p.command_line = "engine_tests";
   return p;
-}
-
-// Every /checkpoint field of `b` equals the same field of `a`, to the last bit, each
-// failure naming the field. It walks the one field list the writer and the reader walk
-// (ForEachCheckpointField), so a field added there is compared here too. The archives
-// may be of different kinds (a RunArchive and an EndState hold the same fields).
-template <class ArchiveA, class ArchiveB>
-void ExpectSameCheckpointFields(const ArchiveA& a, const ArchiveB& b) {
-  std::vector<const void*> fields_of_a;
-  ForEachCheckpointField(a, [&](const CheckpointField&, const auto& value) { fields_of_a.push_back(&value); });
-  std::size_t k = 0;
-  ForEachCheckpointField(b, [&](const CheckpointField& f, const auto& value) {
-    using T = std::decay_t<decltype(value)>;
-    ASSERT_LT(k, fields_of_a.size()) << f.name;
-    EXPECT_EQ(value, *static_cast<const T*>(fields_of_a[k++])) << "checkpoint field " << f.name;
-  });
-  EXPECT_EQ(k, fields_of_a.size());
 }
 
 // Two runs that must agree to the last bit (resume, threads, re-sorting, warm starts
