@@ -89,7 +89,8 @@ def version_change_section(w, R, brief):
     # Once the old records are removed (docs/workflows.md, "Changing the physics version"),
     # their summaries come from the file scripts/version_change.py wrote before.
     archive = dstfig.read_json(os.path.join(R, "version_change", "v3_to_v4.json"))
-    if archive and not by_version.get(3):
+    from_archive = bool(archive) and not by_version.get(3)
+    if from_archive:
         for row in archive["old_summaries"]:
             for fam in row["families"]:
                 by_version.setdefault(3, {})[(fam, row["key"])] = (
@@ -107,12 +108,16 @@ def version_change_section(w, R, brief):
     new_runs = {rec["id"] for _, _, rec in new.values()}
     undrained = sorted({dstfig.load_yaml(rec["resolved_yaml"])["run"].get("undrained_settle_time")
                         for _, _, rec in new.values()} - {None})
-    w(f"{len(new_runs)} pressure-controlled paper runs of version 4 are committed so far, {len(pairs)} of them "
+    where = ("every family is re-run: the version-3 records are removed (git history keeps them, "
+             f"`{archive['old_records_from'][:7]}:results/runs`) and their summaries are read from "
+             "`version_change/v3_to_v4.json`; every table, fit and figure is of version 4"
+             if from_archive else
+             "the tables, fits and figures stay on version 3 until every family is re-run (docs/workflows.md)")
+    w(f"{len(new_runs)} pressure-controlled paper runs of version 4 are committed, {len(pairs)} of them "
       "at a state point with a version-3 run. Version 4 shears the measured run undrained (the paper's "
       "model: the fluid does not follow the moving wall), settles undrained "
       f"{' or '.join(f'{t:g}' for t in undrained)} η0/P first (`run.undrained_settle_time`), and reports "
-      "μ = ⟨σ_xy⟩/⟨σ_yy⟩ (docs/physics.md). Old → new per state point, pull = Δ/σ; the tables, fits and "
-      "figures stay on version 3 until every family is re-run (docs/workflows.md).\n")
+      f"μ = ⟨σ_xy⟩/⟨σ_yy⟩ (docs/physics.md). Old → new per state point, pull = Δ/σ; {where}.\n")
     if not pairs:
         return
     w("| family | model | N_f or f_cl/(P d) | J | seed | φ old → new (pull) | η old → new (pull) | "
@@ -146,6 +151,7 @@ def version_change_section(w, R, brief):
     w("Over these points: " + "; ".join(parts) + ".\n")
     if archive and archive.get("binary_fit"):
         version_change_binary_fit(w, archive)
+        version_change_clm_excess(w, archive, old, new)
     brief.append(f"**Physics version 4:** {len(new_runs)} undrained runs committed, {len(pairs)} compared with version 3 "
                  "(see Physics version 4).")
 
@@ -175,6 +181,47 @@ def version_change_binary_fit(w, archive):
       + " | ".join(", ".join(f"{(fit['joint'][k] or {}).get('value', float('nan')):.2f}" for k in paper.B_EXPONENTS)
                    + f"; {fit['joint_reduced_chi2']:.3g}" for fit in (bf["old"], bf["new"])) + " | |")
     w("")
+
+
+def clm_excess_over_law(laws, points, min_J):
+    """Signed ln(eta / Eq. 4) at the run's phi and chi_f of the CLM runs (paper_clm_pd,
+    paper_clm_gd) at J >= min_J, against the binary laws `laws`; runs at or past the
+    law's phic(chi_f) are left out. points: the section's (family, key) -> (first
+    family, config, record) map of one physics version."""
+    fit = {"laws": laws}
+    out, seen = [], set()
+    for (fam, _), (_, cfg, rec) in points.items():
+        if fam not in ("paper_clm_pd", "paper_clm_gd") or rec["id"] in seen:
+            continue
+        if cfg["control"]["J"] < min_J * (1 - 1e-9):
+            continue
+        seen.add(rec["id"])
+        s = rec["summary"]
+        pred = dstfig.eta_model(fit, s["phi"], s["chi_f"])
+        if pred > 0:
+            out.append(math.log(s["eta"] / pred))
+    return out
+
+
+def version_change_clm_excess(w, archive, old, new):
+    """The CLM runs' excess over the binary law at their measured chi_f (Eq. 4), old
+    runs against the old binary table's laws and new runs against the new table's,
+    both fitted by today's fitter on the old table's J range (the fits above)."""
+    bf = archive["binary_fit"]
+    if not (bf["old"].get("laws") and bf["new"].get("laws")):
+        return
+    old_d = clm_excess_over_law(bf["old"]["laws"], old, bf["min_J"])
+    new_d = clm_excess_over_law(bf["new"]["laws"], new, bf["min_J"])
+    if not (old_d and new_d):
+        return
+
+    def describe(d):
+        return (f"median Δ ln η {statistics.median(d):+.2f}, median |Δ ln η| "
+                f"{statistics.median(abs(x) for x in d):.2f}, the CLM the more viscous in {sum(x > 0 for x in d)} "
+                f"of {len(d)}")
+    w(f"What the change did to the CLM excess over the binary law (Eq. 4 at each run's φ and χ_f; the "
+      f"paper_clm_pd and paper_clm_gd runs at J ≥ {bf['min_J']:g}, each version's runs against its own "
+      f"binary fit above): version 3 {describe(old_d)}; version 4 {describe(new_d)}.\n")
 
 
 def replica_plan_section(w, R):

@@ -12,7 +12,9 @@ still has them, and writes results/version_change/v<old>_to_v<new>.json:
   summary values the section compares (phi, eta, mu, chi_f with their errors);
 - `binary_fit`: the binary fit (`dst fit binary`, today's fitter) of the old
   paper_binary table and of the new one, both cut to the old table's J range, so
-  that the b exponents are compared like with like.
+  that the b exponents are compared like with like; with each fit's `laws`
+  (phic, k, m of chi), from which the report computes the CLM runs' excess over the
+  binary law, old CLM runs against the old law and new against the new.
 
     python3 scripts/version_change.py --old-commit REV [--binary-table-commit REV2] [--dst build/dst]
 
@@ -127,7 +129,9 @@ def fit_binary(dst, fieldnames, rows, min_J, work, name):
                                 "profile_95": law.get("b_profile_95")} if law.get("determined")
                                else {"determined": False, "reason": law.get("reason", "")})
     joint = {k: fit.get(k) for k in ("b_phic", "b_k", "b_m")}
-    return {"rows": len(kept),
+    # The laws without their covariance: enough for Eq. 4 (dstfig.eta_model).
+    laws = {q: fit["laws"][q] for q in ("phic", "k", "m") if isinstance((fit.get("laws") or {}).get(q), dict)}
+    return {"rows": len(kept), "laws": laws,
             "two_stage": two_stage, "joint": joint, "joint_reduced_chi2": fit.get("reduced_chi2"),
             "fitter_git_describe": fit.get("git_describe")}
 
