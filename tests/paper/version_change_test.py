@@ -2,7 +2,8 @@
 """The physics-version comparison survives the removal of the old records
 (scripts/version_change.py, report_checks.version_change_section): the old summaries,
 archived from the results folder or from a git commit that still holds them, give the
-report's section line for line what the records gave; runs that are not
+report's section line for line what the records gave (but for the sentence saying
+where they come from); runs that are not
 pressure-controlled paper runs, or not finished, are not archived; two old runs of one
 state point, one per family sharing it, are each paired within their family."""
 import json
@@ -92,7 +93,13 @@ class VersionChangeArchive(unittest.TestCase):
         self.archive()
         self.remove_old_records()
         after = section(self.results)
-        self.assertEqual(before, after)
+        # Line for line the same, but for the sentence that says where the old
+        # summaries come from.
+        self.assertIn("the tables, fits and figures stay on version 3", before[0][1])
+        self.assertIn("the version-3 records are removed", after[0][1])
+        self.assertIn("`version_change/v3_to_v4.json`", after[0][1])
+        self.assertEqual(before[0][:1] + before[0][2:], after[0][:1] + after[0][2:])
+        self.assertEqual(before[1], after[1])
         table = [line for line in after[0] if line.startswith("| paper_clm")]
         self.assertEqual(len(table), 3, table)  # b3 has no old run
         self.assertTrue(any(line.startswith("| paper_clm_pd") and "0.7000 → 0.7050" in line for line in table), table)
