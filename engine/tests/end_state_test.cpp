@@ -175,15 +175,7 @@ TEST(EndState, IsNoRunFile) {
   EXPECT_THROW(ReadRunSummary(path), std::runtime_error);
 }
 
-RunConfig Tiny() {
-  RunConfig c = testing::SmallPressureRun(2e-2, 120, 12.0);
-  c.run.strain = 1.0;
-  c.run.settle_strain = 0.2;
-  c.run.settle_time = 200.0;
-  c.run.transient = 0.2;
-  c.run.sample_every = 0.02;
-  return c;
-}
+RunConfig Tiny() { return testing::TinyPressureRun(); }
 
 RunSummary RunInto(const RunConfig& c, const std::string& dir, const std::string& hash) {
   RunOptions o;

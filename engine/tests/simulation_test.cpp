@@ -22,18 +22,7 @@
 namespace dst {
 namespace {
 
-RunConfig Tiny() {
-  RunConfig c = testing::SmallPressureRun(2e-2, 120, 12.0);
-  c.run.strain = 1.0;
-  c.run.settle_strain = 0.2;
-  // The measured shear is undrained (physics version 4): the drained settle must
-  // bring the gap near its sheared value first, or the undrained start squeezes
-  // pairs past run.max_overlap while the gap dilates through the fluid.
-  c.run.settle_time = 200.0;
-  c.run.transient = 0.2;
-  c.run.sample_every = 0.02;
-  return c;
-}
+RunConfig Tiny() { return testing::TinyPressureRun(); }
 
 // One fresh run of c in its own temporary folder (the Stability cases).
 RunSummary RunFresh(const RunConfig& c, const std::string& name) {

@@ -41,15 +41,25 @@ inline RunConfig SmallPressureRun(double J = 1e-2, int n = 200, double lx = 16.0
   return c;
 }
 
-// A short pressure run that settles enough for the undrained shear and checkpoints
-// every 0.25 strain (the resume, re-sort and continuation tests).
-inline RunConfig CheckpointingRun(double strain, double snapshot_every) {
+// A short pressure run (1 strain) that settles enough for the undrained shear: the
+// measured shear is undrained (physics version 4), so the drained settle must bring
+// the gap near its sheared value first, or the undrained start squeezes pairs past
+// run.max_overlap while the gap dilates through the fluid.
+inline RunConfig TinyPressureRun() {
   RunConfig c = SmallPressureRun(2e-2, 120, 12.0);
-  c.run.strain = strain;
+  c.run.strain = 1.0;
   c.run.settle_strain = 0.2;
   c.run.settle_time = 200.0;
   c.run.transient = 0.2;
   c.run.sample_every = 0.02;
+  return c;
+}
+
+// TinyPressureRun of `strain`, checkpointing every 0.25 strain (the resume, re-sort
+// and continuation tests).
+inline RunConfig CheckpointingRun(double strain, double snapshot_every) {
+  RunConfig c = TinyPressureRun();
+  c.run.strain = strain;
   c.run.checkpoint_every = 0.25;
   c.output.snapshot_every = snapshot_every;
   return c;
