@@ -144,10 +144,11 @@ template <typename Matches>
 std::optional<RunCostEstimate> MedianOf(const std::vector<FinishedRunCost>& finished, CostSource source,
                                         double allowed, Matches matches) {
   std::vector<double> current, older;
-  bool scaled = false;
+  bool scaled_current = false, scaled_older = false;  // only the list the median uses counts
   for (const FinishedRunCost& run : finished) {
     if (!std::isfinite(run.cpu_seconds) || !matches(run)) continue;
-    (run.current_physics ? current : older).push_back(CostAtAllowance(run, allowed, &scaled));
+    (run.current_physics ? current : older)
+        .push_back(CostAtAllowance(run, allowed, run.current_physics ? &scaled_current : &scaled_older));
   }
   const std::vector<double>& used = current.empty() ? older : current;
   if (used.empty()) return std::nullopt;
@@ -156,7 +157,7 @@ std::optional<RunCostEstimate> MedianOf(const std::vector<FinishedRunCost>& fini
   estimate.cpu_seconds = Median(used);
   estimate.runs = used.size();
   estimate.older_physics = current.empty();
-  estimate.scaled_to_allowed_shear = scaled;
+  estimate.scaled_to_allowed_shear = current.empty() ? scaled_older : scaled_current;
   return estimate;
 }
 

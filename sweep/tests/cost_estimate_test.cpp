@@ -244,6 +244,25 @@ TEST(CostEstimate, AnotherAllowedShearScalesTheFamilysCosts) {
   EXPECT_EQ(DescribeRunCost(e).find("scaled"), std::string::npos);
 }
 
+// Only the runs the median is of say whether it was scaled: an older version's run
+// allowed another shear does not, when this version's runs are used.
+TEST(CostEstimate, ScaledOnlyWhenTheRunsUsedWere) {
+  ScratchDir dir;
+  RunConfig older = StatePoint(1e-5, 0.1);
+  older.run.strain = 5;
+  WriteRecord(dir, {"older", older, {{"cpu_seconds", 500}, {"strain", 5}}, {"fam"}, dst::kPhysicsVersion - 1});
+  RunConfig current = StatePoint(1e-5, 0.3);
+  current.run.strain = 20;
+  WriteRecord(dir, {"current", current, {{"cpu_seconds", 900}, {"strain", 20}}});
+  RunConfig todo = StatePoint(1e-5, 0.2);
+  todo.run.strain = 20;
+  const RunCostEstimate e = EstimateFromFolder(dir, Task(todo));
+  EXPECT_EQ(e.source, CostSource::kSameRate);
+  EXPECT_DOUBLE_EQ(e.cpu_seconds, 900);
+  EXPECT_FALSE(e.older_physics);
+  EXPECT_FALSE(e.scaled_to_allowed_shear);
+}
+
 RunCostEstimate Made(CostSource source, double seconds, const char* axis = "J") {
   RunCostEstimate e;
   e.source = source;
