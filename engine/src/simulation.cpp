@@ -224,8 +224,18 @@ RunSummary Simulation::Run() {
       RunSummary done = ReadRunSummary(final_path, &prov);
       if (prov.config_hash == a_.provenance.config_hash &&
           (done.termination == Termination::kCompleted ||
-           done.termination == Termination::kTargetErrorReached))
+           done.termination == Termination::kTargetErrorReached)) {
+        // A run killed between publishing run.h5 and its end state: finish the
+        // hand-over here, as the straight run would have (end state, no checkpoint).
+        if (!std::filesystem::exists(ctx_.Path(kEndStateFileName))) {
+          EndState end = ReadEndState(final_path);
+          end.control_mode = cfg_.control.mode;
+          WriteEndState(ctx_.Path(kEndStateFileName), end);
+        }
+        std::error_code ignored;
+        std::filesystem::remove(ctx_.Path("checkpoint.h5"), ignored);
         return done;
+      }
     }
   }
   bool resumed = ctx_.TryResume();

@@ -215,6 +215,27 @@ TEST(EndState, AWarmStartFromTheEndStateEqualsTheOneFromRunH5) {
   testing::ExpectSameSummary(a, c);
 }
 
+// A run killed after publishing run.h5 but before its end state (the window
+// reliability.kill_resume once hit): running it again finds it finished, computes
+// nothing, and completes the hand-over: the same end state, no stale checkpoint.
+TEST(EndState, AFinishedRunFoundAgainWritesItsMissingEndState) {
+  const RunConfig c = Tiny();
+  const std::string dir = testing::TempDir("end_state_missing");
+  const RunSummary a = RunInto(c, dir, "missing");
+  ASSERT_EQ(a.termination, Termination::kCompleted) << a.message;
+  const EndState written = ReadEndState(dir + "/" + kEndStateFileName);
+  fs::remove(dir + "/" + kEndStateFileName);
+  fs::copy_file(dir + "/run.h5", dir + "/checkpoint.h5");  // stands for the one not yet removed
+  const auto stamp = fs::last_write_time(dir + "/run.h5");
+
+  const RunSummary b = RunInto(c, dir, "missing");
+  testing::ExpectSameSummary(a, b);
+  EXPECT_EQ(stamp, fs::last_write_time(dir + "/run.h5"));  // not run again
+  ASSERT_TRUE(fs::exists(dir + "/" + kEndStateFileName));
+  ExpectSameEndState(written, ReadEndState(dir + "/" + kEndStateFileName));
+  EXPECT_FALSE(fs::exists(dir + "/checkpoint.h5"));
+}
+
 // A run that measured nothing writes neither run.h5 nor an end state: no warm
 // start can start from it.
 TEST(EndState, ARunWithoutResultLeavesNone) {

@@ -14,7 +14,11 @@ control: {mode: pressure, J: 1.0e-2}
 run: {strain: 2.0, settle_strain: 0.2, settle_time: 0, undrained_settle_time: 0, checkpoint_every: 0.05, sample_every: 0.01}
 output: {snapshot_every: 0.5}
 YAML
+t0=$(date +%s.%N)
 "$dst" run "$work/run.yaml" -o "$work/straight" -q >/dev/null
+# The kill moments scale with this build's speed (a sanitizer build is ~5x slower):
+# fixed moments would land after the end in a fast build and test nothing.
+straight_seconds=$(python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$t0" "$(date +%s.%N)")
 
 fields='phi phi_err eta eta_err mu mu_err chi_f chi_f_err z pressure steps strain transient_strain'
 extract() { python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(' '.join(repr(s[k]) for k in sys.argv[2:]))" "$@"; }
@@ -25,7 +29,7 @@ set +e
 pid=$!
 # once shearing has started (the first checkpoint exists), stop it
 for _ in $(seq 300); do [ -f "$work/term/checkpoint.h5" ] && break; sleep 0.05; done
-sleep 0.3
+sleep "$(python3 -c 'import sys; print(round(0.05 * float(sys.argv[1]), 3))' "$straight_seconds")"
 kill -TERM $pid
 wait $pid
 rc=$?
@@ -39,18 +43,38 @@ fi
 
 kills=0
 attempts=0
-while [ ! -f "$work/killed/run.h5" ]; do
+# Done is what a user sees as done: `dst run` exits 0 (summary.json written). A
+# SIGKILL may land after run.h5 is published but before the end state and
+# summary.json; running again must then finish the hand-over without recomputing.
+while :; do
   attempts=$((attempts + 1))
-  [ $attempts -lt 200 ] || { echo "FAIL: no completion after $attempts attempts"; exit 1; }
+  [ $attempts -lt 200 ] || { echo "FAIL: no completion after $attempts attempts ($kills SIGKILLs)"; exit 1; }
   "$dst" run "$work/run.yaml" -o "$work/killed" -q >/dev/null 2>&1 &
   pid=$!
-  # random moments between 0.3 and 1.3 s, once at least 10 kills happened let it finish
+  # random moments between 10 % and 50 % of a straight run's time; once 10 kills
+  # landed, let it finish
   if [ $kills -lt 10 ]; then
-    sleep "$(python3 -c 'import random; print(round(random.uniform(0.3, 1.3), 2))')"
+    sleep "$(python3 -c 'import random,sys; print(round(random.uniform(0.1, 0.5) * float(sys.argv[1]), 3))' "$straight_seconds")"
     if kill -KILL $pid 2>/dev/null; then kills=$((kills + 1)); fi
   fi
-  wait $pid 2>/dev/null || true
+  rc=0
+  wait $pid 2>/dev/null || rc=$?
+  if [ $rc -eq 0 ]; then
+    [ $kills -lt 10 ] || break
+    # it finished before the tenth kill: compare this one, then start over
+    for f in run.h5 end_state.h5 summary.json; do
+      [ -f "$work/killed/$f" ] || { echo "FAIL: a resumed run exited 0 without $f"; exit 1; }
+    done
+    a=$(extract "$work/straight/summary.json" $fields)
+    b=$(extract "$work/killed/summary.json" $fields)
+    [ "$a" == "$b" ] || { echo "FAIL: resumed summary differs: $a / $b"; exit 1; }
+    rm -rf "$work/killed"
+  fi
 done
+for f in run.h5 end_state.h5 summary.json; do
+  [ -f "$work/killed/$f" ] || { echo "FAIL: the resumed run exited 0 without $f"; exit 1; }
+done
+[ ! -f "$work/killed/checkpoint.h5" ] || { echo "FAIL: a finished run kept its checkpoint.h5"; exit 1; }
 a=$(extract "$work/straight/summary.json" $fields)
 b=$(extract "$work/killed/summary.json" $fields)
 if [ "$a" != "$b" ]; then
@@ -59,4 +83,4 @@ if [ "$a" != "$b" ]; then
   echo " resumed:  $b"
   exit 1
 fi
-echo "ok: $kills SIGKILLs, resumed summary identical to the straight run"
+echo "ok: $kills SIGKILLs in $attempts attempts (a straight run takes ${straight_seconds} s), resumed summary identical to the straight run"
