@@ -2,8 +2,9 @@
 from a fit, table or record here, never typed by hand. The sections live in
 report_binary.py (the binary fit and the b exponents), report_clm.py (the CLM runs
 against the binary law and the prediction), report_thickening.py (cusps, negative
-compressibility, DST at constant phi) and report_checks.py (how far the numbers can
-be trusted); main() puts them in order.
+compressibility, DST at constant phi), report_checks.py (how far the numbers can
+be trusted) and report_accuracy.py (explicit Euler's accuracy charts); main() puts
+them in order.
 
     python3 scripts/report.py [--results results]      (or: make report)
 """
@@ -23,6 +24,7 @@ from report_binary import binary_fit_section, binary_fit_variants_section  # noq
 from report_clm import (clm_prediction_section, clm_shifted_section, clm_vs_binary_section,  # noqa: E402
                         state_variable_section)
 from report_lowest_j import lowest_j_section  # noqa: E402
+from report_accuracy import euler_accuracy_section  # noqa: E402
 from report_thickening import compressibility_section, constant_phi_section  # noqa: E402
 
 
@@ -227,6 +229,7 @@ def main():
     seed_replica_pulls(w, R)
     version_change_section(w, R, brief)
     replica_plan_section(w, R)
+    euler_accuracy_section(w, R, brief)
     rkc_section(w, R, brief)
     pressure_balance_section(w, tables)
     caveats_section(w, records, tables)

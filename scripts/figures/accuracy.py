@@ -47,9 +47,12 @@ def cost_seconds(summary):
     cpu = summary.get("cpu_seconds")
     return cpu if isinstance(cpu, (int, float)) and cpu == cpu else summary["wall_seconds"]
 
-def load_point(results, row):
+def load_point(results, row, versions=None):
+    """The run's resolved config and summary; adds its physics version to `versions`."""
     record = dstfig.read_json(os.path.join(results, "runs", row["run_id"], "record.json"))
     config = dstfig.load_yaml(record["resolved_yaml"])
+    if versions is not None:
+        versions.add(record.get("physics_version"))
     return config, record["summary"]
 
 
@@ -89,7 +92,8 @@ def main():
         print("accuracy: no reference run yet")
         return 0
     ref = ref_rows[0]
-    ref_config, ref_summary = load_point(args.results, ref)
+    versions = set()  # the physics versions of the charted records (the report names them)
+    ref_config, ref_summary = load_point(args.results, ref, versions)
     summary["reference"] = {"run_id": ref["run_id"], "replicas": int(ref.get("replicas", 1) or 1),
                             "eta": ref["eta"], "eta_err": ref["eta_err"],
                             "phi": ref["phi"], "phi_err": ref["phi_err"],
@@ -100,7 +104,7 @@ def main():
     for suffix, (label, read) in SWEEPS.items():
         family = args.prefix + suffix
         for row in tables.get(family, []):
-            config, s = load_point(args.results, row)
+            config, s = load_point(args.results, row, versions)
             cost = cost_seconds(s)
             d_eta = abs(row["eta"] - ref["eta"]) / ref["eta"]
             e_eta = math.hypot(row["eta_err"], ref["eta_err"]) / ref["eta"]
@@ -120,6 +124,10 @@ def main():
             summary["points"].append({"family": family, "setting": label, "value": value, "run_id": row["run_id"],
                                       "cpu_seconds": cost, "eta_rel_error": d_eta, "eta_rel_error_err": e_eta,
                                       "phi_abs_error": d_phi, "phi_abs_error_err": e_phi,
+                                      # signed: which way the setting moves the answer
+                                      "eta_rel_delta": (row["eta"] - ref["eta"]) / ref["eta"],
+                                      "phi_delta": row["phi"] - ref["phi"],
+                                      "replicas": int(row.get("replicas", 1) or 1),
                                       "verdict": verdict, "within_tolerance": within})
             color = COLORS[label]
             for ax, d, e in ((axes[0], d_eta, e_eta), (axes[1], d_phi, e_phi)):
@@ -139,6 +147,7 @@ def main():
     ref_cost = summary["reference"]["cpu_seconds"]
     for ax in axes:
         ax.axvline(ref_cost, ls=":", lw=0.8, color="k")
+    summary["physics_versions"] = sorted(v for v in versions if v is not None)
     summary["regime"] = {"J": ref_config["control"]["J"], "fcl": ref_config["friction"]["fcl"],
                          "phi_reference": ref["phi"]}
     axes[0].set_title(f"J = {ref_config['control']['J']:g}, CLM f_cl/(P d) = {ref_config['friction']['fcl']:g}; reference: dt_factor "
