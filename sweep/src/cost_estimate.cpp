@@ -65,6 +65,15 @@ std::optional<RateAxis> RateAxisOfTree(const YAML::Node& tree) {
   return RateAxis{volume ? "rate" : "J", value.as<double>()};
 }
 
+// Steps per unit time, relatively (FinishedRunCost::steps_per_time), and the stepper
+// within which that compares.
+double StepsPerTime(const dst::RunConfig& config) { return config.contact.kn / config.run.dt_factor; }
+
+std::string StepperOf(const dst::RunConfig& config) {
+  if (config.run.integrator != Integrator::kRkc) return ToString(config.run.integrator);
+  return fmt::format("rkc s={} eps={}", config.run.rkc_stages, config.run.rkc_damping);
+}
+
 // The record of a finished run, or nullopt: not readable, not a record, not a
 // successful end, or a configuration of which not even the J can be read.
 std::optional<FinishedRunCost> ReadFinishedRun(const std::string& results_dir, const std::string& id) {
@@ -88,6 +97,8 @@ std::optional<FinishedRunCost> ReadFinishedRun(const std::string& results_dir, c
       run.replica_key = ReplicaKey(*config);
       run.rate = RateAxisOf(*config);
       run.allowed_strain = ShearLength(*config);
+      run.steps_per_time = StepsPerTime(*config);
+      run.stepper = StepperOf(*config);
     } else if (const std::optional<RateAxis> rate = RateAxisOfTree(tree)) {
       run.rate = *rate;  // a configuration of an older dst: in no replica group, but at a known J
     } else {
@@ -123,32 +134,57 @@ double Median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-// What a finished run's cost says of a run allowed `allowed` shear: its own cost
-// when the allowances agree (or either is unknown), else its CPU time per strain
-// times the shear the new run is expected to reach (EstimateRunCost in the header).
-// The compaction and settling do not scale, so a longer allowance errs high.
-double CostAtAllowance(const FinishedRunCost& run, double allowed, bool* scaled) {
-  if (!std::isfinite(allowed) || !std::isfinite(run.allowed_strain) || !(run.strain > 0) ||
-      std::abs(allowed - run.allowed_strain) <= 1e-9 * std::max(allowed, run.allowed_strain))
-    return run.cpu_seconds;
-  const double expected = run.stopped_at_target ? std::min(run.strain, allowed) : allowed;
-  *scaled = true;
-  return run.cpu_seconds / run.strain * expected;
+// What the run to estimate asks for: its allowed shear, and its time step.
+struct Demand {
+  double allowed_strain;
+  double steps_per_time;
+  std::string stepper;
+};
+
+Demand DemandOf(const dst::RunConfig& config) { return {ShearLength(config), StepsPerTime(config), StepperOf(config)}; }
+
+bool Differs(double a, double b) { return std::abs(a - b) > 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
+// Flags of the runs a median is of: whose cost was scaled, and how.
+struct Scaled {
+  bool shear = false;
+  bool time_step = false;
+};
+
+// What a finished run's cost says of a run demanding `demand`: its own cost when
+// the allowances agree (or either is unknown), else its CPU time per strain times
+// the shear the new run is expected to reach (EstimateRunCost in the header). The
+// compaction and settling do not scale, so a longer allowance errs high. Of the same
+// stepper with another time step, times the ratio of steps per unit time (the
+// preparation steps at the same dt, so that holds for the whole run).
+double CostAtDemand(const FinishedRunCost& run, const Demand& demand, Scaled* scaled) {
+  double cost = run.cpu_seconds;
+  if (std::isfinite(demand.allowed_strain) && std::isfinite(run.allowed_strain) && run.strain > 0 &&
+      Differs(demand.allowed_strain, run.allowed_strain)) {
+    const double expected = run.stopped_at_target ? std::min(run.strain, demand.allowed_strain) : demand.allowed_strain;
+    scaled->shear = true;
+    cost = cost / run.strain * expected;
+  }
+  if (run.stepper == demand.stepper && std::isfinite(run.steps_per_time) && std::isfinite(demand.steps_per_time) &&
+      Differs(run.steps_per_time, demand.steps_per_time)) {
+    scaled->time_step = true;
+    cost *= demand.steps_per_time / run.steps_per_time;
+  }
+  return cost;
 }
 
 // The median cost of the finished runs `matches` selects, of this physics version
 // when it has any, else of older ones (the same scene costs the same), each taken
-// at the allowance `allowed` (NaN: as it is); nullopt when no such run says what
-// it cost.
+// at `demand`; nullopt when no such run says what it cost.
 template <typename Matches>
 std::optional<RunCostEstimate> MedianOf(const std::vector<FinishedRunCost>& finished, CostSource source,
-                                        double allowed, Matches matches) {
+                                        const Demand& demand, Matches matches) {
   std::vector<double> current, older;
-  bool scaled_current = false, scaled_older = false;  // only the list the median uses counts
+  Scaled scaled_current, scaled_older;  // only the list the median uses counts
   for (const FinishedRunCost& run : finished) {
     if (!std::isfinite(run.cpu_seconds) || !matches(run)) continue;
     (run.current_physics ? current : older)
-        .push_back(CostAtAllowance(run, allowed, run.current_physics ? &scaled_current : &scaled_older));
+        .push_back(CostAtDemand(run, demand, run.current_physics ? &scaled_current : &scaled_older));
   }
   const std::vector<double>& used = current.empty() ? older : current;
   if (used.empty()) return std::nullopt;
@@ -157,7 +193,9 @@ std::optional<RunCostEstimate> MedianOf(const std::vector<FinishedRunCost>& fini
   estimate.cpu_seconds = Median(used);
   estimate.runs = used.size();
   estimate.older_physics = current.empty();
-  estimate.scaled_to_allowed_shear = current.empty() ? scaled_older : scaled_current;
+  const Scaled& scaled = current.empty() ? scaled_older : scaled_current;
+  estimate.scaled_to_allowed_shear = scaled.shear;
+  estimate.scaled_to_time_step = scaled.time_step;
   return estimate;
 }
 
@@ -197,13 +235,13 @@ RunCostEstimate EstimateRunCost(const std::vector<FinishedRunCost>& finished, co
   if (!continued_from.empty()) estimate = ExtraShearCost(finished, task, continued_from);
   if (!estimate) {
     const std::string key = ReplicaKey(task.run.resolved.config);
-    estimate = MedianOf(finished, CostSource::kReplicaGroup, ShearLength(task.run.resolved.config),
+    estimate = MedianOf(finished, CostSource::kReplicaGroup, DemandOf(task.run.resolved.config),
                         [&](const FinishedRunCost& run) {
       return run.replica_key == key && SharesAFamily(run, task);
     });
   }
   if (!estimate) {
-    estimate = MedianOf(finished, CostSource::kSameRate, ShearLength(task.run.resolved.config),
+    estimate = MedianOf(finished, CostSource::kSameRate, DemandOf(task.run.resolved.config),
                         [&](const FinishedRunCost& run) {
       return SameRate(run.rate, rate) && SharesAFamily(run, task);
     });
@@ -279,10 +317,11 @@ std::string DescribeRunCost(const RunCostEstimate& e) {
     case CostSource::kReplicaGroup:
       return fmt::format("costs about {} ({} of its replica group)", FormatCpuTime(e.cpu_seconds), runs);
     case CostSource::kSameRate:
-      return fmt::format("costs about {} ({} of its family at {}{})", FormatCpuTime(e.cpu_seconds), runs,
+      return fmt::format("costs about {} ({} of its family at {}{}{})", FormatCpuTime(e.cpu_seconds), runs,
                          RateWords(e.rate),
                          e.scaled_to_allowed_shear ? ", at their CPU time per strain, scaled to this run's allowed shear"
-                                                   : "");
+                                                   : "",
+                         e.scaled_to_time_step ? ", scaled to this run's time step (k_n / dt_factor)" : "");
     case CostSource::kShorterRun:
       return fmt::format("costs about {} (the extra strain {:g} beyond {}, at that run's CPU time per strain)",
                          FormatCpuTime(e.cpu_seconds), e.extra_strain, e.continued_from);

@@ -38,6 +38,11 @@ struct FinishedRunCost {
   // The most shear its configuration allowed (ShearLength: run.strain, or less by
   // run.max_time); NaN when the configuration no longer loads.
   double allowed_strain = std::numeric_limits<double>::quiet_NaN();
+  // What a unit of time costs it in steps, relatively: k_n / dt_factor (dt =
+  // dt_factor (beta/2) min zeta / k_n). Comparable between runs of one stepper
+  // (the integrator, and rkc's stages and damping); NaN when the config no longer loads.
+  double steps_per_time = std::numeric_limits<double>::quiet_NaN();
+  std::string stepper;
   bool stopped_at_target = false;  // it met run.target_rel_error before its allowance
   bool current_physics = true;  // physics_version is this dst's
 };
@@ -63,6 +68,9 @@ struct RunCostEstimate {
   // kSameRate: some of those runs were allowed another shear (run.strain, run.max_time)
   // than this one, and their costs were scaled to its allowance (EstimateRunCost).
   bool scaled_to_allowed_shear = false;
+  // kSameRate: some of those runs stepped with another run.dt_factor or contact.kn
+  // (and the same stepper), and their costs were scaled by the steps per unit time.
+  bool scaled_to_time_step = false;
   RateAxis rate;                  // the run's own, for messages
   std::string continued_from;     // kShorterRun: the run it goes on from
   double extra_strain = 0;        // kShorterRun: the shear beyond that run's
@@ -74,6 +82,9 @@ struct RunCostEstimate {
 // this run is expected to reach: this run's allowance, or, if that run stopped at
 // its target error, the shear it stopped at (when this run allows that much). So
 // raising run.max_time near jamming, where runs end at it, costs in proportion.
+// A run of the same stepper with another time step (run.dt_factor, contact.kn)
+// counts times the ratio of steps per unit time: a dt series at one J is estimated
+// per dt_factor, not at one median.
 RunCostEstimate EstimateRunCost(const std::vector<FinishedRunCost>& finished, const RunTask& task,
                                 const std::string& continued_from);
 

@@ -244,6 +244,40 @@ TEST(CostEstimate, AnotherAllowedShearScalesTheFamilysCosts) {
   EXPECT_EQ(DescribeRunCost(e).find("scaled"), std::string::npos);
 }
 
+// A dt series at one J: each dt_factor is estimated at its own steps per unit time
+// (k_n / dt_factor), from a run of the same stepper; another stepper is not scaled.
+TEST(CostEstimate, AnotherTimeStepScalesTheFamilysCosts) {
+  ScratchDir dir;
+  RunConfig done = StatePoint(1e-4, 0.1);
+  done.run.dt_factor = 0.4;
+  WriteRecord(dir, {"done", done, {{"cpu_seconds", 100}, {"strain", done.run.strain}}});
+
+  RunConfig smaller_step = StatePoint(1e-4, 0.2);
+  smaller_step.run.dt_factor = 0.1;
+  RunCostEstimate e = EstimateFromFolder(dir, Task(smaller_step));
+  EXPECT_EQ(e.source, CostSource::kSameRate);
+  EXPECT_TRUE(e.scaled_to_time_step);
+  EXPECT_FALSE(e.scaled_to_allowed_shear);
+  EXPECT_DOUBLE_EQ(e.cpu_seconds, 400);
+  EXPECT_NE(DescribeRunCost(e).find("scaled to this run's time step"), std::string::npos) << DescribeRunCost(e);
+
+  RunConfig stiffer = StatePoint(1e-4, 0.2);
+  stiffer.contact.kn = 2.5 * done.contact.kn;
+  EXPECT_DOUBLE_EQ(EstimateFromFolder(dir, Task(stiffer)).cpu_seconds, 250);
+
+  RunConfig same = StatePoint(1e-4, 0.2);
+  e = EstimateFromFolder(dir, Task(same));
+  EXPECT_FALSE(e.scaled_to_time_step);
+  EXPECT_DOUBLE_EQ(e.cpu_seconds, 100);
+  EXPECT_EQ(DescribeRunCost(e).find("scaled"), std::string::npos);
+
+  RunConfig other_stepper = smaller_step;
+  other_stepper.run.integrator = Integrator::kRkc;
+  e = EstimateFromFolder(dir, Task(other_stepper));
+  EXPECT_FALSE(e.scaled_to_time_step);
+  EXPECT_DOUBLE_EQ(e.cpu_seconds, 100);
+}
+
 // Only the runs the median is of say whether it was scaled: an older version's run
 // allowed another shear does not, when this version's runs are used.
 TEST(CostEstimate, ScaledOnlyWhenTheRunsUsedWere) {
