@@ -322,6 +322,15 @@ def rkc_section(w, R, brief):
             f"{v:.4f} at J = {J:.0e}" for J, v in sorted(s16.items(), reverse=True)) + " (see The rkc integrator).")
 
 
+def rms_pull_bound(n, alpha):
+    """The 1 - alpha quantile of the RMS of n standard normal pulls, sqrt(chi2_n / n),
+    by the Wilson-Hilferty approximation of the chi-square quantile (good to ~1 % at
+    n >= 3)."""
+    z = statistics.NormalDist().inv_cdf(1 - alpha)
+    c = 2 / (9 * n)
+    return math.sqrt((1 - c + z * math.sqrt(c)) ** 3)
+
+
 def error_bar_section(w, R):
     w("## Are the error bars honest?\n")
     eb = dstfig.read_json(os.path.join(R, "error_bars", "summary.json"))
@@ -347,13 +356,18 @@ def error_bar_section(w, R):
             t = e.get("median_measured_time")
             t = f"{t:.0f}" if t is not None else f"{e['median_measured_strain'] / e['J']:.0f}"
             w(f"| {e['J']:g} | {e['runs']} | {t} | {f('phi')} | {f('eta')} | {f('mu')} | {f('chi_f')} |")
-        # With ~6 runs per J an RMS pull has a relative spread of ~30 %: up to ~1.7 is consistent with 1.
-        worst = {q: max((e.get(q + "_rms_pull") or 0) for e in eb["per_J"]) for q in ("phi", "eta", "mu", "chi_f")}
-        ok = [q for q, v in worst.items() if v <= 1.7]
-        off = [q for q, v in worst.items() if v > 1.7]
+        # An RMS pull of n honest runs is sqrt(chi2_n / n): consistent when every J's is
+        # below its 95 % bound, the level split over the J's (each is one test).
+        per_J = eb["per_J"]
+        bounds = {e["J"]: rms_pull_bound(e["runs"], 0.05 / len(per_J)) for e in per_J}
+        worst = {q: max((e.get(q + "_rms_pull") or 0) for e in per_J) for q in ("phi", "eta", "mu", "chi_f")}
+        ok = [q for q in worst if all((e.get(q + "_rms_pull") or 0) <= bounds[e["J"]] for e in per_J)]
+        off = [q for q in worst if q not in ok]
         w("")
         if ok:
-            w(f"Consistent with honest errors (worst RMS pull ≤ 1.7 with ~6 runs per J): {', '.join(ok)}.")
+            limits = sorted({f"{bounds[e['J']]:.2f} with {e['runs']} runs" for e in per_J})
+            w("Consistent with honest errors (every J's RMS pull below the 95 % bound for its number of runs, "
+              f"the level split over the {len(per_J)} J: {', '.join(limits)}): {', '.join(ok)}.")
         if off:
             w("Too small somewhere (worst RMS pull): " + ", ".join(f"{q} {worst[q]:.1f}" for q in off)
               + ". docs/physics.md (Measurement) says what these errors leave out.")

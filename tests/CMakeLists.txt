@@ -53,6 +53,11 @@ add_test(NAME paper.version_change_archive
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/version_change_test.py)
 set_tests_properties(paper.version_change_archive PROPERTIES LABELS unit TIMEOUT 120
                      ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures:${CMAKE_SOURCE_DIR}/scripts")
+# The report's verdict rules: the RMS-pull bound, the Euler accuracy tables.
+add_test(NAME paper.report_sections
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/report_sections_test.py)
+set_tests_properties(paper.report_sections PROPERTIES LABELS unit TIMEOUT 60
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python:${CMAKE_SOURCE_DIR}/scripts/figures:${CMAKE_SOURCE_DIR}/scripts")
 # The band sigma_yy averages to P in every committed pressure-controlled v4 run.
 add_test(NAME reliability.pressure_balance
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reliability/pressure_balance.py ${CMAKE_SOURCE_DIR}/results)
