@@ -65,6 +65,7 @@ def euler_accuracy_section(w, R, brief):
       "standard errors, replica spread included where a row has seed replicas. CPU s is the run's own "
       "`cpu_seconds` (per run for replica rows). What the numbers mean for the defaults is in "
       "docs/performance.md (\"Accuracy against cost\").\n")
+    dt_lines = []  # the dt conclusion per chart, for the "In short" line
     for name, words, s in charts:
         ref, regime = s["reference"], s["regime"]
         versions = s.get("physics_versions")
@@ -78,6 +79,6 @@ def euler_accuracy_section(w, R, brief):
         dt = _dt_conclusion(s)
         if dt:
             w(f"In time step: {dt}.\n")
-    dt_lines = [f"J = {s['regime']['J']:g}: {_dt_conclusion(s)}" for _, _, s in charts if _dt_conclusion(s)]
+            dt_lines.append(f"J = {regime['J']:g}: {dt}")
     if dt_lines:
         brief.append("**Euler's time step:** " + "; ".join(dt_lines) + " (see Explicit Euler: accuracy against cost).")

@@ -41,6 +41,24 @@ else
   [ -f "$work/term/checkpoint.h5" ] || { echo "FAIL: no checkpoint after SIGTERM"; exit 1; }
 fi
 
+# A resumed run that exited 0: its files are all there, its checkpoint is gone, and
+# its summary is the straight run's to the bit.
+check_finished() {
+  for f in run.h5 end_state.h5 summary.json; do
+    [ -f "$work/killed/$f" ] || { echo "FAIL: the resumed run exited 0 without $f"; exit 1; }
+  done
+  [ ! -f "$work/killed/checkpoint.h5" ] || { echo "FAIL: a finished run kept its checkpoint.h5"; exit 1; }
+  local a b
+  a=$(extract "$work/straight/summary.json" $fields)
+  b=$(extract "$work/killed/summary.json" $fields)
+  if [ "$a" != "$b" ]; then
+    echo "FAIL: resumed summary differs from the straight run"
+    echo " straight: $a"
+    echo " resumed:  $b"
+    exit 1
+  fi
+}
+
 kills=0
 attempts=0
 # Done is what a user sees as done: `dst run` exits 0 (summary.json written). A
@@ -61,26 +79,10 @@ while :; do
   wait $pid 2>/dev/null || rc=$?
   if [ $rc -eq 0 ]; then
     [ $kills -lt 10 ] || break
-    # it finished before the tenth kill: compare this one, then start over
-    for f in run.h5 end_state.h5 summary.json; do
-      [ -f "$work/killed/$f" ] || { echo "FAIL: a resumed run exited 0 without $f"; exit 1; }
-    done
-    a=$(extract "$work/straight/summary.json" $fields)
-    b=$(extract "$work/killed/summary.json" $fields)
-    [ "$a" == "$b" ] || { echo "FAIL: resumed summary differs: $a / $b"; exit 1; }
+    # it finished before the tenth kill: check this one, then start over
+    check_finished
     rm -rf "$work/killed"
   fi
 done
-for f in run.h5 end_state.h5 summary.json; do
-  [ -f "$work/killed/$f" ] || { echo "FAIL: the resumed run exited 0 without $f"; exit 1; }
-done
-[ ! -f "$work/killed/checkpoint.h5" ] || { echo "FAIL: a finished run kept its checkpoint.h5"; exit 1; }
-a=$(extract "$work/straight/summary.json" $fields)
-b=$(extract "$work/killed/summary.json" $fields)
-if [ "$a" != "$b" ]; then
-  echo "FAIL: resumed summary differs from the straight run"
-  echo " straight: $a"
-  echo " resumed:  $b"
-  exit 1
-fi
+check_finished
 echo "ok: $kills SIGKILLs in $attempts attempts (a straight run takes ${straight_seconds} s), resumed summary identical to the straight run"
