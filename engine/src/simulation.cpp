@@ -227,7 +227,9 @@ RunSummary Simulation::Run() {
            done.termination == Termination::kTargetErrorReached)) {
         // A run killed between publishing run.h5 and its end state: finish the
         // hand-over here, as the straight run would have (end state, no checkpoint).
-        if (!std::filesystem::exists(ctx_.Path(kEndStateFileName))) {
+        // A run file of an older dst without /checkpoint cannot give one: the
+        // finished summary still stands, as it did before end states existed.
+        if (!std::filesystem::exists(ctx_.Path(kEndStateFileName)) && HoldsEndState(final_path, nullptr)) {
           EndState end = ReadEndState(final_path);
           end.control_mode = cfg_.control.mode;
           WriteEndState(ctx_.Path(kEndStateFileName), end);

@@ -236,6 +236,28 @@ TEST(EndState, AFinishedRunFoundAgainWritesItsMissingEndState) {
   EXPECT_FALSE(fs::exists(dir + "/checkpoint.h5"));
 }
 
+// A finished run file of an older dst (no /checkpoint group, no checksum) found
+// again: its summary stands, as before end states existed; no end state is made up.
+TEST(EndState, AFinishedRunFileWithoutCheckpointStillReturnsItsSummary) {
+  const RunConfig c = Tiny();
+  const std::string dir = testing::TempDir("end_state_old_run_file");
+  const RunSummary a = RunInto(c, dir, "old");
+  ASSERT_EQ(a.termination, Termination::kCompleted) << a.message;
+  fs::remove(dir + "/" + kEndStateFileName);
+  {
+    const hid_t file = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    EXPECT_GE(H5Ldelete(file, "checkpoint", H5P_DEFAULT), 0);
+    EXPECT_GE(H5Adelete(file, "content_checksum"), 0);
+    H5Fclose(file);
+  }
+  ASSERT_FALSE(HoldsEndState(dir + "/run.h5", nullptr));
+
+  const RunSummary b = RunInto(c, dir, "old");
+  testing::ExpectSameSummary(a, b);
+  EXPECT_FALSE(fs::exists(dir + "/" + kEndStateFileName));
+}
+
 // A run that measured nothing writes neither run.h5 nor an end state: no warm
 // start can start from it.
 TEST(EndState, ARunWithoutResultLeavesNone) {
