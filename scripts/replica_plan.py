@@ -24,8 +24,11 @@ runs' mean cost, from their records), and the plan takes the best until the budg
 is spent, re-evaluating after each pick (a greedy design). With --new-J, points at
 J not yet in the table are candidates too: phi from the group's law at the mu of its
 lowest-J row (eta = mu/J), with the errors the paper issue asks for.
-Writes PLAN.json: the current intervals, every candidate's gains, the picks, and the
-intervals the picks would give. A plan, not a result: the runs decide.
+Writes PLAN.json: the current intervals, every candidate's gains, the picks, the
+intervals the picks would give, and (`uniform_replication`) how many times every
+tabled run would have to be repeated, and at what CPU cost, for b_m and b_k to be
+determined by the paper test's rule if the misfit scales stayed (an optimistic bound
+where the misfit is the model's). A plan, not a result: the runs decide.
 
 The picks as runs: PLAN.json's `points` lists, for each pick, {J, frictional_fraction,
 system.seed} with the next unused seed of its (J, frictional_fraction) row in the
@@ -49,6 +52,9 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
 import dstfig  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from dst_results import paper  # noqa: E402  (the rule for "determined")
 
 
 def stage1_jacobian(phic, m, phi):
@@ -200,6 +206,33 @@ def make_candidates(args, base, rows, results):
                                "phi_err": args.new_phi_err, "eta_err": args.new_eta_rel_err * eta,
                                "replicas": 0, "cost_hours": args.new_cost_hours})
     return candidates
+
+
+def uniform_replication(base, rows, results, var_now):
+    """What would determine b_m and b_k by replicas alone: every tabled run repeated r
+    times scales both stages' Fisher matrices by r, so var(b) falls to var_now / r,
+    if the misfit scales (the error_scale of each stage, the Birge ratio) stayed. That
+    holds where the misfit is noise; where it is the model's (a reduced chi^2 >> 1
+    from a law that does not fit), replicas raise the misfit scale as they shrink
+    the errors and the b errors do not fall at all: r is the optimistic bound.
+    "Determined" is the paper test's rule (python/dst_results/paper.py): a 95 %
+    half-width of at most half the paper's value."""
+    table_hours = 0.0
+    for r in rows:
+        if group_key(r[base.column]) in base.groups:
+            cost = run_cost_hours(results, r)
+            if math.isfinite(cost):
+                table_hours += cost * int(r.get("replicas", 1) or 1)
+    scales = [math.sqrt(g["scale2"]) for g in base.groups.values()]
+    out = {"table_cpu_hours": table_hours, "largest_group_error_scale": max(scales, default=float("nan"))}
+    for q in ("m", "k"):
+        name = "b_" + q
+        target = paper.MAX_HALF_WIDTH * paper.B_EXPONENTS[name] / paper.INTERVAL_SIGMAS
+        factor = max(1.0, var_now[q] / target ** 2)
+        out[name] = {"target_err": target, "replication_factor": factor,
+                     "extra_cpu_hours": (factor - 1.0) * table_hours,
+                     "stage2_error_scale": base.fit["two_stage"][q]["solver"]["error_scale"]}
+    return out
 
 
 def gains(design, c):
@@ -358,6 +391,7 @@ def main():
                     "err_fit": fit["two_stage"]["m"]["b"]["err"], "err_after_plan": math.sqrt(var1["m"])},
             "b_k": {"value": fit["two_stage"]["k"]["b"]["value"], "err_now": math.sqrt(var0["k"]),
                     "err_fit": fit["two_stage"]["k"]["b"]["err"], "err_after_plan": math.sqrt(var1["k"])},
+            "uniform_replication": uniform_replication(base, rows, results, var0),
             "candidates": sorted(candidates, key=lambda c: -c["score_per_cpu_hour"]),
             "picks": picks}
     family_path = args.family or default_family_path(args.table)

@@ -224,6 +224,20 @@ def version_change_clm_excess(w, archive, old, new):
       f"binary fit above): version 3 {describe(old_d)}; version 4 {describe(new_d)}.\n")
 
 
+def m_order_text(R):
+    """Whether the binary fit's per-group m rise monotonically with chi_f, as Eq. 3's
+    m(chi) = m_f chi^b + m_nf (1 - chi^b) must: read from fits/binary.json."""
+    fit = dstfig.read_json(os.path.join(R, "fits", "binary.json"))
+    groups = sorted((g["chi"]["value"], g["m"]["value"]) for g in (fit or {}).get("groups", []) if g.get("determined"))
+    if len(groups) < 3:
+        return ""
+    steps = [b[1] - a[1] for a, b in zip(groups, groups[1:])]
+    listed = ", ".join(f"{m:.2f}" for _, m in groups)
+    if all(d >= 0 for d in steps) or all(d <= 0 for d in steps):
+        return f" (m = {listed} by rising χ_f: monotonic)"
+    return f" that are not monotonic (m = {listed} by rising χ_f)"
+
+
 def replica_plan_section(w, R):
     """Where more seed replicas narrow the b_m and b_k intervals most
     (scripts/replica_plan.py, a Fisher estimate from the committed fit)."""
@@ -260,6 +274,19 @@ def replica_plan_section(w, R):
     for c in plan["candidates"][:10]:
         w(f"| {c['group']} | {c['J']:.2g} | {'yes' if c['new'] else 'no'} | {c['replicas']} | "
           f"{100 * c['gain_b_m']:.1f} % | {100 * c['gain_b_k']:.1f} % | {c['cost_hours']:.2f} |")
+    uniform = plan.get("uniform_replication")
+    if uniform:
+        needs = [f"{q} r = {uniform[q]['replication_factor']:.2g} ({uniform[q]['extra_cpu_hours']:.3g} CPU h more)"
+                 for q in ("b_m", "b_k")]
+        w(f"\nWhat replicas alone would take (`uniform_replication` in the plan): every run of the table repeated "
+          f"r times (its runs cost {uniform['table_cpu_hours']:.3g} CPU h) divides both variances by r, so the "
+          f"paper test's rule would be met at " + "; ".join(needs) + ". That is the optimistic bound: it "
+          f"keeps the fits' misfit scales, and those are large: per-group Birge ratios up to "
+          f"{uniform['largest_group_error_scale']:.2g} (Eq. 2 with one m per group does not fit all its J within "
+          f"their errors), stage-2 ones of {uniform['b_m']['stage2_error_scale']:.2g} for m and "
+          f"{uniform['b_k']['stage2_error_scale']:.2g} for k (Eq. 3 is monotonic in χ_f, against per-group "
+          f"values{m_order_text(R)}). Where the misfit is the law's, not noise, replicas shrink the errors and "
+          "raise the misfit scale alike, and the b intervals do not narrow.")
     # Which table the plan was made on: the physics versions of its rows' runs, and
     # whether it was complete (read from the table and its records, never typed).
     table = os.path.join(R, "paper_binary", "table.csv")

@@ -58,6 +58,29 @@ for q in ("b_m", "b_k"):
         bad.append(f"{q}: planner's error {now:.4g} vs the fit's {fit:.4g}")
     if not plan[q]["err_after_plan"] < now:
         bad.append(f"{q}: the plan does not narrow the interval ({now:.4g} -> {plan[q]['err_after_plan']:.4g})")
+# What replicas alone would take: every tabled run repeated r times multiplies every
+# group's stage-1 Fisher matrix by r; the planner's r must bring each b error to its
+# target (the paper test's half-width rule), checked on an independently scaled design.
+sys.path.insert(0, os.path.join(src, "scripts"))
+import replica_plan  # noqa: E402
+table = os.path.join(src, "results", "paper_binary", "table.csv")
+base = replica_plan.Design(json.load(open(os.path.join(src, "results", "fits", "binary.json"))),
+                           replica_plan.dstfig.read_table(table))
+uniform = plan.get("uniform_replication", {})
+for q in ("m", "k"):
+    entry = uniform.get("b_" + q)
+    if not entry:
+        bad.append(f"no uniform_replication entry for b_{q}")
+        continue
+    scaled = replica_plan.Design.__new__(replica_plan.Design)
+    scaled.fit, scaled.column = base.fit, base.column
+    scaled.groups = {k: dict(v, F=v["F"] * entry["replication_factor"]) for k, v in base.groups.items()}
+    err = scaled.b_variance(q) ** 0.5
+    expected = entry["target_err"] if entry["replication_factor"] > 1 else plan["b_" + q]["err_now"]
+    if abs(err / expected - 1) > 1e-6:
+        bad.append(f"b_{q}: r = {entry['replication_factor']:.4g} gives error {err:.4g}, not {expected:.4g}")
+    if not entry["extra_cpu_hours"] >= 0 or (entry["replication_factor"] > 1) != (entry["extra_cpu_hours"] > 0):
+        bad.append(f"b_{q}: extra CPU hours {entry['extra_cpu_hours']} for r = {entry['replication_factor']}")
 new_J = sorted({c["J"] for c in target_plan["candidates"] if c["new"]})
 if new_J != [1e-7]:
     bad.append(f"target form: new candidates at J = {new_J}, expected only 1e-7 (1e-3 is in the table)")
