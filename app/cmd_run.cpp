@@ -1,4 +1,4 @@
-// dst run RUN.yaml [-o DIR] [--set k=v ...] and dst show RUN.h5 [--json].
+// dst run RUN.yaml [-o DIR] [--set k=v ...] and dst show RUN.h5 [--json] [--blocking].
 #include <pwd.h>
 #include <unistd.h>
 
@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "show_blocking.hpp"
 #include "dst/engine/end_state.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
@@ -321,7 +322,13 @@ void register_run_commands(CLI::App& app) {
   auto* show = app.add_subcommand("show", "Print the summary of a run file");
   show->add_option("file", *show_file, "run.h5")->required();
   show->add_flag("--json", *show_json, "one JSON object");
-  show->callback([show_file, show_json] { exit_code() = ShowCommand(*show_file, *show_json); });
+  auto show_blocking = std::make_shared<bool>(false);
+  show->add_flag("--blocking", *show_blocking,
+                 "the blocking curve behind each error (phi, eta, mu, chi_f, z, pressure): converged or not, and "
+                 "how many samples a plateau would need");
+  show->callback([show_file, show_json, show_blocking] {
+    exit_code() = *show_blocking ? ShowBlockingCommand(*show_file, *show_json) : ShowCommand(*show_file, *show_json);
+  });
 }
 
 }  // namespace dst::app

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include <fmt/format.h>
@@ -81,6 +82,26 @@ Estimate SteadyRatio(const Series& se, const std::string& numerator, const std::
 
 Estimate SteadyEstimate(const Series& se, const std::string& name, std::size_t first) {
   return BlockAverage(From(se.values.at(name), first));
+}
+
+BlockingCurve MeasuredBlocking(const RunArchive& run, const std::string& name) {
+  if (!run.has_summary) throw std::runtime_error("the run file has no summary (the run has not finished)");
+  const Series& se = run.series;
+  // The summary's first averaged sample: transient_strain is that sample's strain.
+  const std::size_t first = static_cast<std::size_t>(
+      std::lower_bound(se.strain.begin(), se.strain.end(), run.summary.transient_strain) - se.strain.begin());
+  auto series = [&](const std::string& observable) -> const std::vector<double>& {
+    const auto it = se.values.find(observable);
+    if (it == se.values.end()) throw std::runtime_error("the run file has no /observables/" + observable);
+    return it->second;
+  };
+  if (name == "mu") {
+    // The summary's mu = <sigma_xy>/<pressure>: its error blocks the linearised series.
+    double ratio = 0.0;
+    return AnalyseBlocking(
+        LinearisedRatio(From(series("sigma_xy"), first), From(series("pressure"), first), &ratio));
+  }
+  return AnalyseBlocking(From(series(name), first));
 }
 
 double ShearStrainCap(const RunSettings& run, double gammadot) {

@@ -7,23 +7,13 @@
 
 namespace dst {
 
-Estimate BlockAverage(const std::vector<double>& x) {
-  constexpr std::size_t kMinBlocks = 16;
-  Estimate e;
-  e.converged = false;
+BlockingCurve AnalyseBlocking(const std::vector<double>& x) {
+  BlockingCurve c;
   const std::size_t n = x.size();
-  if (n == 0) {
-    e.value = std::numeric_limits<double>::quiet_NaN();
-    e.err = std::numeric_limits<double>::infinity();
-    return e;
-  }
-  e.value = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(n);
-  if (n < 4) {
-    e.err = std::numeric_limits<double>::infinity();
-    return e;
-  }
+  c.samples = n;
+  if (n < 4) return c;
   std::vector<double> blocks = x;
-  std::vector<double> se, se_err;
+  std::size_t block_size = 1;
   while (blocks.size() >= 4) {
     const double m = static_cast<double>(blocks.size());
     const double mean = std::accumulate(blocks.begin(), blocks.end(), 0.0) / m;
@@ -31,50 +21,68 @@ Estimate BlockAverage(const std::vector<double>& x) {
     for (double b : blocks) var += (b - mean) * (b - mean);
     var /= (m - 1.0);
     const double s = std::sqrt(var / m);
-    se.push_back(s);
-    se_err.push_back(s / std::sqrt(2.0 * (m - 1.0)));
+    c.levels.push_back({block_size, blocks.size(), s, s / std::sqrt(2.0 * (m - 1.0))});
     std::vector<double> next(blocks.size() / 2);
     for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (blocks[2 * k] + blocks[2 * k + 1]);
     blocks.swap(next);
+    block_size *= 2;
   }
-  std::size_t plateau = se.size() - 1;
-  bool found = false;
-  for (std::size_t l = 0; l + 1 < se.size(); ++l) {
-    if (se[l + 1] - se[l] <= se_err[l]) {
-      plateau = l;
-      found = true;
+  const auto& L = c.levels;
+  c.plateau = L.size() - 1;
+  for (std::size_t l = 0; l + 1 < L.size(); ++l) {
+    if (L[l + 1].se - L[l].se <= L[l].se_err) {
+      c.plateau = l;
+      c.plateau_found = true;
       break;
     }
   }
-  // A plateau counts only where the next level still has >= kMinBlocks blocks: with
-  // fewer, se_err is so large that any rise passes the test by chance.
-  e.converged = found && (n >> (plateau + 1)) >= kMinBlocks;
-  double err = se[plateau];
-  for (std::size_t l = 0; l < se.size(); ++l) {
-    const std::size_t blocks_at_level = n >> l;
-    if (blocks_at_level >= kMinBlocks) err = std::max(err, se[l]);
-  }
-  e.err = err;
-  return e;
+  c.converged = c.plateau_found && (n >> (c.plateau + 1)) >= kMinPlateauBlocks;
+  c.err = L[c.plateau].se;
+  for (std::size_t l = 0; l < L.size(); ++l)
+    if ((n >> l) >= kMinPlateauBlocks) c.err = std::max(c.err, L[l].se);
+  return c;
 }
 
-Estimate RatioOfMeans(const std::vector<double>& a, const std::vector<double>& b) {
+Estimate BlockAverage(const std::vector<double>& x) {
   Estimate e;
   e.converged = false;
-  const std::size_t n = a.size();
-  const double mean_b = n ? std::accumulate(b.begin(), b.end(), 0.0) / static_cast<double>(n) : 0.0;
-  if (n == 0 || b.size() != n || mean_b == 0.0) {
+  if (x.empty()) {
     e.value = std::numeric_limits<double>::quiet_NaN();
     e.err = std::numeric_limits<double>::infinity();
     return e;
+  }
+  e.value = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
+  const BlockingCurve c = AnalyseBlocking(x);
+  e.err = c.err;
+  e.converged = c.converged;
+  return e;
+}
+
+std::vector<double> LinearisedRatio(const std::vector<double>& a, const std::vector<double>& b, double* ratio) {
+  const std::size_t n = a.size();
+  const double mean_b = n ? std::accumulate(b.begin(), b.end(), 0.0) / static_cast<double>(n) : 0.0;
+  if (n == 0 || b.size() != n || mean_b == 0.0) {
+    *ratio = std::numeric_limits<double>::quiet_NaN();
+    return {};
   }
   const double mean_a = std::accumulate(a.begin(), a.end(), 0.0) / static_cast<double>(n);
   const double r = mean_a / mean_b;
   // First-order (delta method): r_hat - r ~ mean of (a_t - r b_t)/<b>.
   std::vector<double> linearised(n);
   for (std::size_t t = 0; t < n; ++t) linearised[t] = (a[t] - r * b[t]) / mean_b;
+  *ratio = r;
+  return linearised;
+}
+
+Estimate RatioOfMeans(const std::vector<double>& a, const std::vector<double>& b) {
+  Estimate e;
+  const std::vector<double> linearised = LinearisedRatio(a, b, &e.value);
+  if (linearised.empty()) {
+    e.err = std::numeric_limits<double>::infinity();
+    e.converged = false;
+    return e;
+  }
   const Estimate lin = BlockAverage(linearised);
-  e.value = r;
   e.err = lin.err;
   e.converged = lin.converged;
   return e;

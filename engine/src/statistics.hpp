@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "dst/engine/blocking.hpp"
 #include "dst/engine/summary.hpp"
 
 namespace dst {
@@ -18,6 +19,7 @@ namespace dst {
 // converged: that plateau exists and the level after it still has >= 16 blocks;
 // otherwise the series is too short for its correlation time and err is a lower
 // bound (the rise of the blocking curve is not over).
+// The curve itself: AnalyseBlocking (dst/engine/blocking.hpp).
 Estimate BlockAverage(const std::vector<double>& x);
 
 // Stationarity of a steady-state series (a Geweke-style split test): the means of
@@ -33,6 +35,10 @@ double HalvesDriftZ(const std::vector<double>& x);
 // blocked together. Not the mean of the per-sample ratios, which is biased when b
 // fluctuates strongly. Empty, mismatched or <b> = 0: value NaN, err inf.
 Estimate RatioOfMeans(const std::vector<double>& a, const std::vector<double>& b);
+
+// RatioOfMeans's linearised series (a_t - r b_t)/<b>, with r in *ratio; empty (r
+// NaN) where RatioOfMeans has no estimate.
+std::vector<double> LinearisedRatio(const std::vector<double>& a, const std::vector<double>& b, double* ratio);
 
 // MSER-5 (White, Simulation 69, 323 (1997)): batch the series in means of 5 and
 // choose the truncation d (at most half the batches) minimising

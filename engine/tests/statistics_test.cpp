@@ -62,6 +62,42 @@ TEST(BlockAverage, ConvergedOnlyWhenTheSeriesIsLongAgainstItsCorrelationTime) {
   EXPECT_TRUE(c.converged);
 }
 
+// The curve behind BlockAverage (what `dst show --blocking` prints): its levels pair
+// blocks, its error and flag are BlockAverage's, and the samples it says a plateau
+// needs (kMinPlateauBlocks blocks after the plateau level) are enough: a series of
+// the same process twice that long converges in at least half the replicas (a
+// minimum, not a promise: the curve may level off further out), where the short one
+// did not.
+TEST(AnalyseBlocking, LevelsErrorAndTheSamplesAPlateauNeeds) {
+  const double rho = 0.99;  // correlation time ~100 samples
+  int short_converged = 0, long_converged = 0;
+  const int replicas = 20;
+  for (int r = 0; r < replicas; ++r) {
+    const std::vector<double> x = Ar1(1500, rho, 900 + r);
+    const BlockingCurve c = AnalyseBlocking(x);
+    const Estimate e = BlockAverage(x);
+    EXPECT_EQ(c.err, e.err);
+    EXPECT_EQ(c.converged, e.converged);
+    ASSERT_FALSE(c.levels.empty());
+    EXPECT_EQ(c.levels[0].block_size, 1u);
+    EXPECT_EQ(c.levels[0].blocks, x.size());
+    for (std::size_t l = 1; l < c.levels.size(); ++l) {
+      EXPECT_EQ(c.levels[l].block_size, 2 * c.levels[l - 1].block_size);
+      EXPECT_EQ(c.levels[l].blocks, c.levels[l - 1].blocks / 2);
+    }
+    EXPECT_LT(c.levels.back().blocks, 8u);  // blocked until fewer than 4 would remain
+    if (c.converged) {
+      ++short_converged;
+      continue;
+    }
+    const std::size_t needed = kMinPlateauBlocks << (c.plateau + 1);
+    EXPECT_GT(needed, x.size());
+    if (AnalyseBlocking(Ar1(2 * needed, rho, 1900 + r)).converged) ++long_converged;
+  }
+  EXPECT_LE(short_converged, 4);
+  EXPECT_GE(long_converged, (replicas - short_converged) / 2);
+}
+
 // The split test the target stop adds to convergence: a stationary correlated
 // series passes (|z| < 2 in ~95 % of replicas), the same series with a drift of a
 // few of its standard errors does not, although blocking calls both converged.
