@@ -18,7 +18,9 @@
 #include "claim.hpp"
 #include "continuation.hpp"
 #include "warm_start_inputs.hpp"
+#include "dst/engine/blocking.hpp"
 #include "dst/engine/end_state.hpp"
+#include "dst/engine/run_file.hpp"
 #include "dst/sweep/files.hpp"
 #include "process.hpp"
 #include "dst/sweep/record.hpp"
@@ -129,6 +131,30 @@ std::vector<std::string> PrepareRun(const std::string& results_dir, const RunTas
 
 namespace {
 
+// What each summary error's blocking curve needs (`dst show --blocking`, in short):
+// the level it levelled off at (or its last level, plateau_found false) and the
+// samples from which a plateau there counts as converged (kMinPlateauBlocks blocks
+// after it). With the summary's samples and measured strain this says how long a
+// run whose error has not converged would have to be. A run file that cannot be
+// read (a test's fake runner writes none) gives null: the record leaves it out.
+nlohmann::json BlockingOfRunFile(const std::string& run_h5) {
+  try {
+    const RunArchive run = ReadRunArchive(run_h5);
+    nlohmann::json out = nlohmann::json::object();
+    for (const char* name : {"phi", "eta", "mu", "chi_f"}) {
+      const BlockingCurve c = MeasuredBlocking(run, name);
+      if (c.levels.empty()) continue;
+      out[name] = {{"converged", c.converged},
+                   {"plateau_found", c.plateau_found},
+                   {"plateau_block_size", c.levels[c.plateau].block_size},
+                   {"samples_needed", kMinPlateauBlocks << (c.plateau + 1)}};
+    }
+    return out;
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
 FinishedRun FinishRunOrThrow(const std::string& results_dir, const RunTask& task, int exit_code,
                              double wall_seconds, const std::string& runner) {
   const RunPaths paths = AttemptPaths(results_dir, task);
@@ -159,6 +185,7 @@ FinishedRun FinishRunOrThrow(const std::string& results_dir, const RunTask& task
       if (!task.run.warm_start_from_id.empty())
         record.warm_start_record_sha256 = RecordHash(results_dir, task.run.warm_start_from_id);
       record.summary = summary;
+      record.blocking = BlockingOfRunFile(paths.run_h5);
       record.wall_seconds = wall_seconds;
       record.provenance = {{"git_describe", summary.value("git_describe", "unknown")},
                            {"sweep_git_describe", dst::kGitDescribe},

@@ -222,6 +222,7 @@ void WriteRecord(const std::string& results_dir, const RecordInput& input) {
   if (!input.warm_start_record_sha256.empty()) record["warm_start_record_sha256"] = input.warm_start_record_sha256;
   record["resolved_yaml"] = input.resolved_yaml;
   record["summary"] = input.summary;
+  if (!input.blocking.is_null()) record["blocking"] = input.blocking;
   record["provenance"] = input.provenance;
   record["wall_seconds"] = input.wall_seconds;
   WriteFileAtomically(PathsFor(results_dir, input.id).record, record.dump(2) + "\n");

@@ -299,6 +299,23 @@ real_engine)
     [ "$(grep -vc '^#' res/$t/table.csv)" -eq 5 ] || fail "table $t"
     grep -q ',completed$' res/$t/table.csv || fail "table $t has no completed rows"
   done
+  # Each record keeps what its errors' blocking curves need, as `dst show --blocking`
+  # and the summary have them.
+  for d in res/runs/*/; do
+    /usr/bin/python3 - "$DST" "$d" <<'PY' || fail "blocking of ${d}record.json"
+import json, subprocess, sys
+dst, d = sys.argv[1], sys.argv[2]
+rec = json.load(open(d + "record.json"))
+shown = json.loads(subprocess.run([dst, "show", d + "run.h5", "--blocking", "--json"], check=True,
+                                  capture_output=True, text=True).stdout)
+for name in ("phi", "eta", "mu", "chi_f"):
+    b, s = rec["blocking"][name], shown["estimates"][name]
+    assert b["converged"] == s["converged"] == rec["summary"][name + "_err_converged"], (name, b, s["verdict"])
+    assert b["plateau_found"] == s["plateau_found"], (name, b)
+    assert b["plateau_block_size"] == s["levels"][s["plateau"]]["block_size"], (name, b)
+    assert b["samples_needed"] == shown["min_plateau_blocks"] << (s["plateau"] + 1), (name, b)
+PY
+  done
   out=$("$DST" make "$SRC/workflows/quick.yaml" -j 2 --results res const_phi references clm_pd 2>&1) || fail "second make: $out"
   expect_in "all 12 run(s) up to date" "$out"
   ;;

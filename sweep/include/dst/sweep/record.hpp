@@ -64,6 +64,10 @@ struct RecordInput {
   // since makes this run stale (records without it predate the rule and are not).
   std::string warm_start_record_sha256;
   nlohmann::json summary;
+  // Optional (null: left out): per estimate, what its blocking curve needs
+  // (BlockingOfRunFile in executor.cpp), so a report can say how long a run whose
+  // error has not converged would have to be.
+  nlohmann::json blocking;
   nlohmann::json provenance;
   double wall_seconds = 0;
 };
