@@ -29,8 +29,44 @@ def _binary_runs(records, J):
             continue
         run = r["config"].get("run", {})
         by_time = s["termination"] == "completed" and s["strain"] < float(run.get("strain", math.inf)) * (1 - 1e-6)
-        out.append({"summary": s, "run": run, "by_max_time": by_time})
+        out.append({"summary": s, "run": run, "by_max_time": by_time, "blocking": r.get("blocking") or {}})
     return out
+
+
+def strain_needed(run, name):
+    """The measured strain from which the run's blocking curve of `name` would count as
+    converged by the engine's rule (kMinPlateauBlocks blocks after the level it
+    levelled off at; its last level when it never did, then a lower bound): from the
+    record's `blocking`, None where the record has none (records of an older dst make)."""
+    b = run["blocking"].get(name)
+    s = run["summary"]
+    if not b or not s.get("samples"):
+        return None
+    per_sample = (s["strain"] - s["transient_strain"]) / s["samples"]
+    return {"strain": b["samples_needed"] * per_sample, "block_strain": b["plateau_block_size"] * per_sample,
+            "lower_bound": not b["plateau_found"]}
+
+
+def blocking_needs_text(J, runs, cpu_per_strain):
+    """What φ's convergence rule asks of the runs at J that did not converge, read from
+    their records' blocking needs: a sentence, or "" where no such record keeps them."""
+    open_runs = [x for x in runs if x["summary"]["phi_err_converged"] != 1]
+    needs = [(x, strain_needed(x, "phi")) for x in open_runs]
+    needs = [(x, n) for x, n in needs if n]
+    if not needs:
+        return ""
+    strains = [n["strain"] for _, n in needs]
+    blocks = [n["block_strain"] for _, n in needs]
+    measured = [x["summary"]["measured_time"] * J for x, _ in needs]
+    more = sum(max(0.0, n["strain"] - m) for (_, n), m in zip(needs, measured))
+    bounds = sum(n["lower_bound"] for _, n in needs)
+    return (f" What φ's rule asks there (the records' `blocking`, kept by {len(needs)} of the {len(open_runs)} "
+            f"runs whose φ error has not converged): their blocking curves level off at blocks of a median "
+            f"{statistics.median(blocks):.2g} strain, and a plateau there counts as converged from a median "
+            f"{statistics.median(strains):.3g} strain measured (range {min(strains):.3g}–{max(strains):.3g}"
+            + (f"; {bounds} still rising at their last level, so lower bounds" if bounds else "") +
+            f") against {statistics.median(measured):.3g} measured: {more:.3g} strain more in all, about "
+            f"{more * cpu_per_strain / 3600:.3g} CPU h at their median CPU time per strain, for these runs alone.")
 
 
 def lowest_j_section(w, R, records, fit, brief):
@@ -70,25 +106,26 @@ def lowest_j_section(w, R, records, fit, brief):
         row_rows = [r for r in rows if _same(r["J"], J)]
         ok = sum(r["phi_err"] <= MAX_PHI_ERR and r["phi_err_converged"] == 1 and r["eta_err_converged"] == 1
                  for r in row_rows)
-        lines.append((J, n, by_time, phi_conv, eta_conv, strain, cpu_per_strain, ok, len(row_rows)))
+        lines.append((J, n, by_time, phi_conv, eta_conv, strain, cpu_per_strain, ok, len(row_rows),
+                      blocking_needs_text(J, runs, cpu_per_strain)))
     if lines:
         w("| J | runs | ended at `run.max_time` | φ error converged | η error converged | measured strain (median) "
           "| CPU s per strain (median) | rows meeting the goal |")
         w("|---|---|---|---|---|---|---|---|")
-        for J, n, by_time, phi_conv, eta_conv, strain, cps, ok, nrows in lines:
+        for J, n, by_time, phi_conv, eta_conv, strain, cps, ok, nrows, _ in lines:
             w(f"| {J:.3g} | {n} | {by_time} | {phi_conv} | {eta_conv} | {strain:.2f} | {cps:.0f} | {ok} of {nrows} |")
         w("")
-        J, n, by_time, phi_conv, eta_conv, strain, cps, ok, nrows = lines[0]
+        J, n, by_time, phi_conv, eta_conv, strain, cps, ok, nrows, needs = lines[0]
         hours_per_strain = n * cps / 3600
         budget_strain = 30 / hours_per_strain if hours_per_strain > 0 else math.inf
         msg = (f"At J = {J:.3g}, {ok} of {nrows} rows meet the goal. {by_time} of its {n} runs ended at "
                f"`run.max_time` after a median {strain:.2f} strain measured, and the φ blocking estimate converged in "
                f"{phi_conv} of them (η: {eta_conv}): the errors there are lower bounds, so the row errors cannot "
-               "show the goal met however small they are.")
+               "show the goal met however small they are." + needs)
         if len(lines) > 1:
-            J2, n2, _, phi2, eta2, strain2, cps2, _, _ = lines[1]
+            J2, n2, _, phi2, eta2, strain2, cps2, _, _, needs2 = lines[1]
             msg += (f" At J = {J2:.3g} runs measured a median {strain2:.2f} strain and converged in {phi2} of {n2} "
-                    f"(η: {eta2}): the blocking estimates need several strain there.")
+                    f"(η: {eta2}): the blocking estimates need several strain there." + needs2)
         msg += (f" Each further strain of the {n} runs at J = {J:.3g} costs {hours_per_strain:.2f} CPU hours "
                 f"(their median CPU time per strain); the issue's 30 CPU hours would give each of them "
                 f"{budget_strain:.0f} strain more.")

@@ -1,6 +1,7 @@
 """Unit tests of report sections that turn numbers into verdicts: the RMS-pull bound of
-the error-bar check (against tabulated chi-square quantiles) and the Euler accuracy
-section (signed differences, failed runs, the dt conclusion)."""
+the error-bar check (against tabulated chi-square quantiles), the Euler accuracy
+section (signed differences, failed runs, the dt conclusion) and the lowest-J
+section's reading of the records' blocking needs."""
 import math
 import os
 import tempfile
@@ -8,6 +9,7 @@ import json
 import unittest
 
 import report_accuracy
+import report_lowest_j
 from report_checks import rms_pull_bound
 
 
@@ -60,6 +62,44 @@ class EulerAccuracySection(unittest.TestCase):
             out = []
             report_accuracy.euler_accuracy_section(out.append, R, [])
         self.assertIn("No Euler accuracy chart yet", "\n".join(out))
+
+
+
+
+def low_j_run(converged, blocking, samples=1000, strain=10.0, transient=0.0, J=1e-5):
+    summary = {"phi_err_converged": 1 if converged else 0, "samples": samples, "strain": strain,
+               "transient_strain": transient, "measured_time": (strain - transient) / J}
+    return {"summary": summary, "blocking": {"phi": blocking} if blocking else {}}
+
+
+class LowestJBlockingNeeds(unittest.TestCase):
+    def test_strain_needed_from_the_record(self):
+        # 1000 samples over 10 strain: 0.01 strain a sample; a plateau at blocks of 128
+        # counts from 16 << 8 = 4096 samples, 40.96 strain
+        run = low_j_run(False, {"converged": False, "plateau_found": True, "plateau_block_size": 128,
+                                "samples_needed": 4096})
+        need = report_lowest_j.strain_needed(run, "phi")
+        self.assertAlmostEqual(need["strain"], 40.96)
+        self.assertAlmostEqual(need["block_strain"], 1.28)
+        self.assertFalse(need["lower_bound"])
+        self.assertIsNone(report_lowest_j.strain_needed(low_j_run(False, None), "phi"))
+
+    def test_sentence_counts_only_open_runs_with_needs(self):
+        open_a = low_j_run(False, {"converged": False, "plateau_found": True, "plateau_block_size": 128,
+                                   "samples_needed": 4096})
+        open_b = low_j_run(False, {"converged": False, "plateau_found": False, "plateau_block_size": 256,
+                                   "samples_needed": 8192})
+        old = low_j_run(False, None)  # a record of an older dst make
+        done = low_j_run(True, {"converged": True, "plateau_found": True, "plateau_block_size": 4,
+                                "samples_needed": 128})
+        text = report_lowest_j.blocking_needs_text(1e-5, [open_a, open_b, old, done], cpu_per_strain=100.0)
+        self.assertIn("kept by 2 of the 3 runs", text)
+        self.assertIn("range 41–81.9", text)
+        self.assertIn("1 still rising at their last level", text)
+        # (40.96 - 10) + (81.92 - 10) = 102.88 strain, at 100 CPU s a strain
+        self.assertIn("103 strain more", text)
+        self.assertIn("2.86 CPU h", text)
+        self.assertEqual(report_lowest_j.blocking_needs_text(1e-5, [old, done], 100.0), "")
 
 
 if __name__ == "__main__":
