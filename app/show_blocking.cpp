@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 #include <fmt/format.h>
@@ -19,11 +20,8 @@ namespace {
 // The summary's estimates, in the order `dst show` prints them.
 constexpr const char* kBlockedEstimates[] = {"phi", "eta", "mu", "chi_f", "z", "pressure"};
 
-// Why the curve did or did not converge, in words, with the strain a block spans.
-// converged needs a plateau level q with samples >> (q + 1) >= kMinPlateauBlocks, so
-// a plateau at q counts from kMinPlateauBlocks << (q + 1) samples on: where the
-// curve levelled off too late, at its level; where it never did, at the last level
-// at the earliest (a lower bound: it may rise further out).
+// Why the curve did or did not converge, in words, with the strain a block spans
+// and the samples a plateau needs (BlockingCurve::samples_needed).
 std::string Verdict(const BlockingCurve& c, double strain_per_sample) {
   if (c.levels.empty()) return "fewer than 4 samples: no error estimate";
   const auto block = [&](std::size_t level) {
@@ -31,9 +29,8 @@ std::string Verdict(const BlockingCurve& c, double strain_per_sample) {
                        c.levels[level].block_size * strain_per_sample);
   };
   if (c.converged) return fmt::format("converged: plateau at level {} ({})", c.plateau, block(c.plateau));
-  const std::size_t needed = kMinPlateauBlocks << (c.plateau + 1);
-  const std::string need = fmt::format("{} samples ({:.3g} strain measured)", needed,
-                                       static_cast<double>(needed) * strain_per_sample);
+  const std::string need = fmt::format("{} samples ({:.3g} strain measured)", c.samples_needed,
+                                       static_cast<double>(c.samples_needed) * strain_per_sample);
   if (c.plateau_found)
     return fmt::format("not converged: the curve levels off at level {} ({}), but only {} blocks follow it "
                        "({} needed); the error is a lower bound, and that plateau counts from {} on",
@@ -66,8 +63,13 @@ int ShowBlockingCommand(const std::string& path, bool json) {
         nlohmann::json levels = nlohmann::json::array();
         for (const auto& l : c.levels)
           levels.push_back({{"block_size", l.block_size}, {"blocks", l.blocks}, {"se", l.se}, {"se_err", l.se_err}});
-        out["estimates"][name] = {{"err", c.err}, {"converged", c.converged}, {"plateau", c.plateau},
-                                  {"plateau_found", c.plateau_found}, {"levels", levels}, {"verdict", verdict}};
+        out["estimates"][name] = {{"err", c.err},
+                                  {"converged", c.converged},
+                                  {"plateau", c.plateau},
+                                  {"plateau_found", c.plateau_found},
+                                  {"samples_needed", c.samples_needed},
+                                  {"levels", levels},
+                                  {"verdict", verdict}};
         continue;
       }
       fmt::print("\n{}: error {:.3g}, {}\n  level  block  blocks  strain/block  se         se_err\n", name, c.err,

@@ -36,7 +36,8 @@ BlockingCurve AnalyseBlocking(const std::vector<double>& x) {
       break;
     }
   }
-  c.converged = c.plateau_found && (n >> (c.plateau + 1)) >= kMinPlateauBlocks;
+  c.samples_needed = kMinPlateauBlocks << (c.plateau + 1);
+  c.converged = c.plateau_found && n >= c.samples_needed;
   c.err = L[c.plateau].se;
   for (std::size_t l = 0; l < L.size(); ++l)
     if ((n >> l) >= kMinPlateauBlocks) c.err = std::max(c.err, L[l].se);

@@ -90,7 +90,8 @@ TEST(AnalyseBlocking, LevelsErrorAndTheSamplesAPlateauNeeds) {
       ++short_converged;
       continue;
     }
-    const std::size_t needed = kMinPlateauBlocks << (c.plateau + 1);
+    const std::size_t needed = c.samples_needed;
+    EXPECT_EQ(needed, kMinPlateauBlocks << (c.plateau + 1));
     EXPECT_GT(needed, x.size());
     if (AnalyseBlocking(Ar1(2 * needed, rho, 1900 + r)).converged) ++long_converged;
   }

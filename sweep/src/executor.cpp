@@ -147,7 +147,7 @@ nlohmann::json BlockingOfRunFile(const std::string& run_h5) {
       out[name] = {{"converged", c.converged},
                    {"plateau_found", c.plateau_found},
                    {"plateau_block_size", c.levels[c.plateau].block_size},
-                   {"samples_needed", kMinPlateauBlocks << (c.plateau + 1)}};
+                   {"samples_needed", c.samples_needed}};
     }
     return out;
   } catch (const std::exception&) {

@@ -55,6 +55,7 @@ def main():
                 check(b["block_size"] == 2 * a["block_size"] and b["blocks"] == a["blocks"] // 2,
                       f"{name}: levels do not pair blocks ({a} -> {b})")
             needed = MIN_BLOCKS << (e["plateau"] + 1)
+            check(e["samples_needed"] == needed, f"{name}: samples_needed {e['samples_needed']}, not {needed}")
             if e["converged"]:
                 check(blocking["samples"] >= needed and e["verdict"].startswith("converged"),
                       f"{name}: converged with {blocking['samples']} samples, the rule needs {needed}")

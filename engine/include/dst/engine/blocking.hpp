@@ -33,6 +33,10 @@ struct BlockingCurve {
   std::size_t plateau = 0;
   bool plateau_found = false;
   bool converged = false;
+  // The samples from which a plateau at that level counts as converged,
+  // kMinPlateauBlocks << (plateau + 1): where the curve levelled off too late, how
+  // long the series must be; where it never did, a lower bound (it may rise further).
+  std::size_t samples_needed = 0;
   // The Estimate's error: the plateau's, never below the largest se of a level with
   // at least kMinPlateauBlocks blocks. Fewer than 4 samples: infinity.
   double err = std::numeric_limits<double>::infinity();
