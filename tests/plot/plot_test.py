@@ -9,14 +9,10 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from tiny_run import run_tiny  # noqa: E402
+
 DST = sys.argv[1]
-RUN = """\
-system: {n: 40, lx: 8, seed: 7, excluded_layers: 1}
-friction: {model: binary, frictional_fraction: 0.5}
-control: {mode: pressure, J: 1.0e-2}
-run: {strain: 0.3, settle_time: 0, undrained_settle_time: 0, sample_every: 0.01}
-output: {snapshot_every: 0.1}
-"""
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 failures = []
 
@@ -40,12 +36,8 @@ def plot(*args):
 
 def main():
     with tempfile.TemporaryDirectory() as work:
-        config = os.path.join(work, "run.yaml")
-        with open(config, "w") as f:
-            f.write(RUN)
-        out = os.path.join(work, "out")
-        subprocess.run([DST, "run", config, "-o", out, "-q"], check=True, stdout=subprocess.DEVNULL)
-        run_h5 = os.path.join(out, "run.h5")
+        run_h5 = run_tiny(DST, work, strain=0.3, sample_every=0.01, snapshot_every=0.1)
+        out = os.path.dirname(run_h5)
 
         png = os.path.join(work, "look.png")
         r = plot(run_h5, "-o", png)

@@ -11,14 +11,10 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from tiny_run import run_tiny  # noqa: E402
+
 DST = sys.argv[1]
-RUN = """\
-system: {n: 40, lx: 8, seed: 7, excluded_layers: 1}
-friction: {model: binary, frictional_fraction: 0.5}
-control: {mode: pressure, J: 1.0e-2}
-run: {strain: 2, settle_time: 0, undrained_settle_time: 0, sample_every: 0.005}
-output: {snapshot_every: 0}
-"""
 MIN_BLOCKS = 16
 failures = []
 
@@ -30,12 +26,7 @@ def check(ok, what):
 
 def main():
     with tempfile.TemporaryDirectory() as work:
-        config = os.path.join(work, "run.yaml")
-        with open(config, "w") as f:
-            f.write(RUN)
-        out = os.path.join(work, "out")
-        subprocess.run([DST, "run", config, "-o", out, "-q"], check=True, stdout=subprocess.DEVNULL)
-        run_h5 = os.path.join(out, "run.h5")
+        run_h5 = run_tiny(DST, work, strain=2, sample_every=0.005, snapshot_every=0)
         summary = json.loads(subprocess.run([DST, "show", run_h5, "--json"], check=True, capture_output=True,
                                             text=True).stdout)
         shown = subprocess.run([DST, "show", run_h5, "--blocking", "--json"], capture_output=True, text=True)
