@@ -87,9 +87,9 @@ Estimate SteadyEstimate(const Series& se, const std::string& name, std::size_t f
 BlockingCurve MeasuredBlocking(const RunArchive& run, const std::string& name) {
   if (!run.has_summary) throw std::runtime_error("the run file has no summary (the run has not finished)");
   const Series& se = run.series;
-  // The summary's first averaged sample: transient_strain is that sample's strain.
-  const std::size_t first = static_cast<std::size_t>(
-      std::lower_bound(se.strain.begin(), se.strain.end(), run.summary.transient_strain) - se.strain.begin());
+  // The summary's first averaged sample: transient_strain is that sample's strain,
+  // so the run.transient form of TransientSamples finds it again.
+  const std::size_t first = TransientSamples(se, run.summary.transient_strain);
   auto series = [&](const std::string& observable) -> const std::vector<double>& {
     const auto it = se.values.find(observable);
     if (it == se.values.end()) throw std::runtime_error("the run file has no /observables/" + observable);
