@@ -113,7 +113,11 @@ nlohmann::json CurrentStamp(const std::string& results_dir, const Workflow& work
   nlohmann::json stamp;
   stamp["argv"] = nlohmann::json::array();
   for (const std::string& arg : TargetArgv(results_dir, workflow, t)) stamp["argv"].push_back(PortablePath(arg, anchor));
-  stamp["argv"][0] = fs::path(stamp["argv"][0].get<std::string>()).filename().string();  // a moved binary is no change
+  // A moved binary is no change, nor a renamed one (a versioned copy, dst-1.2): a fit
+  // or prediction is made by this program whatever its file is called, and its
+  // version is the fitter's source below. A figure's interpreter keeps its name.
+  const bool made_by_dst = t.kind == TargetKind::kFit || t.kind == TargetKind::kPredict;
+  stamp["argv"][0] = made_by_dst ? std::string("dst") : fs::path(stamp["argv"][0].get<std::string>()).filename().string();
   nlohmann::json inputs = nlohmann::json::object();
   for (const std::string& f : InputFiles(results_dir, workflow, t)) inputs[PortablePath(f, anchor)] = ContentHash(f);
   stamp["inputs"] = inputs;

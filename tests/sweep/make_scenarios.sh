@@ -879,6 +879,11 @@ YAML
   cmp -s "$DST" other_build/dst && fail "the copy should differ"
   out=$(other_build/dst make wf.yaml --results res -n --explain) || fail "the copy: $out"
   expect_in "target bfit is up to date" "$out"
+  # The same program under another file name (a versioned copy, dst-1.2): the
+  # fitter's version is its source hash, not what the binary is called.
+  cp "$DST" other_build/dst-renamed
+  out=$(other_build/dst-renamed make wf.yaml --results res -n --explain) || fail "the renamed copy: $out"
+  expect_in "target bfit is up to date" "$out"
   cp res/.stamps/bfit.json good_stamp.json
   # A stamp written from other fitter sources.
   /usr/bin/python3 - res/.stamps/bfit.json <<'PY'
