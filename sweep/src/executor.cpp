@@ -64,9 +64,6 @@ std::string DefaultRunner() {
   return SelfExecutable();
 }
 
-// The run's own last word: the last line its engine wrote to log.txt in this
-// attempt (after the "# dst make" line PrepareRun writes), which for a failed run
-// is its error; "" when it wrote nothing. Only the log's tail is read.
 std::string LastLogLine(const std::string& log) {
   std::string tail = ReadFileTail(log, 16384);
   if (const std::size_t header = tail.rfind("# dst make "); header != std::string::npos) tail.erase(0, header);

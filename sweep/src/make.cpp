@@ -568,7 +568,14 @@ int Status(const std::string& workflow_path, const MakeOptions& options) {
       for (const PlannedRun* run : runs) {
         RunStatus s = InspectRun(results, run->id);
         auto w = warnings.find(run->id);
-        fmt::print("  {} {:<8} {} — {}{}\n", run->id, ToString(s.state), run->label, s.reason,
+        // How far a running run has come, or where a stopped one will go on from:
+        // its engine's last progress line.
+        std::string progress;
+        if (s.state == RunState::kRunning || s.state == RunState::kPartial) {
+          if (std::string line = LastLogLine(PathsFor(results, run->id).log); !line.empty())
+            progress = "; last log line: " + line;
+        }
+        fmt::print("  {} {:<8} {} — {}{}{}\n", run->id, ToString(s.state), run->label, s.reason, progress,
                    w == warnings.end() ? "" : "; warning: " + w->second);
       }
     }

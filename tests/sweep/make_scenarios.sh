@@ -200,9 +200,22 @@ live_claim_status)
   out=$("$DST" status fam.yaml --results res --explain 2>&1)
   expect_in "running" "$out"
   expect_in "claimed by pid $$ on $(hostname) (believed alive: dst make pid $$ runs, started at tick $start as the claim records)" "$out"
+  # --explain says how far it has come: its engine's last line of this attempt.
+  printf '# dst make 2026-01-01T00:00:00Z: dst run run.yaml (never run)\nshear: strain 0.500/1.000  phi 0.8000  eta 10  elapsed 1.0min  ETA 1.0min\n' > res/runs/$id/log.txt
+  out=$("$DST" status fam.yaml --results res --explain 2>&1)
+  expect_in "as the claim records); last log line: shear: strain 0.500/1.000  phi 0.8000  eta 10  elapsed 1.0min  ETA 1.0min" "$out"
+  # A new attempt's header alone: nothing of the earlier attempt is shown as its progress.
+  printf '# dst make 2026-01-01T00:01:00Z: dst run run.yaml (an earlier attempt stopped)\n' >> res/runs/$id/log.txt
+  out=$("$DST" status fam.yaml --results res --explain 2>&1)
+  [[ "$out" == *"last log line"* ]] && fail "an attempt that wrote nothing yet shows a progress line: $out"
   echo "1 some-other-node" > res/runs/$id/claim.lock
   out=$("$DST" status fam.yaml --results res --explain 2>&1)
   expect_in "held on another host, some-other-node" "$out"
+  # A stopped attempt (no claim): where the next make goes on from.
+  rm res/runs/$id/claim.lock
+  echo "shear: strain 0.250/1.000  phi 0.8000  eta 10  elapsed 0.5min  ETA 1.5min" >> res/runs/$id/log.txt
+  out=$("$DST" status fam.yaml --results res --explain 2>&1)
+  expect_in "partial  fcl=0.1 J=0.01 — an earlier attempt stopped before its record was written; last log line: shear: strain 0.250/1.000" "$out"
   ;;
 hangup)
   # SIGHUP (a closed terminal) stops the sweep like SIGTERM.

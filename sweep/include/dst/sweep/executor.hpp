@@ -44,6 +44,12 @@ struct FinishedRun {
 // The runner executable: DST_RUNNER if set, else this very binary.
 std::string DefaultRunner();
 
+// The run's own last word: the last line its engine wrote to log.txt in this
+// attempt (after the "# dst make" line PrepareRun writes), which for a failed run
+// is its error and for a running or stopped one its progress ("shear: strain
+// 13.0/20.0 ... ETA 14min"); "" when it wrote nothing. Only the log's tail is read.
+std::string LastLogLine(const std::string& log);
+
 // Writes run.yaml (with the warm-start source's run.h5, else its end_state.h5, as
 // initial.from), drops a stale summary.json, and returns the argv
 // `RUNNER run run.yaml -o DIR`. Throws std::runtime_error if the warm-start source
