@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "run_in_progress.hpp"
 #include "show_blocking.hpp"
 #include "dst/engine/end_state.hpp"
 #include "dst/engine/run_file.hpp"
@@ -286,10 +287,26 @@ int RunCommand(const RunArgs& args) {
 int ShowCommand(const std::string& path, bool json) {
   try {
     Provenance prov;
-    const RunSummary s = ReadRunSummary(path, &prov);
-    if (json) {
-      fmt::print("{}\n", SummaryJson(s, prov).dump());
+    RunSummary s;
+    const bool in_progress = !RunFileHasSummary(path);
+    if (in_progress) {
+      // A checkpoint: what the run would report if it ended there.
+      bool unfinished = false;
+      const RunArchive run = ReadRunWithSummary(path, &unfinished);
+      s = run.summary;
+      prov = run.provenance;
     } else {
+      s = ReadRunSummary(path, &prov);
+    }
+    if (json) {
+      nlohmann::json j = SummaryJson(s, prov);
+      if (in_progress) j["in_progress"] = true;
+      fmt::print("{}\n", j.dump());
+    } else {
+      if (in_progress)
+        fmt::print("{}: a run in progress (a checkpoint); its summary if it ended here, errors from the samples so "
+                   "far:\n",
+                   path);
       PrintHumanSummary(s);
       fmt::print("config hash {}, {}, seed {}\n", prov.config_hash, prov.git_describe, prov.seed);
     }
@@ -320,7 +337,7 @@ void register_run_commands(CLI::App& app) {
   auto show_file = std::make_shared<std::string>();
   auto show_json = std::make_shared<bool>(false);
   auto* show = app.add_subcommand("show", "Print the summary of a run file");
-  show->add_option("file", *show_file, "run.h5")->required();
+  show->add_option("file", *show_file, "run.h5, or a run's checkpoint.h5 (its summary if it ended there)")->required();
   show->add_flag("--json", *show_json, "one JSON object");
   auto show_blocking = std::make_shared<bool>(false);
   show->add_flag("--blocking", *show_blocking,

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "dst/engine/blocking.hpp"
 #include "dst/engine/run_file.hpp"
+#include "run_in_progress.hpp"
 
 namespace dst::app {
 namespace {
@@ -44,18 +45,20 @@ std::string Verdict(const BlockingCurve& c, double strain_per_sample) {
 
 int ShowBlockingCommand(const std::string& path, bool json) {
   try {
-    const RunArchive run = ReadRunArchive(path);
-    if (!run.has_summary) throw std::runtime_error(path + ": no summary (the run has not finished)");
+    bool in_progress = false;
+    const RunArchive run = ReadRunWithSummary(path, &in_progress);
     const RunSummary& s = run.summary;
     const double strain_per_sample =
         s.samples > 0 ? (s.strain - s.transient_strain) / static_cast<double>(s.samples) : 0.0;
     nlohmann::json out = {{"file", path}, {"samples", s.samples}, {"transient_strain", s.transient_strain},
-                          {"strain_per_sample", strain_per_sample}, {"min_plateau_blocks", kMinPlateauBlocks}};
+                          {"strain_per_sample", strain_per_sample}, {"min_plateau_blocks", kMinPlateauBlocks},
+                          {"in_progress", in_progress}};
     if (!json)
-      fmt::print("{}: {} samples averaged from strain {:.3g} to {:.3g} ({:.3g} strain a sample); blocking as "
+      fmt::print("{}: {}{} samples averaged from strain {:.3g} to {:.3g} ({:.3g} strain a sample); blocking as "
                  "Flyvbjerg & Petersen, a plateau counts with {} blocks after it (docs/physics.md, "
                  "\"Measurement\")\n",
-                 path, s.samples, s.transient_strain, s.strain, strain_per_sample, kMinPlateauBlocks);
+                 path, in_progress ? "a run in progress (a checkpoint), the samples so far: " : "", s.samples,
+                 s.transient_strain, s.strain, strain_per_sample, kMinPlateauBlocks);
     for (const char* name : kBlockedEstimates) {
       const BlockingCurve c = MeasuredBlocking(run, name);
       const std::string verdict = Verdict(c, strain_per_sample);

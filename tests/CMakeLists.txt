@@ -134,6 +134,8 @@ set_tests_properties(plot.run PROPERTIES LABELS integration TIMEOUT 180)
 # dst show --blocking: the blocking curves give the summary's errors and flags bit for bit.
 add_test(NAME show.blocking COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/show/show_blocking_test.py $<TARGET_FILE:dst>)
 set_tests_properties(show.blocking PROPERTIES LABELS integration TIMEOUT 180)
+add_test(NAME show.in_progress COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/show/show_in_progress_test.py $<TARGET_FILE:dst>)
+set_tests_properties(show.in_progress PROPERTIES LABELS integration TIMEOUT 240)
 
 # The Python tests import the reader (python/dst_results: the paper's constants too)
 # and the figure helpers they test (scripts/figures) from this checkout, by

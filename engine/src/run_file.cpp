@@ -241,6 +241,13 @@ RunSummary ReadRunSummary(const std::string& path, Provenance* provenance) {
   return s;
 }
 
+bool RunFileHasSummary(const std::string& path) {
+  std::string why;
+  if (!IsRunFile(path, &why)) throw std::runtime_error(why);
+  Handle file = h5::OpenFileReadOnly(path);
+  return h5::Exists(file, "summary");
+}
+
 RunArchive ReadRunArchive(const std::string& path) {
   std::string why;
   if (!IsRunFile(path, &why)) throw std::runtime_error(why);

@@ -12,6 +12,7 @@
 #include "phases.hpp"
 #include "run_context.hpp"
 #include "sampler.hpp"
+#include "summarise.hpp"
 
 namespace dst {
 
@@ -71,8 +72,6 @@ MotionParams MeasuredShearMotion(const RunConfig& config, const SystemState& s) 
 
 namespace {
 
-constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
-
 // One run: the phases in order (phases.hpp) on a shared RunContext, then the
 // summary and the run file.
 class Simulation {
@@ -84,21 +83,6 @@ class Simulation {
 
  private:
   RunSummary Summarise(Termination t, const std::string& message);
-  // Why a run that reached its end measured nothing (empty when it measured):
-  // too few samples after the transient, or a central band that was empty.
-  std::string NoMeasurementReason(std::size_t first) const;
-  std::string EndingLimit() const;
-  // The sampler's estimates (sampler.hpp) over this run's series.
-  std::size_t TransientSamples() const { return dst::TransientSamples(a_.series, cfg_.run.transient); }
-  Estimate SteadyEstimate(const std::string& name, std::size_t first) const {
-    return dst::SteadyEstimate(a_.series, name, first);
-  }
-  Estimate SteadyRatio(const std::string& numerator, const std::string& denominator, std::size_t first) const {
-    return dst::SteadyRatio(a_.series, numerator, denominator, first);
-  }
-  double SteadyDriftZ(const std::string& name, std::size_t first) const {
-    return dst::SteadyDriftZ(a_.series, name, first);
-  }
 
   RunContext ctx_;
   const RunConfig& cfg_ = ctx_.cfg;
@@ -106,111 +90,9 @@ class Simulation {
   RunArchive& a_ = ctx_.a;
 };
 
-std::string Simulation::EndingLimit() const {
-  const bool max_time_ends = cfg_.run.max_time > 0 && cfg_.run.max_time * units_.gammadot < cfg_.run.strain;
-  return max_time_ends ? fmt::format("run.max_time = {} (strain {:.4g})", cfg_.run.max_time,
-                                     cfg_.run.max_time * units_.gammadot)
-                       : fmt::format("run.strain = {}", cfg_.run.strain);
-}
-
-std::string Simulation::NoMeasurementReason(std::size_t first) const {
-  const Series& se = a_.series;
-  const std::size_t averaged = se.size() - std::min(first, se.size());
-  const std::string limit = EndingLimit();
-  const std::string raise = limit.rfind("run.max_time", 0) == 0 ? "raise run.max_time" : "raise run.strain";
-  if (se.size() == 0)
-    return fmt::format("no measurement: {} ended the run before its first sample; {}", limit, raise);
-  if (averaged < static_cast<std::size_t>(kMinMeasuredSamples)) {
-    const std::string transient =
-        cfg_.run.transient >= 0 ? fmt::format("run.transient = {}", cfg_.run.transient)
-                                : fmt::format("the detected transient (to strain {:.4g})",
-                                              first < se.size() ? se.strain[first] : se.strain.back());
-    return fmt::format(
-        "no measurement: {} ended the run with {} sample(s) after {}, fewer than the {} an error bar needs; {}, "
-        "lower run.transient or lower run.sample_every (now {})",
-        limit, averaged, transient, kMinMeasuredSamples, raise, cfg_.run.sample_every);
-  }
-  // MeasureBand measures nothing when the band between the excluded layers is
-  // empty (CentralBand's height <= 0): its samples are exact zeros, not data.
-  const auto& gap = se.values.at("gap");
-  const double walls = a_.state.wall_radius_bottom + a_.state.wall_radius_top;
-  std::size_t empty = 0;
-  double smallest_gap = std::numeric_limits<double>::infinity();
-  for (std::size_t k = first; k < gap.size(); ++k) {
-    smallest_gap = std::min(smallest_gap, gap[k]);
-    if (gap[k] - walls - 2.0 * cfg_.system.excluded_layers <= 0.0) ++empty;
-  }
-  if (empty > 0)
-    return fmt::format(
-        "no measurement: the central band was empty in {} of {} samples after the transient: "
-        "system.excluded_layers = {} next to each wall leaves no band in a gap of {:.4g} d (the smallest seen); "
-        "lower system.excluded_layers below {:.4g}",
-        empty, averaged, cfg_.system.excluded_layers, smallest_gap, 0.5 * (smallest_gap - walls));
-  return "";
-}
-
 RunSummary Simulation::Summarise(Termination t, const std::string& message) {
-  RunSummary s;
-  s.termination = t;
-  s.message = message;
-  const Series& se = a_.series;
-  // A run that reached its end without measuring is not complete: it reports no number.
-  if (t == Termination::kCompleted || t == Termination::kTargetErrorReached) {
-    const std::string why = NoMeasurementReason(se.size() > 0 ? TransientSamples() : 0);
-    if (!why.empty()) {
-      s = Summarise(Termination::kNoMeasurement, why);
-      for (const auto& f : kSummaryEstimates) s.*f.member = {kNotMeasured, kNotMeasured, false};
-      for (double RunSummary::*member : {&RunSummary::velocity_slope, &RunSummary::mean_overlap,
-                                         &RunSummary::max_overlap, &RunSummary::phi_drift_z,
-                                         &RunSummary::eta_drift_z})
-        s.*member = kNotMeasured;
-      if (cfg_.control.mode == ControlMode::kVolume) s.J = s.fcl_pd = kNotMeasured;
-      return s;
-    }
-  }
-  if (se.size() > 0) {
-    const std::size_t first = TransientSamples();
-    s.transient_detected = cfg_.run.transient < 0;
-    s.transient_strain = first < se.size() ? se.strain[first] : se.strain.back();
-    s.samples = static_cast<long>(se.size() - std::min(first, se.size()));
-    s.measured_time = (a_.counters.strain - s.transient_strain) / units_.gammadot;
-    s.phi_drift_z = SteadyDriftZ("phi", first);
-    s.eta_drift_z = SteadyDriftZ("eta", first);
-    s.phi = SteadyEstimate("phi", first);
-    s.eta = SteadyEstimate("eta", first);
-    // mu = <sigma_xy>/<sigma_yy>, not the mean of per-sample ratios: the band's
-    // sigma_yy fluctuates by ~0.9 P around P near jamming (minimum 0.08 P), and the
-    // mean of ratios then fell 15 % below the ratio of means (docs/physics.md).
-    s.mu = SteadyRatio("sigma_xy", "pressure", first);
-    s.chi_f = SteadyEstimate("chi_f", first);
-    s.chi_f_force = SteadyEstimate("chi_f_force", first);
-    s.z = SteadyEstimate("z", first);
-    s.sigma_xy = SteadyEstimate("sigma_xy", first);
-    Estimate p = SteadyEstimate("pressure", first);
-    s.pressure = p;
-    s.velocity_slope = SteadyEstimate("velocity_slope", first).value;
-    s.mean_overlap = SteadyEstimate("mean_overlap", first).value;
-    const auto& mo = se.values.at("max_overlap");
-    s.max_overlap = first < mo.size() ? *std::max_element(mo.begin() + first, mo.end()) : 0.0;
-  }
-  s.gammadot = units_.gammadot;
-  if (cfg_.control.mode == ControlMode::kPressure) {
-    s.J = cfg_.control.J;
-    s.fcl_pd = cfg_.friction.fcl;
-    s.rate = cfg_.friction.fcl > 0 ? cfg_.control.J / cfg_.friction.fcl
-                                   : std::numeric_limits<double>::infinity();
-  } else {
-    // Volume control measures the pressure: J and f_cl/(P d) follow from it.
-    s.rate = cfg_.control.rate;
-    s.J = s.pressure.value > 0 ? units_.gammadot / s.pressure.value : 0.0;
-    s.fcl_pd = s.pressure.value > 0 ? units_.critical_load / s.pressure.value : 0.0;
-  }
-  s.strain = a_.counters.strain;
-  s.steps = a_.counters.step;
-  s.dt = a_.counters.dt;
-  s.wall_seconds = ctx_.clock.WallSeconds(a_.counters);
-  s.cpu_seconds = ctx_.clock.CpuSeconds(a_.counters);
-  return s;
+  return SummariseArchive(a_, cfg_, units_, t, message, ctx_.clock.WallSeconds(a_.counters),
+                          ctx_.clock.CpuSeconds(a_.counters));
 }
 
 RunSummary Simulation::Run() {

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
+#include <fmt/format.h>
 #include <hdf5.h>
 #include <sys/stat.h>
 
@@ -247,6 +249,49 @@ TEST(Simulation, ResumedFromCheckpointEqualsStraightRun) {
   ASSERT_EQ(resumed.termination, Termination::kCompleted);
   testing::ExpectSameSummary(full, resumed);
   EXPECT_FALSE(std::filesystem::exists(broken.checkpoint));
+}
+
+// dst show CHECKPOINT.h5: the summary a run would report if it ended at its
+// checkpoint. Over a finished run's file it is that run's own summary, bit for bit
+// (the same code summarises both); over a checkpoint it averages the series so far.
+TEST(Simulation, SummaryIfEndedNowOfAFinishedRunIsItsSummary) {
+  const RunConfig c = Checkpointing();
+  RunOptions o;
+  o.output_dir = testing::TempDir("ended_now_full");
+  const RunSummary full = RunSimulation(c, testing::TestProvenance("ended_now_full"), o);
+  ASSERT_EQ(full.termination, Termination::kCompleted) << full.message;
+  const RunArchive finished = ReadRunArchive(o.output_dir + "/run.h5");
+  RunSummary now = SummaryIfEndedNow(finished, c);
+  EXPECT_EQ(now.termination, Termination::kInterrupted);
+  EXPECT_NE(now.message.find("in progress"), std::string::npos) << now.message;
+  now.termination = full.termination;
+  testing::ExpectSameSummary(full, now);
+}
+
+TEST(Simulation, SummaryIfEndedNowOfACheckpointAveragesItsSeriesSoFar) {
+  const RunConfig c = Checkpointing();
+  InterruptedRun broken = InterruptAt(c, "ended_now_checkpoint", 0.6);
+  const RunArchive checkpoint = ReadRunArchive(broken.checkpoint);
+  ASSERT_FALSE(checkpoint.has_summary);
+  const RunSummary now = SummaryIfEndedNow(checkpoint, c);
+  EXPECT_EQ(now.termination, Termination::kInterrupted);
+  EXPECT_NE(now.message.find(fmt::format("shear strain {:.4g} of {:.4g}", checkpoint.counters.strain, c.run.strain)),
+            std::string::npos)
+      << now.message;
+  EXPECT_EQ(now.strain, checkpoint.counters.strain);
+  EXPECT_LT(now.strain, c.run.strain);
+  EXPECT_EQ(now.cpu_seconds, checkpoint.counters.cpu_seconds);
+  // run.transient = 0.2 of TinyPressureRun: phi is the plain mean of the samples from there.
+  const Series& se = checkpoint.series;
+  const auto first = static_cast<std::size_t>(
+      std::lower_bound(se.strain.begin(), se.strain.end(), c.run.transient) - se.strain.begin());
+  ASSERT_LT(first + 4, se.size());
+  double sum = 0.0;
+  for (std::size_t k = first; k < se.size(); ++k) sum += se.values.at("phi")[k];
+  EXPECT_EQ(now.samples, static_cast<long>(se.size() - first));
+  EXPECT_EQ(now.transient_strain, se.strain[first]);
+  EXPECT_NEAR(now.phi.value, sum / static_cast<double>(se.size() - first), 1e-12);
+  EXPECT_GT(now.phi.err, 0.0);
 }
 
 // rkc keeps no state between steps beyond the run's (positions, walls, springs),

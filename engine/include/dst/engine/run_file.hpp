@@ -113,6 +113,10 @@ RunArchive ReadRunArchive(const std::string& path);
 // Reads /summary and /parameters only; also used by `dst show` and the sweep.
 RunSummary ReadRunSummary(const std::string& path, Provenance* provenance = nullptr);
 
+// Whether the intact run file at path holds a /summary (a finished run.h5) or not
+// (a checkpoint of a run in progress). Throws as ReadRunSummary on a bad file.
+bool RunFileHasSummary(const std::string& path);
+
 // Whether a run file's content checksum was checked: files written before the
 // checksum existed have none.
 enum class ContentChecksum { kVerified, kAbsent };

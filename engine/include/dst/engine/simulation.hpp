@@ -98,4 +98,12 @@ MotionParams MeasuredShearMotion(const RunConfig& config, const SystemState& s);
 RunSummary RunSimulation(const RunConfig& config, const Provenance& provenance,
                          const RunOptions& options);
 
+// What a run in progress would report if it ended at its checkpoint (`dst show
+// CHECKPOINT.h5`): the checkpoint's series summarised as the run's end summarises
+// it (the transient, the blocking errors and whether they converged, the drift
+// tests), with termination kInterrupted, a message giving the strain reached, and
+// the wall and CPU time banked at the checkpoint. config is the run's (the resolved
+// YAML the checkpoint carries, validated by the caller).
+RunSummary SummaryIfEndedNow(const RunArchive& checkpoint, const RunConfig& config);
+
 }  // namespace dst
