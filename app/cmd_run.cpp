@@ -291,8 +291,7 @@ int ShowCommand(const std::string& path, bool json) {
     const bool in_progress = !RunFileHasSummary(path);
     if (in_progress) {
       // A checkpoint: what the run would report if it ended there.
-      bool unfinished = false;
-      const RunArchive run = ReadRunWithSummary(path, &unfinished);
+      const RunArchive run = ReadRunWithSummary(path);
       s = run.summary;
       prov = run.provenance;
     } else {

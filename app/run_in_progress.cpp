@@ -11,7 +11,7 @@ namespace dst::app {
 
 RunArchive ReadRunWithSummary(const std::string& path, bool* in_progress) {
   RunArchive run = ReadRunArchive(path);
-  *in_progress = !run.has_summary;
+  if (in_progress) *in_progress = !run.has_summary;
   if (run.has_summary) return run;
   // The checkpoint carries the run's resolved YAML (/parameters): its run settings
   // (run.transient, run.strain, run.max_time) decide what the summary averages.
