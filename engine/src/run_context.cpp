@@ -180,6 +180,20 @@ bool RunContext::TryResume() {
   return true;
 }
 
+void RunContext::AdoptContinuedArchive(RunArchive saved) {
+  saved.provenance = a.provenance;
+  saved.has_summary = false;
+  saved.summary = {};
+  // As a resume does (ReadCheckpointToResume): observables an older build did not
+  // sample are unknown before this point.
+  for (const char* name : kObservables)
+    if (!saved.series.values.count(name))
+      saved.series.values[name].assign(saved.series.size(), std::numeric_limits<double>::quiet_NaN());
+  a = std::move(saved);
+  a.control_mode = cfg.control.mode;
+  AssignDrag(a.state);  // derived from the radii, so not stored
+}
+
 bool RunContext::TryContinue() {
   if (!opt.continue_from) return false;
   const Continuation& from = *opt.continue_from;
@@ -189,10 +203,26 @@ bool RunContext::TryContinue() {
   if (saved.provenance.config_hash != from.config_hash)
     throw std::invalid_argument(fmt::format("cannot continue {}: it was made by configuration {}, not {}",
                                             from.run_file, saved.provenance.config_hash, from.config_hash));
-  if (!saved.has_summary || saved.summary.termination != Termination::kCompleted)
+  const bool stopped_on_target = saved.has_summary && saved.summary.termination == Termination::kTargetErrorReached;
+  if (!saved.has_summary || !(saved.summary.termination == Termination::kCompleted || stopped_on_target))
     throw std::invalid_argument(fmt::format(
-        "cannot continue {}: it ended {} ({}), not at its run.strain or run.max_time", from.run_file,
+        "cannot continue {}: it ended {} ({}), not at its run.strain, run.max_time or error target", from.run_file,
         saved.has_summary ? ToString(saved.summary.termination) : "without a summary", saved.summary.message));
+  if (stopped_on_target) {
+    // The target test reads only the samples and the run.target_* keys, which
+    // ContinuationProblem has found equal, at strains it has found equal too; the
+    // source stopped before its own cap, so before this one's. A straight run of this
+    // configuration therefore takes the same steps and stops at the same one: the
+    // source, with its samples, final snapshot and contact history, is that run.
+    ended_on_target = saved.summary.message;
+    AdoptContinuedArchive(std::move(saved));
+    list.Build(a.state);  // only for a final snapshot the source lacks (Simulation::Run)
+    list.SetHistory(a.history.i, a.history.j, a.history.xi_x, a.history.xi_y);
+    need_compaction = false;
+    fmt::print(stderr, "continuing {}: it stopped on its error target at strain {:.6g}, where this run stops too\n",
+               from.run_file, a.counters.strain);
+    return true;
+  }
   // A straight run rebuilds its neighbour list at each checkpoint step (Shear), and
   // a continuation must rebuild where it starts: the two agree to the last bit only
   // when the source ended on a checkpoint step.
@@ -207,21 +237,11 @@ bool RunContext::TryContinue() {
   // The final snapshot closes a finished run (Simulation::Run); a straight run takes
   // none at that step, and takes the next scheduled one itself.
   if (!saved.snapshots.empty() && saved.snapshots.back().step == c.step) saved.snapshots.pop_back();
-  saved.provenance = a.provenance;
-  saved.has_summary = false;
-  saved.summary = {};
-  // As a resume does (ReadCheckpointToResume): observables an older build did not
-  // sample are unknown before this point.
-  for (const char* name : kObservables)
-    if (!saved.series.values.count(name))
-      saved.series.values[name].assign(saved.series.size(), std::numeric_limits<double>::quiet_NaN());
-  a = std::move(saved);
-  a.control_mode = cfg.control.mode;
-  AssignDrag(a.state);  // derived from the radii, so not stored
+  AdoptContinuedArchive(std::move(saved));
   list.Build(a.state);
   list.SetHistory(a.history.i, a.history.j, a.history.xi_x, a.history.xi_y);
   need_compaction = false;
-  fmt::print(stderr, "continuing {} from strain {:.6g}\n", from.run_file, c.strain);
+  fmt::print(stderr, "continuing {} from strain {:.6g}\n", from.run_file, a.counters.strain);
   return true;
 }
 

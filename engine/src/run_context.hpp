@@ -53,6 +53,8 @@ struct RunContext {
   // Otherwise goes on from opt.continue_from when its end is a checkpoint step
   // (false, with a note, when not); throws std::invalid_argument when that run may
   // not be continued by this one (ContinuationProblem, another config, not finished).
+  // A source that stopped on its error target is this run's result as it stands:
+  // ended_on_target then holds the source's reason, and there is nothing to shear.
   bool TryContinue();
 
   // Called once the state exists (fresh, warm or resumed): the smallest drag (the
@@ -79,11 +81,17 @@ struct RunContext {
   std::string blow_up;
   FaultSite site;
   bool need_compaction = true;
+  // Set by TryContinue from a source that stopped on run.target_rel_error: a straight
+  // run of this longer configuration stops at the same step for the same reason.
+  std::optional<std::string> ended_on_target;
   double liftoff_gap = std::numeric_limits<double>::infinity();
   double min_zeta = 0.0;
   SessionClock clock;
 
  private:
+  // The source's archive as this run's, under this run's provenance.
+  void AdoptContinuedArchive(RunArchive saved);
+
   std::chrono::steady_clock::time_point last_report_{};
   double phase_start_seconds_ = 0.0;
   double phase_start_strain_ = 0.0;

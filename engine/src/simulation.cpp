@@ -143,7 +143,8 @@ RunSummary Simulation::Run() {
     a_.counters.dt = 0.0;
   }
   ctx_.site.shearing = true;
-  const ShearEnd end = Shear(ctx_);
+  const ShearEnd end = ctx_.ended_on_target ? ShearEnd{Termination::kTargetErrorReached, *ctx_.ended_on_target}
+                                            : Shear(ctx_);
   RunSummary summary = Summarise(end.termination, end.message);
   summary.continued_from_strain = continued_from_strain;
   if (summary.termination == Termination::kCompleted ||
@@ -153,7 +154,10 @@ RunSummary Simulation::Run() {
       ctx_.RefreshPairForces();
       ctx_.TakeSnapshot();
     }
-    CopyContactHistory(ctx_.list, &a_.history);
+    // A run that went on from a source stopped on its target holds that source's
+    // history, copied from the list the straight run stopped with; its own list, built
+    // afresh, may hold the same contacts in another order.
+    if (!ctx_.ended_on_target) CopyContactHistory(ctx_.list, &a_.history);
     a_.summary = summary;
     a_.has_summary = true;
     WriteRunArchive(final_path, a_, /*with_checkpoint=*/true);

@@ -2,9 +2,11 @@
 // the bits of a straight run of its configuration, or is not made.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
+#include "dst/engine/end_state.hpp"
 #include "dst/engine/run_file.hpp"
 #include "dst/engine/simulation.hpp"
 #include "test_util.hpp"
@@ -78,6 +80,44 @@ TEST(Continuation, ASourceThatEndedBetweenCheckpointsStartsFromScratchWithTheSam
   EXPECT_LT(r.continued.continued_from_strain, 0.0);  // started from scratch
   testing::ExpectSameSummary(r.straight, r.continued);
   ExpectSameArchive(r.straight_file, r.continued_file);
+}
+
+// A source that stopped on its error target before its cap: a straight run of a
+// longer cap stops at the same step (the target test reads the samples, not the
+// cap), so the continued run is the source under its own provenance and shears no
+// further. The loose constant-volume run of Simulation.TargetStop*, capped at 200
+// and 400 strain, both checkpointing and testing every 5.
+TEST(Continuation, ASourceThatStoppedOnItsTargetIsTheLongerRunAsItStands) {
+  RunConfig shorter = testing::SmallPressureRun();
+  shorter.control.mode = ControlMode::kVolume;
+  shorter.control.phi = 0.6;
+  shorter.control.rate = 0.1;
+  shorter.run.strain = 1000.0;
+  shorter.run.target_rel_error = 0.1;
+  shorter.run.target_phi_error = 0.01;
+  shorter.run.min_measure_time = 100.0;
+  shorter.run.max_time = 2000.0;
+  shorter.run.checkpoint_every = 5.0;
+  RunConfig longer = shorter;
+  longer.run.max_time = 4000.0;
+  ASSERT_EQ(ContinuationProblem(shorter, longer), "");
+  const std::string short_dir = testing::TempDir("target_short"), straight_dir = testing::TempDir("target_straight"),
+                    continued_dir = testing::TempDir("target_continued");
+  const RunSummary source = RunIn(shorter, "short", short_dir);
+  ASSERT_EQ(source.termination, Termination::kTargetErrorReached) << source.message;
+  ASSERT_LT(source.strain, 190.0);  // well before its cap
+  const RunSummary straight = RunIn(longer, "long", straight_dir);
+  const RunSummary continued =
+      RunIn(longer, "long", continued_dir, Continuation{short_dir + "/run.h5", shorter, "short"});
+  ASSERT_EQ(straight.termination, Termination::kTargetErrorReached) << straight.message;
+  EXPECT_EQ(straight.strain, source.strain);
+  EXPECT_EQ(continued.continued_from_strain, source.strain);
+  EXPECT_EQ(continued.message, straight.message);
+  testing::ExpectSameSummary(straight, continued);
+  ExpectSameArchive(straight_dir + "/run.h5", continued_dir + "/run.h5");
+  EXPECT_EQ(ReadRunArchive(continued_dir + "/run.h5").provenance.config_hash, "long");
+  // Its end state is written as a straight run's, for warm starts from it.
+  EXPECT_TRUE(std::filesystem::exists(continued_dir + "/" + kEndStateFileName));
 }
 
 TEST(Continuation, OnlyTheStoppingKeysMayDifferAndTheShearMustGrow) {

@@ -209,7 +209,11 @@ std::optional<RunCostEstimate> ExtraShearCost(const std::vector<FinishedRunCost>
   if (source == finished.end() || !std::isfinite(source->cpu_seconds) || !(source->strain > 0)) return std::nullopt;
   RunCostEstimate estimate;
   estimate.source = CostSource::kShorterRun;
-  estimate.extra_strain = std::max(0.0, ShearLength(task.run.resolved.config) - source->strain);
+  // A source that stopped on its error target is the longer run as it stands
+  // (RunContext::TryContinue): nothing more to shear.
+  estimate.source_stopped_at_target = source->stopped_at_target;
+  estimate.extra_strain =
+      source->stopped_at_target ? 0.0 : std::max(0.0, ShearLength(task.run.resolved.config) - source->strain);
   estimate.cpu_seconds = source->cpu_seconds / source->strain * estimate.extra_strain;
   estimate.runs = 1;
   estimate.older_physics = !source->current_physics;
@@ -323,6 +327,9 @@ std::string DescribeRunCost(const RunCostEstimate& e) {
                                                    : "",
                          e.scaled_to_time_step ? ", scaled to this run's time step (k_n / dt_factor)" : "");
     case CostSource::kShorterRun:
+      if (e.source_stopped_at_target)
+        return fmt::format("costs nothing to speak of ({} stopped on its error target, where this run stops too)",
+                           e.continued_from);
       return fmt::format("costs about {} (the extra strain {:g} beyond {}, at that run's CPU time per strain)",
                          FormatCpuTime(e.cpu_seconds), e.extra_strain, e.continued_from);
     case CostSource::kNone: break;

@@ -74,6 +74,7 @@ struct RunCostEstimate {
   RateAxis rate;                  // the run's own, for messages
   std::string continued_from;     // kShorterRun: the run it goes on from
   double extra_strain = 0;        // kShorterRun: the shear beyond that run's
+  bool source_stopped_at_target = false;  // kShorterRun: that run is this one as it stands
 };
 
 // The estimate for one run to do. continued_from: the id of the finished run it

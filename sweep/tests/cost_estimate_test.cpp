@@ -196,6 +196,17 @@ TEST(CostEstimate, ALongerRunCostsItsExtraShearAtItsSourcesRate) {
   EXPECT_EQ(e.continued_from, "shorter");
   // A source that says nothing of its cost: the ordinary estimate, a full run's.
   EXPECT_EQ(EstimateFromFolder(dir, Task(longer), "unknown").source, CostSource::kSameRate);
+  // A source that stopped on its error target is the longer run as it stands
+  // (the engine's Continuation.ASourceThatStoppedOnItsTarget*): nothing to shear.
+  WriteRecord(dir, {"on_target", shorter, {{"cpu_seconds", 400}, {"strain", 3}}, {"fam"}, dst::kPhysicsVersion,
+                    "target_error_reached"});
+  const RunCostEstimate t = EstimateFromFolder(dir, Task(longer), "on_target");
+  EXPECT_EQ(t.source, CostSource::kShorterRun);
+  EXPECT_TRUE(t.source_stopped_at_target);
+  EXPECT_DOUBLE_EQ(t.extra_strain, 0);
+  EXPECT_DOUBLE_EQ(t.cpu_seconds, 0);
+  EXPECT_EQ(DescribeRunCost(t), "costs nothing to speak of (on_target stopped on its error target, where this run "
+                                "stops too)");
 }
 
 // Near jamming runs end at run.max_time: raising it costs in proportion. A run of
