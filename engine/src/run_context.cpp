@@ -1,6 +1,7 @@
 #include "run_context.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -181,6 +182,10 @@ bool RunContext::TryResume() {
 }
 
 void RunContext::AdoptContinuedArchive(RunArchive saved) {
+  // The source's whole cost is its summary's: its run file's counters hold the time
+  // banked at its last checkpoint, without the shear after it.
+  if (std::isfinite(saved.summary.cpu_seconds)) saved.counters.cpu_seconds = saved.summary.cpu_seconds;
+  if (std::isfinite(saved.summary.wall_seconds)) saved.counters.wall_seconds = saved.summary.wall_seconds;
   saved.provenance = a.provenance;
   saved.has_summary = false;
   saved.summary = {};

@@ -45,7 +45,7 @@ void ExpectSameArchive(const std::string& a_path, const std::string& b_path) {
 }
 
 struct ThreeRuns {
-  RunSummary straight, continued;
+  RunSummary short_run, straight, continued;
   std::string straight_file, continued_file;
 };
 
@@ -54,8 +54,9 @@ ThreeRuns StraightAndContinued(double shorter_strain, const std::string& name) {
   const RunConfig shorter = Shearing(shorter_strain), longer = Shearing(2.0);
   const std::string short_dir = testing::TempDir(name + "_short"), straight_dir = testing::TempDir(name + "_straight"),
                     continued_dir = testing::TempDir(name + "_continued");
-  EXPECT_EQ(RunIn(shorter, "short", short_dir).termination, Termination::kCompleted);
   ThreeRuns r;
+  r.short_run = RunIn(shorter, "short", short_dir);
+  EXPECT_EQ(r.short_run.termination, Termination::kCompleted);
   r.straight = RunIn(longer, "long", straight_dir);
   r.continued = RunIn(longer, "long", continued_dir, Continuation{short_dir + "/run.h5", shorter, "short"});
   r.straight_file = straight_dir + "/run.h5";
@@ -67,8 +68,10 @@ TEST(Continuation, GoingOnFromAFinishedRunEqualsAStraightRun) {
   const ThreeRuns r = StraightAndContinued(1.0, "continue");
   ASSERT_EQ(r.straight.termination, Termination::kCompleted) << r.straight.message;
   ASSERT_EQ(r.continued.termination, Termination::kCompleted) << r.continued.message;
-  // It went on (from the short run's end) rather than starting again.
+  // It went on (from the short run's end) rather than starting again, and its cost
+  // includes the whole of the short run's.
   EXPECT_GE(r.continued.continued_from_strain, 1.0);
+  EXPECT_GE(r.continued.cpu_seconds, r.short_run.cpu_seconds);
   testing::ExpectSameSummary(r.straight, r.continued);
   ExpectSameArchive(r.straight_file, r.continued_file);
   EXPECT_EQ(ReadRunArchive(r.continued_file).provenance.config_hash, "long");
@@ -116,6 +119,8 @@ TEST(Continuation, ASourceThatStoppedOnItsTargetIsTheLongerRunAsItStands) {
   testing::ExpectSameSummary(straight, continued);
   ExpectSameArchive(straight_dir + "/run.h5", continued_dir + "/run.h5");
   EXPECT_EQ(ReadRunArchive(continued_dir + "/run.h5").provenance.config_hash, "long");
+  // Its cost is the source's whole cost (its summary's, not its last checkpoint's).
+  EXPECT_GE(continued.cpu_seconds, source.cpu_seconds);
   // Its end state is written as a straight run's, for warm starts from it.
   EXPECT_TRUE(std::filesystem::exists(continued_dir + "/" + kEndStateFileName));
 }
