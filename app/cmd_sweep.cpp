@@ -89,7 +89,8 @@ void add_common_options(CLI::App* cmd, MakeArgs& a) {
                   "expansion limit per family, instead of the family's max_runs (at most 10^6)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}));
   cmd->add_flag("--force", a.old_force, "refused: use --max-runs N, --forcerun TARGET... or --forceall")->group("");
-  cmd->add_flag("--explain", a.options.explain, "say why each run or target is (not) stale (status: also the last log line of each running or "
+  cmd->add_flag("--explain", a.options.explain,
+                "say why each run or target is (not) stale (status: also the last log line of each running or "
                 "stopped run)");
   cmd->add_option("--where", a.options.where,
                   "'KEY OP VALUE' (repeatable, all must hold): only runs whose run.yaml key matches, e.g. "
