@@ -36,10 +36,11 @@ overrides:
     set: {run.rkc_stages: 24}
   - when: {J: {max: 4.0e-5}}
     set: {run.max_time: 200000, run.min_measure_time: 50000, run.settle_strain: 0.02}
-  # J = 1e-5: 6 strain, not 2. After 2 strain none of the 16 runs' phi blocking
-  # estimates had converged (results/README.md, "The lowest J"); after ~6 strain at
-  # 3.2e-5, 7 of 16 had. dst make goes on from the 2-strain runs (docs/workflows.md,
-  # "Longer runs"): 6e5 eta0/P is a whole number of checkpoints, so a later rise can
-  # go on from these too.
+  # J = 1e-5: up to 20 strain, not 6. After 6 strain phi's blocking estimate had
+  # converged in 1 of the 16 runs (results/README.md, "The lowest J"). Runs stop on
+  # their error target (run.target_*, converged errors) before the cap, so a cap
+  # costs only the runs that need it. dst make goes on from the shorter runs
+  # (docs/workflows.md, "Longer runs"): 2e6 eta0/P is a whole number of checkpoints,
+  # so a later rise can go on from these too.
   - when: {J: {max: 2.0e-5}}
-    set: {run.max_time: 600000}
+    set: {run.max_time: 2000000}
