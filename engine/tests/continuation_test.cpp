@@ -91,15 +91,7 @@ TEST(Continuation, ASourceThatEndedBetweenCheckpointsStartsFromScratchWithTheSam
 // further. The loose constant-volume run of Simulation.TargetStop*, capped at 200
 // and 400 strain, both checkpointing and testing every 5.
 TEST(Continuation, ASourceThatStoppedOnItsTargetIsTheLongerRunAsItStands) {
-  RunConfig shorter = testing::SmallPressureRun();
-  shorter.control.mode = ControlMode::kVolume;
-  shorter.control.phi = 0.6;
-  shorter.control.rate = 0.1;
-  shorter.run.strain = 1000.0;
-  shorter.run.target_rel_error = 0.1;
-  shorter.run.target_phi_error = 0.01;
-  shorter.run.min_measure_time = 100.0;
-  shorter.run.max_time = 2000.0;
+  RunConfig shorter = testing::LooseVolumeTargetRun();
   shorter.run.checkpoint_every = 5.0;
   RunConfig longer = shorter;
   longer.run.max_time = 4000.0;

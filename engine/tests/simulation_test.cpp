@@ -50,16 +50,7 @@ TEST(Simulation, SameSeedSameResultOtherSeedOther) {
 // run.target_rel_error stops only on converged errors below both targets after
 // run.min_measure_time; run.max_time caps the run in time (eta0/P) whatever the strain.
 TEST(Simulation, TargetStopWaitsForConvergedErrorsAndMinMeasureTime) {
-  // Constant volume, loose: the band's phi and eta decorrelate within a few strain.
-  RunConfig c = testing::SmallPressureRun();
-  c.control.mode = ControlMode::kVolume;
-  c.control.phi = 0.6;
-  c.control.rate = 0.1;
-  c.run.strain = 1000.0;
-  c.run.target_rel_error = 0.1;
-  c.run.target_phi_error = 0.01;
-  c.run.min_measure_time = 100.0;  // 10 strain at rate 0.1
-  c.run.max_time = 2000.0;
+  RunConfig c = testing::LooseVolumeTargetRun();
   c.run.checkpoint_every = 1.0;
   RunOptions o;
   o.output_dir = testing::TempDir("target_stop");

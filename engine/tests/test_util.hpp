@@ -55,6 +55,22 @@ inline RunConfig TinyPressureRun() {
   return c;
 }
 
+// A loose constant-volume run whose band's phi and eta decorrelate within a few
+// strain, so run.target_rel_error stops it on converged errors after
+// run.min_measure_time (100, 10 strain), well before run.max_time (2000, 200 strain).
+inline RunConfig LooseVolumeTargetRun() {
+  RunConfig c = SmallPressureRun();
+  c.control.mode = ControlMode::kVolume;
+  c.control.phi = 0.6;
+  c.control.rate = 0.1;
+  c.run.strain = 1000.0;
+  c.run.target_rel_error = 0.1;
+  c.run.target_phi_error = 0.01;
+  c.run.min_measure_time = 100.0;
+  c.run.max_time = 2000.0;
+  return c;
+}
+
 // TinyPressureRun of `strain`, checkpointing every 0.25 strain (the resume, re-sort
 // and continuation tests).
 inline RunConfig CheckpointingRun(double strain, double snapshot_every) {
